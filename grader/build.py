@@ -1,0 +1,174 @@
+"""Compiling and linking: the submission against the harness, and the reference.
+
+The harness objects and the reference binary are built once per content (the
+sources, the flags and the compiler's version) and cached; a submission costs one
+compile and one link.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+
+from .sandbox import Limits, run_limited
+
+PACKAGE_DIR = Path(__file__).parent
+PROJECT_DIR = PACKAGE_DIR.parent
+HARNESS_DIR = PACKAGE_DIR / "harness"
+CXX = "g++"
+CXXFLAGS = ["-std=c++17", "-O0", "-fno-diagnostics-color", "-fmax-errors=20"]
+STUDENT_FLAGS = ["-Dmain=kf_student_main", "-w"]
+LINK_LIBS = ["-lOSMesa", "-lGLU", "-lm"]
+COMPILE_LIMITS = Limits(wall_s=60.0, cpu_s=60, memory_bytes=2 << 30, output_bytes=32 << 10)
+
+
+@dataclass(frozen=True)
+class Sources:
+    """Where the C++ the grader builds lives; an instructor may point reference elsewhere."""
+
+    template_dir: Path = PROJECT_DIR / "student_template"
+    reference_file: Path = PROJECT_DIR / "reference" / "keyframe_sample.cpp"
+    mutants_file: Path = PROJECT_DIR / "reference" / "mutants.cpp"
+    harness_dir: Path = HARNESS_DIR
+
+
+@dataclass(frozen=True)
+class CompileResult:
+    """A compile or link: its success, the compiler's words (paths cleaned), the product."""
+
+    ok: bool
+    diagnostics: str
+    output: Path | None = None
+
+
+def default_cache_dir() -> Path:
+    """$KFGRADE_CACHE, else ~/.cache/kfgrade."""
+    return Path(os.environ.get("KFGRADE_CACHE") or Path.home() / ".cache" / "kfgrade")
+
+
+class BuildError(RuntimeError):
+    """The grader's own C++ (harness or reference) did not build: the grader's failure."""
+
+
+def _digest(*parts: bytes) -> str:
+    h = hashlib.sha256()
+    for p in parts:
+        h.update(len(p).to_bytes(8, "little"))
+        h.update(p)
+    return h.hexdigest()[:20]
+
+
+class Toolchain:
+    """g++ with the harness's include paths, and the cache of what never changes."""
+
+    def __init__(self, sources: Sources = Sources(), cache_dir: Path | None = None):
+        self.sources = sources
+        self.cache_dir = cache_dir or default_cache_dir()
+
+    @cached_property
+    def compiler_version(self) -> bytes:
+        """`g++ --version`, part of every cache key."""
+        return subprocess.run([CXX, "--version"], capture_output=True, check=True).stdout
+
+    @property
+    def include_flags(self) -> list[str]:
+        """The template's headers (keyframe.h) and the harness's."""
+        return ["-I", str(self.sources.template_dir), "-I", str(self.sources.harness_dir)]
+
+    def _compile(self, source: Path, output: Path, extra: list[str]) -> CompileResult:
+        argv = [CXX, *CXXFLAGS, *extra, *self.include_flags, "-c", str(source), "-o", str(output)]
+        outcome = run_limited(argv, output.parent, COMPILE_LIMITS)
+        text = (outcome.stdout + outcome.stderr).decode("utf-8", "replace")
+        if outcome.timed_out:
+            text += "\n(the compiler ran out of time)"
+        return CompileResult(outcome.ok, text, output if outcome.ok else None)
+
+    def link(self, objects: list[Path], output: Path) -> CompileResult:
+        """Link objects with OSMesa and GLU (the harness's GLUT is in its objects)."""
+        argv = [CXX, *map(str, objects), *LINK_LIBS, "-o", str(output)]
+        outcome = run_limited(argv, output.parent, COMPILE_LIMITS)
+        text = (outcome.stdout + outcome.stderr).decode("utf-8", "replace")
+        return CompileResult(outcome.ok, text, output if outcome.ok else None)
+
+    def _cached(self, kind: str, inputs: list[Path], build) -> Path:
+        """The directory of a cached build, made by build(tmpdir) on a miss (atomically)."""
+        key = _digest(self.compiler_version, " ".join(CXXFLAGS + STUDENT_FLAGS + LINK_LIBS).encode(),
+                      *(p.name.encode() + p.read_bytes() for p in inputs))
+        final = self.cache_dir / f"{kind}-{key}"
+        if final.is_dir():
+            return final
+        self.cache_dir.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{kind}-", dir=self.cache_dir))
+        try:
+            build(tmp)
+            os.rename(tmp, final)
+        except OSError:
+            if not final.is_dir():
+                raise
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+        return final
+
+    def _harness_inputs(self) -> list[Path]:
+        t, h = self.sources.template_dir, self.sources.harness_dir
+        return [t / "keyframe.h", t / "model_mesh.h", t / "keyframe_framework.cpp",
+                h / "harness.h", h / "harness_main.cpp", h / "offscreen_glut.cpp"]
+
+    HARNESS_UNITS = ("harness_main", "offscreen_glut", "keyframe_framework")
+
+    def harness_objects(self) -> list[Path]:
+        """The harness's own objects (main, offscreen GLUT, the framework), cached."""
+        sources = {"harness_main": self.sources.harness_dir / "harness_main.cpp",
+                   "offscreen_glut": self.sources.harness_dir / "offscreen_glut.cpp",
+                   "keyframe_framework": self.sources.template_dir / "keyframe_framework.cpp"}
+
+        def build(tmp: Path) -> None:
+            for unit in self.HARNESS_UNITS:
+                result = self._compile(sources[unit], tmp / f"{unit}.o", [])
+                if not result.ok:
+                    raise BuildError(f"the harness does not build ({unit}):\n{result.diagnostics}")
+
+        folder = self._cached("harness", self._harness_inputs(), build)
+        return [folder / f"{unit}.o" for unit in self.HARNESS_UNITS]
+
+    def reference_binary(self) -> Path:
+        """The reference answer with the mutants, linked against the harness, cached."""
+        harness = self.harness_objects()
+        inputs = self._harness_inputs() + [self.sources.reference_file, self.sources.mutants_file]
+
+        def build(tmp: Path) -> None:
+            ref = self._compile(self.sources.reference_file, tmp / "reference.o", STUDENT_FLAGS)
+            mut = self._compile(self.sources.mutants_file, tmp / "mutants.o", [])
+            for result in (ref, mut):
+                if not result.ok:
+                    raise BuildError(f"the reference does not build:\n{result.diagnostics}")
+            linked = self.link([ref.output, mut.output, *harness], tmp / "reference")
+            if not linked.ok:
+                raise BuildError(f"the reference does not link:\n{linked.diagnostics}")
+
+        return self._cached("reference", inputs, build) / "reference"
+
+    def build_submission(self, source_text: str, workdir: Path) -> CompileResult:
+        """Compile the submission (its main renamed) and link it against the harness."""
+        source = workdir / "keyframe_sample.cpp"
+        source.write_text(source_text, encoding="utf-8")
+        harness = self.harness_objects()
+        compiled = self._compile(source, workdir / "keyframe_sample.o", STUDENT_FLAGS)
+        if not compiled.ok:
+            return CompileResult(False, self.clean(compiled.diagnostics, workdir))
+        linked = self.link([compiled.output, *harness], workdir / "harness")
+        return CompileResult(linked.ok, self.clean(linked.diagnostics, workdir), linked.output)
+
+    def clean(self, text: str, workdir: Path) -> str:
+        """Compiler output without the grader's paths, the way a student reads it."""
+        text = text.replace(str(workdir) + "/", "").replace(str(self.sources.template_dir) + "/", "")
+        text = text.replace(str(self.cache_dir), "<cache>")
+        text = re.sub(r"/usr/bin/ld: [^\n]*?keyframe_sample\.o: in function", "in function", text)
+        return text.replace("kf_student_main", "main")

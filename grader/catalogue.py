@@ -1,0 +1,195 @@
+"""Every sentence a student reads, in English and Japanese, from one place.
+
+A diagnosis carries a code and facts (where, expected, got); reporters turn it
+into words here. Entries are keyed by the full code ("bezier.no_third") or, for
+the kinds every part shares, by the kind alone ("non_finite").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+LANGS = ("en", "ja")
+
+
+@dataclass(frozen=True)
+class Entry:
+    """What happened, and what to try."""
+
+    what_en: str
+    what_ja: str
+    hint_en: str = ""
+    hint_ja: str = ""
+
+
+E = Entry
+CATALOGUE: dict[str, Entry] = {
+    # ---- kinds that every part shares
+    "not_implemented": E("This function still behaves like the template's stub.",
+                         "この関数はテンプレートのまま（未実装）のようです。",
+                         "Replace the TODO stub with the interpolation of the lecture.",
+                         "TODO の部分を講義の補間式で実装してください。"),
+    "non_finite": E("The function returned NaN or infinity.", "関数が NaN または無限大を返しました。",
+                    "Look for a division by zero or acos/asin/sqrt of a value out of range (clamp it).",
+                    "ゼロ除算や、範囲外の値に対する acos・asin・sqrt がないか確認してください（値をクランプする）。"),
+    "crashed": E("This part's run crashed: {detail}.", "この部分の実行がクラッシュしました（{detail}）。",
+                 "Check array indices (seg - 1, seg + 2 at the ends) and divisions.",
+                 "配列の添字（両端の seg - 1, seg + 2 など）や除算を確認してください。"),
+    "timeout": E("This part's run did not finish in time ({detail}).", "この部分の実行が時間内に終わりませんでした（{detail}）。",
+                 "Look for a loop that never ends.", "終わらないループがないか確認してください。"),
+    "wrong": E("Wrong values.", "値が正しくありません。",
+               "Compare your formula with CONTRACT.md / the lecture slides term by term.",
+               "講義資料の式と一項ずつ見比べてください。"),
+    "not_rotation": E("The matrix returned is not a rotation (||M^T M - I|| = {orthonormality:.3g}).",
+                      "返された行列が回転行列ではありません（||M^T M - I|| = {orthonormality:.3g}）。",
+                      "Interpolate quaternions or angles, then convert; normalise the quaternion before converting.",
+                      "行列の要素を直接補間せず、四元数や角度を補間してから変換し、四元数は正規化してください。"),
+    "reversed_s": E("The interpolation runs backwards: s = 0 gives the next key and s = 1 this one.",
+                    "補間の向きが逆です（s = 0 で次のキー、s = 1 で現在のキーになっています）。",
+                    "At s = 0 the result must be keys[seg], at s = 1 keys[seg + 1].",
+                    "s = 0 で keys[seg]、s = 1 で keys[seg + 1] になるようにしてください。"),
+    "transposed": E("The rotation is transposed (the inverse rotation): row and column are swapped.",
+                    "回転行列が転置されています（逆回転）。行と列が入れ替わっています。",
+                    "GLM is column-major: m[col][row]. R02 (row 0, column 2) is m[2][0].",
+                    "GLM は列優先です：m[列][行]。R02（0行2列）は m[2][0] です。"),
+    "matrix_lerp": E("The matrices are blended element by element, which is no rotation in between.",
+                     "行列を要素ごとに線形補間しています。途中の行列は回転行列になりません。",
+                     "Convert to quaternions (or angles), interpolate those, and convert back.",
+                     "四元数（または角度）に変換して補間し、行列に戻してください。"),
+    # ---- Hermite and Bezier
+    "unscaled_tangents": E("The tangents are not scaled by the segment's duration T.",
+                           "接線が区間の長さ T でスケールされていません。",
+                           "With s in [0, 1], the tangents are m0 = v_i T and m1 = v_{i+1} T (v is a velocity per second).",
+                           "s は [0, 1] なので、接線は m0 = v_i T, m1 = v_{i+1} T です（v は秒あたりの速度）。"),
+    "time_blind_tangents": E("The tangents ignore the key times (Catmull-Rom (p_{i+1} - p_{i-1}) / 2); they are right only when keys are evenly spaced in time.",
+                             "接線がキーの時刻を使っていません（Catmull-Rom の (p_{i+1} - p_{i-1}) / 2）。時刻が等間隔のときしか正しくありません。",
+                             "v_i = (p_{i+1} - p_{i-1}) / (t_{i+1} - t_{i-1}), then m = v T.",
+                             "v_i = (p_{i+1} - p_{i-1}) / (t_{i+1} - t_{i-1}) とし、m = v T としてください。"),
+    "hermite.swapped_basis": E("Two basis functions are swapped: (s^3 - 2s^2 + s) belongs to m0 and (-2s^3 + 3s^2) to p1.",
+                               "基底関数が入れ替わっています。(s^3 - 2s^2 + s) は m0 に、(-2s^3 + 3s^2) は p1 に掛けます。",
+                               "P(s) = (2s^3-3s^2+1) p0 + (s^3-2s^2+s) m0 + (-2s^3+3s^2) p1 + (s^3-s^2) m1.",
+                               "P(s) = (2s^3-3s^2+1) p0 + (s^3-2s^2+s) m0 + (-2s^3+3s^2) p1 + (s^3-s^2) m1 です。"),
+    "hermite.zero_end_tangents": E("The tangents at the first and last keys are zero.",
+                                   "最初と最後のキーでの接線がゼロになっています。",
+                                   "At the ends use one-sided velocities: v_0 = (p_1 - p_0) / (t_1 - t_0), and likewise at the last key.",
+                                   "両端では片側差分を使います：v_0 = (p_1 - p_0) / (t_1 - t_0)、最後のキーも同様です。"),
+    "bezier.no_third": E("The inner control points lack the 1/3: b1 = p0 + m0 instead of p0 + m0/3.",
+                         "内側の制御点に 1/3 がありません（b1 = p0 + m0/3 のところが p0 + m0）。",
+                         "b1 = p_i + m0 / 3 and b2 = p_{i+1} - m1 / 3: then the Bezier curve is the Hermite curve.",
+                         "b1 = p_i + m0/3, b2 = p_{i+1} - m1/3 とすると、ベジェ曲線はエルミート曲線と一致します。"),
+    "bezier.wrong_sign": E("The inner control points have the wrong sign: b1 = p0 - m0/3 or b2 = p1 + m1/3.",
+                           "内側の制御点の符号が逆です（b1 = p0 - m0/3 や b2 = p1 + m1/3）。",
+                           "b1 goes forward along m0 (p_i + m0/3), b2 back along m1 (p_{i+1} - m1/3).",
+                           "b1 は m0 の向きへ（p_i + m0/3）、b2 は m1 の逆向きへ（p_{i+1} - m1/3）置きます。"),
+    # ---- B-spline
+    "bspline.window_shifted": E("The B-spline uses the wrong four control points (the window is shifted).",
+                                "Bスプラインで使う4つの制御点がずれています。",
+                                "Segment i uses c_{i-1}, c_i, c_{i+1}, c_{i+2}, with indices clamped to [0, n-1].",
+                                "区間 i では c_{i-1}, c_i, c_{i+1}, c_{i+2} を使い、添字は [0, n-1] にクランプします。"),
+    "bspline.missing_sixth": E("The B-spline basis is missing the factor 1/6.", "Bスプラインの基底関数に 1/6 がありません。",
+                               "The four basis functions sum to 6 before the division by 6; afterwards they sum to 1.",
+                               "4つの基底関数の和は 6 なので、6 で割って和を 1 にします。"),
+    "bspline.interpolating": E("This is an interpolating spline (through the keys), not the uniform B-spline.",
+                               "キーを通る補間スプラインになっています。一様Bスプラインではありません。",
+                               "The uniform cubic B-spline approximates: it does not pass through the keys. Use the B-spline basis.",
+                               "一様3次Bスプラインはキーを通りません。Bスプラインの基底関数を使ってください。"),
+    # ---- slerp
+    "slerp.long_path": E("The interpolation turns the long way round: the keys' quaternions have a negative dot product and one was not negated.",
+                         "遠回りに回転しています。キーの四元数の内積が負なのに符号を反転していません（共役チェック）。",
+                         "q and -q are the same orientation: if dot(q0, q1) < 0, use -q1 so that slerp takes the short way.",
+                         "q と -q は同じ姿勢です。dot(q0, q1) < 0 なら q1 を -q1 にしてから補間してください。"),
+    "slerp.nlerp": E("This is normalized linear interpolation (nlerp), not slerp: the speed is not constant, and on big turns it is off by degrees.",
+                     "正規化線形補間（nlerp）になっています。角速度が一定でなく、大きな回転では数度ずれます。",
+                     "Use sin((1-s)θ)/sin θ and sin(sθ)/sin θ as the weights (θ = acos(dot)); keep nlerp only for nearly equal quaternions.",
+                     "重みに sin((1-s)θ)/sin θ と sin(sθ)/sin θ（θ = acos(内積)）を使ってください。nlerp はほぼ等しい四元数のときだけにします。"),
+    # ---- Euler
+    "euler.yaw_wrap": E("Yaw is not interpolated the short way across ±180 degrees{direction}.",
+                        "ヨー角が ±180° をまたぐとき近い方を回っていません{direction}。",
+                        "Bring the yaw difference into (-π, π]: subtract 2π if it is above π, add 2π if it is -π or below.",
+                        "ヨー角の差を (-π, π] に収めてください：π より大きければ 2π を引き、-π 以下なら 2π を足します。"),
+    # ---- playback
+    "playback.not_clamped": E("The time step is not clamped: after a stall of {raw:.3f} s the animation jumped {jump:.3f} s.",
+                              "時間の刻みがクランプされていません：{raw:.3f} 秒止まった後、アニメーションが {jump:.3f} 秒進みました。",
+                              "Limit the elapsed time of one idle call to 0.1 s: if (dt > 0.1) dt = 0.1;",
+                              "1回の idle で進める時間を 0.1 秒までにしてください：if (dt > 0.1) dt = 0.1;"),
+    "playback.per_frame": E("The animation advances by a fixed amount per frame, not by the clock's elapsed time.",
+                            "アニメーションが経過時間ではなく、1フレームごとに一定量進んでいます。",
+                            "Read the clock in the idle callback and advance by the time since the last call: then the speed is the same at any frame rate.",
+                            "idle で時計を読み、前回からの経過時間だけ進めてください。フレームレートに依らず同じ速さになります。"),
+    "playback.no_loop": E("Playback does not start over after the last key.", "最後のキーの後、再生が最初に戻りません。",
+                          "When animation_time reaches the last key's time, wrap it: animation_time = fmod(animation_time, end_time).",
+                          "animation_time が最後のキーの時刻に達したら fmod(animation_time, end_time) で戻してください。"),
+    "playback.not_drawn": E("The model was not drawn in {count} frame(s).", "{count} フレームで模型が描画されませんでした。",
+                            "Call DrawModel() in the display callback every frame.", "ディスプレイ関数で毎フレーム DrawModel() を呼んでください。"),
+    "playback.transposed": E("The model is drawn with the transposed rotation (glMultMatrixf got a row-major matrix).",
+                             "模型が転置された回転で描画されています（glMultMatrixf に行優先の行列を渡しています）。",
+                             "OpenGL and GLM are both column-major: pass glm::value_ptr of the mat4 as it is.",
+                             "OpenGL も GLM も列優先です。mat4 の glm::value_ptr をそのまま渡してください。"),
+    "playback.wrong": E("The drawn pose is not the pose of the animation time the clock gives.",
+                        "描画された姿勢が、時計から求まるアニメーション時刻の姿勢と一致しません。",
+                        "Advance animation_time by the clamped elapsed time, find the segment containing it, and s = (t - t_i) / T.",
+                        "経過時間（クランプ済み）で animation_time を進め、それを含む区間と s = (t - t_i) / T を求めてください。"),
+}
+
+PHRASES: dict[str, tuple[str, str]] = {
+    "where": ("In scenario '{scenario}', segment {seg}, s = {s:g}: expected {expected}, got {got}.",
+              "シナリオ「{scenario}」の区間 {seg}、s = {s:g} で、期待値 {expected} に対して {got} でした。"),
+    "where_frame": ("In playback scenario '{scenario}', frame {frame} (clock {clock_ms} ms): expected {expected}, got {got}.",
+                    "再生シナリオ「{scenario}」のフレーム {frame}（時計 {clock_ms} ms）で、期待値 {expected} に対して {got} でした。"),
+    "model_error": ("The model's vertices land up to {model_error:.3g} model units from where the reference puts them.",
+                    "模型の頂点が、参照解の位置から最大 {model_error:.3g}（模型の単位）ずれています。"),
+    "scenarios": ("Scenarios affected: {scenarios}.", "該当するシナリオ：{scenarios}。"),
+    "hint": ("Hint: {hint}", "ヒント：{hint}"),
+    "direction_up": (" (going up across +180: wrapped only one way)", "（+180° を越えて増える向き：片方向しか処理していません）"),
+    "direction_down": (" (going down across -180: wrapped only one way)", "（-180° を越えて減る向き：片方向しか処理していません）"),
+    "direction_both": ("", ""),
+    "rotation": ("{angle:.2f}° about ({x:.3f}, {y:.3f}, {z:.3f})", "({x:.3f}, {y:.3f}, {z:.3f}) 軸まわり {angle:.2f}°"),
+    "angle_off": ("{angle:.3g}° off", "{angle:.3g}° のずれ"),
+    "compile_error": ("The file did not compile. The compiler said:", "コンパイルできませんでした。コンパイラの出力："),
+    "rejected": ("The file was not graded: {reason}", "採点できませんでした：{reason}"),
+    "internal_error": ("The grader failed on its own (not your fault): {reason}", "採点システム側のエラーです（あなたの誤りではありません）：{reason}"),
+    "total": ("Total", "合計"),
+    "all_correct": ("All correct.", "すべて正解です。"),
+    "scenarios_passed": ("{passed} of {total} scenarios correct", "{total} シナリオ中 {passed} 正解"),
+}
+
+PART_TITLES: dict[str, tuple[str, str]] = {
+    "hermite": ("Hermite position interpolation", "エルミート補間（位置）"),
+    "bezier": ("Bézier position interpolation", "ベジェ曲線補間（位置）"),
+    "bspline": ("B-spline position interpolation", "Bスプライン補間（位置）"),
+    "slerp": ("Quaternion slerp orientation", "四元数の球面線形補間（姿勢）"),
+    "euler": ("Euler-angle orientation (yaw wrap)", "オイラー角補間（姿勢・ヨー角の折り返し）"),
+    "linear": ("Linear position interpolation", "線形補間（位置）"),
+    "playback": ("Playback at constant speed (clock, clamp, loop)", "一定速度の再生（時計・クランプ・ループ）"),
+}
+
+
+def _pick(pair: tuple[str, str], lang: str) -> str:
+    return pair[LANGS.index(lang)]
+
+
+def entry(code: str) -> Entry:
+    """The catalogue entry of a diagnosis code: its own, or its kind's."""
+    return CATALOGUE.get(code) or CATALOGUE[code.split(".", 1)[1]]
+
+
+def phrase(name: str, lang: str, **facts) -> str:
+    """A fixed phrase, filled in."""
+    return _pick(PHRASES[name], lang).format(**facts)
+
+
+def part_title(part_id: str, lang: str) -> str:
+    """A part's title."""
+    return _pick(PART_TITLES.get(part_id, (part_id, part_id)), lang)
+
+
+def what(code: str, lang: str, **facts) -> str:
+    """The first sentence of a diagnosis."""
+    e = entry(code)
+    return (e.what_en if lang == "en" else e.what_ja).format(**facts)
+
+
+def hint(code: str, lang: str) -> str:
+    """The hint of a diagnosis, or ''."""
+    e = entry(code)
+    return e.hint_en if lang == "en" else e.hint_ja

@@ -1,0 +1,110 @@
+"""The command line: `kfgrade grade FILE` and `kfgrade reference --check|--update`."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+from . import goldens
+from .build import BuildError, Sources, Toolchain
+from .pipeline import grade_submission
+from .reporters import RENDERERS
+from .result import Status
+from .rubric import DEFAULT_ASSIGNMENT, RubricError, load_assignment
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="kfgrade", description="Grades keyframe_sample.cpp (keyframe animation).")
+    sub = parser.add_subparsers(dest="command", required=True)
+    grade = sub.add_parser("grade", help="grade one keyframe_sample.cpp")
+    grade.add_argument("file", type=Path)
+    grade.add_argument("--format", choices=sorted(RENDERERS), default="text")
+    grade.add_argument("--lang", choices=["en", "ja"], default="en")
+    _common(grade)
+    ref = sub.add_parser("reference", help="check the reference against its golden answers, or update them")
+    mode = ref.add_mutually_exclusive_group(required=True)
+    mode.add_argument("--check", action="store_true", help="recompile, resample, fail on any drift")
+    mode.add_argument("--update", action="store_true", help="rewrite reference/goldens.json")
+    _common(ref)
+    return parser
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--assignment", type=Path, default=DEFAULT_ASSIGNMENT, help="the rubric (an assignment TOML file)")
+    p.add_argument("--seed", type=int, default=None,
+                   help="seed of the random scenarios (default: $KFGRADE_SEED, else the assignment's)")
+    p.add_argument("--reference", type=Path, default=None, help="an instructor's own model answer")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 2, help="parallel processes")
+
+
+def _toolchain(args) -> Toolchain:
+    sources = Sources() if args.reference is None else Sources(reference_file=args.reference.resolve())
+    return Toolchain(sources)
+
+
+def _seed(args) -> int | None:
+    if args.seed is not None:
+        return args.seed
+    env = os.environ.get("KFGRADE_SEED")
+    return int(env) if env and env.lstrip("-").isdigit() else None
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit status (0 result, 1 the grader's own failure, 2 usage)."""
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:
+        return int(e.code or 0)
+    try:
+        assignment = load_assignment(args.assignment, _seed(args))
+    except (OSError, RubricError, KeyError, ValueError) as e:
+        print(f"kfgrade: cannot read the assignment {args.assignment}: {e}", file=sys.stderr)
+        return 2
+    if args.command == "grade":
+        return _grade(args, assignment)
+    return _reference(args, assignment)
+
+
+def _grade(args, assignment) -> int:
+    try:
+        data = args.file.read_bytes()
+    except OSError as e:
+        print(f"kfgrade: cannot read {args.file}: {e.strerror}", file=sys.stderr)
+        return 2
+    report = grade_submission(data, assignment=assignment, toolchain=_toolchain(args), file_name=args.file.name,
+                              lang=args.lang, jobs=args.jobs)
+    sys.stdout.write(RENDERERS[args.format](report, args.lang))
+    return 1 if report.status is Status.INTERNAL_ERROR else 0
+
+
+def _reference(args, assignment) -> int:
+    try:
+        now = goldens.collect(assignment, _toolchain(args))
+    except BuildError as e:
+        print(f"kfgrade: {e}", file=sys.stderr)
+        return 1
+    if args.update:
+        goldens.write(now)
+        print(f"kfgrade: wrote {goldens.GOLDENS_FILE}")
+        return 0
+    try:
+        golden = json.loads(goldens.GOLDENS_FILE.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as e:
+        print(f"kfgrade: no readable goldens ({e}); run `kfgrade reference --update` once", file=sys.stderr)
+        return 1
+    diffs = goldens.differences(golden, now)
+    if diffs:
+        print(f"kfgrade: the reference drifted from {goldens.GOLDENS_FILE} ({len(diffs)} samples):")
+        print("\n".join("  " + d for d in diffs[:200]))
+        return 1
+    print(f"kfgrade: the reference matches its goldens ({sum(len(v) for v in now.values())} scenarios)")
+    return 0
+
+
+def entry() -> None:
+    """console_scripts entry."""
+    sys.exit(main())

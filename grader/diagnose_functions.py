@@ -1,0 +1,185 @@
+"""Scoring and diagnosing a function part (hermite, bezier, bspline, linear, euler, slerp).
+
+A scenario is right when every sample is within tolerance of the reference. Wrong
+scenarios are explained, in this order, by: the template's stub, non-finite
+values, the long way round (slerp, by geometry), a known mistake (a mutant of the
+reference that behaves exactly like the submission there), a matrix that is no
+rotation; whatever is left is plainly wrong.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import compare, geometry
+from .model_mesh import pose, vertex_error
+from .result import Diagnosis, Location, merge_diagnoses, PartResult, Sample, ScenarioVerdict, ValueKind
+from .rubric import POSITION_PARTS, PartRubric, Tolerance
+from .run import PartRun, RunStatus
+from .scenarios import FunctionScenario
+
+STUB = "not_implemented"
+
+
+def kind_of_variant(variant: str) -> str:
+    """A mutant's diagnosis kind: its name up to '~'."""
+    return variant.split("~", 1)[0]
+
+
+def sample_value(part: str, row: np.ndarray) -> Sample:
+    """A sample row as a shown value (rotations row-major)."""
+    if part in POSITION_PARTS:
+        return Sample(ValueKind.POSITION, tuple(float(v) for v in row))
+    return Sample(ValueKind.ROTATION, tuple(float(v) for v in compare.as_rotations(row)[0].reshape(9)))
+
+
+def model_error(part: str, got: np.ndarray, expected: np.ndarray) -> float | None:
+    """How far the model's vertices move between expected and got, model units."""
+    if not np.isfinite(got).all():
+        return None
+    if part in POSITION_PARTS:
+        return vertex_error(pose(np.eye(3), got), pose(np.eye(3), expected))
+    return vertex_error(pose(compare.as_rotations(got)[0]), pose(compare.as_rotations(expected)[0]))
+
+
+class FunctionPartGrader:
+    """Grades one function part from the submission's and the reference's runs."""
+
+    def __init__(self, part: PartRubric, student: PartRun, reference: PartRun, tol: Tolerance):
+        self.part, self.student, self.reference, self.tol = part, student, reference, tol
+        self.scenarios: tuple[FunctionScenario, ...] = part.function_scenarios
+
+    def code(self, kind: str) -> str:
+        """The diagnosis code of a kind in this part."""
+        return f"{self.part.id}.{kind}"
+
+    def grade(self) -> PartResult:
+        """The part's score and diagnoses."""
+        if self.student.status is not RunStatus.OK:
+            verdicts = tuple(ScenarioVerdict(s.name, False, s.public) for s in self.scenarios)
+            kind = "timeout" if self.student.status is RunStatus.TIMEOUT else "crashed"
+            return PartResult(self.part.id, 0.0, self.part.max_score,
+                              (Diagnosis(self.code(kind), facts=(("detail", self.student.detail),)),), verdicts)
+        self.got = self.student.samples["student"]
+        self.expected = self.reference.samples["student"]
+        passed = [bool(compare.samples_pass(self.part.id, g, e, sc.size, self.tol).all())
+                  for g, e, sc in zip(self.got, self.expected, self.scenarios)]
+        verdicts = tuple(ScenarioVerdict(sc.name, ok, sc.public) for sc, ok in zip(self.scenarios, passed))
+        score = round(self.part.max_score * sum(passed) / len(passed), 2) if passed else self.part.max_score
+        failed = [i for i, ok in enumerate(passed) if not ok]
+        diagnoses = self.diagnose(failed) if failed else ()
+        return PartResult(self.part.id, score, self.part.max_score, diagnoses, verdicts)
+
+    # ---- explanations, in order
+
+    def diagnose(self, failed: list[int]) -> tuple[Diagnosis, ...]:
+        """Name what went wrong in the failed scenarios."""
+        mutants = {n: s for n, s in self.reference.samples.items() if n != "student"}
+        if STUB in mutants and all(self.behaves_like(mutants[STUB], i) for i in range(len(self.scenarios))):
+            return (self.diagnosis(STUB, failed),)
+        found: list[Diagnosis] = []
+        remaining = list(failed)
+
+        def explain(kind: str, which: list[int], **facts) -> None:
+            if which:
+                found.append(self.diagnosis(kind, which, **facts))
+                remaining[:] = [i for i in remaining if i not in which]
+
+        explain("non_finite", [i for i in remaining if not np.isfinite(self.got[i]).all()])
+        if self.part.id == "slerp":
+            explain("long_path", [i for i in remaining if self.long_path_samples(i).any()])
+        for variant, covered in self.mutant_cover(mutants, remaining):
+            kind = kind_of_variant(variant)
+            facts = {"direction": self.yaw_direction(covered)} if kind == "yaw_wrap" else {}
+            explain(kind, covered, **facts)
+        if self.part.id not in POSITION_PARTS:
+            explain("not_rotation", [i for i in remaining if compare.not_rotation(
+                compare.as_rotations(self.got[i]), self.tol).any()])
+        explain("wrong", list(remaining))
+        return merge_diagnoses(found)
+
+    def behaves_like(self, variant_samples: list[np.ndarray], i: int) -> bool:
+        """Whether the submission agrees with a variant on scenario i."""
+        return compare.same_behaviour(self.part.id, self.got[i], variant_samples[i], self.scenarios[i].size, self.tol)
+
+    def mutant_cover(self, mutants: dict[str, list[np.ndarray]], failed: list[int]) -> list[tuple[str, list[int]]]:
+        """Greedy: the mutant that explains most failed scenarios first (ties: catalogue order)."""
+        explains = {name: {i for i in failed if self.behaves_like(samples, i)}
+                    for name, samples in mutants.items() if name != STUB}
+        left, cover = set(failed), []
+        while left:
+            best = max(explains, key=lambda n: len(explains[n] & left), default=None)
+            if best is None or not explains[best] & left:
+                break
+            cover.append((best, sorted(explains[best] & left)))
+            left -= explains[best]
+        return cover
+
+    def long_path_samples(self, i: int) -> np.ndarray:
+        """Samples that lie on the long arc between their keys' orientations."""
+        sc = self.scenarios[i]
+        rots = compare.as_rotations(self.got[i])
+        flags = np.zeros(len(sc.queries), dtype=bool)
+        for q, (seg, s) in enumerate(sc.queries):
+            if 0 < s < 1 and np.isfinite(rots[q]).all() and not compare.not_rotation(rots[q], self.tol):
+                flags[q] = on_long_arc(sc.keys[seg].matrix, sc.keys[seg + 1].matrix, rots[q], self.tol.orientation_rad)
+        return flags
+
+    def yaw_direction(self, scenarios: list[int]) -> str:
+        """Which crossings of ±180 the submission got wrong: 'up', 'down' or 'both'."""
+        directions = set()
+        for i in scenarios:
+            sc = self.scenarios[i]
+            bad = ~compare.samples_pass(self.part.id, self.got[i], self.expected[i], sc.size, self.tol)
+            for q in np.flatnonzero(bad):
+                seg = sc.queries[q][0]
+                d = geometry.matrix_to_euler(sc.keys[seg + 1].matrix)[0] - geometry.matrix_to_euler(sc.keys[seg].matrix)[0]
+                if abs(d) > math.pi:
+                    directions.add("up" if d < 0 else "down")
+        return directions.pop() if len(directions) == 1 else "both"
+
+    def diagnosis(self, kind: str, scenarios: list[int], **facts) -> Diagnosis:
+        """A diagnosis located at the worst sample of the given scenarios."""
+        worst = (-1.0, 0, 0)
+        for i in scenarios:
+            sc = self.scenarios[i]
+            errors = compare.sample_errors(self.part.id, self.got[i], self.expected[i], sc.size)
+            errors = np.where(np.isfinite(errors), errors, 1e300)
+            q = int(np.argmax(errors))
+            if errors[q] > worst[0]:
+                worst = (float(errors[q]), i, q)
+        _, i, q = worst
+        sc = self.scenarios[i]
+        got, expected = self.got[i][q], self.expected[i][q]
+        if kind == "not_rotation":
+            facts["orthonormality"] = float(geometry.orthonormality_error(compare.as_rotations(got)[0]))
+        seg, s = sc.queries[q]
+        where = Location(sc.name, sample_value(self.part.id, expected), sample_value(self.part.id, got), seg=seg, s=s,
+                         model_error=model_error(self.part.id, got, expected))
+        return Diagnosis(self.code(kind), where, tuple(self.scenarios[j].name for j in scenarios),
+                         tuple(sorted(facts.items())))
+
+
+def on_long_arc(a: np.ndarray, b: np.ndarray, got: np.ndarray, tol: float) -> bool:
+    """Whether rotation ``got`` lies on the great circle through a and b, on its long arc.
+
+    In quaternion space the rotations between a and b form a circle through q_a and
+    q_b; with q and -q one orientation, the circle has length pi, the short arc is
+    the angle between q_a and +-q_b (at most pi/2), and the long arc the rest.
+    """
+    qa, qb, qg = (geometry.quat_cast(m) for m in (a, b, got))
+    if qa @ qb < 0:
+        qb = -qb
+    e1 = qb - (qb @ qa) * qa
+    if np.linalg.norm(e1) < 1e-6:
+        return False  # the same orientation: no arc to go wrong on
+    e1 /= np.linalg.norm(e1)
+    x, y = qg @ qa, qg @ e1
+    if np.linalg.norm(qg - x * qa - y * e1) > tol:
+        return False  # off the circle: some other mistake
+    short = math.atan2(qb @ e1, qb @ qa)
+    phi = math.atan2(y, x) % math.pi  # sign-free position on the circle
+    return short + tol < phi < math.pi - tol
+

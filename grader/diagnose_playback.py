@@ -1,0 +1,126 @@
+"""Scoring and diagnosing playback: the pose the program drew at each frame against
+the program's own linear/Euler pose at the animation time the contract gives.
+
+Comparing with the program's own functions keeps a mistake in linear or Euler out
+of this part; what is left is timing (clock, clamp, loop) and drawing. The
+animation time the drawn position tells (estimated by the harness) names the
+timing mistake.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import compare
+from .model_mesh import pose, vertex_error
+from .result import Diagnosis, Location, merge_diagnoses, PartResult, Sample, ScenarioVerdict, ValueKind
+from .rubric import PartRubric, Tolerance
+from .run import Frames, PartRun, RunStatus
+from .scenarios import PLAYBACK_MAX_STEP, PlaybackScenario
+
+TIMING_KINDS = ("not_clamped", "no_loop", "per_frame")
+
+
+def frame_errors(frames: Frames, size: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per frame: relative position error and orientation error (inf where not drawn)."""
+    pos = compare.position_errors(frames.drawn_pos, frames.own_pos, size)
+    ang = compare.orientation_errors(frames.drawn_rot, frames.own_rot)
+    return np.where(frames.drawn, pos, np.inf), np.where(frames.drawn, ang, np.inf)
+
+
+def keys_size(sc: PlaybackScenario) -> float:
+    """The keys' extent, at least 1."""
+    pos = np.array([k.pos for k in sc.keys])
+    return max(1.0, float(np.linalg.norm(pos.max(axis=0) - pos.min(axis=0))))
+
+
+def jumps(times: np.ndarray, end: float) -> np.ndarray:
+    """How far the animation moved at each frame, modulo the loop."""
+    return np.diff(np.concatenate([[0.0], times])) % end
+
+
+class PlaybackPartGrader:
+    """Grades the playback part from the submission's frames."""
+
+    def __init__(self, part: PartRubric, student: PartRun, tol: Tolerance):
+        self.part, self.student, self.tol = part, student, tol
+        self.scenarios = part.playback_scenarios
+
+    def code(self, kind: str) -> str:
+        """The diagnosis code of a kind in this part."""
+        return f"{self.part.id}.{kind}"
+
+    def grade(self) -> PartResult:
+        """The part's score and diagnoses."""
+        if not self.scenarios:
+            return PartResult(self.part.id, 0.0, self.part.max_score)
+        if self.student.status is not RunStatus.OK:
+            kind = "timeout" if self.student.status is RunStatus.TIMEOUT else "crashed"
+            verdicts = tuple(ScenarioVerdict(sc.name, False) for sc in self.scenarios)
+            return PartResult(self.part.id, 0.0, self.part.max_score,
+                              (Diagnosis(self.code(kind), facts=(("detail", self.student.detail),)),), verdicts)
+        verdicts, found = [], []
+        for sc, frames in zip(self.scenarios, self.student.frames):
+            if frames is None:
+                verdicts.append(ScenarioVerdict(sc.name, False))
+                found.append(Diagnosis(self.code("crashed"), scenarios=(sc.name,),
+                                       facts=(("detail", self.student.detail),)))
+                continue
+            pos, ang = frame_errors(frames, keys_size(sc))
+            ok = (pos <= self.tol.position_relative) & (ang <= self.tol.orientation_rad)
+            verdicts.append(ScenarioVerdict(sc.name, bool(ok.all())))
+            if not ok.all():
+                found.append(self.explain(sc, frames, ok, pos + ang))
+        passed = sum(v.passed for v in verdicts)
+        score = round(self.part.max_score * passed / len(verdicts), 2)
+        return PartResult(self.part.id, score, self.part.max_score, merge_diagnoses(found), tuple(verdicts))
+
+    def explain(self, sc: PlaybackScenario, frames: Frames, ok: np.ndarray, error: np.ndarray) -> Diagnosis:
+        """The one most specific finding for a wrong scenario."""
+        if not frames.drawn.all():
+            count = int((~frames.drawn).sum())
+            return Diagnosis(self.code("not_drawn"), scenarios=(sc.name,), facts=(("count", count),))
+        transposed = compare.orientation_errors(frames.drawn_rot, np.swapaxes(frames.own_rot, 1, 2))
+        if (transposed <= self.tol.orientation_rad).all() and not (error <= self.tol.orientation_rad).all():
+            return self.located("transposed", sc, frames, error)
+        timing = self.timing_mistake(sc, frames)
+        if timing:
+            kind, facts, frame = timing
+            return self.located(kind, sc, frames, error, frame, facts)
+        return self.located("wrong", sc, frames, error)
+
+    def timing_mistake(self, sc: PlaybackScenario, frames: Frames):
+        """(kind, facts, frame) of a recognised timing mistake, or None."""
+        end = sc.keys[-1].time
+        expected = np.array(sc.expected_times())
+        raw = np.array(sc.raw_steps())
+        est = frames.estimated_time
+        moved = jumps(est, end)
+        slack = 5 * self.tol.playback_time_s
+        for k in np.flatnonzero(raw > PLAYBACK_MAX_STEP + slack):
+            if abs(moved[k] - raw[k] % end) < slack:
+                return "not_clamped", {"raw": float(raw[k]), "jump": float(moved[k])}, int(k)
+        wraps = np.flatnonzero(np.diff(expected) < 0) + 1
+        if len(wraps) and (est[wraps[0]:] >= end - slack - PLAYBACK_MAX_STEP).mean() > 0.5:
+            return "no_loop", {}, int(wraps[0])
+        if raw.std() > 0.01 and moved[1:].std() < self.tol.playback_time_s:
+            worst = int(np.argmax(np.abs(moved - np.minimum(raw, PLAYBACK_MAX_STEP))))
+            return "per_frame", {"step": float(np.median(moved[1:]))}, worst
+        return None
+
+    def located(self, kind: str, sc: PlaybackScenario, frames: Frames, error: np.ndarray, frame: int | None = None,
+                facts: dict | None = None) -> Diagnosis:
+        """A diagnosis at a frame (default: the worst)."""
+        f = int(np.argmax(np.where(np.isfinite(error), error, 1e300))) if frame is None else frame
+        expected_t = sc.expected_times()[f]
+        if kind in TIMING_KINDS:
+            expected = Sample(ValueKind.TIME, (expected_t,))
+            got = Sample(ValueKind.TIME, (float(frames.estimated_time[f]),))
+        else:
+            expected = Sample(ValueKind.POSITION, tuple(map(float, frames.own_pos[f])))
+            got = Sample(ValueKind.POSITION, tuple(map(float, frames.drawn_pos[f])))
+        err = vertex_error(pose(frames.drawn_rot[f], frames.drawn_pos[f]), pose(frames.own_rot[f], frames.own_pos[f])) \
+            if np.isfinite(frames.drawn_rot[f]).all() and np.isfinite(frames.drawn_pos[f]).all() else None
+        where = Location(sc.name, expected, got, frame=f, clock_ms=sc.clock_ms[f], model_error=err)
+        return Diagnosis(self.code(kind), where, (sc.name,), tuple(sorted((facts or {}).items())))
+

@@ -1,0 +1,43 @@
+// harness.h: what the harness's parts share (kfgrade's side, never the student's).
+#pragma once
+#include "keyframe.h"
+
+#include <string>
+#include <vector>
+
+using PositionFn = glm::vec3 (*)(const std::vector<Keyframe>&, int, float);
+using OrientationFn = glm::mat3 (*)(const std::vector<Keyframe>&, int, float);
+
+// One implementation of a part's function: the submission's own ("student"), or,
+// in the reference build, a known mistake (a mutant) registered by mutants.cpp.
+struct Variant {
+    std::string part;
+    std::string name;
+    PositionFn position = nullptr;
+    OrientationFn orientation = nullptr;
+};
+
+std::vector<Variant>& VariantRegistry();
+
+struct RegisterVariant {
+    RegisterVariant(const char* part, const char* name, PositionFn fn);
+    RegisterVariant(const char* part, const char* name, OrientationFn fn);
+};
+
+// The offscreen GLUT (offscreen_glut.cpp): the callbacks the program registered,
+// the simulated clock, and the framebuffer.
+struct GlutCallbacks {
+    void (*display)() = nullptr;
+    void (*idle)() = nullptr;
+    void (*reshape)(int, int) = nullptr;
+    void (*keyboard)(unsigned char, int, int) = nullptr;
+    void (*timer)(int) = nullptr;
+    int timer_value = 0;
+};
+GlutCallbacks& RegisteredCallbacks();
+void SetSimulatedClockMs(int ms);
+bool WindowCreated();
+const unsigned char* Framebuffer(int& width, int& height);
+
+// Called by glutMainLoop: runs the playback scenario and ends the process.
+[[noreturn]] void RunPlaybackMainLoop();

@@ -1,0 +1,266 @@
+// harness_main.cpp: the harness's main. It owns the process: the submission's own
+// main is renamed (-Dmain=kf_student_main) and only called for playback.
+//
+//   harness functions PART IN OUT [--all-variants]   call PART's function(s) on the scenarios in IN
+//   harness playback IN OUT                          drive the program with a simulated clock
+//
+// Samples go to the file OUT, never to stdout, which belongs to the student's code.
+#include <GL/gl.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "harness.h"
+
+int kf_student_main(int, char**) __attribute__((weak));
+int kf_student_main() __attribute__((weak));
+
+std::vector<Variant>& VariantRegistry() {
+    static std::vector<Variant> registry;
+    return registry;
+}
+RegisterVariant::RegisterVariant(const char* part, const char* name, PositionFn fn) {
+    VariantRegistry().push_back({part, name, fn, nullptr});
+}
+RegisterVariant::RegisterVariant(const char* part, const char* name, OrientationFn fn) {
+    VariantRegistry().push_back({part, name, nullptr, fn});
+}
+
+namespace {
+
+const Variant kStudentVariants[] = {
+    {"linear", "student", InterpolatePositionLinear, nullptr},
+    {"hermite", "student", InterpolatePositionHermite, nullptr},
+    {"bezier", "student", InterpolatePositionBezier, nullptr},
+    {"bspline", "student", InterpolatePositionBSpline, nullptr},
+    {"euler", "student", nullptr, InterpolateOrientationEuler},
+    {"slerp", "student", nullptr, InterpolateOrientationSlerp},
+};
+
+[[noreturn]] void Fail(const char* why) {
+    std::fprintf(stderr, "kfgrade harness: %s\n", why);
+    _exit(3);
+}
+
+Keyframe ReadKey(std::istream& in) {
+    Keyframe key;
+    in >> key.time >> key.pos.x >> key.pos.y >> key.pos.z;
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) in >> key.ori[c][r];
+    if (!in) Fail("malformed keyframe");
+    return key;
+}
+
+struct FunctionScenario {
+    std::vector<Keyframe> keys;
+    std::vector<std::pair<int, float>> queries;  // (seg, s)
+};
+
+std::vector<FunctionScenario> ReadFunctionScenarios(const char* path) {
+    std::ifstream in(path);
+    std::string magic, word;
+    int version = 0, count = 0;
+    in >> magic >> version >> count;
+    if (magic != "kfgrade-functions" || version != 1) Fail("not a function scenario file");
+    std::vector<FunctionScenario> scenarios(count);
+    for (FunctionScenario& sc : scenarios) {
+        int nkeys = 0, nqueries = 0;
+        in >> word >> nkeys >> nqueries;
+        if (word != "scenario" || nkeys < 2 || nqueries < 0) Fail("malformed scenario header");
+        for (int k = 0; k < nkeys; ++k) sc.keys.push_back(ReadKey(in));
+        for (int q = 0; q < nqueries; ++q) {
+            int seg;
+            float s;
+            in >> seg >> s;
+            if (!in || seg < 0 || seg > nkeys - 2) Fail("malformed query");
+            sc.queries.push_back({seg, s});
+        }
+    }
+    return scenarios;
+}
+
+void WriteVector(FILE* out, const glm::vec3& v) { std::fprintf(out, " %.9g %.9g %.9g", v.x, v.y, v.z); }
+void WriteMatrix(FILE* out, const glm::mat3& m) {
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) std::fprintf(out, " %.9g", m[c][r]);
+}
+
+int RunFunctions(const std::string& part, const char* in_path, const char* out_path, bool all_variants) {
+    std::vector<Variant> variants;
+    for (const Variant& v : kStudentVariants)
+        if (v.part == part) variants.push_back(v);
+    if (variants.empty()) Fail("unknown part");
+    if (all_variants)
+        for (const Variant& v : VariantRegistry())
+            if (v.part == part) variants.push_back(v);
+    const std::vector<FunctionScenario> scenarios = ReadFunctionScenarios(in_path);
+    FILE* out = std::fopen(out_path, "w");
+    if (!out) Fail("cannot write the sample file");
+    for (const Variant& v : variants) {
+        std::fprintf(out, "variant %s\n", v.name.c_str());
+        for (size_t i = 0; i < scenarios.size(); ++i) {
+            const FunctionScenario& sc = scenarios[i];
+            for (size_t q = 0; q < sc.queries.size(); ++q) {
+                std::fprintf(out, "%zu %zu", i, q);
+                if (v.position)
+                    WriteVector(out, v.position(sc.keys, sc.queries[q].first, sc.queries[q].second));
+                else
+                    WriteMatrix(out, v.orientation(sc.keys, sc.queries[q].first, sc.queries[q].second));
+                std::fputc('\n', out);
+            }
+        }
+    }
+    std::fputs("end\n", out);
+    std::fclose(out);
+    return 0;
+}
+
+// ---- playback --------------------------------------------------------------------
+
+struct PlaybackScenario {
+    std::vector<Keyframe> keys;
+    std::vector<int> clock_ms;         // the clock at each frame
+    std::vector<double> expected_time;  // the animation time the contract gives for it
+    int start_ms = 0;                   // the clock while main runs
+};
+
+PlaybackScenario playback;
+const char* playback_out_path = nullptr;
+glm::mat4 camera_view(1.0f);
+glm::mat4 drawn_pose(1.0f);
+bool model_drawn = false;
+
+PlaybackScenario ReadPlaybackScenario(const char* path) {
+    std::ifstream in(path);
+    std::string magic, word;
+    int version = 0, nkeys = 0, nframes = 0;
+    PlaybackScenario sc;
+    in >> magic >> version >> word >> nkeys;
+    if (magic != "kfgrade-playback" || version != 1 || word != "keys" || nkeys < 2) Fail("not a playback file");
+    for (int k = 0; k < nkeys; ++k) sc.keys.push_back(ReadKey(in));
+    in >> word >> nframes >> sc.start_ms;
+    if (word != "frames" || nframes < 1) Fail("malformed frames");
+    for (int f = 0; f < nframes; ++f) {
+        int ms;
+        double t;
+        in >> ms >> t;
+        sc.clock_ms.push_back(ms);
+        sc.expected_time.push_back(t);
+    }
+    if (!in) Fail("malformed playback file");
+    return sc;
+}
+
+void FindSegment(const std::vector<Keyframe>& keys, double t, int& seg, float& s) {
+    const int last = int(keys.size()) - 2;
+    seg = 0;
+    while (seg < last && t >= keys[seg + 1].time) ++seg;
+    s = float((t - keys[seg].time) / (keys[seg + 1].time - keys[seg].time));
+    s = glm::clamp(s, 0.0f, 1.0f);
+}
+
+glm::vec3 OwnPositionAt(double t) {
+    int seg;
+    float s;
+    FindSegment(playback.keys, t, seg, s);
+    return InterpolatePositionLinear(playback.keys, seg, s);
+}
+
+// The animation time whose linear position is nearest to the drawn one: a coarse
+// scan, then a fine one around the best. It tells timing mistakes apart.
+double EstimateAnimationTime(const glm::vec3& drawn) {
+    const double end = playback.keys.back().time;
+    double best_t = 0, best_d = 1e30;
+    for (double t = 0; t <= end; t += 0.005) {
+        const double d = glm::length(OwnPositionAt(t) - drawn);
+        if (d < best_d) best_d = d, best_t = t;
+    }
+    const double lo = best_t - 0.005;
+    for (double t = lo; t <= best_t + 0.005; t += 0.0001) {
+        if (t < 0 || t > end) continue;
+        const double d = glm::length(OwnPositionAt(t) - drawn);
+        if (d < best_d) best_d = d, best_t = t;
+    }
+    return best_t;
+}
+
+void WritePose(FILE* out, const glm::vec3& p, const glm::mat3& r) {
+    WriteVector(out, p);
+    WriteMatrix(out, r);
+}
+
+}  // namespace
+
+extern "C" void kf_on_camera_applied() {
+    GLfloat m[16];
+    glGetFloatv(GL_MODELVIEW_MATRIX, m);
+    camera_view = glm::make_mat4(m);
+}
+
+extern "C" void kf_on_model_drawn() {
+    GLfloat m[16];
+    glGetFloatv(GL_MODELVIEW_MATRIX, m);
+    drawn_pose = glm::inverse(camera_view) * glm::make_mat4(m);
+    model_drawn = true;
+}
+
+[[noreturn]] void RunPlaybackMainLoop() {
+    GlutCallbacks& cb = RegisteredCallbacks();
+    if (!WindowCreated()) Fail("the program started the main loop without creating a window");
+    if (!cb.display) Fail("the program registered no display callback");
+    keyframes = playback.keys;
+    int width, height;
+    Framebuffer(width, height);
+    if (cb.reshape) cb.reshape(width, height);
+    if (cb.keyboard) {
+        cb.keyboard('1', 0, 0);  // linear positions, Euler orientations: the given parts
+        cb.keyboard('e', 0, 0);
+    }
+    FILE* out = std::fopen(playback_out_path, "w");
+    if (!out) Fail("cannot write the sample file");
+    for (size_t f = 0; f < playback.clock_ms.size(); ++f) {
+        SetSimulatedClockMs(playback.clock_ms[f]);
+        if (cb.idle) cb.idle();
+        if (cb.timer) cb.timer(cb.timer_value);
+        model_drawn = false;
+        camera_view = glm::mat4(1.0f);
+        glMatrixMode(GL_MODELVIEW);
+        glLoadIdentity();
+        cb.display();
+        const double t = playback.expected_time[f];
+        int seg;
+        float s;
+        FindSegment(playback.keys, t, seg, s);
+        const glm::vec3 drawn_position(drawn_pose[3]);
+        std::fprintf(out, "frame %zu %d", f, model_drawn ? 1 : 0);
+        WritePose(out, drawn_position, glm::mat3(drawn_pose));
+        WritePose(out, InterpolatePositionLinear(keyframes, seg, s), InterpolateOrientationEuler(keyframes, seg, s));
+        std::fprintf(out, " %.9g\n", model_drawn ? EstimateAnimationTime(drawn_position) : -1.0);
+    }
+    std::fputs("end\n", out);
+    std::fclose(out);
+    _exit(0);
+}
+
+int main(int argc, char** argv) {
+    if (argc >= 5 && std::strcmp(argv[1], "functions") == 0)
+        return RunFunctions(argv[2], argv[3], argv[4], argc >= 6 && std::strcmp(argv[5], "--all-variants") == 0);
+    if (argc == 4 && std::strcmp(argv[1], "playback") == 0) {
+        playback = ReadPlaybackScenario(argv[2]);
+        playback_out_path = argv[3];
+        SetSimulatedClockMs(playback.start_ms);
+        char name[] = "keyframe_sample";
+        char* student_argv[] = {name, nullptr};
+        int (*main_with_args)(int, char**) = kf_student_main;
+        int (*main_without_args)() = kf_student_main;
+        if (main_with_args) main_with_args(1, student_argv);
+        else if (main_without_args) main_without_args();
+        else Fail("the program has no main function");
+        Fail("the program's main returned without starting glutMainLoop");
+    }
+    std::fprintf(stderr, "usage: harness functions PART IN OUT [--all-variants] | harness playback IN OUT\n");
+    return 2;
+}

@@ -1,0 +1,91 @@
+// offscreen_glut.cpp: GLUT for the harness. The student's program registers its
+// callbacks here as with freeglut, but the "window" is an OSMesa buffer, the clock
+// is simulated, and glutMainLoop hands control to the playback scenario.
+#include <GL/glut.h>
+#include <GL/osmesa.h>
+
+#include <cstdlib>
+#include <vector>
+
+#include "harness.h"
+
+namespace {
+GlutCallbacks callbacks;
+int clock_ms = 0;
+OSMesaContext context = nullptr;
+const int kWidth = 160, kHeight = 120;
+std::vector<unsigned char> framebuffer(kWidth * kHeight * 4);
+}  // namespace
+
+GlutCallbacks& RegisteredCallbacks() { return callbacks; }
+void SetSimulatedClockMs(int ms) { clock_ms = ms; }
+bool WindowCreated() { return context != nullptr; }
+const unsigned char* Framebuffer(int& width, int& height) {
+    width = kWidth;
+    height = kHeight;
+    return framebuffer.data();
+}
+
+// Font handles referenced by GLUT_BITMAP_* / GLUT_STROKE_*; text is not drawn.
+void* glutStrokeRoman;
+void* glutStrokeMonoRoman;
+void* glutBitmap9By15;
+void* glutBitmap8By13;
+void* glutBitmapTimesRoman10;
+void* glutBitmapTimesRoman24;
+void* glutBitmapHelvetica10;
+void* glutBitmapHelvetica12;
+void* glutBitmapHelvetica18;
+
+extern "C" {
+void glutInit(int*, char**) {}
+void glutInitDisplayMode(unsigned int) {}
+void glutInitWindowSize(int, int) {}
+void glutInitWindowPosition(int, int) {}
+int glutCreateWindow(const char*) {
+    if (!context) {
+        context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+        if (!context || !OSMesaMakeCurrent(context, framebuffer.data(), GL_UNSIGNED_BYTE, kWidth, kHeight)) {
+            std::abort();
+        }
+    }
+    return 1;
+}
+void glutDisplayFunc(void (*fn)()) { callbacks.display = fn; }
+void glutIdleFunc(void (*fn)()) { callbacks.idle = fn; }
+void glutReshapeFunc(void (*fn)(int, int)) { callbacks.reshape = fn; }
+void glutKeyboardFunc(void (*fn)(unsigned char, int, int)) { callbacks.keyboard = fn; }
+void glutTimerFunc(unsigned int, void (*fn)(int), int value) {
+    callbacks.timer = fn;
+    callbacks.timer_value = value;
+}
+void glutSpecialFunc(void (*)(int, int, int)) {}
+void glutMouseFunc(void (*)(int, int, int, int)) {}
+void glutMotionFunc(void (*)(int, int)) {}
+void glutPassiveMotionFunc(void (*)(int, int)) {}
+void glutPostRedisplay() {}
+void glutSwapBuffers() { glFinish(); }
+void glutSetWindowTitle(const char*) {}
+void glutFullScreen() {}
+void glutReshapeWindow(int, int) {}
+int glutGet(GLenum what) {
+    switch (what) {
+        case GLUT_ELAPSED_TIME: return clock_ms;
+        case GLUT_WINDOW_WIDTH: return kWidth;
+        case GLUT_WINDOW_HEIGHT: return kHeight;
+        default: return 0;
+    }
+}
+int glutGetModifiers() { return 0; }
+void glutBitmapCharacter(void*, int) {}
+void glutStrokeCharacter(void*, int) {}
+int glutBitmapWidth(void*, int) { return 8; }
+void glutSolidTeapot(double) {}
+void glutWireTeapot(double) {}
+void glutSolidSphere(double, int, int) {}
+void glutWireSphere(double, int, int) {}
+void glutSolidCube(double) {}
+void glutWireCube(double) {}
+void glutLeaveMainLoop() {}
+void glutMainLoop() { RunPlaybackMainLoop(); }
+}

@@ -1,0 +1,58 @@
+"""Reading a submission as submitted: any encoding, any line ends, or a clear refusal."""
+
+from __future__ import annotations
+
+import codecs
+from dataclasses import dataclass
+
+MAX_SOURCE_BYTES = 1 << 20
+
+
+@dataclass(frozen=True)
+class Submission:
+    """A source file decoded to text with LF line ends."""
+
+    text: str
+    encoding: str
+
+
+@dataclass(frozen=True)
+class Refusal:
+    """Why a file is not gradable, in English and Japanese."""
+
+    reason_en: str
+    reason_ja: str
+
+
+def _looks_binary(data: bytes) -> bool:
+    return b"\0" in data or sum(b < 9 or 13 < b < 32 for b in data[:4096]) > 8
+
+
+def decode_source(data: bytes) -> Submission | Refusal:
+    """The text of a C++ source file, or why it is not one."""
+    if not data.strip():
+        return Refusal("the file is empty; expected the C++ source keyframe_sample.cpp.",
+                       "ファイルが空です。C++ のソース keyframe_sample.cpp を提出してください。")
+    if len(data) > MAX_SOURCE_BYTES:
+        return Refusal(f"the file is {len(data) >> 20} MB; a keyframe_sample.cpp is a few kB of C++ source.",
+                       f"ファイルが {len(data) >> 20} MB あります。keyframe_sample.cpp は数 kB の C++ ソースです。")
+    for encoding, bom in (("utf-8", codecs.BOM_UTF8), ("utf-16", codecs.BOM_UTF16_LE), ("utf-16", codecs.BOM_UTF16_BE)):
+        if data.startswith(bom):
+            try:
+                return _normalised(data.decode(encoding).lstrip("\ufeff"), encoding)
+            except UnicodeDecodeError:
+                break
+    if data.startswith(b"PK\x03\x04") or _looks_binary(data):
+        return Refusal("this is a binary file (an archive, an image or a program?), not the C++ source keyframe_sample.cpp.",
+                       "バイナリファイル（圧縮ファイル・画像・実行ファイルなど）です。C++ のソース keyframe_sample.cpp を提出してください。")
+    for encoding in ("utf-8", "cp932"):
+        try:
+            return _normalised(data.decode(encoding), encoding)
+        except UnicodeDecodeError:
+            continue
+    return Refusal("the file is neither UTF-8 nor Shift_JIS (CP932) text.",
+                   "ファイルが UTF-8 でも Shift_JIS（CP932）でもありません。")
+
+
+def _normalised(text: str, encoding: str) -> Submission:
+    return Submission(text.replace("\r\n", "\n").replace("\r", "\n"), encoding)

@@ -1,0 +1,39 @@
+"""A report for a terminal: a score table, then each diagnosis in full."""
+
+from __future__ import annotations
+
+import textwrap
+
+from .. import catalogue
+from ..result import Report, Status
+from .words import message
+
+
+def _points(x: float) -> str:
+    return f"{x:g}"
+
+
+def render(report: Report, lang: str) -> str:
+    """The text report."""
+    lines = [f"kfgrade: {report.file}  {report.status.value}  {_points(report.score)} / {_points(report.max_score)}", ""]
+    if report.status is Status.COMPILE_ERROR:
+        lines += [catalogue.phrase("compile_error", lang), ""]
+        lines += ["    " + line for line in report.compiler_output.rstrip().splitlines()[:60]]
+        return "\n".join(lines) + "\n"
+    if report.status is not Status.GRADED:
+        key = "rejected" if report.status is Status.REJECTED else "internal_error"
+        return "\n".join(lines + [catalogue.phrase(key, lang, reason=report.reason)]) + "\n"
+    width = max(len(catalogue.part_title(p.id, lang)) for p in report.parts)
+    for p in report.parts:
+        passed = sum(s.passed for s in p.scenarios)
+        counts = catalogue.phrase("scenarios_passed", lang, passed=passed, total=len(p.scenarios)) if p.scenarios else ""
+        mark = "ok" if not p.diagnoses else "!!"
+        lines.append(f"  {mark} {catalogue.part_title(p.id, lang):<{width}}  {_points(p.score):>5} / "
+                     f"{_points(p.max_score):<3}  {counts}")
+    for p in report.parts:
+        for d in p.diagnoses:
+            lines += ["", f"[{d.code}]"]
+            lines += textwrap.wrap(message(d, lang), 100, initial_indent="  ", subsequent_indent="  ")
+    if all(not p.diagnoses for p in report.parts):
+        lines += ["", catalogue.phrase("all_correct", lang)]
+    return "\n".join(lines) + "\n"

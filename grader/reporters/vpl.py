@@ -1,0 +1,32 @@
+"""Moodle VPL's evaluation protocol: a comment block with a title per part, then the
+grade line, last and alone. Anything the student's code wrote (the compiler's
+echo of their source included) is quoted with '>' so that it can never be read
+as a grade or a comment marker."""
+
+from __future__ import annotations
+
+from .. import catalogue
+from ..result import Report, Status
+from .words import message
+
+
+def quoted(text: str) -> list[str]:
+    """Each line preformatted, so that no student text starts a VPL marker."""
+    return [">" + line.replace("\0", "") for line in text.rstrip().splitlines()]
+
+
+def render(report: Report, lang: str) -> str:
+    """The VPL output."""
+    lines = ["<|--"]
+    if report.status is Status.COMPILE_ERROR:
+        lines += ["-" + catalogue.phrase("compile_error", lang), *quoted(report.compiler_output)[:80]]
+    elif report.status is not Status.GRADED:
+        key = "rejected" if report.status is Status.REJECTED else "internal_error"
+        lines.append("-" + catalogue.phrase(key, lang, reason=report.reason))
+    else:
+        for p in report.parts:
+            lines.append(f"-{catalogue.part_title(p.id, lang)} ({p.score:g} / {p.max_score:g})")
+            for d in p.diagnoses:
+                lines.append(f"{d.code}: {message(d, lang)}")
+    lines += ["--|>", f"Grade :=>>{report.score:g}"]
+    return "\n".join(lines) + "\n"

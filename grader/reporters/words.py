@@ -1,0 +1,63 @@
+"""Diagnoses in words: the one place that turns a Diagnosis's facts into sentences."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import catalogue
+from ..result import Diagnosis, Location, Sample, ValueKind
+
+
+def show_value(sample: Sample, lang: str) -> str:
+    """A position as (x, y, z), a rotation as an angle about an axis, a time in seconds."""
+    v = sample.values
+    if any(not math.isfinite(x) for x in v):
+        return "(" + ", ".join(f"{x:.4g}" for x in v[:3]) + (", ..." if len(v) > 3 else "") + ")"
+    if sample.kind is ValueKind.POSITION:
+        return f"({v[0]:.4f}, {v[1]:.4f}, {v[2]:.4f})"
+    if sample.kind is ValueKind.TIME:
+        return f"t = {v[0]:.3f} s"
+    m = np.array(v).reshape(3, 3)
+    angle = math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(m) - 1) / 2))))
+    axis = np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
+    if np.linalg.norm(axis) < 1e-9:
+        w, vecs = np.linalg.eigh((m + m.T) / 2)  # 0 or 180 degrees: the axis is the eigenvector of 1
+        axis = vecs[:, int(np.argmax(w))]
+    axis = axis / (np.linalg.norm(axis) or 1.0)
+    return catalogue.phrase("rotation", lang, angle=angle, x=axis[0], y=axis[1], z=axis[2])
+
+
+def where(location: Location, lang: str) -> str:
+    """The sentence that says where, what was expected and what came."""
+    expected, got = show_value(location.expected, lang), show_value(location.got, lang)
+    if location.frame is not None:
+        text = catalogue.phrase("where_frame", lang, scenario=location.scenario, frame=location.frame,
+                                clock_ms=location.clock_ms, expected=expected, got=got)
+    else:
+        text = catalogue.phrase("where", lang, scenario=location.scenario, seg=location.seg, s=location.s,
+                                expected=expected, got=got)
+    if location.model_error is not None and location.model_error > 0:
+        text += " " + catalogue.phrase("model_error", lang, model_error=location.model_error)
+    return text
+
+
+def _facts(d: Diagnosis, lang: str) -> dict:
+    facts = dict(d.facts)
+    if "direction" in facts:
+        facts["direction"] = catalogue.phrase(f"direction_{facts['direction']}", lang)
+    return facts
+
+
+def message(d: Diagnosis, lang: str) -> str:
+    """The whole message of a diagnosis: what, where, which scenarios, hint."""
+    parts = [catalogue.what(d.code, lang, **_facts(d, lang))]
+    if d.location is not None:
+        parts.append(where(d.location, lang))
+    if len(d.scenarios) > 1:
+        parts.append(catalogue.phrase("scenarios", lang, scenarios=", ".join(d.scenarios)))
+    hint = catalogue.hint(d.code, lang)
+    if hint:
+        parts.append(catalogue.phrase("hint", lang, hint=hint))
+    return " ".join(parts)

@@ -1,0 +1,129 @@
+"""The values a grading produces: frozen, explicit, serialised by reporters only."""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+
+
+class Status(enum.Enum):
+    """The outcome of a grading (CONTRACT.md)."""
+
+    GRADED = "graded"
+    COMPILE_ERROR = "compile_error"
+    REJECTED = "rejected"
+    INTERNAL_ERROR = "internal_error"
+
+
+class ValueKind(enum.Enum):
+    """How to show a sampled value."""
+
+    POSITION = "position"
+    ROTATION = "rotation"  # nine numbers, row-major
+    TIME = "time"
+
+
+@dataclass(frozen=True)
+class Sample:
+    """One value, expected or got."""
+
+    kind: ValueKind
+    values: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Location:
+    """Where a diagnosis was seen: a function sample (seg, s) or a playback frame."""
+
+    scenario: str
+    expected: Sample
+    got: Sample
+    seg: int | None = None
+    s: float | None = None
+    frame: int | None = None
+    clock_ms: int | None = None
+    model_error: float | None = None  # model units, from the mesh
+
+
+@dataclass(frozen=True)
+class Diagnosis:
+    """A named finding: a code of CONTRACT.md's form, facts for its message, where."""
+
+    code: str
+    location: Location | None = None
+    scenarios: tuple[str, ...] = ()
+    facts: tuple[tuple[str, object], ...] = ()
+
+    @property
+    def part(self) -> str:
+        """The part id of the code."""
+        return self.code.split(".", 1)[0]
+
+    @property
+    def kind(self) -> str:
+        """The kind of the code."""
+        return self.code.split(".", 1)[1]
+
+
+@dataclass(frozen=True)
+class ScenarioVerdict:
+    """One scenario of a part: all its samples within tolerance or not."""
+
+    name: str
+    passed: bool
+    public: bool = True
+
+
+@dataclass(frozen=True)
+class PartResult:
+    """A graded part."""
+
+    id: str
+    score: float
+    max_score: float
+    diagnoses: tuple[Diagnosis, ...] = ()
+    scenarios: tuple[ScenarioVerdict, ...] = ()
+
+
+@dataclass(frozen=True)
+class Report:
+    """The result of grading one file."""
+
+    status: Status
+    parts: tuple[PartResult, ...]
+    file: str = "keyframe_sample.cpp"
+    reason: str = ""  # why rejected, or the grader's failure
+    compiler_output: str = ""
+    program_output: str = ""  # what the student's program printed (quoted by reporters)
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def score(self) -> float:
+        """The sum of the parts' scores."""
+        return round(sum(p.score for p in self.parts), 2)
+
+    @property
+    def max_score(self) -> float:
+        """The sum of the parts' maximum scores."""
+        return round(sum(p.max_score for p in self.parts), 2)
+
+
+def merge_diagnoses(found: list[Diagnosis]) -> tuple[Diagnosis, ...]:
+    """One diagnosis per code: the first one's location, all their scenarios.
+
+    Where two merged findings disagree on a fact (yaw_wrap's direction), the fact
+    becomes "both".
+    """
+    merged: dict[str, Diagnosis] = {}
+    for d in found:
+        first = merged.get(d.code)
+        if first is None:
+            merged[d.code] = d
+            continue
+        scenarios = first.scenarios + tuple(s for s in d.scenarios if s not in first.scenarios)
+        facts = dict(first.facts)
+        for name, value in d.facts:
+            if name in facts and facts[name] != value:
+                facts[name] = "both"
+        merged[d.code] = Diagnosis(d.code, first.location, scenarios, tuple(sorted(facts.items())))
+    return tuple(merged.values())

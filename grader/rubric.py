@@ -1,0 +1,91 @@
+"""The rubric as data: an assignment file names its parts, weights, scenarios and tolerances."""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from . import scenarios as sc
+
+POSITION_PARTS = ("linear", "hermite", "bezier", "bspline")
+ORIENTATION_PARTS = ("euler", "slerp")
+FUNCTION_PARTS = POSITION_PARTS + ORIENTATION_PARTS
+PLAYBACK_PART = "playback"
+PART_ORDER = ("hermite", "bezier", "bspline", "slerp", "euler", "linear", "playback")
+DEFAULT_ASSIGNMENT = Path(__file__).parent / "assignments" / "report.toml"
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """How close counts as equal."""
+
+    position_relative: float
+    orientation_rad: float
+    orthonormality: float
+    playback_time_s: float
+
+
+@dataclass(frozen=True)
+class PartRubric:
+    """One graded part: its points and the scenarios that share them equally."""
+
+    id: str
+    max_score: float
+    function_scenarios: tuple[sc.FunctionScenario, ...]
+    playback_scenarios: tuple[sc.PlaybackScenario, ...]
+
+    @property
+    def scenario_names(self) -> list[str]:
+        """Names of this part's scenarios, in order."""
+        return [s.name for s in self.function_scenarios + self.playback_scenarios]
+
+
+@dataclass(frozen=True)
+class Assignment:
+    """A loaded assignment file."""
+
+    id: str
+    parts: tuple[PartRubric, ...]
+    tolerance: Tolerance
+    seed: int
+
+    @property
+    def max_score(self) -> float:
+        """The sum of the parts' points."""
+        return sum(p.max_score for p in self.parts)
+
+    def part(self, part_id: str) -> PartRubric:
+        """The part with this id."""
+        return next(p for p in self.parts if p.id == part_id)
+
+
+class RubricError(ValueError):
+    """The assignment file is not valid."""
+
+
+def load_assignment(path: Path = DEFAULT_ASSIGNMENT, seed: int | None = None) -> Assignment:
+    """Read an assignment file; ``seed`` overrides its random_seed."""
+    data = tomllib.loads(path.read_text(encoding="utf-8"))
+    book = sc.load_scenarios(path.parent / data["scenarios"])
+    seed = data.get("random_seed", 0) if seed is None else seed
+    parts = []
+    for spec in data["part"]:
+        part_id = spec["id"]
+        if part_id not in FUNCTION_PARTS + (PLAYBACK_PART,):
+            raise RubricError(f"{path}: unknown part {part_id!r}")
+        functions, playbacks = [], []
+        for name in spec["scenarios"]:
+            if name in book.functions and part_id in FUNCTION_PARTS:
+                functions.append(book.functions[name])
+            elif name in sc.RANDOM_KINDS and part_id in FUNCTION_PARTS:
+                functions.append(sc.random_scenario(name, seed))
+            elif name in book.playbacks and part_id == PLAYBACK_PART:
+                playbacks.append(book.playbacks[name])
+            else:
+                raise RubricError(f"{path}: part {part_id!r} names unknown scenario {name!r}")
+        parts.append(PartRubric(part_id, float(spec["max_score"]), tuple(functions), tuple(playbacks)))
+    missing = set(PART_ORDER) - {p.id for p in parts}
+    parts += [PartRubric(part_id, 0.0, (), ()) for part_id in missing]  # every part is listed
+    parts.sort(key=lambda p: PART_ORDER.index(p.id))
+    return Assignment(data["id"], tuple(parts), Tolerance(**data["tolerance"]), int(seed))

@@ -1,0 +1,196 @@
+"""Running a built harness on a part's scenarios, and reading back what it sampled.
+
+The sample file is the only channel from the student's process to the grader; it is
+checked for shape and count here, and anything else is the part's failure, never
+a grade.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import rubric
+from .sandbox import Limits, RunOutcome, run_limited
+from .scenarios import FunctionScenario, Key, PlaybackScenario
+
+RUN_LIMITS = Limits(wall_s=10.0, cpu_s=10, memory_bytes=2 << 30)
+# llvmpipe without its thread pool: deterministic, and faster for a few small frames.
+RUN_ENV = {"PATH": "/usr/bin:/bin", "LP_NUM_THREADS": "0", "LANG": "C.UTF-8"}
+
+
+class RunStatus(enum.Enum):
+    """How a part's process ended."""
+
+    OK = "ok"
+    CRASHED = "crashed"
+    TIMEOUT = "timeout"
+
+
+@dataclass(frozen=True)
+class Frames:
+    """What the program drew in a playback scenario, one row a frame."""
+
+    drawn: np.ndarray  # (n,) bool: DrawModel was called
+    drawn_pos: np.ndarray  # (n, 3) the pose the model was drawn at
+    drawn_rot: np.ndarray  # (n, 3, 3)
+    own_pos: np.ndarray  # (n, 3) the program's own linear/Euler at the expected time
+    own_rot: np.ndarray  # (n, 3, 3)
+    estimated_time: np.ndarray  # (n,) the animation time the drawn position tells
+
+
+@dataclass(frozen=True)
+class PartRun:
+    """A part's run: per scenario, the samples of each variant (or frames), or why there are none."""
+
+    status: RunStatus
+    samples: dict[str, list[np.ndarray]] = field(default_factory=dict)  # variant -> per scenario (q, 3|9)
+    frames: list[Frames | None] = field(default_factory=list)  # playback: per scenario
+    detail: str = ""  # what went wrong, in the grader's words
+    stdout: bytes = b""
+    stderr: bytes = b""
+
+
+def _key_line(key: Key) -> str:
+    return " ".join(f"{v:.9g}" for v in (key.time, *key.pos, *key.ori))
+
+
+def function_input(scenarios: tuple[FunctionScenario, ...]) -> str:
+    """The harness's input for function scenarios."""
+    lines = [f"kfgrade-functions 1 {len(scenarios)}"]
+    for sc in scenarios:
+        lines.append(f"scenario {len(sc.keys)} {len(sc.queries)}")
+        lines += [_key_line(k) for k in sc.keys]
+        lines += [f"{seg} {s:.9g}" for seg, s in sc.queries]
+    return "\n".join(lines) + "\n"
+
+
+def playback_input(sc: PlaybackScenario) -> str:
+    """The harness's input for one playback scenario."""
+    lines = [f"kfgrade-playback 1 keys {len(sc.keys)}", *(_key_line(k) for k in sc.keys),
+             f"frames {len(sc.clock_ms)} {sc.start_ms}"]
+    lines += [f"{ms} {t:.9g}" for ms, t in zip(sc.clock_ms, sc.expected_times())]
+    return "\n".join(lines) + "\n"
+
+
+class SampleFileError(ValueError):
+    """The sample file is not what the harness writes."""
+
+
+def _floats(words: list[str]) -> list[float]:
+    try:
+        return [float(w) for w in words]
+    except ValueError as e:
+        raise SampleFileError(f"not a number in {' '.join(words)[:60]!r}") from e
+
+
+def parse_function_samples(text: str, part: str, scenarios: tuple[FunctionScenario, ...]) -> dict[str, list[np.ndarray]]:
+    """Variant name -> per-scenario sample arrays; raises SampleFileError on any deviation."""
+    width = 3 if part in rubric.POSITION_PARTS else 9
+    expected = [(i, q) for i, sc in enumerate(scenarios) for q in range(len(sc.queries))]
+    lines = text.split("\n")
+    if len(lines) < 2 or lines[-1] != "" or lines[-2] != "end":
+        raise SampleFileError("the sample file is incomplete")
+    variants: dict[str, list[np.ndarray]] = {}
+    pos = 0
+    while lines[pos] != "end":
+        head = lines[pos].split()
+        if len(head) != 2 or head[0] != "variant" or head[1] in variants:
+            raise SampleFileError("a variant header is malformed")
+        rows = lines[pos + 1: pos + 1 + len(expected)]
+        values = np.empty((len(expected), width))
+        for r, (line, (i, q)) in enumerate(zip(rows, expected)):
+            words = line.split()
+            if len(words) != 2 + width or words[:2] != [str(i), str(q)]:
+                raise SampleFileError(f"sample row {r} is malformed")
+            values[r] = _floats(words[2:])
+        if len(rows) != len(expected):
+            raise SampleFileError("samples are missing")
+        bounds = np.cumsum([0] + [len(sc.queries) for sc in scenarios])
+        variants[head[1]] = [values[a:b] for a, b in zip(bounds[:-1], bounds[1:])]
+        pos += 1 + len(expected)
+    return variants
+
+
+def parse_frames(text: str, count: int) -> Frames:
+    """The playback sample file as Frames; raises SampleFileError on any deviation."""
+    lines = text.split("\n")
+    if len(lines) != count + 2 or lines[-2] != "end" or lines[-1] != "":
+        raise SampleFileError("the frame file is incomplete")
+    rows = np.empty((count, 26))
+    for f, line in enumerate(lines[:count]):
+        words = line.split()
+        if len(words) != 28 or words[:2] != ["frame", str(f)] or words[2] not in ("0", "1"):
+            raise SampleFileError(f"frame row {f} is malformed")
+        rows[f] = _floats(words[2:])
+    return Frames(drawn=rows[:, 0] == 1, drawn_pos=rows[:, 1:4], drawn_rot=_glm_stack(rows[:, 4:13]),
+                  own_pos=rows[:, 13:16], own_rot=_glm_stack(rows[:, 16:25]), estimated_time=rows[:, 25])
+
+
+def _glm_stack(values: np.ndarray) -> np.ndarray:
+    return values.reshape(-1, 3, 3).transpose(0, 2, 1)
+
+
+def _failure(outcome: RunOutcome, detail: str) -> PartRun:
+    status = RunStatus.TIMEOUT if outcome.timed_out else RunStatus.CRASHED
+    return PartRun(status, detail=detail, stdout=outcome.stdout, stderr=outcome.stderr)
+
+
+def _describe(outcome: RunOutcome) -> str:
+    if outcome.timed_out:
+        return f"did not finish within {RUN_LIMITS.wall_s:.0f} s"
+    if outcome.signal:
+        return f"was killed by signal {outcome.signal}"
+    return f"exited with status {outcome.returncode}"
+
+
+def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ...], workdir: Path,
+                  all_variants: bool = False) -> PartRun:
+    """Call the part's function on its scenarios in a process of its own."""
+    inp, out = workdir / f"{part}.in", workdir / f"{part}.out"
+    inp.write_text(function_input(scenarios))
+    argv = [str(binary), "functions", part, inp.name, out.name] + (["--all-variants"] if all_variants else [])
+    outcome = run_limited(argv, workdir, RUN_LIMITS, RUN_ENV)
+    if not outcome.ok:
+        return _failure(outcome, _describe(outcome))
+    try:
+        samples = parse_function_samples(out.read_text(encoding="ascii", errors="replace"), part, scenarios)
+    except (OSError, SampleFileError) as e:
+        return PartRun(RunStatus.CRASHED, detail=str(e), stdout=outcome.stdout, stderr=outcome.stderr)
+    return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr)
+
+
+def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path) -> tuple[RunOutcome, Frames | str]:
+    """Drive the program through one playback scenario; frames, or why there are none."""
+    inp, out = workdir / f"playback-{scenario.name}.in", workdir / f"playback-{scenario.name}.out"
+    inp.write_text(playback_input(scenario))
+    outcome = run_limited([str(binary), "playback", inp.name, out.name], workdir, RUN_LIMITS, RUN_ENV)
+    if not outcome.ok:
+        reason = outcome.stderr.decode("utf-8", "replace")
+        marker = "kfgrade harness: "
+        if outcome.returncode == 3 and marker in reason:
+            return outcome, reason.split(marker, 1)[1].strip()
+        return outcome, _describe(outcome)
+    try:
+        return outcome, parse_frames(out.read_text(encoding="ascii", errors="replace"), len(scenario.clock_ms))
+    except (OSError, SampleFileError) as e:
+        return outcome, str(e)
+
+
+def run_playbacks(binary: Path, scenarios: tuple[PlaybackScenario, ...], workdir: Path) -> PartRun:
+    """All playback scenarios, one process each; the part fails only if all fail alike."""
+    frames, details, outcomes = [], [], []
+    for sc in scenarios:
+        outcome, result = run_playback(binary, sc, workdir)
+        outcomes.append(outcome)
+        frames.append(result if isinstance(result, Frames) else None)
+        details.append("" if isinstance(result, Frames) else result)
+    stdout = b"".join(o.stdout for o in outcomes)
+    stderr = b"".join(o.stderr for o in outcomes)
+    if all(f is None for f in frames) and frames:
+        status = RunStatus.TIMEOUT if all(o.timed_out for o in outcomes) else RunStatus.CRASHED
+        return PartRun(status, frames=frames, detail=details[0], stdout=stdout, stderr=stderr)
+    return PartRun(RunStatus.OK, frames=frames, detail="; ".join(d for d in details if d), stdout=stdout, stderr=stderr)
