@@ -26,6 +26,7 @@ CXX = "g++"
 CXXFLAGS = ["-std=c++17", "-O0", "-fno-diagnostics-color", "-fmax-errors=20"]
 STUDENT_FLAGS = ["-Dmain=kf_student_main", "-w"]
 LINK_LIBS = ["-lOSMesa", "-lGLU", "-lm"]
+LINK_FLAGS = ["-fuse-ld=gold"]  # ten times faster than ld.bfd here, and linking is on every grading's path
 COMPILE_LIMITS = Limits(wall_s=60.0, cpu_s=60, memory_bytes=2 << 30, output_bytes=32 << 10)
 
 
@@ -92,14 +93,14 @@ class Toolchain:
 
     def link(self, objects: list[Path], output: Path) -> CompileResult:
         """Link objects with OSMesa and GLU (the harness's GLUT is in its objects)."""
-        argv = [CXX, *map(str, objects), *LINK_LIBS, "-o", str(output)]
+        argv = [CXX, *LINK_FLAGS, *map(str, objects), *LINK_LIBS, "-o", str(output)]
         outcome = run_limited(argv, output.parent, COMPILE_LIMITS)
         text = (outcome.stdout + outcome.stderr).decode("utf-8", "replace")
         return CompileResult(outcome.ok, text, output if outcome.ok else None)
 
     def _cached(self, kind: str, inputs: list[Path], build) -> Path:
         """The directory of a cached build, made by build(tmpdir) on a miss (atomically)."""
-        key = _digest(self.compiler_version, " ".join(CXXFLAGS + STUDENT_FLAGS + LINK_LIBS).encode(),
+        key = _digest(self.compiler_version, " ".join(CXXFLAGS + STUDENT_FLAGS + LINK_FLAGS + LINK_LIBS).encode(),
                       *(p.name.encode() + p.read_bytes() for p in inputs))
         final = self.cache_dir / f"{kind}-{key}"
         if final.is_dir():

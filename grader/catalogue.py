@@ -7,6 +7,7 @@ the kinds every part shares, by the kind alone ("non_finite").
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 LANGS = ("en", "ja")
@@ -164,6 +165,18 @@ PART_TITLES: dict[str, tuple[str, str]] = {
 }
 
 
+_FIELD = re.compile(r"\{(\w+)(:[^{}]*)?\}")
+
+
+def fill(template: str, facts: dict) -> str:
+    """Put facts into ``{name}`` / ``{name:spec}`` fields; braces of formulas (v_{i+1}) stay."""
+    def one(match: re.Match) -> str:
+        name, spec = match.group(1), match.group(2) or ""
+        return format(facts[name], spec[1:]) if name in facts else match.group(0)
+
+    return _FIELD.sub(one, template)
+
+
 def _pick(pair: tuple[str, str], lang: str) -> str:
     return pair[LANGS.index(lang)]
 
@@ -175,7 +188,7 @@ def entry(code: str) -> Entry:
 
 def phrase(name: str, lang: str, **facts) -> str:
     """A fixed phrase, filled in."""
-    return _pick(PHRASES[name], lang).format(**facts)
+    return fill(_pick(PHRASES[name], lang), facts)
 
 
 def part_title(part_id: str, lang: str) -> str:
@@ -186,7 +199,7 @@ def part_title(part_id: str, lang: str) -> str:
 def what(code: str, lang: str, **facts) -> str:
     """The first sentence of a diagnosis."""
     e = entry(code)
-    return (e.what_en if lang == "en" else e.what_ja).format(**facts)
+    return fill(e.what_en if lang == "en" else e.what_ja, facts)
 
 
 def hint(code: str, lang: str) -> str:

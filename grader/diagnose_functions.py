@@ -122,8 +122,15 @@ class FunctionPartGrader:
         sc = self.scenarios[i]
         rots = compare.as_rotations(self.got[i])
         flags = np.zeros(len(sc.queries), dtype=bool)
+        right = compare.samples_pass(self.part.id, self.got[i], self.expected[i], sc.size, self.tol)
+        ends_right = {seg: True for seg, _ in sc.queries}
         for q, (seg, s) in enumerate(sc.queries):
-            if 0 < s < 1 and np.isfinite(rots[q]).all() and not compare.not_rotation(rots[q], self.tol):
+            if s in (0.0, 1.0):
+                ends_right[seg] &= bool(right[q])
+        for q, (seg, s) in enumerate(sc.queries):
+            # The long way between the right ends: a transposed or otherwise wrong
+            # rotation can cross the long arc too, but does not end at the keys.
+            if 0 < s < 1 and ends_right[seg] and np.isfinite(rots[q]).all() and not compare.not_rotation(rots[q], self.tol):
                 flags[q] = on_long_arc(sc.keys[seg].matrix, sc.keys[seg + 1].matrix, rots[q], self.tol.orientation_rad)
         return flags
 

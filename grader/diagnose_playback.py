@@ -59,23 +59,29 @@ class PlaybackPartGrader:
             verdicts = tuple(ScenarioVerdict(sc.name, False) for sc in self.scenarios)
             return PartResult(self.part.id, 0.0, self.part.max_score,
                               (Diagnosis(self.code(kind), facts=(("detail", self.student.detail),)),), verdicts)
-        verdicts, found = [], []
+        verdicts, wrong = [], []
         for sc, frames in zip(self.scenarios, self.student.frames):
             if frames is None:
                 verdicts.append(ScenarioVerdict(sc.name, False))
-                found.append(Diagnosis(self.code("crashed"), scenarios=(sc.name,),
-                                       facts=(("detail", self.student.detail),)))
                 continue
             pos, ang = frame_errors(frames, keys_size(sc))
             ok = (pos <= self.tol.position_relative) & (ang <= self.tol.orientation_rad)
             verdicts.append(ScenarioVerdict(sc.name, bool(ok.all())))
             if not ok.all():
-                found.append(self.explain(sc, frames, ok, pos + ang))
+                wrong.append((sc, frames, pos + ang))
+        found = [Diagnosis(self.code("crashed"), scenarios=(sc.name,), facts=(("detail", self.student.detail),))
+                 for sc, frames in zip(self.scenarios, self.student.frames) if frames is None]
+        explained = [self.explain(sc, frames, error, steady_per_frame=False) for sc, frames, error in wrong]
+        if any(d.kind == "per_frame" for d in explained):
+            # Seen where the clock's steps vary, a fixed step per frame also explains
+            # the steady scenarios, where it alone cannot be told from a wrong speed.
+            explained = [self.explain(sc, frames, error, steady_per_frame=True) for sc, frames, error in wrong]
+        found += explained
         passed = sum(v.passed for v in verdicts)
         score = round(self.part.max_score * passed / len(verdicts), 2)
         return PartResult(self.part.id, score, self.part.max_score, merge_diagnoses(found), tuple(verdicts))
 
-    def explain(self, sc: PlaybackScenario, frames: Frames, ok: np.ndarray, error: np.ndarray) -> Diagnosis:
+    def explain(self, sc: PlaybackScenario, frames: Frames, error: np.ndarray, steady_per_frame: bool) -> Diagnosis:
         """The one most specific finding for a wrong scenario."""
         if not frames.drawn.all():
             count = int((~frames.drawn).sum())
@@ -83,13 +89,13 @@ class PlaybackPartGrader:
         transposed = compare.orientation_errors(frames.drawn_rot, np.swapaxes(frames.own_rot, 1, 2))
         if (transposed <= self.tol.orientation_rad).all() and not (error <= self.tol.orientation_rad).all():
             return self.located("transposed", sc, frames, error)
-        timing = self.timing_mistake(sc, frames)
+        timing = self.timing_mistake(sc, frames, steady_per_frame)
         if timing:
             kind, facts, frame = timing
             return self.located(kind, sc, frames, error, frame, facts)
         return self.located("wrong", sc, frames, error)
 
-    def timing_mistake(self, sc: PlaybackScenario, frames: Frames):
+    def timing_mistake(self, sc: PlaybackScenario, frames: Frames, steady_per_frame: bool):
         """(kind, facts, frame) of a recognised timing mistake, or None."""
         end = sc.keys[-1].time
         expected = np.array(sc.expected_times())
@@ -103,7 +109,7 @@ class PlaybackPartGrader:
         wraps = np.flatnonzero(np.diff(expected) < 0) + 1
         if len(wraps) and (est[wraps[0]:] >= end - slack - PLAYBACK_MAX_STEP).mean() > 0.5:
             return "no_loop", {}, int(wraps[0])
-        if raw.std() > 0.01 and moved[1:].std() < self.tol.playback_time_s:
+        if (raw.std() > 0.01 or steady_per_frame) and moved[1:].std() < self.tol.playback_time_s:
             worst = int(np.argmax(np.abs(moved - np.minimum(raw, PLAYBACK_MAX_STEP))))
             return "per_frame", {"step": float(np.median(moved[1:]))}, worst
         return None
@@ -116,9 +122,12 @@ class PlaybackPartGrader:
         if kind in TIMING_KINDS:
             expected = Sample(ValueKind.TIME, (expected_t,))
             got = Sample(ValueKind.TIME, (float(frames.estimated_time[f]),))
-        else:
+        elif compare.position_errors(frames.drawn_pos[f], frames.own_pos[f], keys_size(sc)) > self.tol.position_relative:
             expected = Sample(ValueKind.POSITION, tuple(map(float, frames.own_pos[f])))
             got = Sample(ValueKind.POSITION, tuple(map(float, frames.drawn_pos[f])))
+        else:
+            expected = Sample(ValueKind.ROTATION, tuple(map(float, frames.own_rot[f].reshape(9))))
+            got = Sample(ValueKind.ROTATION, tuple(map(float, frames.drawn_rot[f].reshape(9))))
         err = vertex_error(pose(frames.drawn_rot[f], frames.drawn_pos[f]), pose(frames.own_rot[f], frames.own_pos[f])) \
             if np.isfinite(frames.drawn_rot[f]).all() and np.isfinite(frames.drawn_pos[f]).all() else None
         where = Location(sc.name, expected, got, frame=f, clock_ms=sc.clock_ms[f], model_error=err)

@@ -31,7 +31,9 @@ def collect(assignment: Assignment, toolchain: Toolchain) -> dict:
                 out[part.id] = {sc.name: np.round(rows, 7).tolist()
                                 for sc, rows in zip(part.function_scenarios, run.samples["student"]) if sc.public}
             elif part.playback_scenarios:
-                run = run_playbacks(binary, part.playback_scenarios, Path(tmp) / "playback")
+                folder = Path(tmp) / "playback"
+                folder.mkdir()
+                run = run_playbacks(binary, part.playback_scenarios, folder)
                 if run.status is not RunStatus.OK or any(f is None for f in run.frames):
                     raise BuildError(f"the reference's playback failed: {run.detail}")
                 out[part.id] = {sc.name: np.round(np.hstack([f.drawn_pos, f.drawn_rot.reshape(-1, 9)]), 7).tolist()

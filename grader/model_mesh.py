@@ -7,10 +7,14 @@ import re
 from functools import lru_cache
 from pathlib import Path
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import trimesh
 
 from .build import Sources
+
+if TYPE_CHECKING:
+    import trimesh
 
 
 def _array(text: str, name: str) -> np.ndarray:
@@ -23,8 +27,10 @@ def _array(text: str, name: str) -> np.ndarray:
 
 
 @lru_cache(maxsize=4)
-def load_model(header: Path = Sources().template_dir / "model_mesh.h") -> trimesh.Trimesh:
-    """The paper plane of model_mesh.h."""
+def load_model(header: Path = Sources().template_dir / "model_mesh.h") -> "trimesh.Trimesh":
+    """The paper plane of model_mesh.h (trimesh is imported here: it takes half a second)."""
+    import trimesh
+
     text = header.read_text(encoding="utf-8")
     return trimesh.Trimesh(_array(text, "kModelVertices"), _array(text, "kModelFaces").astype(int), process=False)
 
@@ -37,8 +43,10 @@ def pose(rotation: np.ndarray, position=(0.0, 0.0, 0.0)) -> np.ndarray:
     return t
 
 
-def vertex_error(got: np.ndarray, expected: np.ndarray, mesh: trimesh.Trimesh | None = None) -> float:
+def vertex_error(got: np.ndarray, expected: np.ndarray, mesh: "trimesh.Trimesh | None" = None) -> float:
     """The largest distance between a vertex placed by ``got`` and by ``expected`` (4x4 poses)."""
+    import trimesh
+
     mesh = mesh or load_model()
     a = trimesh.transform_points(mesh.vertices, got)
     b = trimesh.transform_points(mesh.vertices, expected)

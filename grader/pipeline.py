@@ -10,6 +10,7 @@ from .build import BuildError, Toolchain
 from .diagnose_functions import FunctionPartGrader
 from .diagnose_playback import PlaybackPartGrader
 from .ingest import Refusal, decode_source
+from .model_mesh import load_model
 from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, Status
 from .rubric import FUNCTION_PARTS, Assignment, PartRubric
@@ -40,7 +41,8 @@ def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchai
 def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: Toolchain, file_name: str,
                   jobs: int) -> Report:
     references = ReferenceRuns(toolchain, workdir / "reference")
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+    with ThreadPoolExecutor(max_workers=max(2, jobs)) as pool:
+        pool.submit(load_model)  # trimesh's import, while g++ works
         reference_future = pool.submit(references.run_all, assignment)
         build_dir = workdir / "build"
         build_dir.mkdir()

@@ -17,7 +17,7 @@ from . import rubric
 from .sandbox import Limits, RunOutcome, run_limited
 from .scenarios import FunctionScenario, Key, PlaybackScenario
 
-RUN_LIMITS = Limits(wall_s=10.0, cpu_s=10, memory_bytes=2 << 30)
+RUN_LIMITS = Limits(wall_s=3.0, cpu_s=3, memory_bytes=2 << 30)  # a part takes milliseconds
 # llvmpipe without its thread pool: deterministic, and faster for a few small frames.
 RUN_ENV = {"PATH": "/usr/bin:/bin", "LP_NUM_THREADS": "0", "LANG": "C.UTF-8"}
 

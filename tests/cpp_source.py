@@ -28,11 +28,18 @@ def function_spans(source: str) -> dict[str, tuple[int, int]]:
 
 
 def replace_functions(source: str, replacements: str) -> str:
-    """Replace, in ``source``, every function that ``replacements`` defines."""
-    new_spans = function_spans(replacements)
-    if not new_spans:
-        raise ValueError("the replacement text defines no function")
-    for name, (start, end) in sorted(new_spans.items(), key=lambda item: -function_spans(source)[item[0]][0]):
-        old_start, old_end = function_spans(source)[name]
-        source = source[:old_start] + replacements[start:end] + source[old_end:]
-    return source
+    """Replace, in ``source``, every function that ``replacements`` defines.
+
+    Functions that ``source`` lacks (a submission's own helpers) are inserted
+    before the first function replaced, so that they are declared before use.
+    """
+    new, old = function_spans(replacements), function_spans(source)
+    replaced = [name for name in new if name in old]
+    if not replaced:
+        raise ValueError("the replacement text redefines no function of the source")
+    insert_at = min(old[name][0] for name in replaced)
+    for name in sorted(replaced, key=lambda n: -old[n][0]):
+        start, end = old[name]
+        source = source[:start] + replacements[slice(*new[name])] + source[end:]
+    added = "".join(replacements[slice(*new[name])] + "\n\n" for name in new if name not in old)
+    return source[:insert_at] + added + source[insert_at:]

@@ -128,6 +128,7 @@ struct PlaybackScenario {
 };
 
 PlaybackScenario playback;
+const double kTimeSlack = 5e-5;  // seconds: float accumulation over a few hundred frames
 const char* playback_out_path = nullptr;
 glm::mat4 camera_view(1.0f);
 glm::mat4 drawn_pose(1.0f);
@@ -230,14 +231,27 @@ extern "C" void kf_on_model_drawn() {
         glMatrixMode(GL_MODELVIEW);
         glLoadIdentity();
         cb.display();
-        const double t = playback.expected_time[f];
-        int seg;
-        float s;
-        FindSegment(playback.keys, t, seg, s);
         const glm::vec3 drawn_position(drawn_pose[3]);
+        const glm::mat3 drawn_rotation(drawn_pose);
+        // The program's own pose at the expected time. Its float clock may differ from
+        // ours by a few ulps, which matters only where its functions jump (at a key);
+        // so also try the times a hair before and after, and keep the closest.
+        glm::vec3 own_position;
+        glm::mat3 own_rotation;
+        double best = 1e30;
+        for (double dt : {0.0, -kTimeSlack, kTimeSlack}) {
+            int seg;
+            float s;
+            FindSegment(playback.keys, playback.expected_time[f] + dt, seg, s);
+            const glm::vec3 p = InterpolatePositionLinear(keyframes, seg, s);
+            const glm::mat3 r = InterpolateOrientationEuler(keyframes, seg, s);
+            double d = glm::length(p - drawn_position);
+            for (int c = 0; c < 3; ++c) d += glm::length(r[c] - drawn_rotation[c]);
+            if (!(d >= best)) best = d, own_position = p, own_rotation = r;
+        }
         std::fprintf(out, "frame %zu %d", f, model_drawn ? 1 : 0);
-        WritePose(out, drawn_position, glm::mat3(drawn_pose));
-        WritePose(out, InterpolatePositionLinear(keyframes, seg, s), InterpolateOrientationEuler(keyframes, seg, s));
+        WritePose(out, drawn_position, drawn_rotation);
+        WritePose(out, own_position, own_rotation);
         std::fprintf(out, " %.9g\n", model_drawn ? EstimateAnimationTime(drawn_position) : -1.0);
     }
     std::fputs("end\n", out);

@@ -1,0 +1,71 @@
+"""Shared fixtures: the default assignment, the toolchain, grading helpers, and the
+--update-goldens switch that rewrites the corpus's expected results."""
+
+from __future__ import annotations
+
+import io
+import json
+import sys
+from contextlib import redirect_stderr, redirect_stdout
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+from grader.build import Toolchain  # noqa: E402
+from grader.cli import main  # noqa: E402
+from grader.pipeline import grade_submission  # noqa: E402
+from grader.reporters.json_report import to_dict  # noqa: E402
+from grader.rubric import load_assignment  # noqa: E402
+
+PROJECT = Path(__file__).parent.parent
+
+
+def pytest_addoption(parser):
+    parser.addoption("--update-goldens", action="store_true", help="rewrite tests/corpus/*.expected.json")
+
+
+@pytest.fixture(scope="session")
+def update_goldens(request) -> bool:
+    return request.config.getoption("--update-goldens")
+
+
+@pytest.fixture(scope="session")
+def assignment():
+    return load_assignment()
+
+
+@pytest.fixture(scope="session")
+def toolchain():
+    return Toolchain()
+
+
+@pytest.fixture(scope="session")
+def grade_json(assignment, toolchain):
+    """Grade source text (or bytes) and return the contract's JSON dict."""
+
+    def grade(source: str | bytes, lang: str = "en") -> dict:
+        data = source.encode("utf-8") if isinstance(source, str) else source
+        return to_dict(grade_submission(data, assignment=assignment, toolchain=toolchain, lang=lang), lang)
+
+    return grade
+
+
+@dataclass(frozen=True)
+class CliResult:
+    stdout: str
+    stderr: str
+    status: int
+
+    def json(self) -> dict:
+        return json.loads(self.stdout)
+
+
+def kfgrade(*args: str) -> CliResult:
+    """Run the CLI in-process; capture stdout, stderr and the exit status."""
+    out, err = io.StringIO(), io.StringIO()
+    with redirect_stdout(out), redirect_stderr(err):
+        status = main([str(a) for a in args])
+    return CliResult(out.getvalue(), err.getvalue(), status)
