@@ -27,6 +27,7 @@ CXXFLAGS = ["-std=c++17", "-O0", "-fno-diagnostics-color", "-fmax-errors=20"]
 STUDENT_FLAGS = ["-Dmain=kf_student_main", "-w"]
 LINK_LIBS = ["-lOSMesa", "-lGLU", "-lm"]
 LINK_FLAGS = ["-fuse-ld=gold"]  # ten times faster than ld.bfd here, and linking is on every grading's path
+COMPILE_ENV = {"PATH": "/usr/local/bin:/usr/bin:/bin", "LC_ALL": "C"}  # plain ASCII quotes in diagnostics
 COMPILE_LIMITS = Limits(wall_s=60.0, cpu_s=60, memory_bytes=2 << 30, output_bytes=32 << 10)
 
 
@@ -85,7 +86,7 @@ class Toolchain:
 
     def _compile(self, source: Path, output: Path, extra: list[str]) -> CompileResult:
         argv = [CXX, *CXXFLAGS, *extra, *self.include_flags, "-c", str(source), "-o", str(output)]
-        outcome = run_limited(argv, output.parent, COMPILE_LIMITS)
+        outcome = run_limited(argv, output.parent, COMPILE_LIMITS, COMPILE_ENV)
         text = (outcome.stdout + outcome.stderr).decode("utf-8", "replace")
         if outcome.timed_out:
             text += "\n(the compiler ran out of time)"
@@ -94,7 +95,7 @@ class Toolchain:
     def link(self, objects: list[Path], output: Path) -> CompileResult:
         """Link objects with OSMesa and GLU (the harness's GLUT is in its objects)."""
         argv = [CXX, *LINK_FLAGS, *map(str, objects), *LINK_LIBS, "-o", str(output)]
-        outcome = run_limited(argv, output.parent, COMPILE_LIMITS)
+        outcome = run_limited(argv, output.parent, COMPILE_LIMITS, COMPILE_ENV)
         text = (outcome.stdout + outcome.stderr).decode("utf-8", "replace")
         return CompileResult(outcome.ok, text, output if outcome.ok else None)
 

@@ -6,6 +6,7 @@ import argparse
 import json
 import os
 import sys
+import tempfile
 from pathlib import Path
 
 from . import goldens
@@ -83,7 +84,9 @@ def _grade(args, assignment) -> int:
 
 def _reference(args, assignment) -> int:
     try:
-        now = goldens.collect(assignment, _toolchain(args))
+        with tempfile.TemporaryDirectory(prefix="kfgrade-fresh-") as fresh:  # recompile: no cached build
+            toolchain = _toolchain(args)
+            now = goldens.collect(assignment, Toolchain(toolchain.sources, Path(fresh)))
     except BuildError as e:
         print(f"kfgrade: {e}", file=sys.stderr)
         return 1

@@ -54,5 +54,10 @@ def decode_source(data: bytes) -> Submission | Refusal:
                    "ファイルが UTF-8 でも Shift_JIS（CP932）でもありません。")
 
 
-def _normalised(text: str, encoding: str) -> Submission:
+def _normalised(text: str, encoding: str) -> Submission | Refusal:
+    # C++ is mostly ASCII even with Japanese comments; a "text" that is not is a
+    # binary file that happened to decode (e.g. after a UTF-16 byte-order mark).
+    if sum(c.isascii() for c in text) < 0.5 * len(text):
+        return Refusal("this does not look like C++ source text (it may be a binary file).",
+                       "C++ のソースコードではないようです（バイナリファイルの可能性があります）。")
     return Submission(text.replace("\r\n", "\n").replace("\r", "\n"), encoding)

@@ -3,14 +3,24 @@
 from __future__ import annotations
 
 import textwrap
+import unicodedata
 
 from .. import catalogue
 from ..result import Report, Status
-from .words import message
+from .words import compiler_errors, message
 
 
 def _points(x: float) -> str:
     return f"{x:g}"
+
+
+def _width(text: str) -> int:
+    """Columns on a terminal: East Asian wide characters take two."""
+    return sum(2 if unicodedata.east_asian_width(c) in "WF" else 1 for c in text)
+
+
+def _pad(text: str, width: int) -> str:
+    return text + " " * (width - _width(text))
 
 
 def render(report: Report, lang: str) -> str:
@@ -18,17 +28,17 @@ def render(report: Report, lang: str) -> str:
     lines = [f"kfgrade: {report.file}  {report.status.value}  {_points(report.score)} / {_points(report.max_score)}", ""]
     if report.status is Status.COMPILE_ERROR:
         lines += [catalogue.phrase("compile_error", lang), ""]
-        lines += ["    " + line for line in report.compiler_output.rstrip().splitlines()[:60]]
+        lines += ["    " + line for line in compiler_errors(report.compiler_output)]
         return "\n".join(lines) + "\n"
     if report.status is not Status.GRADED:
         key = "rejected" if report.status is Status.REJECTED else "internal_error"
         return "\n".join(lines + [catalogue.phrase(key, lang, reason=report.reason)]) + "\n"
-    width = max(len(catalogue.part_title(p.id, lang)) for p in report.parts)
+    width = max(_width(catalogue.part_title(p.id, lang)) for p in report.parts)
     for p in report.parts:
         passed = sum(s.passed for s in p.scenarios)
         counts = catalogue.phrase("scenarios_passed", lang, passed=passed, total=len(p.scenarios)) if p.scenarios else ""
         mark = "ok" if not p.diagnoses else "!!"
-        lines.append(f"  {mark} {catalogue.part_title(p.id, lang):<{width}}  {_points(p.score):>5} / "
+        lines.append(f"  {mark} {_pad(catalogue.part_title(p.id, lang), width)}  {_points(p.score):>5} / "
                      f"{_points(p.max_score):<3}  {counts}")
     for p in report.parts:
         for d in p.diagnoses:

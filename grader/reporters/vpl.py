@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from .. import catalogue
 from ..result import Report, Status
-from .words import message
+from .words import compiler_errors, message
 
 
 def quoted(text: str) -> list[str]:
@@ -19,7 +19,7 @@ def render(report: Report, lang: str) -> str:
     """The VPL output."""
     lines = ["<|--"]
     if report.status is Status.COMPILE_ERROR:
-        lines += ["-" + catalogue.phrase("compile_error", lang), *quoted(report.compiler_output)[:80]]
+        lines += ["-" + catalogue.phrase("compile_error", lang), *quoted("\n".join(compiler_errors(report.compiler_output)))]
     elif report.status is not Status.GRADED:
         key = "rejected" if report.status is Status.REJECTED else "internal_error"
         lines.append("-" + catalogue.phrase(key, lang, reason=report.reason))

@@ -50,6 +50,21 @@ def _facts(d: Diagnosis, lang: str) -> dict:
     return facts
 
 
+def compiler_errors(output: str, limit: int = 40) -> list[str]:
+    """The compiler's errors with the source lines it quotes, without the notes that follow
+    (GLM's candidate lists run to hundreds of lines); everything if nothing looks like one."""
+    lines, keep = [], False
+    for line in output.rstrip().splitlines():
+        if any(mark in line for mark in (": error:", ": fatal error:", "undefined reference", ": In function", ": In member")):
+            keep = True
+        elif ": note:" in line or ": warning:" in line or line.startswith("In file included"):
+            keep = False
+        if keep:
+            lines.append(line)
+    lines = lines or output.rstrip().splitlines()
+    return lines[:limit] + (["..."] if len(lines) > limit else [])
+
+
 def message(d: Diagnosis, lang: str) -> str:
     """The whole message of a diagnosis: what, where, which scenarios, hint."""
     parts = [catalogue.what(d.code, lang, **_facts(d, lang))]
@@ -60,4 +75,4 @@ def message(d: Diagnosis, lang: str) -> str:
     hint = catalogue.hint(d.code, lang)
     if hint:
         parts.append(catalogue.phrase("hint", lang, hint=hint))
-    return " ".join(parts)
+    return ("" if lang == "ja" else " ").join(parts)

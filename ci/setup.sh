@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Everything kfgrade needs on a fresh Debian 12 machine: the C++ toolchain, GLM,
+# OSMesa, freeglut, Xvfb, bubblewrap, and a .venv with the package and its tests.
+# Safe to run again. The Dockerfile runs this same script.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(g++ make cmake binutils libglm-dev libosmesa6-dev libglu1-mesa-dev freeglut3-dev
+          xvfb x11-apps bubblewrap python3 python3-venv)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+python=${PYTHON:-python3}
+[ -x .venv/bin/python ] || "$python" -m venv .venv
+.venv/bin/pip install -q --upgrade pip
+.venv/bin/pip install -q -e ".[test]"
+echo "kfgrade is set up: .venv/bin/kfgrade"
