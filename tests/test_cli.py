@@ -122,3 +122,13 @@ def test_real_subprocess_usage_error():
     exe = PROJECT / ".venv" / "bin" / "kfgrade"
     proc = subprocess.run([str(exe), "frobnicate"], capture_output=True, timeout=60)
     assert proc.returncode == 2 and b"usage" in proc.stderr
+
+
+def test_an_instructors_own_model_answer_replaces_the_reference(tmp_path):
+    own = tmp_path / "model_answer.cpp"
+    own.write_text(ENTRIES["correct_matrix_forms"].source(), encoding="utf-8")
+    data = kfgrade("grade", TEMPLATE, "--format", "json", "--reference", own).json()
+    codes = {d["code"] for p in data["parts"] for d in p["diagnoses"]}
+    assert codes == {"hermite.not_implemented", "bezier.not_implemented", "bspline.not_implemented",
+                     "slerp.not_implemented"}
+    assert kfgrade("grade", own, "--format", "json", "--reference", own).json()["score"] == 100
