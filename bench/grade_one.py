@@ -24,6 +24,7 @@ sys.path.insert(0, str(PROJECT))
 from grader.build import Toolchain  # noqa: E402
 from grader.pipeline import grade_submission  # noqa: E402
 from grader.rubric import load_assignment  # noqa: E402
+from grader.sandbox import open_sandbox  # noqa: E402
 
 SUBMISSION = PROJECT / "reference" / "keyframe_sample.cpp"
 
@@ -38,9 +39,9 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--runs", type=int, default=7)
     args = parser.parse_args()
-    assignment, toolchain = load_assignment(), Toolchain()
+    assignment, toolchain, sandbox = load_assignment(), Toolchain(), open_sandbox(allow_rlimits_only=False)
     data = SUBMISSION.read_bytes()
-    grade_submission(data, assignment=assignment, toolchain=toolchain)  # warm the caches
+    grade_submission(data, assignment=assignment, toolchain=toolchain, sandbox=sandbox)  # warm the caches
     cli = [str(PROJECT / ".venv" / "bin" / "kfgrade"), "grade", str(SUBMISSION), "--format", "json"]
     with tempfile.TemporaryDirectory() as tmp:
         bare = ["g++", "-std=c++17", "-O0", "-I", str(PROJECT / "student_template"), "-c", str(SUBMISSION),
@@ -49,7 +50,7 @@ def main() -> None:
         for _ in range(args.runs):  # interleaved, so that load on the machine hits all alike
             samples["kfgrade grade (CLI)"].append(timed(lambda: subprocess.run(cli, capture_output=True, check=True)))
             samples["grade_submission (in-process)"].append(
-                timed(lambda: grade_submission(data, assignment=assignment, toolchain=toolchain)))
+                timed(lambda: grade_submission(data, assignment=assignment, toolchain=toolchain, sandbox=sandbox)))
             samples["bare g++ -c"].append(timed(lambda: subprocess.run(bare, check=True)))
     medians = {name: statistics.median(values) for name, values in samples.items()}
     bare_time = medians["bare g++ -c"]

@@ -27,7 +27,8 @@ from grader import compare  # noqa: E402
 from grader.build import Toolchain  # noqa: E402
 from grader.reference_runs import ReferenceRuns  # noqa: E402
 from grader.rubric import FUNCTION_PARTS, load_assignment  # noqa: E402
-from grader.run import run_functions  # noqa: E402
+from grader.run import run_functions, trusted_runner  # noqa: E402
+from grader.sandbox import open_sandbox  # noqa: E402
 
 
 def worst_per_scenario(part, rubric, got, expected) -> list[float]:
@@ -36,7 +37,7 @@ def worst_per_scenario(part, rubric, got, expected) -> list[float]:
 
 
 def main() -> None:
-    assignment, toolchain = load_assignment(), Toolchain()
+    assignment, toolchain, sandbox = load_assignment(), Toolchain(), open_sandbox(allow_rlimits_only=False)
     correct = [e for e in corpus_entries() if e.name.startswith("correct_")]
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
@@ -46,7 +47,7 @@ def main() -> None:
         for entry in correct:
             folder = work / entry.name
             folder.mkdir()
-            builds[entry.name] = toolchain.build_submission(entry.source(), folder).output
+            builds[entry.name] = toolchain.build_submission(entry.source(), folder, sandbox).output
         for part in FUNCTION_PARTS:
             rubric = assignment.part(part)
             tol = compare.tolerance_of(part, assignment.tolerance)
@@ -56,7 +57,7 @@ def main() -> None:
             for name, exe in builds.items():
                 folder = work / name / part
                 folder.mkdir()
-                run = run_functions(exe, part, rubric.function_scenarios, folder)
+                run = run_functions(exe, part, rubric.function_scenarios, folder, sandbox.run)
                 worst = max(worst_per_scenario(part, rubric, run.samples["student"], expected))
                 print(f"  correct {name:34s} worst {worst:9.2e}   {worst / tol:8.2e} x tolerance")
             for variant, samples in ref.samples.items():

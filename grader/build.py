@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
-from .sandbox import Limits, run_limited
+from .sandbox import Limits, Mount, Sandbox, run_limited
 
 PACKAGE_DIR = Path(__file__).parent
 PROJECT_DIR = PACKAGE_DIR.parent
@@ -28,7 +28,9 @@ STUDENT_FLAGS = ["-Dmain=kf_student_main", "-w"]
 LINK_LIBS = ["-lOSMesa", "-lGLU", "-lm"]
 LINK_FLAGS = ["-fuse-ld=gold"]  # ten times faster than ld.bfd here, and linking is on every grading's path
 COMPILE_ENV = {"PATH": "/usr/local/bin:/usr/bin:/bin", "LC_ALL": "C"}  # plain ASCII quotes in diagnostics
-COMPILE_LIMITS = Limits(wall_s=60.0, cpu_s=60, memory_bytes=2 << 30, output_bytes=32 << 10)
+COMPILE_LIMITS = Limits(wall_s=20.0, cpu_s=20, memory_bytes=2 << 30, file_bytes=64 << 20, output_bytes=32 << 10)
+TRUSTED_LIMITS = Limits(wall_s=120.0, cpu_s=120, memory_bytes=4 << 30, file_bytes=256 << 20)
+PUBLIC_HEADERS = ("keyframe.h", "model_mesh.h")
 
 
 @dataclass(frozen=True)
@@ -85,19 +87,14 @@ class Toolchain:
         return ["-I", str(self.sources.template_dir), "-I", str(self.sources.harness_dir)]
 
     def _compile(self, source: Path, output: Path, extra: list[str]) -> CompileResult:
+        """Compile the grader's own C++ (trusted: no sandbox)."""
         argv = [CXX, *CXXFLAGS, *extra, *self.include_flags, "-c", str(source), "-o", str(output)]
-        outcome = run_limited(argv, output.parent, COMPILE_LIMITS, COMPILE_ENV)
-        text = (outcome.stdout + outcome.stderr).decode("utf-8", "replace")
-        if outcome.timed_out:
-            text += "\n(the compiler ran out of time)"
-        return CompileResult(outcome.ok, text, output if outcome.ok else None)
+        return _result(run_limited(argv, output.parent, TRUSTED_LIMITS, COMPILE_ENV), output)
 
     def link(self, objects: list[Path], output: Path) -> CompileResult:
-        """Link objects with OSMesa and GLU (the harness's GLUT is in its objects)."""
+        """Link the grader's own objects with OSMesa and GLU (the harness's GLUT is in its objects)."""
         argv = [CXX, *LINK_FLAGS, *map(str, objects), *LINK_LIBS, "-o", str(output)]
-        outcome = run_limited(argv, output.parent, COMPILE_LIMITS, COMPILE_ENV)
-        text = (outcome.stdout + outcome.stderr).decode("utf-8", "replace")
-        return CompileResult(outcome.ok, text, output if outcome.ok else None)
+        return _result(run_limited(argv, output.parent, TRUSTED_LIMITS, COMPILE_ENV), output)
 
     def _cached(self, kind: str, inputs: list[Path], build) -> Path:
         """The directory of a cached build, made by build(tmpdir) on a miss (atomically)."""
@@ -157,20 +154,43 @@ class Toolchain:
 
         return self._cached("reference", inputs, build) / "reference"
 
-    def build_submission(self, source_text: str, workdir: Path) -> CompileResult:
-        """Compile the submission (its main renamed) and link it against the harness."""
-        source = workdir / "keyframe_sample.cpp"
-        source.write_text(source_text, encoding="utf-8")
-        harness = self.harness_objects()
-        compiled = self._compile(source, workdir / "keyframe_sample.o", STUDENT_FLAGS)
-        if not compiled.ok:
-            return CompileResult(False, self.clean(compiled.diagnostics, workdir))
-        linked = self.link([compiled.output, *harness], workdir / "harness")
-        return CompileResult(linked.ok, self.clean(linked.diagnostics, workdir), linked.output)
+    def build_submission(self, source_text: str, build: Path, sandbox: Sandbox) -> CompileResult:
+        """Compile the submission (its main renamed) and link it against the harness, in the sandbox.
 
-    def clean(self, text: str, workdir: Path) -> str:
+        The sandbox sees only ``build``: the source, copies of the public headers
+        (keyframe.h, the Windows shims) and of the harness's objects.
+        """
+        include = build / "include"
+        shutil.copytree(self.sources.harness_dir / "compat", include / "compat")
+        for name in PUBLIC_HEADERS:
+            shutil.copy(self.sources.template_dir / name, include / name)
+        objects = [Path(shutil.copy(obj, build / obj.name)) for obj in self.harness_objects()]
+        source = build / "keyframe_sample.cpp"
+        source.write_text(source_text, encoding="utf-8")
+        mounts = [Mount(build, writable=True)]
+        compile_argv = [CXX, *CXXFLAGS, *STUDENT_FLAGS, "-I", str(include), "-I", str(include / "compat"),
+                        "-c", str(source), "-o", str(build / "keyframe_sample.o")]
+        compiled = _result(sandbox.run(compile_argv, build, COMPILE_LIMITS, COMPILE_ENV, mounts),
+                           build / "keyframe_sample.o")
+        if not compiled.ok:
+            return CompileResult(False, self.clean(compiled.diagnostics, build))
+        link_argv = [CXX, *LINK_FLAGS, str(compiled.output), *map(str, objects), *LINK_LIBS, "-o", str(build / "harness")]
+        linked = _result(sandbox.run(link_argv, build, COMPILE_LIMITS, COMPILE_ENV, mounts), build / "harness")
+        return CompileResult(linked.ok, self.clean(linked.diagnostics, build), linked.output)
+
+    def clean(self, text: str, build: Path) -> str:
         """Compiler output without the grader's paths, the way a student reads it."""
-        text = text.replace(str(workdir) + "/", "").replace(str(self.sources.template_dir) + "/", "")
+        text = text.replace(str(build / "include" / "compat") + "/", "").replace(str(build / "include") + "/", "")
+        text = text.replace(str(build) + "/", "").replace(str(self.sources.template_dir) + "/", "")
         text = text.replace(str(self.cache_dir), "<cache>")
         text = re.sub(r"/usr/bin/ld: [^\n]*?keyframe_sample\.o: in function", "in function", text)
         return text.replace("kf_student_main", "main")
+
+
+def _result(outcome, output: Path) -> CompileResult:
+    text = (outcome.stdout + outcome.stderr).decode("utf-8", "replace")
+    if outcome.timed_out:
+        text += "\n(the compiler was stopped: it ran out of time)"
+    elif outcome.signal:
+        text += f"\n(the compiler was stopped by signal {outcome.signal}: out of memory or time)"
+    return CompileResult(outcome.ok, text, output if outcome.ok else None)

@@ -150,6 +150,9 @@ PHRASES: dict[str, tuple[str, str]] = {
     "rejected": ("The file was not graded: {reason}", "採点できませんでした：{reason}"),
     "internal_error": ("The grader failed on its own (not your fault): {reason}", "採点システム側のエラーです（あなたの誤りではありません）：{reason}"),
     "total": ("Total", "合計"),
+    "unsafe_sandbox": ("WARNING: the submission ran under rlimits only, without bubblewrap (unsafe).",
+                       "警告：提出コードは bubblewrap なし、rlimit だけで実行されました（安全ではありません）。"),
+    "program_output": ("Your program printed (first {size} bytes):", "プログラムの出力（先頭 {size} バイト）："),
     "all_correct": ("All correct.", "すべて正解です。"),
     "scenarios_passed": ("{passed} of {total} scenarios correct", "{total} シナリオ中 {passed} 正解"),
 }

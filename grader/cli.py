@@ -11,10 +11,13 @@ from pathlib import Path
 
 from . import goldens
 from .build import BuildError, Sources, Toolchain
-from .pipeline import grade_submission
+from .pipeline import empty_parts, grade_submission
 from .reporters import RENDERERS
-from .result import Status
+from .result import Report, Status
 from .rubric import DEFAULT_ASSIGNMENT, RubricError, load_assignment
+from .sandbox import SandboxUnavailable, open_sandbox
+
+UNSAFE_ENV = "KFGRADE_UNSAFE_RLIMITS_ONLY"
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -24,6 +27,9 @@ def _parser() -> argparse.ArgumentParser:
     grade.add_argument("file", type=Path)
     grade.add_argument("--format", choices=sorted(RENDERERS), default="text")
     grade.add_argument("--lang", choices=["en", "ja"], default="en")
+    grade.add_argument("--unsafe-rlimits-only", action="store_true",
+                       help=f"UNSAFE: where bubblewrap cannot run, confine the submission by rlimits alone "
+                            f"(also ${UNSAFE_ENV}=1); only inside an outer sandbox such as VPL's jail")
     _common(grade)
     ref = sub.add_parser("reference", help="check the reference against its golden answers, or update them")
     mode = ref.add_mutually_exclusive_group(required=True)
@@ -76,8 +82,18 @@ def _grade(args, assignment) -> int:
     except OSError as e:
         print(f"kfgrade: cannot read {args.file}: {e.strerror}", file=sys.stderr)
         return 2
-    report = grade_submission(data, assignment=assignment, toolchain=_toolchain(args), file_name=args.file.name,
-                              lang=args.lang, jobs=args.jobs)
+    allow_unsafe = args.unsafe_rlimits_only or os.environ.get(UNSAFE_ENV) == "1"
+    try:
+        sandbox = open_sandbox(allow_unsafe)
+    except SandboxUnavailable as e:
+        reason = (f"refusing to run submitted code without a sandbox: {e}. Run kfgrade where user namespaces are "
+                  f"allowed, or, inside an outer sandbox only, pass --unsafe-rlimits-only.")
+        print(f"kfgrade: {reason}", file=sys.stderr)
+        report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), args.file.name, reason=reason)
+        sys.stdout.write(RENDERERS[args.format](report, args.lang))
+        return 1
+    report = grade_submission(data, assignment=assignment, toolchain=_toolchain(args), sandbox=sandbox,
+                              file_name=args.file.name, lang=args.lang, jobs=args.jobs)
     sys.stdout.write(RENDERERS[args.format](report, args.lang))
     return 1 if report.status is Status.INTERNAL_ERROR else 0
 

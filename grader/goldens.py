@@ -13,7 +13,7 @@ import numpy as np
 from .build import BuildError, Toolchain
 from .reference_runs import ReferenceRuns
 from .rubric import FUNCTION_PARTS, Assignment
-from .run import RunStatus, run_playbacks
+from .run import RunStatus, run_playbacks, trusted_runner
 
 GOLDENS_FILE = Path(__file__).parent.parent / "reference" / "goldens.json"
 DRIFT = 1e-6  # absolute: far above float noise between compilers, far below any real change
@@ -33,7 +33,7 @@ def collect(assignment: Assignment, toolchain: Toolchain) -> dict:
             elif part.playback_scenarios:
                 folder = Path(tmp) / "playback"
                 folder.mkdir()
-                run = run_playbacks(binary, part.playback_scenarios, folder)
+                run = run_playbacks(binary, part.playback_scenarios, folder, trusted_runner)
                 if run.status is not RunStatus.OK or any(f is None for f in run.frames):
                     raise BuildError(f"the reference's playback failed: {run.detail}")
                 out[part.id] = {sc.name: np.round(np.hstack([f.drawn_pos, f.drawn_rot.reshape(-1, 9)]), 7).tolist()

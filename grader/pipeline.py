@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import os
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -13,8 +15,9 @@ from .ingest import Refusal, decode_source
 from .model_mesh import load_model
 from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, Status
-from .rubric import FUNCTION_PARTS, Assignment, PartRubric
-from .run import PartRun, run_functions, run_playbacks
+from .rubric import FUNCTION_PARTS, Assignment
+from .run import PartRun, combine_playbacks, run_functions, run_playback, run_probe
+from .sandbox import Sandbox
 
 PROGRAM_OUTPUT_BYTES = 4096
 
@@ -24,34 +27,44 @@ def empty_parts(assignment: Assignment) -> tuple[PartResult, ...]:
     return tuple(PartResult(p.id, 0.0, p.max_score) for p in assignment.parts)
 
 
-def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchain, file_name: str = "keyframe_sample.cpp",
-                     lang: str = "en", jobs: int = 2) -> Report:
+def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
+                     file_name: str = "keyframe_sample.cpp", lang: str = "en", jobs: int = 2) -> Report:
     """Grade one submitted file (its bytes, as submitted)."""
     decoded = decode_source(data)
     if isinstance(decoded, Refusal):
         reason = decoded.reason_ja if lang == "ja" else decoded.reason_en
-        return Report(Status.REJECTED, empty_parts(assignment), file_name, reason=reason)
+        return Report(Status.REJECTED, empty_parts(assignment), file_name, reason=reason, sandbox=sandbox.mode.value)
     try:
         with tempfile.TemporaryDirectory(prefix="kfgrade-") as tmp:
-            return _grade_source(decoded.text, Path(tmp), assignment, toolchain, file_name, jobs)
+            workdir = Path(tmp)
+            os.chmod(workdir, 0o711)  # prisoner uids pass through to their own folders, no further
+            report = _grade_source(decoded.text, workdir, assignment, toolchain, sandbox, file_name, jobs)
     except BuildError as e:
-        return Report(Status.INTERNAL_ERROR, empty_parts(assignment), file_name, reason=str(e))
+        report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), file_name, reason=str(e))
+    return dataclasses.replace(report, sandbox=sandbox.mode.value)
 
 
-def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: Toolchain, file_name: str,
-                  jobs: int) -> Report:
+def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
+                  file_name: str, jobs: int) -> Report:
     references = ReferenceRuns(toolchain, workdir / "reference")
     with ThreadPoolExecutor(max_workers=max(2, jobs)) as pool:
         pool.submit(load_model)  # trimesh's import, while g++ works
         reference_future = pool.submit(references.run_all, assignment)
-        build_dir = workdir / "build"
-        build_dir.mkdir()
-        built = toolchain.build_submission(text, build_dir)
+        build = workdir / "build"
+        build.mkdir()
+        built = toolchain.build_submission(text, build, sandbox)
         if not built.ok:
             reference_future.cancel()
             return Report(Status.COMPILE_ERROR, empty_parts(assignment), file_name, compiler_output=built.diagnostics)
-        student_runs = dict(zip([p.id for p in assignment.parts],
-                                pool.map(lambda p: _run_part(built.output, p, build_dir), assignment.parts)))
+        runs = workdir / "runs"
+        runs.mkdir(mode=0o711)
+        probe_dir = runs / "probe"
+        probe_dir.mkdir()
+        failed_start = run_probe(built.output, probe_dir, sandbox.run)
+        if failed_start is not None:  # every part would fail the same way: say it once a part
+            student_runs = {p.id: failed_start for p in assignment.parts}
+        else:
+            student_runs = _run_parts(pool, built.output, assignment, runs, sandbox)
         reference = reference_future.result()
     parts = []
     for part in assignment.parts:
@@ -60,13 +73,28 @@ def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: T
         else:
             grader = PlaybackPartGrader(part, student_runs[part.id], assignment.tolerance)
         parts.append(grader.grade())
-    output = b"".join(run.stdout + run.stderr for run in student_runs.values())[:PROGRAM_OUTPUT_BYTES]
-    return Report(Status.GRADED, tuple(parts), file_name, program_output=output.decode("utf-8", "replace"))
+    output = b"".join(run.stdout + run.stderr for run in {id(r): r for r in student_runs.values()}.values())
+    return Report(Status.GRADED, tuple(parts), file_name,
+                  program_output=output[:PROGRAM_OUTPUT_BYTES].decode("utf-8", "replace"))
 
 
-def _run_part(binary: Path, part: PartRubric, build_dir: Path) -> PartRun:
-    folder = build_dir / part.id  # each part its own files
+def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, runs: Path,
+               sandbox: Sandbox) -> dict[str, PartRun]:
+    """Every part's processes at once on the pool: a function part is one process, a
+    playback scenario one more; each in a folder of its own, the only one it can write."""
+    tasks = {}
+    for part in assignment.parts:
+        if part.id in FUNCTION_PARTS:
+            folder = _folder(runs, part.id)
+            tasks[part.id] = pool.submit(run_functions, binary, part.id, part.function_scenarios, folder, sandbox.run)
+        else:
+            tasks[part.id] = [pool.submit(run_playback, binary, sc, _folder(runs, f"{part.id}-{sc.name}"), sandbox.run)
+                              for sc in part.playback_scenarios]
+    return {part_id: combine_playbacks([f.result() for f in task]) if isinstance(task, list) else task.result()
+            for part_id, task in tasks.items()}
+
+
+def _folder(runs: Path, name: str) -> Path:
+    folder = runs / name
     folder.mkdir()
-    if part.id in FUNCTION_PARTS:
-        return run_functions(binary, part.id, part.function_scenarios, folder)
-    return run_playbacks(binary, part.playback_scenarios, folder)
+    return folder

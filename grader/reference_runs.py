@@ -12,7 +12,7 @@ from pathlib import Path
 
 from .build import BuildError, Toolchain
 from .rubric import FUNCTION_PARTS, Assignment, PartRubric
-from .run import PartRun, RunStatus, function_input, parse_function_samples, run_functions, run_playbacks
+from .run import PartRun, RunStatus, function_input, parse_function_samples, run_functions, run_playbacks, trusted_runner
 
 
 class ReferenceRuns:
@@ -31,14 +31,15 @@ class ReferenceRuns:
     def run_part(self, binary: Path, part: PartRubric) -> PartRun:
         """One part's reference run (playback: the reference program's frames)."""
         if part.id not in FUNCTION_PARTS:
-            return run_playbacks(binary, part.playback_scenarios, self._folder(part.id))
+            return run_playbacks(binary, part.playback_scenarios, self._folder(part.id), trusted_runner)
         text = function_input(part.function_scenarios)
         key = hashlib.sha256(str(binary).encode() + part.id.encode() + text.encode()).hexdigest()[:24]
         cached = binary.parent / "samples" / f"{part.id}-{key}.out"
         if cached.is_file():
             samples = parse_function_samples(cached.read_text(), part.id, part.function_scenarios)
             return PartRun(RunStatus.OK, samples=samples)
-        run = run_functions(binary, part.id, part.function_scenarios, self._folder(part.id), all_variants=True)
+        run = run_functions(binary, part.id, part.function_scenarios, self._folder(part.id), trusted_runner,
+                            all_variants=True)
         if run.status is not RunStatus.OK:
             raise BuildError(f"the reference failed on part {part.id}: {run.detail}")
         cached.parent.mkdir(exist_ok=True)

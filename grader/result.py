@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 
 class Status(enum.Enum):
@@ -95,7 +95,7 @@ class Report:
     reason: str = ""  # why rejected, or the grader's failure
     compiler_output: str = ""
     program_output: str = ""  # what the student's program printed (quoted by reporters)
-    notes: tuple[str, ...] = field(default_factory=tuple)
+    sandbox: str = ""  # the SandboxMode's value the code ran under
 
     @property
     def score(self) -> float:

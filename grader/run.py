@@ -8,18 +8,30 @@ a grade.
 from __future__ import annotations
 
 import enum
+import signal
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
 from . import rubric
-from .sandbox import Limits, RunOutcome, run_limited
+from .sandbox import Limits, Mount, RunOutcome, run_limited
 from .scenarios import FunctionScenario, Key, PlaybackScenario
 
-RUN_LIMITS = Limits(wall_s=3.0, cpu_s=3, memory_bytes=2 << 30)  # a part takes milliseconds
-# llvmpipe without its thread pool: deterministic, and faster for a few small frames.
-RUN_ENV = {"PATH": "/usr/bin:/bin", "LP_NUM_THREADS": "0", "LANG": "C.UTF-8"}
+RUN_LIMITS = Limits(wall_s=3.0, cpu_s=3, memory_bytes=1 << 30)  # a part takes milliseconds
+# softpipe: no shader JIT to redo in every fresh sandbox (llvmpipe is twice as slow to start
+# without its disk cache, and the sandbox has none), and no threads: deterministic.
+RUN_ENV = {"PATH": "/usr/bin:/bin", "GALLIUM_DRIVER": "softpipe", "LP_NUM_THREADS": "0", "LANG": "C.UTF-8"}
+
+
+# How a process is started: Sandbox.run for the submission, trusted_runner for the grader's own.
+Runner = Callable[[list[str], Path, Limits, dict[str, str], list[Mount]], RunOutcome]
+
+
+def trusted_runner(argv: list[str], cwd: Path, limits: Limits, env: dict[str, str], mounts: list[Mount]) -> RunOutcome:
+    """The reference's runs: limits, no namespaces."""
+    return run_limited(argv, cwd, limits, env)
 
 
 class RunStatus(enum.Enum):
@@ -139,23 +151,51 @@ def _failure(outcome: RunOutcome, detail: str) -> PartRun:
     return PartRun(status, detail=detail, stdout=outcome.stdout, stderr=outcome.stderr)
 
 
-def _describe(outcome: RunOutcome) -> str:
+SIGNAL_MEANINGS = {
+    signal.SIGSEGV: "a segmentation fault: an index out of range or a bad pointer",
+    signal.SIGABRT: "abort: an exception nobody caught, a failed assert, or out of memory",
+    signal.SIGFPE: "an arithmetic error, such as an integer division by zero",
+    signal.SIGXFSZ: f"it wrote more than {RUN_LIMITS.file_bytes >> 20} MB of output",
+    signal.SIGXCPU: f"it used more than {RUN_LIMITS.cpu_s} s of CPU time",
+    signal.SIGKILL: "it was killed (memory or process limits)",
+    signal.SIGBUS: "a bus error: a bad memory access",
+    signal.SIGILL: "an illegal instruction",
+}
+
+
+def describe(outcome: RunOutcome) -> str:
+    """Why a run failed, in a few words a student can act on."""
     if outcome.timed_out:
-        return f"did not finish within {RUN_LIMITS.wall_s:.0f} s"
+        return f"it did not finish within {RUN_LIMITS.wall_s:.0f} s"
     if outcome.signal:
-        return f"was killed by signal {outcome.signal}"
-    return f"exited with status {outcome.returncode}"
+        name = signal.Signals(outcome.signal).name if outcome.signal in signal.Signals._value2member_map_ else ""
+        meaning = SIGNAL_MEANINGS.get(outcome.signal, "")
+        return f"it was killed by signal {outcome.signal} {name}" + (f" ({meaning})" if meaning else "")
+    if outcome.returncode == 0:
+        return "it ended before the grader could call your functions (exit() while starting up?)"
+    return f"it exited with status {outcome.returncode}"
+
+
+def run_probe(binary: Path, workdir: Path, runner: Runner) -> PartRun | None:
+    """Start the program once and stop before any part: None if that works, else the failure
+    (a hang or crash in a global constructor, which would fail every part the same way)."""
+    out = workdir / "probe.out"
+    outcome = runner([str(binary), "probe", out.name], workdir, RUN_LIMITS, RUN_ENV,
+                     [Mount(binary), Mount(workdir, writable=True)])
+    if outcome.ok and out.is_file() and out.read_text(errors="replace") == "ok\n":
+        return None
+    return _failure(outcome, "while starting up, before main: " + describe(outcome))
 
 
 def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ...], workdir: Path,
-                  all_variants: bool = False) -> PartRun:
+                  runner: Runner, all_variants: bool = False) -> PartRun:
     """Call the part's function on its scenarios in a process of its own."""
     inp, out = workdir / f"{part}.in", workdir / f"{part}.out"
     inp.write_text(function_input(scenarios))
     argv = [str(binary), "functions", part, inp.name, out.name] + (["--all-variants"] if all_variants else [])
-    outcome = run_limited(argv, workdir, RUN_LIMITS, RUN_ENV)
+    outcome = runner(argv, workdir, RUN_LIMITS, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)])
     if not outcome.ok:
-        return _failure(outcome, _describe(outcome))
+        return _failure(outcome, describe(outcome))
     try:
         samples = parse_function_samples(out.read_text(encoding="ascii", errors="replace"), part, scenarios)
     except (OSError, SampleFileError) as e:
@@ -163,34 +203,37 @@ def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ..
     return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr)
 
 
-def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path) -> tuple[RunOutcome, Frames | str]:
+def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path,
+                 runner: Runner) -> tuple[RunOutcome, Frames | str]:
     """Drive the program through one playback scenario; frames, or why there are none."""
     inp, out = workdir / f"playback-{scenario.name}.in", workdir / f"playback-{scenario.name}.out"
     inp.write_text(playback_input(scenario))
-    outcome = run_limited([str(binary), "playback", inp.name, out.name], workdir, RUN_LIMITS, RUN_ENV)
+    outcome = runner([str(binary), "playback", inp.name, out.name], workdir, RUN_LIMITS, RUN_ENV,
+                     [Mount(binary), Mount(workdir, writable=True)])
     if not outcome.ok:
         reason = outcome.stderr.decode("utf-8", "replace")
         marker = "kfgrade harness: "
         if outcome.returncode == 3 and marker in reason:
             return outcome, reason.split(marker, 1)[1].strip()
-        return outcome, _describe(outcome)
+        return outcome, describe(outcome)
     try:
         return outcome, parse_frames(out.read_text(encoding="ascii", errors="replace"), len(scenario.clock_ms))
     except (OSError, SampleFileError) as e:
         return outcome, str(e)
 
 
-def run_playbacks(binary: Path, scenarios: tuple[PlaybackScenario, ...], workdir: Path) -> PartRun:
-    """All playback scenarios, one process each; the part fails only if all fail alike."""
-    frames, details, outcomes = [], [], []
-    for sc in scenarios:
-        outcome, result = run_playback(binary, sc, workdir)
-        outcomes.append(outcome)
-        frames.append(result if isinstance(result, Frames) else None)
-        details.append("" if isinstance(result, Frames) else result)
-    stdout = b"".join(o.stdout for o in outcomes)
-    stderr = b"".join(o.stderr for o in outcomes)
-    if all(f is None for f in frames) and frames:
-        status = RunStatus.TIMEOUT if all(o.timed_out for o in outcomes) else RunStatus.CRASHED
+def combine_playbacks(results: list[tuple[RunOutcome, Frames | str]]) -> PartRun:
+    """The playback part from its scenarios' runs; it fails as a whole only if every scenario failed."""
+    frames = [r if isinstance(r, Frames) else None for _, r in results]
+    details = [r for _, r in results if not isinstance(r, Frames)]
+    stdout = b"".join(o.stdout for o, _ in results)
+    stderr = b"".join(o.stderr for o, _ in results)
+    if results and not any(frames):
+        status = RunStatus.TIMEOUT if all(o.timed_out for o, _ in results) else RunStatus.CRASHED
         return PartRun(status, frames=frames, detail=details[0], stdout=stdout, stderr=stderr)
-    return PartRun(RunStatus.OK, frames=frames, detail="; ".join(d for d in details if d), stdout=stdout, stderr=stderr)
+    return PartRun(RunStatus.OK, frames=frames, detail="; ".join(details), stdout=stdout, stderr=stderr)
+
+
+def run_playbacks(binary: Path, scenarios: tuple[PlaybackScenario, ...], workdir: Path, runner: Runner) -> PartRun:
+    """All playback scenarios, one process each, one after another."""
+    return combine_playbacks([run_playback(binary, sc, workdir, runner) for sc in scenarios])

@@ -1,26 +1,47 @@
-"""Running a program under limits: rlimits set before exec, a wall-clock watchdog,
-a process group of its own killed at the end, and output captured with caps."""
+"""Running a program under limits, and the sandbox every compile and run of a
+submission goes through.
+
+Limits are rlimits set before exec (CPU, address space, file size, open files,
+processes, no core), a wall-clock watchdog, and a session and process group of
+its own, killed at the end. The sandbox adds bubblewrap namespaces: no network,
+its own PID namespace (so nothing it started outlives it), a private /tmp, the
+system read-only, and of the grader's files only the folders it is given. Run as
+root, it also drops to a prisoner uid of its own, so that RLIMIT_NPROC counts
+its processes alone (the kernel never applies that limit to root).
+
+Where bubblewrap cannot work (no user namespaces, e.g. an unprivileged
+container), the grader refuses, unless rlimits-only was allowed explicitly: that
+mode is unsafe, and every result says it was used.
+"""
 
 from __future__ import annotations
 
+import enum
 import os
 import resource
+import secrets
+import shutil
 import signal
 import subprocess
 import tempfile
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+
+PRISONER_UIDS = range(61000, 62000)
+SYSTEM_DIRS = ("/usr", "/etc/alternatives", "/etc/ld.so.cache")
 
 
 @dataclass(frozen=True)
 class Limits:
-    """What one process may use."""
+    """What one process tree may use."""
 
     wall_s: float = 10.0
     cpu_s: int = 10
     memory_bytes: int = 1 << 30
-    file_bytes: int = 64 << 20
+    file_bytes: int = 16 << 20
+    open_files: int = 64
+    processes: int = 32
     output_bytes: int = 64 << 10  # kept of stdout and of stderr each
 
 
@@ -45,12 +66,18 @@ class RunOutcome:
         return self.returncode == 0 and not self.timed_out
 
 
-def _limit(limits: Limits):
+def _preexec(limits: Limits, uid: int | None):
     def apply() -> None:
         resource.setrlimit(resource.RLIMIT_CPU, (limits.cpu_s, limits.cpu_s + 1))
         resource.setrlimit(resource.RLIMIT_AS, (limits.memory_bytes, limits.memory_bytes))
         resource.setrlimit(resource.RLIMIT_FSIZE, (limits.file_bytes, limits.file_bytes))
+        resource.setrlimit(resource.RLIMIT_NOFILE, (limits.open_files, limits.open_files))
         resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+        if uid is not None:
+            resource.setrlimit(resource.RLIMIT_NPROC, (limits.processes, limits.processes))
+            os.setgroups([])
+            os.setgid(uid)
+            os.setuid(uid)
 
     return apply
 
@@ -58,24 +85,125 @@ def _limit(limits: Limits):
 def _kill_group(pgid: int) -> None:
     try:
         os.killpg(pgid, signal.SIGKILL)
-    except ProcessLookupError:
+    except (ProcessLookupError, PermissionError):
         pass
 
 
-def run_limited(argv: list[str], cwd: Path, limits: Limits, env: dict[str, str] | None = None) -> RunOutcome:
-    """Run argv in cwd under limits; never raises for anything the program does."""
+def run_limited(argv: list[str], cwd: Path, limits: Limits, env: dict[str, str] | None = None,
+                uid: int | None = None) -> RunOutcome:
+    """Run argv in cwd under limits (no namespaces); never raises for anything the program does."""
     start = time.monotonic()
-    with tempfile.TemporaryFile(dir=cwd) as out, tempfile.TemporaryFile(dir=cwd) as err:
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         proc = subprocess.Popen(argv, cwd=cwd, stdin=subprocess.DEVNULL, stdout=out, stderr=err, env=env,
-                                start_new_session=True, preexec_fn=_limit(limits))
+                                start_new_session=True, preexec_fn=_preexec(limits, uid))
         timed_out = False
         try:
             proc.wait(timeout=limits.wall_s)
         except subprocess.TimeoutExpired:
             timed_out = True
-        _kill_group(proc.pid)  # whatever it started goes too
+        _kill_group(proc.pid)  # whatever it started in its group goes too
         proc.wait()
         out.seek(0)
         err.seek(0)
         return RunOutcome(None if timed_out else proc.returncode, timed_out, out.read(limits.output_bytes),
                           err.read(limits.output_bytes), time.monotonic() - start)
+
+
+class SandboxMode(enum.Enum):
+    """How submissions are confined."""
+
+    BUBBLEWRAP = "bubblewrap"
+    RLIMITS_ONLY = "rlimits-only (unsafe)"
+
+
+class SandboxUnavailable(RuntimeError):
+    """bubblewrap cannot run here, and rlimits-only was not allowed."""
+
+
+@dataclass(frozen=True)
+class Mount:
+    """A host folder or file made visible inside the sandbox at the same path."""
+
+    path: Path
+    writable: bool = False
+
+
+@dataclass(frozen=True)
+class Sandbox:
+    """Runs submission code (and the compiler on it) confined."""
+
+    mode: SandboxMode
+    why_unsafe: str = ""  # what made bubblewrap unusable, when mode is RLIMITS_ONLY
+    _root: bool = field(default_factory=lambda: os.geteuid() == 0)
+
+    @property
+    def safe(self) -> bool:
+        """Whether namespaces confine the code (not only rlimits)."""
+        return self.mode is SandboxMode.BUBBLEWRAP
+
+    def prisoner(self) -> int | None:
+        """A uid for one run, when we can switch (root); None otherwise."""
+        return PRISONER_UIDS[secrets.randbelow(len(PRISONER_UIDS))] if self._root else None
+
+    def run(self, argv: list[str], cwd: Path, limits: Limits, env: dict[str, str], mounts: list[Mount]) -> RunOutcome:
+        """Run argv confined; only ``mounts`` (and the read-only system) are visible."""
+        uid = self.prisoner()
+        if uid is not None:
+            for m in mounts:
+                if m.writable:
+                    _give(m.path, uid)
+        if self.mode is SandboxMode.RLIMITS_ONLY:
+            return run_limited(argv, cwd, limits, env, uid)
+        return run_limited(bwrap_argv(argv, cwd, env, mounts), cwd, limits, None, uid)
+
+
+def _give(folder: Path, uid: int) -> None:
+    """Hand a folder (and what is in it) to the prisoner uid."""
+    for root, dirs, files in os.walk(folder):
+        os.chown(root, uid, uid)
+        for name in dirs + files:
+            os.chown(os.path.join(root, name), uid, uid, follow_symlinks=False)
+
+
+def bwrap_argv(argv: list[str], cwd: Path, env: dict[str, str], mounts: list[Mount]) -> list[str]:
+    """The bubblewrap command line that confines argv."""
+    out = [shutil.which("bwrap") or "bwrap", "--unshare-all", "--die-with-parent", "--new-session",
+           "--cap-drop", "ALL", "--proc", "/proc", "--dev", "/dev", "--tmpfs", "/tmp", "--clearenv"]
+    for d in SYSTEM_DIRS:
+        if os.path.exists(d):
+            out += ["--ro-bind", d, d]
+    for name in ("bin", "lib", "lib64", "sbin"):
+        target = os.path.realpath("/" + name)
+        if os.path.islink("/" + name) and os.path.exists(target):
+            out += ["--symlink", os.path.relpath(target, "/"), "/" + name]
+    for m in mounts:
+        out += ["--bind" if m.writable else "--ro-bind", str(m.path), str(m.path)]
+    for key, value in env.items():
+        out += ["--setenv", key, value]
+    return out + ["--chdir", str(cwd), "--", *argv]
+
+
+def probe_bubblewrap() -> str:
+    """'' if bubblewrap can confine a process here, else why not."""
+    if not shutil.which("bwrap"):
+        return "bubblewrap (bwrap) is not installed"
+    with tempfile.TemporaryDirectory(prefix="kfgrade-probe-") as tmp:
+        folder = Path(tmp)
+        os.chmod(folder, 0o755)
+        sandbox = Sandbox(SandboxMode.BUBBLEWRAP)
+        outcome = sandbox.run(["/bin/true"], folder, Limits(wall_s=10), {"PATH": "/usr/bin:/bin"},
+                              [Mount(folder, writable=True)])
+    if outcome.ok:
+        return ""
+    detail = outcome.stderr.decode("utf-8", "replace").strip().splitlines()
+    return "bubblewrap cannot create its namespaces here" + (f" ({detail[-1]})" if detail else "")
+
+
+def open_sandbox(allow_rlimits_only: bool) -> Sandbox:
+    """The sandbox to use: bubblewrap, or (only if allowed) rlimits alone; else SandboxUnavailable."""
+    problem = probe_bubblewrap()
+    if not problem:
+        return Sandbox(SandboxMode.BUBBLEWRAP)
+    if allow_rlimits_only:
+        return Sandbox(SandboxMode.RLIMITS_ONLY, why_unsafe=problem)
+    raise SandboxUnavailable(problem)

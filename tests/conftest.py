@@ -19,6 +19,7 @@ from grader.cli import main  # noqa: E402
 from grader.pipeline import grade_submission  # noqa: E402
 from grader.reporters.json_report import to_dict  # noqa: E402
 from grader.rubric import load_assignment  # noqa: E402
+from grader.sandbox import open_sandbox  # noqa: E402
 
 PROJECT = Path(__file__).parent.parent
 
@@ -43,12 +44,19 @@ def toolchain():
 
 
 @pytest.fixture(scope="session")
-def grade_json(assignment, toolchain):
+def sandbox():
+    """bubblewrap; fails loudly (SandboxUnavailable) where it cannot run."""
+    return open_sandbox(allow_rlimits_only=False)
+
+
+@pytest.fixture(scope="session")
+def grade_json(assignment, toolchain, sandbox):
     """Grade source text (or bytes) and return the contract's JSON dict."""
 
     def grade(source: str | bytes, lang: str = "en") -> dict:
         data = source.encode("utf-8") if isinstance(source, str) else source
-        return to_dict(grade_submission(data, assignment=assignment, toolchain=toolchain, lang=lang), lang)
+        report = grade_submission(data, assignment=assignment, toolchain=toolchain, sandbox=sandbox, lang=lang)
+        return to_dict(report, lang)
 
     return grade
 

@@ -14,7 +14,7 @@ from scipy.spatial.transform import Rotation, Slerp
 from grader import compare, scenarios as sc
 from grader.reference_runs import ReferenceRuns
 from grader.rubric import FUNCTION_PARTS, PartRubric, load_assignment
-from grader.run import run_playbacks
+from grader.run import run_playbacks, trusted_runner
 
 POSITION_TOL = 2e-5  # relative: float32 against float64
 ANGLE_TOL = 2e-4  # radians
@@ -100,7 +100,7 @@ def test_reference_matches_scipy_on_every_fixed_scenario(part, toolchain, refere
 def test_reference_playback_matches_the_contract(assignment, reference_binary, tmp_path):
     """The drawn pose at each frame is the oracle's linear/Euler pose at the contract's time."""
     rubric = assignment.part("playback")
-    run = run_playbacks(reference_binary, rubric.playback_scenarios, tmp_path)
+    run = run_playbacks(reference_binary, rubric.playback_scenarios, tmp_path, trusted_runner)
     for scenario, frames in zip(rubric.playback_scenarios, run.frames):
         assert frames is not None and frames.drawn.all()
         times = np.array([k.time for k in scenario.keys])

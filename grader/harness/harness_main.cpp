@@ -1,6 +1,7 @@
 // harness_main.cpp: the harness's main. It owns the process: the submission's own
 // main is renamed (-Dmain=kf_student_main) and only called for playback.
 //
+//   harness probe OUT                                start up (global constructors) and stop
 //   harness functions PART IN OUT [--all-variants]   call PART's function(s) on the scenarios in IN
 //   harness playback IN OUT                          drive the program with a simulated clock
 //
@@ -88,7 +89,7 @@ void WriteMatrix(FILE* out, const glm::mat3& m) {
         for (int r = 0; r < 3; ++r) std::fprintf(out, " %.9g", m[c][r]);
 }
 
-int RunFunctions(const std::string& part, const char* in_path, const char* out_path, bool all_variants) {
+[[noreturn]] void RunFunctions(const std::string& part, const char* in_path, const char* out_path, bool all_variants) {
     std::vector<Variant> variants;
     for (const Variant& v : kStudentVariants)
         if (v.part == part) variants.push_back(v);
@@ -115,7 +116,7 @@ int RunFunctions(const std::string& part, const char* in_path, const char* out_p
     }
     std::fputs("end\n", out);
     std::fclose(out);
-    return 0;
+    _exit(0);  // not exit(): the submission's destructors have no say once the answers are out
 }
 
 // ---- playback --------------------------------------------------------------------
@@ -260,8 +261,15 @@ extern "C" void kf_on_model_drawn() {
 }
 
 int main(int argc, char** argv) {
+    if (argc == 3 && std::strcmp(argv[1], "probe") == 0) {
+        FILE* out = std::fopen(argv[2], "w");
+        if (!out) Fail("cannot write the probe file");
+        std::fputs("ok\n", out);
+        std::fclose(out);
+        _exit(0);
+    }
     if (argc >= 5 && std::strcmp(argv[1], "functions") == 0)
-        return RunFunctions(argv[2], argv[3], argv[4], argc >= 6 && std::strcmp(argv[5], "--all-variants") == 0);
+        RunFunctions(argv[2], argv[3], argv[4], argc >= 6 && std::strcmp(argv[5], "--all-variants") == 0);
     if (argc == 4 && std::strcmp(argv[1], "playback") == 0) {
         playback = ReadPlaybackScenario(argv[2]);
         playback_out_path = argv[3];

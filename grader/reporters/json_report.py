@@ -30,11 +30,14 @@ def to_dict(report: Report, lang: str) -> dict:
         ],
         "file": report.file,
         "lang": lang,
+        "sandbox": report.sandbox,
     }
     if report.reason:
         out["message"] = report.reason
     if report.compiler_output:
         out["compiler_output"] = report.compiler_output
+    if report.program_output:
+        out["program_output"] = report.program_output
     return out
 
 

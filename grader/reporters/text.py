@@ -7,7 +7,7 @@ import unicodedata
 
 from .. import catalogue
 from ..result import Report, Status
-from .words import compiler_errors, message
+from .words import compiler_errors, message, notices, quoted
 
 
 def _points(x: float) -> str:
@@ -25,7 +25,8 @@ def _pad(text: str, width: int) -> str:
 
 def render(report: Report, lang: str) -> str:
     """The text report."""
-    lines = [f"kfgrade: {report.file}  {report.status.value}  {_points(report.score)} / {_points(report.max_score)}", ""]
+    lines = [f"kfgrade: {report.file}  {report.status.value}  {_points(report.score)} / {_points(report.max_score)}",
+             *notices(report, lang), ""]
     if report.status is Status.COMPILE_ERROR:
         lines += [catalogue.phrase("compile_error", lang), ""]
         lines += ["    " + line for line in compiler_errors(report.compiler_output)]
@@ -46,4 +47,7 @@ def render(report: Report, lang: str) -> str:
             lines += textwrap.wrap(message(d, lang), 100, initial_indent="  ", subsequent_indent="  ")
     if all(not p.diagnoses for p in report.parts):
         lines += ["", catalogue.phrase("all_correct", lang)]
+    if report.program_output:
+        lines += ["", catalogue.phrase("program_output", lang, size=len(report.program_output.encode())),
+                  *("  " + line for line in quoted(report.program_output)[:40])]
     return "\n".join(lines) + "\n"

@@ -7,17 +7,12 @@ from __future__ import annotations
 
 from .. import catalogue
 from ..result import Report, Status
-from .words import compiler_errors, message
-
-
-def quoted(text: str) -> list[str]:
-    """Each line preformatted, so that no student text starts a VPL marker."""
-    return [">" + line.replace("\0", "") for line in text.rstrip().splitlines()]
+from .words import compiler_errors, message, notices, quoted
 
 
 def render(report: Report, lang: str) -> str:
     """The VPL output."""
-    lines = ["<|--"]
+    lines = ["<|--", *("-" + n for n in notices(report, lang))]
     if report.status is Status.COMPILE_ERROR:
         lines += ["-" + catalogue.phrase("compile_error", lang), *quoted("\n".join(compiler_errors(report.compiler_output)))]
     elif report.status is not Status.GRADED:
@@ -28,5 +23,8 @@ def render(report: Report, lang: str) -> str:
             lines.append(f"-{catalogue.part_title(p.id, lang)} ({p.score:g} / {p.max_score:g})")
             for d in p.diagnoses:
                 lines.append(f"{d.code}: {message(d, lang)}")
+        if report.program_output:
+            lines += ["-" + catalogue.phrase("program_output", lang, size=len(report.program_output.encode())),
+                      *quoted(report.program_output)]
     lines += ["--|>", f"Grade :=>>{report.score:g}"]
     return "\n".join(lines) + "\n"

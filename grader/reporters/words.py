@@ -7,7 +7,8 @@ import math
 import numpy as np
 
 from .. import catalogue
-from ..result import Diagnosis, Location, Sample, ValueKind
+from ..result import Diagnosis, Location, Report, Sample, ValueKind
+from ..sandbox import SandboxMode
 
 
 def show_value(sample: Sample, lang: str) -> str:
@@ -76,3 +77,14 @@ def message(d: Diagnosis, lang: str) -> str:
     if hint:
         parts.append(catalogue.phrase("hint", lang, hint=hint))
     return ("" if lang == "ja" else " ").join(parts)
+
+
+def notices(report: Report, lang: str) -> list[str]:
+    """Lines every report starts with: an unsafe sandbox is never silent."""
+    return [catalogue.phrase("unsafe_sandbox", lang)] if report.sandbox == SandboxMode.RLIMITS_ONLY.value else []
+
+
+def quoted(text: str) -> list[str]:
+    """Student-controlled text, each line behind '>' and without NULs or other control characters."""
+    clean = "".join(c if c == "\n" or c == "\t" or c >= " " else "?" for c in text)
+    return [">" + line for line in clean.rstrip().splitlines()]

@@ -1,0 +1,1 @@
+// pch.h: the precompiled header of a Visual Studio project; empty here.

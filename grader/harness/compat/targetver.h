@@ -1,0 +1,1 @@
+// targetver.h: the precompiled header of a Visual Studio project; empty here.
