@@ -69,8 +69,9 @@ class PlaybackPartGrader:
             verdicts.append(ScenarioVerdict(sc.name, bool(ok.all())))
             if not ok.all():
                 wrong.append((sc, frames, pos + ang))
-        found = [Diagnosis(self.code("crashed"), scenarios=(sc.name,), facts=(("detail", self.student.detail),))
-                 for sc, frames in zip(self.scenarios, self.student.frames) if frames is None]
+        found = [Diagnosis(self.code("timeout" if failure[0] is RunStatus.TIMEOUT else "crashed"), scenarios=(sc.name,),
+                           facts=(("detail", failure[1]),))
+                 for sc, failure in zip(self.scenarios, self.student.failures) if failure is not None]
         explained = [self.explain(sc, frames, error, steady_per_frame=False) for sc, frames, error in wrong]
         if any(d.kind == "per_frame" for d in explained):
             # Seen where the clock's steps vary, a fixed step per frame also explains

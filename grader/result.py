@@ -111,8 +111,8 @@ class Report:
 def merge_diagnoses(found: list[Diagnosis]) -> tuple[Diagnosis, ...]:
     """One diagnosis per code: the first one's location, all their scenarios.
 
-    Where two merged findings disagree on a fact (yaw_wrap's direction), the fact
-    becomes "both".
+    Where two merged findings disagree on yaw_wrap's direction, it becomes "both";
+    other facts are the first one's.
     """
     merged: dict[str, Diagnosis] = {}
     for d in found:
@@ -123,7 +123,7 @@ def merge_diagnoses(found: list[Diagnosis]) -> tuple[Diagnosis, ...]:
         scenarios = first.scenarios + tuple(s for s in d.scenarios if s not in first.scenarios)
         facts = dict(first.facts)
         for name, value in d.facts:
-            if name in facts and facts[name] != value:
+            if name == "direction" and facts.get(name) != value:
                 facts[name] = "both"
         merged[d.code] = Diagnosis(d.code, first.location, scenarios, tuple(sorted(facts.items())))
     return tuple(merged.values())

@@ -61,6 +61,7 @@ class PartRun:
     status: RunStatus
     samples: dict[str, list[np.ndarray]] = field(default_factory=dict)  # variant -> per scenario (q, 3|9)
     frames: list[Frames | None] = field(default_factory=list)  # playback: per scenario
+    failures: list[tuple[RunStatus, str] | None] = field(default_factory=list)  # playback: why a scenario has none
     detail: str = ""  # what went wrong, in the grader's words
     stdout: bytes = b""
     stderr: bytes = b""
@@ -225,13 +226,14 @@ def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path,
 def combine_playbacks(results: list[tuple[RunOutcome, Frames | str]]) -> PartRun:
     """The playback part from its scenarios' runs; it fails as a whole only if every scenario failed."""
     frames = [r if isinstance(r, Frames) else None for _, r in results]
-    details = [r for _, r in results if not isinstance(r, Frames)]
+    failures = [None if isinstance(r, Frames) else (RunStatus.TIMEOUT if o.timed_out else RunStatus.CRASHED, r)
+                for o, r in results]
     stdout = b"".join(o.stdout for o, _ in results)
     stderr = b"".join(o.stderr for o, _ in results)
     if results and not any(frames):
         status = RunStatus.TIMEOUT if all(o.timed_out for o, _ in results) else RunStatus.CRASHED
-        return PartRun(status, frames=frames, detail=details[0], stdout=stdout, stderr=stderr)
-    return PartRun(RunStatus.OK, frames=frames, detail="; ".join(details), stdout=stdout, stderr=stderr)
+        return PartRun(status, frames=frames, failures=failures, detail=failures[0][1], stdout=stdout, stderr=stderr)
+    return PartRun(RunStatus.OK, frames=frames, failures=failures, stdout=stdout, stderr=stderr)
 
 
 def run_playbacks(binary: Path, scenarios: tuple[PlaybackScenario, ...], workdir: Path, runner: Runner) -> PartRun:

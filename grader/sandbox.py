@@ -75,11 +75,15 @@ def _preexec(limits: Limits, uid: int | None):
         resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
         if uid is not None:
             resource.setrlimit(resource.RLIMIT_NPROC, (limits.processes, limits.processes))
-            os.setgroups([])
-            os.setgid(uid)
-            os.setuid(uid)
+            _become(uid)
 
     return apply
+
+
+def _become(uid: int) -> None:
+    os.setgroups([])
+    os.setgid(uid)
+    os.setuid(uid)
 
 
 def _kill_group(pgid: int) -> None:
@@ -153,8 +157,44 @@ class Sandbox:
                 if m.writable:
                     _give(m.path, uid)
         if self.mode is SandboxMode.RLIMITS_ONLY:
-            return run_limited(argv, cwd, limits, env, uid)
-        return run_limited(bwrap_argv(argv, cwd, env, mounts), cwd, limits, None, uid)
+            outcome = run_limited(argv, cwd, limits, env, uid)
+        else:
+            outcome = run_limited(bwrap_argv(argv, cwd, env, mounts), cwd, limits, None, uid)
+        if uid is not None:
+            sweep(uid)
+        return outcome
+
+
+def processes_of(uid: int) -> list[int]:
+    """PIDs of the processes of ``uid`` that still run (zombies run nothing: whoever
+    inherited them reaps them in its own time)."""
+    pids = []
+    for entry in os.scandir("/proc"):
+        if entry.name.isdigit():
+            try:
+                if entry.stat().st_uid != uid:
+                    continue
+                with open(f"/proc/{entry.name}/stat", "rb") as f:
+                    state = f.read().rsplit(b")", 1)[1].split()[0]
+            except (OSError, IndexError):
+                continue
+            if state not in (b"Z", b"X"):
+                pids.append(int(entry.name))
+    return pids
+
+
+def sweep(uid: int, wait_s: float = 5.0) -> None:
+    """Kill every process of a prisoner uid and wait until none is left.
+
+    The PID namespace dies with the sandbox, but the kernel tears a fork bomb
+    down asynchronously: without this wait, processes outlive the run by a moment.
+    """
+    deadline = time.monotonic() + wait_s
+    while processes_of(uid) and time.monotonic() < deadline:
+        # kill(-1) as the prisoner itself: every process of that uid, wherever it is
+        subprocess.run(["/bin/kill", "-KILL", "-1"], preexec_fn=lambda: _become(uid),
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(0.01)
 
 
 def _give(folder: Path, uid: int) -> None:

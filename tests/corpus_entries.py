@@ -11,6 +11,7 @@ from pathlib import Path
 from cpp_source import replace_functions
 
 CORPUS_DIR = Path(__file__).parent / "corpus"
+HOSTILE_DIR = Path(__file__).parent / "hostile"
 REFERENCE = Path(__file__).parent.parent / "reference" / "keyframe_sample.cpp"
 
 
@@ -26,18 +27,22 @@ class CorpusEntry:
         """NAME.expected.json."""
         return self.patch.with_suffix(".expected.json")
 
-    def source(self) -> str:
-        """The whole keyframe_sample.cpp: the model answer with the patch's functions."""
-        return replace_functions(REFERENCE.read_text(encoding="utf-8"), self.patch.read_text(encoding="utf-8"))
+    def source(self, substitutions: dict[str, str] | None = None) -> str:
+        """The whole keyframe_sample.cpp: the model answer with the patch's functions
+        (and its top-level code); ``@NAME@`` in the patch becomes substitutions[NAME]."""
+        patch = self.patch.read_text(encoding="utf-8")
+        for name, value in (substitutions or {}).items():
+            patch = patch.replace(f"@{name}@", value)
+        return replace_functions(REFERENCE.read_text(encoding="utf-8"), patch)
 
     def expected(self) -> dict:
         """{"status": ..., "parts": {part: {"score": x, "codes": [...]}}}."""
         return json.loads(self.expected_file.read_text(encoding="utf-8"))
 
 
-def corpus_entries() -> list[CorpusEntry]:
-    """Every entry, by name."""
-    return [CorpusEntry(p.stem, p) for p in sorted(CORPUS_DIR.glob("*.cpp"))]
+def corpus_entries(folder: Path = CORPUS_DIR) -> list[CorpusEntry]:
+    """Every entry of a folder (default: the corpus; tests/hostile holds the attacks), by name."""
+    return [CorpusEntry(p.stem, p) for p in sorted(folder.glob("*.cpp"))]
 
 
 def summary(result: dict) -> dict:

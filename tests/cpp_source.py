@@ -30,16 +30,18 @@ def function_spans(source: str) -> dict[str, tuple[int, int]]:
 def replace_functions(source: str, replacements: str) -> str:
     """Replace, in ``source``, every function that ``replacements`` defines.
 
-    Functions that ``source`` lacks (a submission's own helpers) are inserted
-    before the first function replaced, so that they are declared before use.
+    What ``replacements`` has besides those (a submission's own helpers, and any
+    top-level code before its first function: includes, globals) is inserted
+    before the first function replaced, or before the source's first function if
+    it replaces none, so that it is declared before use.
     """
     new, old = function_spans(replacements), function_spans(source)
     replaced = [name for name in new if name in old]
-    if not replaced:
-        raise ValueError("the replacement text redefines no function of the source")
-    insert_at = min(old[name][0] for name in replaced)
+    insert_at = min(old[name][0] for name in replaced) if replaced else min(start for start, _ in old.values())
     for name in sorted(replaced, key=lambda n: -old[n][0]):
         start, end = old[name]
         source = source[:start] + replacements[slice(*new[name])] + source[end:]
+    first = min((start for start, _ in new.values()), default=len(replacements))
+    prelude = replacements[:first].rstrip() + "\n\n" if replacements[:first].strip() else ""
     added = "".join(replacements[slice(*new[name])] + "\n\n" for name in new if name not in old)
-    return source[:insert_at] + added + source[insert_at:]
+    return source[:insert_at] + prelude + added + source[insert_at:]

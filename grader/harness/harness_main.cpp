@@ -164,11 +164,14 @@ void FindSegment(const std::vector<Keyframe>& keys, double t, int& seg, float& s
     s = glm::clamp(s, 0.0f, 1.0f);
 }
 
-glm::vec3 OwnPositionAt(double t) {
+// The contract's linear position at animation time t, computed here: the estimate
+// below calls it a thousand times a frame, too often for the submission's own code
+// (which may be slow on purpose).
+glm::vec3 LinearPositionAt(double t) {
     int seg;
     float s;
     FindSegment(playback.keys, t, seg, s);
-    return InterpolatePositionLinear(playback.keys, seg, s);
+    return playback.keys[seg].pos + s * (playback.keys[seg + 1].pos - playback.keys[seg].pos);
 }
 
 // The animation time whose linear position is nearest to the drawn one: a coarse
@@ -177,13 +180,13 @@ double EstimateAnimationTime(const glm::vec3& drawn) {
     const double end = playback.keys.back().time;
     double best_t = 0, best_d = 1e30;
     for (double t = 0; t <= end; t += 0.005) {
-        const double d = glm::length(OwnPositionAt(t) - drawn);
+        const double d = glm::length(LinearPositionAt(t) - drawn);
         if (d < best_d) best_d = d, best_t = t;
     }
     const double lo = best_t - 0.005;
     for (double t = lo; t <= best_t + 0.005; t += 0.0001) {
         if (t < 0 || t > end) continue;
-        const double d = glm::length(OwnPositionAt(t) - drawn);
+        const double d = glm::length(LinearPositionAt(t) - drawn);
         if (d < best_d) best_d = d, best_t = t;
     }
     return best_t;

@@ -1,0 +1,2 @@
+// Includes an endless device.
+#include </dev/random>

@@ -1,0 +1,3 @@
+// Includes itself, twice at every level: exponential.
+#include __FILE__
+#include __FILE__
