@@ -34,8 +34,10 @@ CATALOGUE: dict[str, Entry] = {
                     "Look for a division by zero or acos/asin/sqrt of a value out of range (clamp it).",
                     "ゼロ除算や、範囲外の値に対する acos・asin・sqrt がないか確認してください（値をクランプする）。"),
     "crashed": E("This part's run crashed: {detail}.", "この部分の実行がクラッシュしました（{detail}）。",
-                 "Check array indices (seg - 1, seg + 2 at the ends) and divisions.",
-                 "配列の添字（両端の seg - 1, seg + 2 など）や除算を確認してください。"),
+                 "Check array indices (seg - 1, seg + 2 at the ends), divisions, and what runs at start-up; "
+                 "running the program yourself shows where it stops.",
+                 "配列の添字（両端の seg - 1, seg + 2 など）、除算、起動時に実行される処理を確認してください。"
+                 "手元でプログラムを実行すると、どこで止まるか分かります。"),
     "timeout": E("This part's run did not finish in time ({detail}).", "この部分の実行が時間内に終わりませんでした（{detail}）。",
                  "Look for a loop that never ends.", "終わらないループがないか確認してください。"),
     "wrong": E("Wrong values.", "値が正しくありません。",

@@ -168,10 +168,12 @@ def describe(outcome: RunOutcome) -> str:
     """Why a run failed, in a few words a student can act on."""
     if outcome.timed_out:
         return f"it did not finish within {RUN_LIMITS.wall_s:.0f} s"
-    if outcome.signal:
-        name = signal.Signals(outcome.signal).name if outcome.signal in signal.Signals._value2member_map_ else ""
-        meaning = SIGNAL_MEANINGS.get(outcome.signal, "")
-        return f"it was killed by signal {outcome.signal} {name}" + (f" ({meaning})" if meaning else "")
+    # bubblewrap's init exits with 128 + the signal that killed the program
+    sig = outcome.signal or (outcome.returncode - 128 if outcome.returncode and 128 < outcome.returncode < 160 else None)
+    if sig:
+        name = signal.Signals(sig).name if sig in signal.Signals._value2member_map_ else ""
+        meaning = SIGNAL_MEANINGS.get(sig, "")
+        return f"it was killed by signal {sig} {name}" + (f" ({meaning})" if meaning else "")
     if outcome.returncode == 0:
         return "it ended before the grader could call your functions (exit() while starting up?)"
     return f"it exited with status {outcome.returncode}"
