@@ -11,6 +11,7 @@ from pathlib import Path
 
 from . import goldens
 from .build import BuildError, Sources, Toolchain
+from .ingest import MAX_SOURCE_BYTES
 from .pipeline import empty_parts, grade_submission
 from .reporters import RENDERERS
 from .result import Report, Status
@@ -78,7 +79,9 @@ def main(argv: list[str] | None = None) -> int:
 
 def _grade(args, assignment) -> int:
     try:
-        data = args.file.read_bytes()
+        with open(args.file, "rb") as f:
+            size = os.fstat(f.fileno()).st_size
+            data = f.read(MAX_SOURCE_BYTES + 1)  # enough to judge; a huge upload is refused unread
     except OSError as e:
         print(f"kfgrade: cannot read {args.file}: {e.strerror}", file=sys.stderr)
         return 2
@@ -93,7 +96,7 @@ def _grade(args, assignment) -> int:
         sys.stdout.write(RENDERERS[args.format](report, args.lang))
         return 1
     report = grade_submission(data, assignment=assignment, toolchain=_toolchain(args), sandbox=sandbox,
-                              file_name=args.file.name, lang=args.lang, jobs=args.jobs)
+                              file_name=args.file.name, lang=args.lang, jobs=args.jobs, size=max(size, len(data)))
     sys.stdout.write(RENDERERS[args.format](report, args.lang))
     return 1 if report.status is Status.INTERNAL_ERROR else 0
 

@@ -28,14 +28,19 @@ def _looks_binary(data: bytes) -> bool:
     return b"\0" in data or sum(b < 9 or 13 < b < 32 for b in data[:4096]) > 8
 
 
-def decode_source(data: bytes) -> Submission | Refusal:
-    """The text of a C++ source file, or why it is not one."""
+def decode_source(data: bytes, size: int | None = None) -> Submission | Refusal:
+    """The text of a C++ source file, or why it is not one.
+
+    ``size`` is the file's real size when ``data`` is only its start (a reader
+    need not read a 5 GB upload to refuse it: MAX_SOURCE_BYTES + 1 are enough).
+    """
+    size = len(data) if size is None else size
+    if size > MAX_SOURCE_BYTES:
+        return Refusal(f"the file is {size / (1 << 20):.0f} MB; a keyframe_sample.cpp is a few kB of C++ source.",
+                       f"ファイルが {size / (1 << 20):.0f} MB あります。keyframe_sample.cpp は数 kB の C++ ソースです。")
     if not data.strip():
         return Refusal("the file is empty; expected the C++ source keyframe_sample.cpp.",
                        "ファイルが空です。C++ のソース keyframe_sample.cpp を提出してください。")
-    if len(data) > MAX_SOURCE_BYTES:
-        return Refusal(f"the file is {len(data) >> 20} MB; a keyframe_sample.cpp is a few kB of C++ source.",
-                       f"ファイルが {len(data) >> 20} MB あります。keyframe_sample.cpp は数 kB の C++ ソースです。")
     for encoding, bom in (("utf-8", codecs.BOM_UTF8), ("utf-16", codecs.BOM_UTF16_LE), ("utf-16", codecs.BOM_UTF16_BE)):
         if data.startswith(bom):
             try:

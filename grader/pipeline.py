@@ -28,9 +28,10 @@ def empty_parts(assignment: Assignment) -> tuple[PartResult, ...]:
 
 
 def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
-                     file_name: str = "keyframe_sample.cpp", lang: str = "en", jobs: int = 2) -> Report:
-    """Grade one submitted file (its bytes, as submitted)."""
-    decoded = decode_source(data)
+                     file_name: str = "keyframe_sample.cpp", lang: str = "en", jobs: int = 2,
+                     size: int | None = None) -> Report:
+    """Grade one submitted file (its bytes, as submitted; ``size`` if they are only its start)."""
+    decoded = decode_source(data, size)
     if isinstance(decoded, Refusal):
         reason = decoded.reason_ja if lang == "ja" else decoded.reason_en
         return Report(Status.REJECTED, empty_parts(assignment), file_name, reason=reason, sandbox=sandbox.mode.value)

@@ -56,6 +56,20 @@ def test_not_a_source_file_is_refused_with_reason(data, words):
     assert words in refusal.reason_en and refusal.reason_ja
 
 
+def test_a_50_mb_file_is_refused_without_being_read_whole(tmp_path):
+    from conftest import kfgrade
+
+    path = tmp_path / "keyframe_sample.cpp"
+    with open(path, "wb") as f:
+        f.write(b"// " + b"x" * 100 + b"\n")
+        f.seek(50 << 20)
+        f.write(b"\n")
+    result = kfgrade("grade", path, "--format", "json")
+    assert result.status == 0
+    data = result.json()
+    assert data["status"] == "rejected" and "50 MB" in data["message"]
+
+
 def test_rejected_submission_is_a_result(grade_json):
     result = grade_json(b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR")
     assert result["status"] == "rejected" and result["score"] == 0 and len(result["parts"]) == 7
