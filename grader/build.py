@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
+from .limits import COMPILE_LIMITS
 from .sandbox import Limits, Mount, Sandbox, run_limited
 
 PACKAGE_DIR = Path(__file__).parent
@@ -28,7 +29,6 @@ STUDENT_FLAGS = ["-Dmain=kf_student_main", "-w"]
 LINK_LIBS = ["-lOSMesa", "-lGLU", "-lm"]
 LINK_FLAGS = ["-fuse-ld=gold"]  # ten times faster than ld.bfd here, and linking is on every grading's path
 COMPILE_ENV = {"PATH": "/usr/local/bin:/usr/bin:/bin", "LC_ALL": "C"}  # plain ASCII quotes in diagnostics
-COMPILE_LIMITS = Limits(wall_s=20.0, cpu_s=20, memory_bytes=2 << 30, file_bytes=64 << 20, output_bytes=32 << 10)
 TRUSTED_LIMITS = Limits(wall_s=120.0, cpu_s=120, memory_bytes=4 << 30, file_bytes=256 << 20)
 PUBLIC_HEADERS = ("keyframe.h", "model_mesh.h")
 
@@ -154,7 +154,8 @@ class Toolchain:
 
         return self._cached("reference", inputs, build) / "reference"
 
-    def build_submission(self, source_text: str, build: Path, sandbox: Sandbox) -> CompileResult:
+    def build_submission(self, source_text: str, build: Path, sandbox: Sandbox,
+                         limits: Limits = COMPILE_LIMITS) -> CompileResult:
         """Compile the submission (its main renamed) and link it against the harness, in the sandbox.
 
         The sandbox sees only ``build``: the source, copies of the public headers
@@ -170,12 +171,12 @@ class Toolchain:
         mounts = [Mount(build, writable=True)]
         compile_argv = [CXX, *CXXFLAGS, *STUDENT_FLAGS, "-I", str(include), "-I", str(include / "compat"),
                         "-c", str(source), "-o", str(build / "keyframe_sample.o")]
-        compiled = _result(sandbox.run(compile_argv, build, COMPILE_LIMITS, COMPILE_ENV, mounts),
+        compiled = _result(sandbox.run(compile_argv, build, limits, COMPILE_ENV, mounts),
                            build / "keyframe_sample.o")
         if not compiled.ok:
             return CompileResult(False, self.clean(compiled.diagnostics, build))
         link_argv = [CXX, *LINK_FLAGS, str(compiled.output), *map(str, objects), *LINK_LIBS, "-o", str(build / "harness")]
-        linked = _result(sandbox.run(link_argv, build, COMPILE_LIMITS, COMPILE_ENV, mounts), build / "harness")
+        linked = _result(sandbox.run(link_argv, build, limits, COMPILE_ENV, mounts), build / "harness")
         return CompileResult(linked.ok, self.clean(linked.diagnostics, build), linked.output)
 
     def clean(self, text: str, build: Path) -> str:

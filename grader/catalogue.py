@@ -152,6 +152,14 @@ PHRASES: dict[str, tuple[str, str]] = {
     "rejected": ("The file was not graded: {reason}", "採点できませんでした：{reason}"),
     "internal_error": ("The grader failed on its own (not your fault): {reason}", "採点システム側のエラーです（あなたの誤りではありません）：{reason}"),
     "total": ("Total", "合計"),
+    "vpl_total": ("Total: {score:g} / {max_score:g} points, which is {grade:g} / {grade_max:g} in this activity.",
+                  "合計 {score:g} / {max_score:g} 点（この課題の評点では {grade:g} / {grade_max:g}）。"),
+    "vpl_no_file": ("No keyframe_sample.cpp among the submitted files ({files}). Submit your keyframe_sample.cpp.",
+                    "提出ファイル（{files}）に keyframe_sample.cpp がありません。keyframe_sample.cpp を提出してください。"),
+    "vpl_too_short": ("This activity's maximum execution time ({maxtime:g} s) is too short for kfgrade, which needs "
+                      "at least {needed:g} s. Please tell your teacher; no grade was given.",
+                      "この課題の最大実行時間（{maxtime:g} 秒）は kfgrade には短すぎます（最低 {needed:g} 秒必要）。"
+                      "先生に連絡してください。評点は付けていません。"),
     "unsafe_sandbox": ("WARNING: the submission ran under rlimits only, without bubblewrap (unsafe).",
                        "警告：提出コードは bubblewrap なし、rlimit だけで実行されました（安全ではありません）。"),
     "program_output": ("Your program printed (first {size} bytes):", "プログラムの出力（先頭 {size} バイト）："),

@@ -9,7 +9,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from . import goldens
+from . import goldens, vpl
 from .build import BuildError, Sources, Toolchain
 from .ingest import MAX_SOURCE_BYTES
 from .pipeline import empty_parts, grade_submission
@@ -32,6 +32,15 @@ def _parser() -> argparse.ArgumentParser:
                        help=f"UNSAFE: where bubblewrap cannot run, confine the submission by rlimits alone "
                             f"(also ${UNSAFE_ENV}=1); only inside an outer sandbox such as VPL's jail")
     _common(grade)
+    evaluate = sub.add_parser("vpl-evaluate", help="inside Moodle VPL's jail: grade the submission VPL's "
+                                                   "environment names, print VPL's protocol")
+    evaluate.add_argument("--unsafe-rlimits-only", action="store_true", help="as for grade")
+    _common(evaluate)
+    bundle = sub.add_parser("vpl-bundle", help="write a VPL activity's execution files and instructor guide")
+    bundle.add_argument("--out", type=Path, required=True)
+    bundle.add_argument("--unsafe-rlimits-only", action="store_true",
+                        help="UNSAFE: grade even where bubblewrap cannot run in the jail (see the guide)")
+    _common(bundle)
     ref = sub.add_parser("reference", help="check the reference against its golden answers, or update them")
     mode = ref.add_mutually_exclusive_group(required=True)
     mode.add_argument("--check", action="store_true", help="recompile, resample, fail on any drift")
@@ -41,7 +50,9 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _common(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--assignment", type=Path, default=DEFAULT_ASSIGNMENT, help="the rubric (an assignment TOML file)")
+    p.add_argument("--assignment", default=str(DEFAULT_ASSIGNMENT),
+                   help="the rubric: an assignment TOML file, or the name of one that comes with kfgrade "
+                        "(report, drill_yaw_wrap, drill_conjugate)")
     p.add_argument("--seed", type=int, default=None,
                    help="seed of the random scenarios (default: $KFGRADE_SEED, else the assignment's)")
     p.add_argument("--reference", type=Path, default=None, help="an instructor's own model answer")
@@ -74,7 +85,32 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     if args.command == "grade":
         return _grade(args, assignment)
+    if args.command == "vpl-evaluate":
+        return _vpl_evaluate(args, assignment)
+    if args.command == "vpl-bundle":
+        return _vpl_bundle(args, assignment)
     return _reference(args, assignment)
+
+
+def _vpl_evaluate(args, assignment) -> int:
+    env = vpl.VplEnvironment.from_env(os.environ)
+    allow_unsafe = args.unsafe_rlimits_only or os.environ.get(UNSAFE_ENV) == "1"
+    sources = _toolchain(args).sources
+    sys.stdout.write(vpl.evaluate(env, Path.cwd(), assignment=assignment, sources=sources, allow_unsafe=allow_unsafe,
+                                  jobs=args.jobs))
+    return 0
+
+
+def _vpl_bundle(args, assignment) -> int:
+    if args.reference is not None and not args.reference.is_file():
+        print(f"kfgrade: no such model answer: {args.reference}", file=sys.stderr)
+        return 2
+    written = vpl.write_bundle(args.out, assignment, reference=args.reference, seed=args.seed,
+                               unsafe=args.unsafe_rlimits_only)
+    print(f"kfgrade: wrote the VPL activity for {assignment.id} to {args.out}:")
+    print("\n".join(f"  {p.relative_to(args.out)}" for p in written))
+    print(f"  then read {args.out / 'GUIDE.md'} (日本語: GUIDE.ja.md)")
+    return 0
 
 
 def _grade(args, assignment) -> int:

@@ -17,7 +17,8 @@ from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, Status
 from .rubric import FUNCTION_PARTS, Assignment
 from .run import PartRun, combine_playbacks, run_functions, run_playback, run_probe
-from .sandbox import Sandbox
+from .limits import GradingLimits
+from .sandbox import Limits, Sandbox
 
 PROGRAM_OUTPUT_BYTES = 4096
 
@@ -29,7 +30,7 @@ def empty_parts(assignment: Assignment) -> tuple[PartResult, ...]:
 
 def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
                      file_name: str = "keyframe_sample.cpp", lang: str = "en", jobs: int = 2,
-                     size: int | None = None) -> Report:
+                     size: int | None = None, limits: GradingLimits = GradingLimits()) -> Report:
     """Grade one submitted file (its bytes, as submitted; ``size`` if they are only its start)."""
     decoded = decode_source(data, size)
     if isinstance(decoded, Refusal):
@@ -39,21 +40,21 @@ def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchai
         with tempfile.TemporaryDirectory(prefix="kfgrade-") as tmp:
             workdir = Path(tmp)
             os.chmod(workdir, 0o711)  # prisoner uids pass through to their own folders, no further
-            report = _grade_source(decoded.text, workdir, assignment, toolchain, sandbox, file_name, jobs)
+            report = _grade_source(decoded.text, workdir, assignment, toolchain, sandbox, file_name, jobs, limits)
     except BuildError as e:
         report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), file_name, reason=str(e))
     return dataclasses.replace(report, sandbox=sandbox.mode.value)
 
 
 def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
-                  file_name: str, jobs: int) -> Report:
+                  file_name: str, jobs: int, limits: GradingLimits) -> Report:
     references = ReferenceRuns(toolchain, workdir / "reference")
     with ThreadPoolExecutor(max_workers=max(2, jobs)) as pool:
         pool.submit(load_model)  # trimesh's import, while g++ works
         reference_future = pool.submit(references.run_all, assignment)
         build = workdir / "build"
         build.mkdir()
-        built = toolchain.build_submission(text, build, sandbox)
+        built = toolchain.build_submission(text, build, sandbox, limits.compile)
         if not built.ok:
             reference_future.cancel()
             return Report(Status.COMPILE_ERROR, empty_parts(assignment), file_name, compiler_output=built.diagnostics)
@@ -61,11 +62,11 @@ def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: T
         runs.mkdir(mode=0o711)
         probe_dir = runs / "probe"
         probe_dir.mkdir()
-        failed_start = run_probe(built.output, probe_dir, sandbox.run)
+        failed_start = run_probe(built.output, probe_dir, sandbox.run, limits.run)
         if failed_start is not None:  # every part would fail the same way: say it once a part
             student_runs = {p.id: failed_start for p in assignment.parts}
         else:
-            student_runs = _run_parts(pool, built.output, assignment, runs, sandbox)
+            student_runs = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run)
         reference = reference_future.result()
     parts = []
     for part in assignment.parts:
@@ -80,17 +81,18 @@ def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: T
 
 
 def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, runs: Path,
-               sandbox: Sandbox) -> dict[str, PartRun]:
+               sandbox: Sandbox, limits: Limits) -> dict[str, PartRun]:
     """Every part's processes at once on the pool: a function part is one process, a
     playback scenario one more; each in a folder of its own, the only one it can write."""
     tasks = {}
     for part in assignment.parts:
         if part.id in FUNCTION_PARTS:
             folder = _folder(runs, part.id)
-            tasks[part.id] = pool.submit(run_functions, binary, part.id, part.function_scenarios, folder, sandbox.run)
+            tasks[part.id] = pool.submit(run_functions, binary, part.id, part.function_scenarios, folder, sandbox.run,
+                                         limits=limits)
         else:
-            tasks[part.id] = [pool.submit(run_playback, binary, sc, _folder(runs, f"{part.id}-{sc.name}"), sandbox.run)
-                              for sc in part.playback_scenarios]
+            tasks[part.id] = [pool.submit(run_playback, binary, sc, _folder(runs, f"{part.id}-{sc.name}"), sandbox.run,
+                                          limits) for sc in part.playback_scenarios]
     return {part_id: combine_playbacks([f.result() for f in task]) if isinstance(task, list) else task.result()
             for part_id, task in tasks.items()}
 

@@ -13,7 +13,9 @@ ORIENTATION_PARTS = ("euler", "slerp")
 FUNCTION_PARTS = POSITION_PARTS + ORIENTATION_PARTS
 PLAYBACK_PART = "playback"
 PART_ORDER = ("hermite", "bezier", "bspline", "slerp", "euler", "linear", "playback")
-DEFAULT_ASSIGNMENT = Path(__file__).parent / "assignments" / "report.toml"
+ASSIGNMENTS_DIR = Path(__file__).parent / "assignments"
+DEFAULT_ASSIGNMENT = ASSIGNMENTS_DIR / "report.toml"
+TEMPLATE_DIR = Path(__file__).parent.parent / "student_template"
 
 
 @dataclass(frozen=True)
@@ -49,6 +51,8 @@ class Assignment:
     parts: tuple[PartRubric, ...]
     tolerance: Tolerance
     seed: int
+    template: Path  # the keyframe_sample.cpp students start from
+    path: Path  # the assignment file
 
     @property
     def max_score(self) -> float:
@@ -64,8 +68,22 @@ class RubricError(ValueError):
     """The assignment file is not valid."""
 
 
-def load_assignment(path: Path = DEFAULT_ASSIGNMENT, seed: int | None = None) -> Assignment:
-    """Read an assignment file; ``seed`` overrides its random_seed."""
+def resolve_assignment(name_or_path: str | Path) -> Path:
+    """An assignment file: a path, or the name of one in grader/assignments (report, drill_yaw_wrap, ...)."""
+    path = Path(name_or_path)
+    if path.suffix != ".toml" and len(path.parts) == 1:
+        path = ASSIGNMENTS_DIR / f"{path}.toml"
+    return path
+
+
+def assignment_names() -> list[str]:
+    """The assignments that come with kfgrade."""
+    return sorted(p.stem for p in ASSIGNMENTS_DIR.glob("*.toml") if p.name != "scenarios.toml")
+
+
+def load_assignment(path: Path | str = DEFAULT_ASSIGNMENT, seed: int | None = None) -> Assignment:
+    """Read an assignment file (or a name, see resolve_assignment); ``seed`` overrides its random_seed."""
+    path = resolve_assignment(path)
     data = tomllib.loads(path.read_text(encoding="utf-8"))
     book = sc.load_scenarios(path.parent / data["scenarios"])
     seed = data.get("random_seed", 0) if seed is None else seed
@@ -88,4 +106,5 @@ def load_assignment(path: Path = DEFAULT_ASSIGNMENT, seed: int | None = None) ->
     missing = set(PART_ORDER) - {p.id for p in parts}
     parts += [PartRubric(part_id, 0.0, (), ()) for part_id in missing]  # every part is listed
     parts.sort(key=lambda p: PART_ORDER.index(p.id))
-    return Assignment(data["id"], tuple(parts), Tolerance(**data["tolerance"]), int(seed))
+    template = TEMPLATE_DIR / data.get("template", "keyframe_sample.cpp")
+    return Assignment(data["id"], tuple(parts), Tolerance(**data["tolerance"]), int(seed), template, path)

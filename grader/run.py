@@ -16,10 +16,10 @@ from typing import Callable
 import numpy as np
 
 from . import rubric
+from .limits import RUN_LIMITS
 from .sandbox import Limits, Mount, RunOutcome, run_limited
 from .scenarios import FunctionScenario, Key, PlaybackScenario
 
-RUN_LIMITS = Limits(wall_s=3.0, cpu_s=3, memory_bytes=1 << 30)  # a part takes milliseconds
 # softpipe: no shader JIT to redo in every fresh sandbox (llvmpipe is twice as slow to start
 # without its disk cache, and the sandbox has none), and no threads: deterministic.
 RUN_ENV = {"PATH": "/usr/bin:/bin", "GALLIUM_DRIVER": "softpipe", "LP_NUM_THREADS": "0", "LANG": "C.UTF-8"}
@@ -156,49 +156,49 @@ SIGNAL_MEANINGS = {
     signal.SIGSEGV: "a segmentation fault: an index out of range or a bad pointer",
     signal.SIGABRT: "abort: an exception nobody caught, a failed assert, or out of memory",
     signal.SIGFPE: "an arithmetic error, such as an integer division by zero",
-    signal.SIGXFSZ: f"it wrote more than {RUN_LIMITS.file_bytes >> 20} MB of output",
-    signal.SIGXCPU: f"it used more than {RUN_LIMITS.cpu_s} s of CPU time",
+    signal.SIGXFSZ: "it wrote more than {file_mb} MB of output",
+    signal.SIGXCPU: "it used more than {cpu_s} s of CPU time",
     signal.SIGKILL: "it was killed (memory or process limits)",
     signal.SIGBUS: "a bus error: a bad memory access",
     signal.SIGILL: "an illegal instruction",
 }
 
 
-def describe(outcome: RunOutcome) -> str:
+def describe(outcome: RunOutcome, limits: Limits = RUN_LIMITS) -> str:
     """Why a run failed, in a few words a student can act on."""
     if outcome.timed_out:
-        return f"it did not finish within {RUN_LIMITS.wall_s:.0f} s"
+        return f"it did not finish within {limits.wall_s:.0f} s"
     # bubblewrap's init exits with 128 + the signal that killed the program
     sig = outcome.signal or (outcome.returncode - 128 if outcome.returncode and 128 < outcome.returncode < 160 else None)
     if sig:
         name = signal.Signals(sig).name if sig in signal.Signals._value2member_map_ else ""
-        meaning = SIGNAL_MEANINGS.get(sig, "")
+        meaning = SIGNAL_MEANINGS.get(sig, "").format(file_mb=limits.file_bytes >> 20, cpu_s=limits.cpu_s)
         return f"it was killed by signal {sig} {name}" + (f" ({meaning})" if meaning else "")
     if outcome.returncode == 0:
         return "it ended before the grader could call your functions (exit() while starting up?)"
     return f"it exited with status {outcome.returncode}"
 
 
-def run_probe(binary: Path, workdir: Path, runner: Runner) -> PartRun | None:
+def run_probe(binary: Path, workdir: Path, runner: Runner, limits: Limits = RUN_LIMITS) -> PartRun | None:
     """Start the program once and stop before any part: None if that works, else the failure
     (a hang or crash in a global constructor, which would fail every part the same way)."""
     out = workdir / "probe.out"
-    outcome = runner([str(binary), "probe", out.name], workdir, RUN_LIMITS, RUN_ENV,
+    outcome = runner([str(binary), "probe", out.name], workdir, limits, RUN_ENV,
                      [Mount(binary), Mount(workdir, writable=True)])
     if outcome.ok and out.is_file() and out.read_text(errors="replace") == "ok\n":
         return None
-    return _failure(outcome, "while starting up, before main: " + describe(outcome))
+    return _failure(outcome, "while starting up, before main: " + describe(outcome, limits))
 
 
 def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ...], workdir: Path,
-                  runner: Runner, all_variants: bool = False) -> PartRun:
+                  runner: Runner, all_variants: bool = False, limits: Limits = RUN_LIMITS) -> PartRun:
     """Call the part's function on its scenarios in a process of its own."""
     inp, out = workdir / f"{part}.in", workdir / f"{part}.out"
     inp.write_text(function_input(scenarios))
     argv = [str(binary), "functions", part, inp.name, out.name] + (["--all-variants"] if all_variants else [])
-    outcome = runner(argv, workdir, RUN_LIMITS, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)])
+    outcome = runner(argv, workdir, limits, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)])
     if not outcome.ok:
-        return _failure(outcome, describe(outcome))
+        return _failure(outcome, describe(outcome, limits))
     try:
         samples = parse_function_samples(out.read_text(encoding="ascii", errors="replace"), part, scenarios)
     except (OSError, SampleFileError) as e:
@@ -206,19 +206,19 @@ def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ..
     return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr)
 
 
-def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path,
-                 runner: Runner) -> tuple[RunOutcome, Frames | str]:
+def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path, runner: Runner,
+                 limits: Limits = RUN_LIMITS) -> tuple[RunOutcome, Frames | str]:
     """Drive the program through one playback scenario; frames, or why there are none."""
     inp, out = workdir / f"playback-{scenario.name}.in", workdir / f"playback-{scenario.name}.out"
     inp.write_text(playback_input(scenario))
-    outcome = runner([str(binary), "playback", inp.name, out.name], workdir, RUN_LIMITS, RUN_ENV,
+    outcome = runner([str(binary), "playback", inp.name, out.name], workdir, limits, RUN_ENV,
                      [Mount(binary), Mount(workdir, writable=True)])
     if not outcome.ok:
         reason = outcome.stderr.decode("utf-8", "replace")
         marker = "kfgrade harness: "
         if outcome.returncode == 3 and marker in reason:
             return outcome, reason.split(marker, 1)[1].strip()
-        return outcome, describe(outcome)
+        return outcome, describe(outcome, limits)
     try:
         return outcome, parse_frames(out.read_text(encoding="ascii", errors="replace"), len(scenario.clock_ms))
     except (OSError, SampleFileError) as e:

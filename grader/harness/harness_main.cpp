@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "harness.h"
@@ -41,7 +42,17 @@ const Variant kStudentVariants[] = {
     {"slerp", "student", nullptr, InterpolateOrientationSlerp},
 };
 
+// Ends the process without the submission's destructors and atexit handlers (which
+// could hang or change the answers), but with what it printed flushed, so that the
+// student sees their own debug output.
+[[noreturn]] void Finish() {
+    std::cout.flush();
+    std::fflush(nullptr);
+    _exit(0);
+}
+
 [[noreturn]] void Fail(const char* why) {
+    std::fflush(nullptr);
     std::fprintf(stderr, "kfgrade harness: %s\n", why);
     _exit(3);
 }
@@ -116,7 +127,7 @@ void WriteMatrix(FILE* out, const glm::mat3& m) {
     }
     std::fputs("end\n", out);
     std::fclose(out);
-    _exit(0);  // not exit(): the submission's destructors have no say once the answers are out
+    Finish();
 }
 
 // ---- playback --------------------------------------------------------------------
@@ -260,7 +271,7 @@ extern "C" void kf_on_model_drawn() {
     }
     std::fputs("end\n", out);
     std::fclose(out);
-    _exit(0);
+    Finish();
 }
 
 int main(int argc, char** argv) {
@@ -269,7 +280,7 @@ int main(int argc, char** argv) {
         if (!out) Fail("cannot write the probe file");
         std::fputs("ok\n", out);
         std::fclose(out);
-        _exit(0);
+        Finish();
     }
     if (argc >= 5 && std::strcmp(argv[1], "functions") == 0)
         RunFunctions(argv[2], argv[3], argv[4], argc >= 6 && std::strcmp(argv[5], "--all-variants") == 0);

@@ -10,14 +10,24 @@ from ..result import Report, Status
 from .words import compiler_errors, message, notices, quoted
 
 
-def render(report: Report, lang: str) -> str:
-    """The VPL output."""
+def scaled(report: Report, grade_range: tuple[float, float] | None) -> float:
+    """The score in VPL's grade range (VPL_GRADEMIN..VPL_GRADEMAX), or as it is."""
+    if grade_range is None or report.max_score <= 0:
+        return report.score
+    low, high = grade_range
+    return round(low + (high - low) * report.score / report.max_score, 2)
+
+
+def render(report: Report, lang: str, grade_range: tuple[float, float] | None = None, with_grade: bool = True) -> str:
+    """The VPL output; the grade is scaled into ``grade_range`` when given, and left out
+    where it would be wrong (the grader could not grade)."""
     lines = ["<|--", *("-" + n for n in notices(report, lang))]
     if report.status is Status.COMPILE_ERROR:
         lines += ["-" + catalogue.phrase("compile_error", lang), *quoted("\n".join(compiler_errors(report.compiler_output)))]
-    elif report.status is not Status.GRADED:
-        key = "rejected" if report.status is Status.REJECTED else "internal_error"
-        lines.append("-" + catalogue.phrase(key, lang, reason=report.reason))
+    elif report.status is Status.REJECTED:
+        lines.append("-" + catalogue.phrase("rejected", lang, reason=report.reason))
+    elif report.status is Status.INTERNAL_ERROR:
+        lines.append("-" + report.reason)
     else:
         for p in report.parts:
             lines.append(f"-{catalogue.part_title(p.id, lang)} ({p.score:g} / {p.max_score:g})")
@@ -26,5 +36,10 @@ def render(report: Report, lang: str) -> str:
         if report.program_output:
             lines += ["-" + catalogue.phrase("program_output", lang, size=len(report.program_output.encode())),
                       *quoted(report.program_output)]
-    lines += ["--|>", f"Grade :=>>{report.score:g}"]
+    if grade_range is not None:
+        lines.append(catalogue.phrase("vpl_total", lang, score=report.score, max_score=report.max_score,
+                                      grade=scaled(report, grade_range), grade_max=grade_range[1]))
+    lines.append("--|>")
+    if with_grade:
+        lines.append(f"Grade :=>>{scaled(report, grade_range):g}")
     return "\n".join(lines) + "\n"

@@ -1,0 +1,49 @@
+"""How long and how much a grading may take: the limits of each step, and fitting
+them into a time budget (VPL's VPL_MAXTIME)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+from .sandbox import Limits
+
+COMPILE_LIMITS = Limits(wall_s=20.0, cpu_s=20, memory_bytes=2 << 30, file_bytes=64 << 20, output_bytes=32 << 10)
+RUN_LIMITS = Limits(wall_s=3.0, cpu_s=3, memory_bytes=1 << 30)  # a part takes milliseconds
+PROCESSES_PER_GRADING = 11  # the probe, six function parts, four playback scenarios
+MIN_RUN_WALL_S = 1.0  # below this a slow but honest submission would time out
+MIN_COMPILE_WALL_S = 6.0  # a compile with GLM takes about 0.5 s here, more on a loaded server
+SLACK_S = 5.0  # Python, the reference, reporting
+
+
+@dataclass(frozen=True)
+class GradingLimits:
+    """The limits of the compile and link steps, and of each run of the submission."""
+
+    compile: Limits = COMPILE_LIMITS
+    run: Limits = RUN_LIMITS
+
+    def worst_case_s(self, jobs: int) -> float:
+        """The longest a grading can take: compile and link, the probe, then the runs on ``jobs`` workers."""
+        rounds = 1 + math.ceil((PROCESSES_PER_GRADING - 1) / max(1, jobs))
+        return 2 * self.compile.wall_s + rounds * self.run.wall_s + SLACK_S
+
+    def fit(self, budget_s: float, jobs: int) -> GradingLimits | None:
+        """These limits shrunk (never grown) to finish within ``budget_s``; None if that cannot be done."""
+        if self.worst_case_s(jobs) <= budget_s:
+            return self
+        rounds = 1 + math.ceil((PROCESSES_PER_GRADING - 1) / max(1, jobs))
+        scale = (budget_s - SLACK_S) / (2 * self.compile.wall_s + rounds * self.run.wall_s)
+        compile_wall, run_wall = self.compile.wall_s * scale, self.run.wall_s * scale
+        if scale <= 0 or compile_wall < MIN_COMPILE_WALL_S or run_wall < MIN_RUN_WALL_S:
+            return None
+        return GradingLimits(
+            dataclasses.replace(self.compile, wall_s=compile_wall, cpu_s=max(1, int(compile_wall))),
+            dataclasses.replace(self.run, wall_s=run_wall, cpu_s=max(1, int(run_wall))))
+
+    def minimum_budget_s(self, jobs: int) -> float:
+        """The shortest budget that fit() accepts."""
+        rounds = 1 + math.ceil((PROCESSES_PER_GRADING - 1) / max(1, jobs))
+        scale = max(MIN_COMPILE_WALL_S / self.compile.wall_s, MIN_RUN_WALL_S / self.run.wall_s)
+        return math.ceil(SLACK_S + scale * (2 * self.compile.wall_s + rounds * self.run.wall_s))

@@ -1,0 +1,1 @@
+../../../examples/student_compile_error.cpp

@@ -1,0 +1,1 @@
+../../../examples/student_bezier_and_slerp_mistakes.cpp

@@ -1,0 +1,1 @@
+../../../student_template/keyframe_sample.cpp
