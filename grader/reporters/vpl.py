@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from .. import catalogue
 from ..result import Report, Status
-from .words import compiler_errors, message, notices, quoted
+from .words import compiler_errors, message, notices, quoted, value_lines
 
 
 def scaled(report: Report, grade_range: tuple[float, float] | None) -> float:
@@ -33,6 +33,7 @@ def render(report: Report, lang: str, grade_range: tuple[float, float] | None = 
             lines.append(f"-{catalogue.part_title(p.id, lang)} ({p.score:g} / {p.max_score:g})")
             for d in p.diagnoses:
                 lines.append(f"{d.code}: {message(d, lang)}")
+                lines += [">" + line for line in value_lines(d, lang)]
         if report.program_output:
             lines += ["-" + catalogue.phrase("program_output", lang, size=len(report.program_output.encode())),
                       *quoted(report.program_output)]
