@@ -9,7 +9,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from . import goldens, vpl
+from . import batch_command, goldens, vpl
 from .build import BuildError, Sources, Toolchain
 from .ingest import MAX_SOURCE_BYTES
 from .pipeline import empty_parts, grade_submission
@@ -41,6 +41,15 @@ def _parser() -> argparse.ArgumentParser:
     bundle.add_argument("--unsafe-rlimits-only", action="store_true",
                         help="UNSAFE: grade even where bubblewrap cannot run in the jail (see the guide)")
     _common(bundle)
+    batch = sub.add_parser("batch", help="grade Moodle's 'download all submissions' zip (or its folder)")
+    batch.add_argument("input", type=Path)
+    batch.add_argument("--out", type=Path, required=True)
+    batch.add_argument("--worksheet", type=Path, help="Moodle's grading worksheet (CSV) to fill")
+    batch.add_argument("--regrade", action="store_true", help="grade again what is already done")
+    batch.add_argument("--formats", default="", help="also write these per submission: gradescope,prairielearn")
+    batch.add_argument("--lang", choices=["en", "ja"], default="en")
+    batch.add_argument("--unsafe-rlimits-only", action="store_true", help="as for grade")
+    _common(batch)
     ref = sub.add_parser("reference", help="check the reference against its golden answers, or update them")
     mode = ref.add_mutually_exclusive_group(required=True)
     mode.add_argument("--check", action="store_true", help="recompile, resample, fail on any drift")
@@ -89,6 +98,9 @@ def main(argv: list[str] | None = None) -> int:
         return _vpl_evaluate(args, assignment)
     if args.command == "vpl-bundle":
         return _vpl_bundle(args, assignment)
+    if args.command == "batch":
+        return batch_command.run(args, assignment, _toolchain(args), args.unsafe_rlimits_only or
+                                 os.environ.get(UNSAFE_ENV) == "1")
     return _reference(args, assignment)
 
 

@@ -14,9 +14,10 @@ from .diagnose_playback import PlaybackPartGrader
 from .ingest import Refusal, decode_source
 from .model_mesh import load_model
 from .reference_runs import ReferenceRuns
-from .result import PartResult, Report, Status
-from .rubric import FUNCTION_PARTS, Assignment
-from .run import PartRun, combine_playbacks, run_functions, run_playback, run_probe
+from . import compare
+from .result import PartResult, Report, Status, Trace
+from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
+from .run import PartRun, RunStatus, combine_playbacks, run_functions, run_playback, run_probe
 from .limits import GradingLimits
 from .sandbox import Limits, Sandbox
 
@@ -77,7 +78,23 @@ def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: T
         parts.append(grader.grade())
     output = b"".join(run.stdout + run.stderr for run in {id(r): r for r in student_runs.values()}.values())
     return Report(Status.GRADED, tuple(parts), file_name,
-                  program_output=output[:PROGRAM_OUTPUT_BYTES].decode("utf-8", "replace"))
+                  program_output=output[:PROGRAM_OUTPUT_BYTES].decode("utf-8", "replace"),
+                  traces=_traces(assignment, student_runs, reference))
+
+
+def _traces(assignment: Assignment, student: dict[str, PartRun], reference: dict[str, PartRun]) -> tuple[Trace, ...]:
+    """The samples of every function part that ran, with the reference's, for pictures."""
+    traces = []
+    for part in assignment.parts:
+        run = student[part.id]
+        if part.id not in FUNCTION_PARTS or run.status is not RunStatus.OK:
+            continue
+        for sc, got, expected in zip(part.function_scenarios, run.samples["student"], reference[part.id].samples["student"]):
+            times = tuple(sc.keys[seg].time + s * (sc.keys[seg + 1].time - sc.keys[seg].time) for seg, s in sc.queries)
+            if part.id not in POSITION_PARTS:
+                got, expected = compare.as_rotations(got), compare.as_rotations(expected)
+            traces.append(Trace(part.id, sc.name, times, got, expected))
+    return tuple(traces)
 
 
 def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, runs: Path,

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 
 class Status(enum.Enum):
@@ -85,6 +85,18 @@ class PartResult:
     scenarios: tuple[ScenarioVerdict, ...] = ()
 
 
+@dataclass(frozen=True, eq=False)
+class Trace:
+    """A function part's samples in one scenario, for pictures: animation time of each
+    sample, the submission's values and the reference's (positions (q, 3) or rotations (q, 3, 3))."""
+
+    part: str
+    scenario: str
+    times: tuple[float, ...]
+    got: object  # numpy array
+    expected: object  # numpy array
+
+
 @dataclass(frozen=True)
 class Report:
     """The result of grading one file."""
@@ -96,6 +108,7 @@ class Report:
     compiler_output: str = ""
     program_output: str = ""  # what the student's program printed (quoted by reporters)
     sandbox: str = ""  # the SandboxMode's value the code ran under
+    traces: tuple[Trace, ...] = field(default=(), compare=False, repr=False)  # for pictures, not serialised
 
     @property
     def score(self) -> float:

@@ -16,7 +16,9 @@ mode is unsafe, and every result says it was used.
 
 from __future__ import annotations
 
+import contextlib
 import enum
+import fcntl
 import os
 import resource
 import secrets
@@ -29,6 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 PRISONER_UIDS = range(61000, 62000)
+LOCK_DIR = Path("/run/kfgrade-uids") if os.path.isdir("/run") else Path(tempfile.gettempdir()) / "kfgrade-uids"
 SYSTEM_DIRS = ("/usr", "/etc/alternatives", "/etc/ld.so.cache")
 
 
@@ -145,24 +148,48 @@ class Sandbox:
         """Whether namespaces confine the code (not only rlimits)."""
         return self.mode is SandboxMode.BUBBLEWRAP
 
-    def prisoner(self) -> int | None:
-        """A uid for one run, when we can switch (root); None otherwise."""
-        return PRISONER_UIDS[secrets.randbelow(len(PRISONER_UIDS))] if self._root else None
-
     def run(self, argv: list[str], cwd: Path, limits: Limits, env: dict[str, str], mounts: list[Mount]) -> RunOutcome:
         """Run argv confined; only ``mounts`` (and the read-only system) are visible."""
-        uid = self.prisoner()
-        if uid is not None:
-            for m in mounts:
-                if m.writable:
-                    _give(m.path, uid)
-        if self.mode is SandboxMode.RLIMITS_ONLY:
-            outcome = run_limited(argv, cwd, limits, env, uid)
-        else:
-            outcome = run_limited(bwrap_argv(argv, cwd, env, mounts), cwd, limits, None, uid)
-        if uid is not None:
-            sweep(uid)
-        return outcome
+        with prisoner_uid(self._root) as uid:
+            if uid is not None:
+                for m in mounts:
+                    if m.writable:
+                        _give(m.path, uid)
+            if self.mode is SandboxMode.RLIMITS_ONLY:
+                outcome = run_limited(argv, cwd, limits, env, uid)
+            else:
+                outcome = run_limited(bwrap_argv(argv, cwd, env, mounts), cwd, limits, None, uid)
+            if uid is not None:
+                sweep(uid)
+            return outcome
+
+
+@contextlib.contextmanager
+def prisoner_uid(root: bool):
+    """A prisoner uid no other run holds, this process's or another's (a lock file per uid),
+    for as long as the block lasts; None when we cannot switch uids (not root).
+
+    Two runs sharing a uid would share RLIMIT_NPROC, and one's sweep would kill the other.
+    """
+    if not root:
+        yield None
+        return
+    LOCK_DIR.mkdir(mode=0o700, exist_ok=True)
+    start = secrets.randbelow(len(PRISONER_UIDS))
+    for i in range(len(PRISONER_UIDS)):
+        uid = PRISONER_UIDS[(start + i) % len(PRISONER_UIDS)]
+        fd = os.open(LOCK_DIR / str(uid), os.O_RDWR | os.O_CREAT, 0o600)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            continue
+        try:
+            yield uid
+        finally:
+            os.close(fd)  # closing releases the lock
+        return
+    raise SandboxUnavailable("every prisoner uid is in use")
 
 
 def processes_of(uid: int) -> list[int]:

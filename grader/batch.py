@@ -1,0 +1,172 @@
+"""Grading a whole class: every participant of a Moodle download, in parallel, each
+result stored in SQLite the moment it is done, so that an interrupted batch
+resumes where it stopped (a submission is graded again only if its content
+changed, or with regrade)."""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import sqlite3
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+
+from .build import Toolchain
+from .moodle import StudentSubmission
+from .pipeline import empty_parts, grade_submission
+from .reporters import html_report
+from .reporters.json_report import to_dict
+from .result import Report, Status
+from .rubric import Assignment
+from .sandbox import Sandbox
+
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS results (
+    participant_id TEXT PRIMARY KEY,
+    name TEXT NOT NULL,
+    folder TEXT NOT NULL,
+    file TEXT,
+    content_hash TEXT NOT NULL,
+    config TEXT NOT NULL,
+    status TEXT NOT NULL,
+    score REAL NOT NULL,
+    max_score REAL NOT NULL,
+    notes TEXT NOT NULL,
+    result_json TEXT NOT NULL,
+    report_html TEXT NOT NULL,
+    graded_at REAL NOT NULL
+);
+"""
+
+
+@dataclass(frozen=True)
+class StoredResult:
+    """One participant's stored result."""
+
+    participant_id: str
+    name: str
+    folder: str
+    file: str | None
+    status: str
+    score: float
+    max_score: float
+    notes: tuple[str, ...]
+    result: dict  # the contract's JSON
+    html: str  # the student's report page
+
+
+class ResultStore:
+    """The SQLite file in the output folder; safe to use from several threads."""
+
+    def __init__(self, path: Path):
+        self.path = path
+        self._lock = threading.Lock()
+        self._db = sqlite3.connect(path, check_same_thread=False, isolation_level=None)
+        self._db.execute("PRAGMA journal_mode=WAL")
+        self._db.execute("PRAGMA synchronous=NORMAL")
+        self._db.executescript(SCHEMA)
+
+    def is_done(self, participant_id: str, content_hash: str, config: str) -> bool:
+        """Whether this exact content was graded under this configuration."""
+        with self._lock:
+            row = self._db.execute("SELECT content_hash, config FROM results WHERE participant_id = ?",
+                                   (participant_id,)).fetchone()
+        return row == (content_hash, config)
+
+    def save(self, student: StudentSubmission, content_hash: str, config: str, result: dict, html: str) -> None:
+        """Store a result at once (one transaction a row: a crash loses at most the one in flight)."""
+        with self._lock:
+            self._db.execute(
+                "INSERT OR REPLACE INTO results VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                (student.participant_id, student.name, student.folder, student.chosen, content_hash, config,
+                 result["status"], result["score"], result["max_score"], json.dumps(list(student.notes)),
+                 json.dumps(result, ensure_ascii=False, sort_keys=True), html, time.time()))
+
+    def results(self, participant_ids: list[str] | None = None) -> list[StoredResult]:
+        """Stored results, by participant id (numerically), optionally only these participants
+        (``current_results`` gives them with the names of the current download)."""
+        with self._lock:
+            rows = self._db.execute("SELECT participant_id, name, folder, file, status, score, max_score, notes, "
+                                    "result_json, report_html FROM results").fetchall()
+        wanted = set(participant_ids) if participant_ids is not None else None
+        out = [StoredResult(r[0], r[1], r[2], r[3], r[4], r[5], r[6], tuple(json.loads(r[7])), json.loads(r[8]), r[9])
+               for r in rows if wanted is None or r[0] in wanted]
+        return sorted(out, key=lambda r: int(r.participant_id) if r.participant_id.isdigit() else 0)
+
+    def close(self) -> None:
+        """Close the database."""
+        self._db.close()
+
+
+def content_hash(student: StudentSubmission) -> str:
+    """What identifies a submission's content: its file names, and the chosen file's bytes."""
+    h = hashlib.sha256("\0".join([student.chosen or "", *sorted(student.files)]).encode())
+    h.update(student.source or b"")
+    return h.hexdigest()
+
+
+def missing_report(student: StudentSubmission, assignment: Assignment) -> Report:
+    """The result of a participant with nothing to grade."""
+    reason = "; ".join(student.notes) or "no keyframe_sample.cpp"
+    return Report(Status.REJECTED, empty_parts(assignment), "keyframe_sample.cpp", reason=reason)
+
+
+class Progress:
+    """A progress bar with an ETA on stderr (a line every tenth when stderr is not a terminal)."""
+
+    def __init__(self, total: int, skipped: int):
+        self.total, self.done, self.start = total, 0, time.monotonic()
+        self.tty = sys.stderr.isatty()
+        if skipped:
+            print(f"kfgrade: {skipped} already graded, resuming", file=sys.stderr)
+
+    def step(self) -> None:
+        """One more submission done."""
+        self.done += 1
+        elapsed = time.monotonic() - self.start
+        eta = elapsed / self.done * (self.total - self.done)
+        bar = "#" * int(30 * self.done / self.total)
+        line = f"[{bar:<30}] {self.done}/{self.total}  {elapsed:5.0f} s  ETA {eta:4.0f} s"
+        if self.tty:
+            print("\r" + line, end="" if self.done < self.total else "\n", file=sys.stderr, flush=True)
+        elif self.done == self.total or self.done % max(1, self.total // 10) == 0:
+            print(line, file=sys.stderr, flush=True)
+
+
+def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignment: Assignment, toolchain: Toolchain,
+              sandbox: Sandbox, jobs: int, lang: str, regrade: bool, config: str) -> int:
+    """Grade every participant not yet done; returns how many were graded now."""
+    todo = [s for s in students if regrade or not store.is_done(s.participant_id, content_hash(s), config)]
+    if not todo:
+        return 0
+    toolchain.reference_binary()  # build the shared parts once, before the workers race for them
+    progress = Progress(len(todo), len(students) - len(todo))
+
+    def grade(student: StudentSubmission) -> None:
+        if student.source is None:
+            report = missing_report(student, assignment)
+        else:
+            report = grade_submission(student.source, assignment=assignment, toolchain=toolchain, sandbox=sandbox,
+                                      file_name=Path(student.chosen).name, lang=lang, jobs=1)
+        store.save(student, content_hash(student), config, to_dict(report, lang),
+                   html_report.render(report, lang, student.name))
+
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        for future in as_completed([pool.submit(grade, s) for s in todo]):
+            future.result()
+            progress.step()
+    return len(todo)
+
+
+def current_results(store: ResultStore, students: list[StudentSubmission]) -> list[StoredResult]:
+    """The stored result of each participant of this download, with this download's name,
+    folder and notes (a resumed batch may have stored them from an earlier download)."""
+    by_id = {s.participant_id: s for s in students}
+    return [dataclasses.replace(r, name=by_id[r.participant_id].name, folder=by_id[r.participant_id].folder,
+                                file=by_id[r.participant_id].chosen, notes=by_id[r.participant_id].notes)
+            for r in store.results(list(by_id))]

@@ -1,0 +1,133 @@
+"""What a batch leaves in its output folder: grades.csv, the filled grading
+worksheet, feedback.zip for Moodle, a JSON result per participant (and on request
+Gradescope's and PrairieLearn's formats)."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import zipfile
+from pathlib import Path
+
+from .batch import StoredResult
+
+GRADES_COLUMNS = ("participant_id", "name", "file", "status", "score", "max_score", "notes")
+REPORT_NAME = "kfgrade_report.html"
+
+
+def write_grades_csv(results: list[StoredResult], path: Path) -> None:
+    """One row per participant, by participant id."""
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        writer = csv.writer(f)
+        writer.writerow(GRADES_COLUMNS)
+        for r in results:
+            writer.writerow([r.participant_id, r.name, r.file or "", r.status, f"{r.score:g}", f"{r.max_score:g}",
+                             "; ".join(r.notes)])
+
+
+def write_results_json(results: list[StoredResult], folder: Path) -> None:
+    """results/<participant id>.json: the contract's JSON."""
+    folder.mkdir(parents=True, exist_ok=True)
+    for r in results:
+        (folder / f"{r.participant_id}.json").write_text(json.dumps(r.result, ensure_ascii=False, indent=2) + "\n",
+                                                       encoding="utf-8")
+
+
+def write_feedback_zip(results: list[StoredResult], path: Path) -> None:
+    """`Full Name_12345_assignsubmission_file/kfgrade_report.html` for each participant: the
+    first part of each path, split on '_', gives Moodle the participant id and the plugin."""
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        for r in results:
+            info = zipfile.ZipInfo(f"{r.folder}/{REPORT_NAME}", date_time=(2026, 1, 1, 0, 0, 0))
+            info.flag_bits |= 0x800  # UTF-8 names (Japanese names stay readable)
+            info.compress_type = zipfile.ZIP_DEFLATED
+            z.writestr(info, r.html.encode("utf-8"))
+
+
+def feedback_comment(r: StoredResult) -> str:
+    """The short feedback text for the worksheet's comments column."""
+    parts = [f"{p['id']} {p['score']:g}/{p['max_score']:g}" for p in r.result["parts"] if p["max_score"]]
+    codes = sorted({d["code"] for p in r.result["parts"] for d in p["diagnoses"]})
+    text = f"kfgrade {r.score:g}/{r.max_score:g} ({', '.join(parts)})"
+    if r.status != "graded":
+        text += f"; {r.status}"
+    if codes:
+        text += "; " + ", ".join(codes)
+    return text + f". See {REPORT_NAME}."
+
+
+def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> list[str]:
+    """A copy of Moodle's grading worksheet with Grade and Feedback comments filled.
+
+    Everything else is kept as downloaded (headers, order, encoding, line ends),
+    notably `Last modified (grade)`: Moodle skips a row whose grade was changed in
+    Moodle after that time (+60 s), which protects a later manual grade. The grade
+    is scaled to the row's `Maximum Grade`. Returns the lines for the summary.
+    """
+    raw = source.read_bytes()
+    bom = raw.startswith(b"\xef\xbb\xbf")
+    text = raw.decode("utf-8-sig")
+    newline = "\r\n" if "\r\n" in text else "\n"
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows:
+        return [f"{source.name}: empty worksheet, not filled"]
+    header = rows[0]
+    needed = {"Identifier", "Grade", "Maximum Grade", "Last modified (grade)"}
+    if not needed <= set(header):
+        return [f"{source.name}: not a Moodle grading worksheet (missing {', '.join(sorted(needed - set(header)))})"]
+    col = {name: header.index(name) for name in header}
+    by_id = {r.participant_id: r for r in results}
+    notes, filled = [], 0
+    for row in rows[1:]:
+        if len(row) < len(header):
+            continue
+        pid = row[col["Identifier"]].replace("Participant", "").strip()
+        r = by_id.get(pid)
+        if r is None or (r.status == "rejected" and r.file is None):
+            continue  # nothing was submitted to grade: the row stays as it was, for the marker
+        try:
+            maximum = float(row[col["Maximum Grade"]].replace(",", "."))
+        except ValueError:
+            notes.append(f"{pid}: no usable Maximum Grade, left as it was")
+            continue
+        grade = round(r.score / r.max_score * maximum, 2) if r.max_score else 0.0
+        row[col["Grade"]] = f"{grade:.2f}"
+        if "Feedback comments" in col:
+            row[col["Feedback comments"]] = feedback_comment(r)
+        if col.get("Grade can be changed") is not None and row[col["Grade can be changed"]].strip().lower() == "no":
+            notes.append(f"{pid}: the worksheet says the grade cannot be changed (locked or overridden)")
+        filled += 1
+    out = io.StringIO()
+    csv.writer(out, lineterminator=newline).writerows(rows)
+    target.write_bytes((b"\xef\xbb\xbf" if bom else b"") + out.getvalue().encode("utf-8"))
+    missing = len(rows) - 1 - filled
+    return notes + ([f"{missing} worksheet row(s) without a graded submission were left as they were"] if missing else [])
+
+
+def gradescope_results(result: dict) -> dict:
+    """Gradescope's results.json for one result."""
+    tests = [{"name": p["title"], "number": str(i + 1), "score": p["score"], "max_score": p["max_score"],
+              "status": "passed" if not p["diagnoses"] else "failed", "visibility": "visible",
+              "output": "\n".join(d["message"] for d in p["diagnoses"]), "tags": [p["id"]]}
+             for i, p in enumerate(result["parts"])]
+    return {"score": result["score"], "output": result.get("message", result["status"]), "output_format": "text",
+            "visibility": "visible", "tests": tests}
+
+
+def prairielearn_results(result: dict) -> dict:
+    """PrairieLearn's external grader result for one result (score in 0..1)."""
+    tests = [{"name": p["title"], "description": p["id"], "points": p["score"], "max_points": p["max_score"],
+              "message": "\n".join(d["message"] for d in p["diagnoses"]), "output": ""} for p in result["parts"]]
+    score = result["score"] / result["max_score"] if result["max_score"] else 0.0
+    return {"gradable": result["status"] in ("graded", "compile_error"), "score": round(score, 4),
+            "message": result.get("message", ""), "output": result.get("compiler_output", ""), "tests": tests}
+
+
+def write_formats(results: list[StoredResult], folder: Path, formats: tuple[str, ...]) -> None:
+    """results/<id>.gradescope.json and results/<id>.prairielearn.json, as asked for."""
+    convert = {"gradescope": gradescope_results, "prairielearn": prairielearn_results}
+    for r in results:
+        for name in formats:
+            (folder / f"{r.participant_id}.{name}.json").write_text(
+                json.dumps(convert[name](r.result), ensure_ascii=False, indent=2) + "\n", encoding="utf-8")

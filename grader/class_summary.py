@@ -1,0 +1,112 @@
+"""The class summary: score histogram, per-part averages, the most common
+diagnoses, who could not be graded and why, and pairs of near-identical
+submissions (the template's own code left out) for the instructor to look at."""
+
+from __future__ import annotations
+
+import html
+import itertools
+import re
+from collections import Counter
+from dataclasses import dataclass
+
+from .batch import StoredResult
+from .reporters.charts import bar_chart
+
+TOKEN = re.compile(r"[A-Za-z_]\w*|\d+(?:\.\d*)?(?:[eE][-+]?\d+)?f?|\S")
+KEYWORDS = set("""auto bool break case char const continue default do double else enum extern float for if int long
+return short signed sizeof static struct switch typedef unsigned void volatile while class namespace new delete
+template typename using std glm vec3 mat3 mat4 quat""".split())
+SHINGLE = 10
+NEAR_IDENTICAL = 0.9
+
+
+def normalised_tokens(source: str) -> list[str]:
+    """Tokens without comments and whitespace, every identifier but keywords and GLM's names as 'ID'."""
+    source = re.sub(r"//[^\n]*|/\*.*?\*/", " ", source, flags=re.S)
+    return [t if not (t[0].isalpha() or t[0] == "_") or t in KEYWORDS else "ID" for t in TOKEN.findall(source)]
+
+
+def shingles(tokens: list[str]) -> set[int]:
+    """Hashes of every run of SHINGLE tokens."""
+    return {hash(tuple(tokens[i:i + SHINGLE])) for i in range(max(0, len(tokens) - SHINGLE + 1))}
+
+
+def near_identical(sources: dict[str, str], template: str) -> list[tuple[str, str, float]]:
+    """Pairs of participants whose own code (what is not the template's) is near-identical."""
+    given = shingles(normalised_tokens(template))
+    own = {pid: shingles(normalised_tokens(text)) - given for pid, text in sources.items()}
+    pairs = []
+    for a, b in itertools.combinations(sorted(own), 2):
+        sa, sb = own[a], own[b]
+        if len(sa) < 20 or len(sb) < 20:  # too little of their own to compare
+            continue
+        similarity = len(sa & sb) / len(sa | sb)
+        if similarity >= NEAR_IDENTICAL:
+            pairs.append((a, b, round(similarity, 3)))
+    return sorted(pairs, key=lambda p: -p[2])
+
+
+@dataclass(frozen=True)
+class ClassSummary:
+    """Figures for the whole class."""
+
+    count: int
+    histogram: list[tuple[str, int]]
+    part_averages: list[tuple[str, float, float]]  # part id, average, max
+    diagnoses: list[tuple[str, int]]
+    not_graded: list[tuple[str, str, str]]  # participant, name, status or note
+    notes: list[str]
+    pairs: list[tuple[str, str, float]]
+
+    def text(self) -> str:
+        """The summary printed at the end of a batch."""
+        lines = [f"{self.count} participants"]
+        lines.append("scores: " + "  ".join(f"{label}: {n}" for label, n in self.histogram))
+        lines.append("per part: " + "  ".join(f"{p} {avg:.1f}/{mx:g}" for p, avg, mx in self.part_averages if mx))
+        if self.diagnoses:
+            lines.append("most common: " + ", ".join(f"{code} ×{n}" for code, n in self.diagnoses[:8]))
+        lines += [f"not graded: {pid} {name}: {why}" for pid, name, why in self.not_graded]
+        lines += [f"note: {n}" for n in self.notes]
+        lines += [f"near-identical: {a} and {b} ({s:.0%} of their own code)" for a, b, s in self.pairs[:20]]
+        if len(self.pairs) > 20:
+            lines.append(f"near-identical: {len(self.pairs) - 20} more pairs in summary.html")
+        return "\n".join(lines) + "\n"
+
+    def html(self) -> str:
+        """summary.html, self-contained."""
+        e = html.escape
+        rows = "".join(f"<tr><td>{e(p)}</td><td>{avg:.2f} / {mx:g}</td></tr>" for p, avg, mx in self.part_averages)
+        codes = "".join(f"<tr><td>{e(c)}</td><td>{n}</td></tr>" for c, n in self.diagnoses)
+        missing = "".join(f"<li>{e(pid)} {e(name)}: {e(why)}</li>" for pid, name, why in self.not_graded)
+        notes = "".join(f"<li>{e(n)}</li>" for n in self.notes)
+        pairs = "".join(f"<li>{e(a)} — {e(b)}: {s:.0%}</li>" for a, b, s in self.pairs)
+        chart = bar_chart("scores", [label for label, _ in self.histogram], [n for _, n in self.histogram])
+        return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>kfgrade class summary</title>"
+                "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto}td{padding:.2em .6em}</style>"
+                f"</head><body><h1>Class summary ({self.count})</h1>{chart}<h2>Per part</h2><table>{rows}</table>"
+                f"<h2>Most common diagnoses</h2><table>{codes}</table><h2>Not graded</h2><ul>{missing}</ul>"
+                f"<h2>Notes</h2><ul>{notes}</ul><h2>Near-identical submissions</h2><ul>{pairs or '<li>none</li>'}</ul>"
+                "</body></html>\n")
+
+
+def summarise(results: list[StoredResult], sources: dict[str, str], template: str, extra_notes: list[str]) -> ClassSummary:
+    """The summary of a batch's results."""
+    bins = Counter()
+    for r in results:
+        share = r.score / r.max_score if r.max_score else 0.0
+        bins[min(9, int(share * 10))] += 1
+    histogram = [(f"{10 * b}-{10 * b + 10}%", bins[b]) for b in range(10)]
+    parts: dict[str, list[float]] = {}
+    maxima: dict[str, float] = {}
+    for r in results:
+        for p in r.result["parts"]:
+            parts.setdefault(p["id"], []).append(p["score"])
+            maxima[p["id"]] = p["max_score"]
+    averages = [(pid, sum(v) / len(v), maxima[pid]) for pid, v in parts.items()]
+    codes = Counter(d["code"] for r in results for p in r.result["parts"] for d in p["diagnoses"])
+    not_graded = [(r.participant_id, r.name, r.result.get("message", r.status)[:200]) for r in results
+                  if r.status != "graded"]
+    notes = extra_notes + [f"{r.participant_id} {r.name}: {n}" for r in results for n in r.notes]
+    return ClassSummary(len(results), histogram, averages, codes.most_common(), not_graded, notes,
+                        near_identical(sources, template))

@@ -1,0 +1,81 @@
+"""A made-up class, as Moodle's "download all submissions" zip and grading worksheet,
+built from the corpus: the test data of the batch."""
+
+from __future__ import annotations
+
+import csv
+import io
+import zipfile
+from pathlib import Path
+
+from corpus_entries import corpus_entries
+
+NAMES = ["Taro Yamada", "山田 花子", "Ken Sato", "佐藤 健", "Yuki Tanaka", "Aiko Suzuki", "Hiro Ito", "Mei Kato"]
+FIRST_ID = 12000
+
+
+class _Cp932Name(zipfile.ZipInfo):
+    """A member name as an old Windows zip tool writes it: CP932 bytes, no UTF-8 flag."""
+
+    def _encodeFilenameFlags(self):
+        return self.filename.encode("cp932"), self.flag_bits & ~0x800
+
+
+def _member(z: zipfile.ZipFile, name: str, data: bytes, cp932_name: bool = False) -> None:
+    info = (_Cp932Name if cp932_name else zipfile.ZipInfo)(name, date_time=(2026, 12, 1, 12, 0, 0))
+    info.compress_type = zipfile.ZIP_DEFLATED
+    z.writestr(info, data)
+
+
+def make_class(path: Path, count: int, awkward: bool = True) -> dict[str, str]:
+    """Write the zip; return participant id -> the corpus entry (or awkward case) each got."""
+    entries = [e for e in corpus_entries() if not e.name.startswith("compile_")] + \
+              [e for e in corpus_entries() if e.name.startswith("compile_")]
+    given = {}
+    with zipfile.ZipFile(path, "w") as z:
+        for i in range(count):
+            pid = str(FIRST_ID + i)
+            name = NAMES[i % len(NAMES)] + ("" if i < len(NAMES) else f" {i}")
+            entry = entries[i % len(entries)]
+            source = entry.source().encode("utf-8")
+            folder = f"{name}_{pid}_assignsubmission_file"
+            case = i % 10 if awkward else 0
+            given[pid] = entry.name
+            if case == 1:  # before Moodle 4.1
+                _member(z, f"{folder}_/keyframe_sample.cpp", source)
+            elif case == 2:  # flat mode
+                _member(z, f"{folder}_keyframe_sample.cpp", source)
+            elif case == 3:  # blind marking
+                _member(z, f"Participant_{pid}_assignsubmission_file/KeyFrame_Sample.cpp", source)
+            elif case == 4:
+                _member(z, f"{folder}/keyframe_sample (1).cpp", source)
+            elif case == 5:  # several .cpp files
+                _member(z, f"{folder}/keyframe_sample.cpp", source)
+                _member(z, f"{folder}/scratch.cpp", b"int scratch() { return 0; }\n")
+            elif case == 6:  # a zip inside
+                inner = io.BytesIO()
+                with zipfile.ZipFile(inner, "w") as iz:
+                    iz.writestr("report/keyframe_sample.cpp", source)
+                _member(z, f"{folder}/提出物.zip", inner.getvalue(), cp932_name=True)
+            elif case == 7 and i >= 10:  # no file at all, only a report
+                _member(z, f"{folder}/レポート.pdf", b"%PDF-1.4 not a program", cp932_name=True)
+                given[pid] = "missing"
+            elif case == 8 and i >= 10:  # a corrupt zip
+                _member(z, f"{folder}/keyframe.zip", b"PK\x03\x04 broken")
+                given[pid] = "missing"
+            else:
+                _member(z, f"{folder}/keyframe_sample.cpp", source)
+        _member(z, "__MACOSX/._junk", b"junk")
+    return given
+
+
+def make_worksheet(path: Path, participant_ids: list[str], maximum: float = 10.0) -> None:
+    """Moodle's grading worksheet for those participants (English site, UTF-8 with BOM)."""
+    out = io.StringIO()
+    w = csv.writer(out, lineterminator="\r\n")
+    w.writerow(["Identifier", "Full name", "Email address", "Status", "Grade", "Maximum Grade", "Grade can be changed",
+                "Last modified (submission)", "Last modified (grade)", "Feedback comments"])
+    for pid in participant_ids:
+        w.writerow([f"Participant {pid}", f"Student {pid}", f"s{pid}@example.ac.jp", "Submitted for grading", "",
+                    f"{maximum:.2f}", "Yes", "Monday, 30 November 2026, 10:00 AM", "-", ""])
+    path.write_bytes(b"\xef\xbb\xbf" + out.getvalue().encode("utf-8"))

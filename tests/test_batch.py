@@ -1,0 +1,132 @@
+"""`kfgrade batch` on a made-up class: the grades, the files Moodle takes back, and
+an interrupted run that resumes to the same result."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import time
+import zipfile
+
+import pytest
+
+from conftest import PROJECT, kfgrade
+from corpus_entries import corpus_entries
+from moodle_class import make_class, make_worksheet
+
+EXPECTED = {e.name: e.expected() for e in corpus_entries()}
+KFGRADE = str(PROJECT / ".venv" / "bin" / "kfgrade")
+
+
+def read_csv(path) -> list[dict]:
+    return list(csv.DictReader(io.StringIO(path.read_bytes().decode("utf-8-sig"))))
+
+
+@pytest.fixture(scope="module")
+def class_of_200(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("class200")
+    given = make_class(folder / "download.zip", 200)
+    make_worksheet(folder / "worksheet.csv", list(given))
+    result = kfgrade("batch", folder / "download.zip", "--out", folder / "out", "--worksheet",
+                     folder / "worksheet.csv", "--formats", "gradescope,prairielearn", "--jobs", "2")
+    assert result.status == 0, result.stderr
+    return folder, given, result
+
+
+@pytest.mark.slow
+def test_a_class_of_200_grades_end_to_end(class_of_200):
+    folder, given, result = class_of_200
+    rows = read_csv(folder / "out" / "grades.csv")
+    assert [r["participant_id"] for r in rows] == sorted(given, key=int)
+    for row in rows:
+        entry = given[row["participant_id"]]
+        if entry == "missing":
+            assert row["status"] == "rejected" and row["notes"]
+        else:
+            assert (row["status"], float(row["score"])) == (EXPECTED[entry]["status"], EXPECTED[entry]["score"]), entry
+    assert "200 participants" in result.stdout and "not graded:" in result.stdout
+    one = json.loads((folder / "out" / "results" / "12000.json").read_text())
+    assert one["schema_version"] == 1
+    gradescope = json.loads((folder / "out" / "results" / "12000.gradescope.json").read_text())
+    assert gradescope["score"] == one["score"] and len(gradescope["tests"]) == 7
+    prairie = json.loads((folder / "out" / "results" / "12000.prairielearn.json").read_text())
+    assert 0 <= prairie["score"] <= 1 and prairie["gradable"] is True
+    summary = (folder / "out" / "summary.html").read_text()
+    assert "<svg" in summary and "Near-identical" in summary
+
+
+@pytest.mark.slow
+def test_worksheet_follows_moodles_import_rules(class_of_200):
+    folder, given, _ = class_of_200
+    before = read_csv(folder / "worksheet.csv")
+    after = read_csv(folder / "out" / "worksheet.csv")
+    raw = (folder / "out" / "worksheet.csv").read_bytes()
+    assert raw.startswith(b"\xef\xbb\xbf") and b"\r\n" in raw  # as downloaded
+    assert list(after[0]) == list(before[0])  # the same headers in the same order, matched exactly
+    grades = {r["participant_id"]: r for r in read_csv(folder / "out" / "grades.csv")}
+    for old, new in zip(before, after):
+        assert new["Identifier"] == old["Identifier"]
+        assert new["Last modified (grade)"] == old["Last modified (grade)"]  # never stale, never forged
+        pid = new["Identifier"].split()[1]
+        if given[pid] == "missing":
+            assert new["Grade"] == old["Grade"] == ""  # nothing to grade: left for the marker
+            continue
+        grade, maximum = float(new["Grade"]), float(new["Maximum Grade"])
+        assert 0 <= grade <= maximum
+        assert grade == pytest.approx(float(grades[pid]["score"]) / 100 * maximum, abs=0.006)
+        assert new["Feedback comments"].startswith("kfgrade ")
+
+
+@pytest.mark.slow
+def test_feedback_zip_follows_moodles_naming(class_of_200):
+    folder, given, _ = class_of_200
+    with zipfile.ZipFile(folder / "out" / "feedback.zip") as z:
+        names = z.namelist()
+        assert len(names) == 200
+        for name in names:
+            first = name.split("/")[0]
+            parts = first.split("_")
+            assert parts[1] in given and parts[2:4] == ["assignsubmission", "file"], name
+            assert not name.split("/")[-1].startswith((".", "~"))
+            page = z.read(name).decode("utf-8")
+            assert page.startswith("<!DOCTYPE html>") and "<script" not in page
+        assert any(n.startswith("山田 花子_") for n in names)
+
+
+@pytest.mark.slow
+def test_killed_halfway_and_rerun_ends_with_the_same_grades(tmp_path):
+    make_class(tmp_path / "download.zip", 24)
+    whole = subprocess.run([KFGRADE, "batch", tmp_path / "download.zip", "--out", tmp_path / "whole"],
+                           capture_output=True, timeout=900)
+    assert whole.returncode == 0, whole.stderr
+    out = tmp_path / "interrupted"
+    proc = subprocess.Popen([KFGRADE, "batch", tmp_path / "download.zip", "--out", out],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.monotonic() + 600
+    done = 0
+    while time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.5)
+        try:
+            with sqlite3.connect(out / "results.sqlite") as db:
+                done = db.execute("SELECT COUNT(*) FROM results").fetchone()[0]
+        except sqlite3.Error:
+            continue
+        if done >= 8:
+            os.killpg(proc.pid, signal.SIGKILL)  # no chance to clean up
+            break
+    proc.wait()
+    assert 8 <= done < 24, done
+    rerun = subprocess.run([KFGRADE, "batch", tmp_path / "download.zip", "--out", out], capture_output=True,
+                           timeout=900)
+    assert rerun.returncode == 0, rerun.stderr
+    assert b"already graded, resuming" in rerun.stderr
+    assert (out / "grades.csv").read_bytes() == (tmp_path / "whole" / "grades.csv").read_bytes()
+    again = subprocess.run([KFGRADE, "batch", tmp_path / "download.zip", "--out", out], capture_output=True,
+                           timeout=900)
+    assert again.returncode == 0 and b"[" not in again.stderr  # nothing left to grade: no progress bar
+    assert (out / "grades.csv").read_bytes() == (tmp_path / "whole" / "grades.csv").read_bytes()

@@ -1,0 +1,85 @@
+"""Reading Moodle's download: every naming mode, and every awkward submission."""
+
+from __future__ import annotations
+
+import io
+import zipfile
+
+import pytest
+
+from conftest import kfgrade
+from grader.moodle import IntakeError, group_submissions, read_input
+from moodle_class import _member
+
+SOURCE = b"// keyframe_sample.cpp\nglm::mat3 InterpolateOrientationSlerp();\n"
+
+
+def students_of(members: dict[str, bytes], tmp_path, cp932: tuple[str, ...] = ()):
+    path = tmp_path / "download.zip"
+    with zipfile.ZipFile(path, "w") as z:
+        for name, data in members.items():
+            _member(z, name, data, cp932_name=name in cp932)
+    students, stray = group_submissions(read_input(path))
+    return {s.participant_id: s for s in students}, stray
+
+
+@pytest.mark.parametrize("member, name", [
+    ("Taro Yamada_12345_assignsubmission_file/keyframe_sample.cpp", "Taro Yamada"),   # Moodle 4.1+
+    ("Taro Yamada_12345_assignsubmission_file_/keyframe_sample.cpp", "Taro Yamada"),  # before 4.1
+    ("Taro Yamada_12345_assignsubmission_file_keyframe_sample.cpp", "Taro Yamada"),   # flat mode
+    ("Participant_12345_assignsubmission_file/keyframe_sample.cpp", "Participant"),   # blind marking
+    ("course download/Taro Yamada_12345_assignsubmission_file/keyframe_sample.cpp", "Taro Yamada"),
+])
+def test_naming_modes(member, name, tmp_path):
+    students, _ = students_of({member: SOURCE}, tmp_path)
+    s = students["12345"]
+    assert (s.name, s.chosen, s.source, s.folder) == (name, "keyframe_sample.cpp", SOURCE,
+                                                       f"{name}_12345_assignsubmission_file")
+
+
+@pytest.mark.parametrize("files, chosen, note", [
+    ({"KeyFrame_Sample.cpp": SOURCE}, "KeyFrame_Sample.cpp", "case differs"),
+    ({"keyframe_sample (1).cpp": SOURCE}, "keyframe_sample (1).cpp", "not named"),
+    ({"main.cpp": SOURCE}, "main.cpp", "the only .cpp"),
+    ({"a.cpp": b"int a;", "b.cpp": SOURCE}, "b.cpp", "several .cpp"),
+    ({"keyframe_sample.cpp": SOURCE, "old.cpp": b"int a;"}, "keyframe_sample.cpp", "also submitted: old.cpp"),
+    ({"report.pdf": b"%PDF"}, None, "no .cpp file"),
+    ({"broken.zip": b"PK\x03\x04 nope"}, None, "not a readable zip"),
+])
+def test_awkward_submissions(files, chosen, note, tmp_path):
+    members = {f"Ken Sato_7_assignsubmission_file/{k}": v for k, v in files.items()}
+    s = students_of(members, tmp_path)[0]["7"]
+    assert s.chosen == chosen
+    assert any(note in n for n in s.notes), s.notes
+
+
+def test_nested_zip_and_cp932_names(tmp_path):
+    inner = io.BytesIO()
+    with zipfile.ZipFile(inner, "w") as z:
+        z.writestr("src/keyframe_sample.cpp", SOURCE)
+    folder = "佐藤 健_8_assignsubmission_file"
+    students, _ = students_of({f"{folder}/提出物.zip": inner.getvalue(), f"{folder}/メモ.txt": b"x"}, tmp_path,
+                              cp932=(f"{folder}/提出物.zip", f"{folder}/メモ.txt"))
+    s = students["8"]
+    assert s.name == "佐藤 健"
+    assert s.chosen == "提出物.zip/src/keyframe_sample.cpp" and s.source == SOURCE
+    assert "メモ.txt" in s.files
+
+
+def test_stray_files_and_other_plugins_are_not_submissions(tmp_path):
+    students, stray = students_of({"__MACOSX/._x": b"", "A_1_assignsubmission_onlinetext/onlinetext.html": b"hi",
+                                   "B_2_assignsubmission_file/keyframe_sample.cpp": SOURCE}, tmp_path)
+    assert list(students) == ["2"] and stray == ["__MACOSX/._x"]
+
+
+def test_a_corrupt_download_is_a_clear_usage_error(tmp_path):
+    bad = tmp_path / "download.zip"
+    bad.write_bytes(b"PK\x03\x04 this is not a zip")
+    with pytest.raises(IntakeError):
+        read_input(bad)
+    result = kfgrade("batch", bad, "--out", tmp_path / "out")
+    assert result.status == 2 and "not a readable zip" in result.stderr
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    result = kfgrade("batch", empty, "--out", tmp_path / "out2")
+    assert result.status == 2 and "no Moodle submission" in result.stderr
