@@ -152,7 +152,7 @@ def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignme
             report = missing_report(student, assignment)
         else:
             report = grade_submission(student.source, assignment=assignment, toolchain=toolchain, sandbox=sandbox,
-                                      file_name=Path(student.chosen).name, lang=lang, jobs=1)
+                                      file_name=Path(student.chosen).name, lang=lang, jobs=1, pictures=True)
         store.save(student, content_hash(student), config, to_dict(report, lang),
                    html_report.render(report, lang, student.name))
 

@@ -11,6 +11,7 @@ from pathlib import Path
 from .build import BuildError, Toolchain
 from .diagnose_functions import FunctionPartGrader
 from .diagnose_playback import PlaybackPartGrader
+from .filmstrip import filmstrip
 from .ingest import Refusal, decode_source
 from .model_mesh import load_model
 from .reference_runs import ReferenceRuns
@@ -31,8 +32,10 @@ def empty_parts(assignment: Assignment) -> tuple[PartResult, ...]:
 
 def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
                      file_name: str = "keyframe_sample.cpp", lang: str = "en", jobs: int = 2,
-                     size: int | None = None, limits: GradingLimits = GradingLimits()) -> Report:
-    """Grade one submitted file (its bytes, as submitted; ``size`` if they are only its start)."""
+                     size: int | None = None, limits: GradingLimits = GradingLimits(),
+                     pictures: bool = False) -> Report:
+    """Grade one submitted file (its bytes, as submitted; ``size`` if they are only its start).
+    With ``pictures``, the report also holds a filmstrip of the drawn model."""
     decoded = decode_source(data, size)
     if isinstance(decoded, Refusal):
         reason = decoded.reason_ja if lang == "ja" else decoded.reason_en
@@ -41,14 +44,15 @@ def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchai
         with tempfile.TemporaryDirectory(prefix="kfgrade-") as tmp:
             workdir = Path(tmp)
             os.chmod(workdir, 0o711)  # prisoner uids pass through to their own folders, no further
-            report = _grade_source(decoded.text, workdir, assignment, toolchain, sandbox, file_name, jobs, limits)
+            report = _grade_source(decoded.text, workdir, assignment, toolchain, sandbox, file_name, jobs, limits,
+                                   pictures)
     except BuildError as e:
         report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), file_name, reason=str(e))
     return dataclasses.replace(report, sandbox=sandbox.mode.value)
 
 
 def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
-                  file_name: str, jobs: int, limits: GradingLimits) -> Report:
+                  file_name: str, jobs: int, limits: GradingLimits, pictures: bool) -> Report:
     references = ReferenceRuns(toolchain, workdir / "reference")
     with ThreadPoolExecutor(max_workers=max(2, jobs)) as pool:
         pool.submit(load_model)  # trimesh's import, while g++ works
@@ -69,6 +73,10 @@ def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: T
         else:
             student_runs = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run)
         reference = reference_future.result()
+    playbacks = assignment.part("playback").playback_scenarios
+    strip = ()
+    if pictures and playbacks and failed_start is None:
+        strip = tuple(filmstrip(built.output, playbacks[0], runs, sandbox, toolchain, limits.run))
     parts = []
     for part in assignment.parts:
         if part.id in FUNCTION_PARTS:
@@ -79,7 +87,7 @@ def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: T
     output = b"".join(run.stdout + run.stderr for run in {id(r): r for r in student_runs.values()}.values())
     return Report(Status.GRADED, tuple(parts), file_name,
                   program_output=output[:PROGRAM_OUTPUT_BYTES].decode("utf-8", "replace"),
-                  traces=_traces(assignment, student_runs, reference))
+                  traces=_traces(assignment, student_runs, reference), filmstrip=strip)
 
 
 def _traces(assignment: Assignment, student: dict[str, PartRun], reference: dict[str, PartRun]) -> tuple[Trace, ...]:

@@ -109,6 +109,8 @@ class Report:
     program_output: str = ""  # what the student's program printed (quoted by reporters)
     sandbox: str = ""  # the SandboxMode's value the code ran under
     traces: tuple[Trace, ...] = field(default=(), compare=False, repr=False)  # for pictures, not serialised
+    # (animation time, PNG of the submission's drawing, PNG of the reference's), when asked for
+    filmstrip: tuple[tuple[float, bytes | None, bytes | None], ...] = field(default=(), compare=False, repr=False)
 
     @property
     def score(self) -> float:

@@ -81,11 +81,12 @@ def function_input(scenarios: tuple[FunctionScenario, ...]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def playback_input(sc: PlaybackScenario) -> str:
-    """The harness's input for one playback scenario."""
+def playback_input(sc: PlaybackScenario, snapshots: tuple[int, ...] = ()) -> str:
+    """The harness's input for one playback scenario (and the frames to take pictures of)."""
     lines = [f"kfgrade-playback 1 keys {len(sc.keys)}", *(_key_line(k) for k in sc.keys),
              f"frames {len(sc.clock_ms)} {sc.start_ms}"]
     lines += [f"{ms} {t:.9g}" for ms, t in zip(sc.clock_ms, sc.expected_times())]
+    lines.append(f"snapshots {len(snapshots)} " + " ".join(map(str, snapshots)))
     return "\n".join(lines) + "\n"
 
 
@@ -207,10 +208,11 @@ def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ..
 
 
 def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path, runner: Runner,
-                 limits: Limits = RUN_LIMITS) -> tuple[RunOutcome, Frames | str]:
-    """Drive the program through one playback scenario; frames, or why there are none."""
+                 limits: Limits = RUN_LIMITS, snapshots: tuple[int, ...] = ()) -> tuple[RunOutcome, Frames | str]:
+    """Drive the program through one playback scenario; frames, or why there are none.
+    Pictures of the ``snapshots`` frames are left in workdir as snapshot-F.ppm."""
     inp, out = workdir / f"playback-{scenario.name}.in", workdir / f"playback-{scenario.name}.out"
-    inp.write_text(playback_input(scenario))
+    inp.write_text(playback_input(scenario, snapshots))
     outcome = runner([str(binary), "playback", inp.name, out.name], workdir, limits, RUN_ENV,
                      [Mount(binary), Mount(workdir, writable=True)])
     if not outcome.ok:

@@ -96,6 +96,9 @@ def test_feedback_zip_follows_moodles_naming(class_of_200):
             page = z.read(name).decode("utf-8")
             assert page.startswith("<!DOCTYPE html>") and "<script" not in page
         assert any(n.startswith("山田 花子_") for n in names)
+        pages = [z.read(n).decode("utf-8") for n in names]
+    assert sum("data:image/png;base64,iVBORw0KGgo" in p for p in pages) > 150  # filmstrips (PNG), embedded
+    assert sum("<svg" in p and "polyline" in p for p in pages) > 100  # trajectories and error curves
 
 
 @pytest.mark.slow

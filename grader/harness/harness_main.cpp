@@ -137,6 +137,7 @@ struct PlaybackScenario {
     std::vector<int> clock_ms;         // the clock at each frame
     std::vector<double> expected_time;  // the animation time the contract gives for it
     int start_ms = 0;                   // the clock while main runs
+    std::vector<size_t> snapshots;      // frames whose picture is saved (snapshot-F.ppm)
 };
 
 PlaybackScenario playback;
@@ -164,6 +165,13 @@ PlaybackScenario ReadPlaybackScenario(const char* path) {
         sc.expected_time.push_back(t);
     }
     if (!in) Fail("malformed playback file");
+    int nsnapshots = 0;
+    if (in >> word >> nsnapshots && word == "snapshots") {
+        for (int i = 0; i < nsnapshots; ++i) {
+            size_t f;
+            if (in >> f) sc.snapshots.push_back(f);
+        }
+    }
     return sc;
 }
 
@@ -201,6 +209,21 @@ double EstimateAnimationTime(const glm::vec3& drawn) {
         if (d < best_d) best_d = d, best_t = t;
     }
     return best_t;
+}
+
+// The picture of the framebuffer as a binary PPM, top row first (OpenGL's is the bottom).
+void WriteSnapshot(size_t frame) {
+    int width, height;
+    glFinish();
+    const unsigned char* rgba = Framebuffer(width, height);
+    char name[64];
+    std::snprintf(name, sizeof name, "snapshot-%zu.ppm", frame);
+    FILE* out = std::fopen(name, "wb");
+    if (!out) return;
+    std::fprintf(out, "P6\n%d %d\n255\n", width, height);
+    for (int y = height - 1; y >= 0; --y)
+        for (int x = 0; x < width; ++x) std::fwrite(rgba + 4 * (y * width + x), 1, 3, out);
+    std::fclose(out);
 }
 
 void WritePose(FILE* out, const glm::vec3& p, const glm::mat3& r) {
@@ -246,6 +269,8 @@ extern "C" void kf_on_model_drawn() {
         glMatrixMode(GL_MODELVIEW);
         glLoadIdentity();
         cb.display();
+        for (size_t snap : playback.snapshots)
+            if (snap == f) WriteSnapshot(f);
         const glm::vec3 drawn_position(drawn_pose[3]);
         const glm::mat3 drawn_rotation(drawn_pose);
         // The program's own pose at the expected time. Its float clock may differ from

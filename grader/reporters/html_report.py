@@ -5,6 +5,7 @@ error over time."""
 
 from __future__ import annotations
 
+import base64
 import html
 
 import numpy as np
@@ -53,6 +54,21 @@ def pictures(report: Report, lang: str) -> list[str]:
     return out
 
 
+def filmstrip(report: Report, lang: str) -> str:
+    """The drawn model, the submission's above the reference's, at a few instants."""
+    if not report.filmstrip:
+        return ""
+    def img(png: bytes | None) -> str:
+        return (f'<img alt="" src="data:image/png;base64,{base64.b64encode(png).decode()}">' if png
+                else "<span>—</span>")
+    mine, ref = ("yours", "reference") if lang == "en" else ("あなた", "参照解")
+    cells = "".join(f"<th>t = {t:.2f} s</th>" for t, _, _ in report.filmstrip)
+    row_mine = "".join(f"<td>{img(a)}</td>" for _, a, _ in report.filmstrip)
+    row_ref = "".join(f"<td>{img(b)}</td>" for _, _, b in report.filmstrip)
+    return (f"<table class='film'><tr><th></th>{cells}</tr><tr><th>{mine}</th>{row_mine}</tr>"
+            f"<tr><th>{ref}</th>{row_ref}</tr></table>")
+
+
 def render(report: Report, lang: str, student: str = "") -> str:
     """The whole page."""
     e = html.escape
@@ -75,6 +91,7 @@ def render(report: Report, lang: str, student: str = "") -> str:
         for p in report.parts:
             for d in p.diagnoses:
                 body.append(f'<div class="d"><b>{e(d.code)}</b><br>{e(message(d, lang))}</div>')
+        body.append(filmstrip(report, lang))
         pics = pictures(report, lang)
         if pics:
             body.append(f'<div class="pics">{"".join(pics)}</div>')

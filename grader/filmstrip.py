@@ -1,0 +1,61 @@
+"""The filmstrip: the model as the submission's own display code drew it (rendered
+offscreen by OSMesa in the harness) beside the reference's, at a few instants of
+a playback scenario; as PNG images for the HTML report."""
+
+from __future__ import annotations
+
+import struct
+import zlib
+from pathlib import Path
+
+from .build import Toolchain
+from .limits import RUN_LIMITS
+from .run import run_playback, trusted_runner
+from .sandbox import Limits, Sandbox
+from .scenarios import PlaybackScenario
+
+SNAPSHOT_COUNT = 4
+
+
+def snapshot_frames(scenario: PlaybackScenario) -> tuple[int, ...]:
+    """A few frames spread over the scenario."""
+    n = len(scenario.clock_ms)
+    return tuple(sorted({int(n * (i + 1) / (SNAPSHOT_COUNT + 1)) for i in range(SNAPSHOT_COUNT)}))
+
+
+def ppm_to_png(ppm: bytes) -> bytes:
+    """A binary PPM (P6, 8 bits) as a PNG."""
+    header, _, rest = ppm.partition(b"\n255\n")
+    _, size = header.split(b"\n", 1)
+    width, height = map(int, size.split())
+    rows = b"".join(b"\0" + rest[y * width * 3:(y + 1) * width * 3] for y in range(height))
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(rows, 6)) + chunk(b"IEND", b""))
+
+
+def _pictures(folder: Path, frames: tuple[int, ...]) -> list[bytes | None]:
+    out = []
+    for f in frames:
+        path = folder / f"snapshot-{f}.ppm"
+        try:
+            out.append(ppm_to_png(path.read_bytes()) if path.is_file() else None)
+        except (ValueError, IndexError):
+            out.append(None)  # the submission's process wrote it: trust nothing
+    return out
+
+
+def filmstrip(binary: Path, scenario: PlaybackScenario, workdir: Path, sandbox: Sandbox, toolchain: Toolchain,
+              limits: Limits = RUN_LIMITS) -> list[tuple[float, bytes | None, bytes | None]]:
+    """(animation time, the submission's picture, the reference's) at each snapshot frame."""
+    frames = snapshot_frames(scenario)
+    mine, theirs = workdir / "filmstrip-student", workdir / "filmstrip-reference"
+    mine.mkdir()
+    theirs.mkdir()
+    run_playback(binary, scenario, mine, sandbox.run, limits, frames)
+    run_playback(toolchain.reference_binary(), scenario, theirs, trusted_runner, RUN_LIMITS, frames)
+    times = scenario.expected_times()
+    return [(times[f], a, b) for f, a, b in zip(frames, _pictures(mine, frames), _pictures(theirs, frames))]
