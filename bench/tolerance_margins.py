@@ -27,7 +27,7 @@ from grader import compare  # noqa: E402
 from grader.build import Toolchain  # noqa: E402
 from grader.reference_runs import ReferenceRuns  # noqa: E402
 from grader.rubric import FUNCTION_PARTS, load_assignment  # noqa: E402
-from grader.run import run_functions, trusted_runner  # noqa: E402
+from grader.run import run_functions  # noqa: E402
 from grader.sandbox import open_sandbox  # noqa: E402
 
 

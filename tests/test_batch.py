@@ -96,9 +96,17 @@ def test_feedback_zip_follows_moodles_naming(class_of_200):
             page = z.read(name).decode("utf-8")
             assert page.startswith("<!DOCTYPE html>") and "<script" not in page
         assert any(n.startswith("山田 花子_") for n in names)
-        pages = [z.read(n).decode("utf-8") for n in names]
-    assert sum("data:image/png;base64,iVBORw0KGgo" in p for p in pages) > 150  # filmstrips (PNG), embedded
-    assert sum("<svg" in p and "polyline" in p for p in pages) > 100  # trajectories and error curves
+        pages = {n.split("/")[0].split("_")[1]: z.read(n).decode("utf-8") for n in names}
+    for pid, page in pages.items():
+        result = json.loads((folder / "out" / "results" / f"{pid}.json").read_text())
+        graded = result["status"] == "graded"
+        # a filmstrip (PNG, embedded) for every graded submission
+        assert ("data:image/png;base64,iVBORw0KGgo" in page) == graded, pid
+        pictured = [d for p in result["parts"] if p["id"] != "playback" for d in p["diagnoses"]
+                    if not d["code"].endswith((".crashed", ".timeout", ".non_finite"))]
+        # a trajectory or error curve wherever a function part went wrong with values to draw
+        # (NaN everywhere, a crash or a hang leave none)
+        assert ("<polyline" in page) == (graded and bool(pictured)), pid
 
 
 @pytest.mark.slow
