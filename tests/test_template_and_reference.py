@@ -98,3 +98,16 @@ def test_template_builds_with_freeglut_and_draws_the_model(tmp_path):
     assert (saturation > 80).sum() > 50, "no model pixels on the screen"
     background = np.array([0.1, 0.1, 0.15]) * 255
     assert (np.abs(image - background).max(axis=2) < 8).sum() > 1000, "the program's window is not on the screen"
+
+
+@pytest.mark.parametrize("drill, function", [("yaw_wrap", "InterpolateOrientationEuler"),
+                                             ("conjugate", "InterpolateOrientationSlerp")])
+def test_drill_templates_differ_from_the_reference_in_their_blank_only(drill, function):
+    text = (TEMPLATE / "drills" / drill / "keyframe_sample.cpp").read_text(encoding="utf-8")
+    reference = REFERENCE.read_text(encoding="utf-8")
+    d_spans, r_spans = function_spans(text), function_spans(reference)
+    assert set(d_spans) == set(r_spans)
+    for name in d_spans:
+        same = text[slice(*d_spans[name])] == reference[slice(*r_spans[name])]
+        assert same == (name != function), name
+    assert "TODO" in text[slice(*d_spans[function])]
