@@ -5,6 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ci/setup.sh
 for f in student_template/keyframe_sample.cpp reference/keyframe_sample.cpp examples/*.cpp; do
+  echo "== $f"
   .venv/bin/kfgrade grade "$f"
   echo
 done
