@@ -8,18 +8,18 @@ import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from . import compare
 from .build import BuildError, Toolchain
 from .diagnose_functions import FunctionPartGrader
 from .diagnose_playback import PlaybackPartGrader
 from .filmstrip import filmstrip
 from .ingest import Refusal, decode_source
+from .limits import GradingLimits
 from .model_mesh import load_model
 from .reference_runs import ReferenceRuns
-from . import compare
 from .result import PartResult, Report, Status, Trace
 from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
 from .run import PartRun, RunStatus, combine_playbacks, run_functions, run_playback, run_probe
-from .limits import GradingLimits
 from .sandbox import Limits, Sandbox
 
 PROGRAM_OUTPUT_BYTES = 4096
