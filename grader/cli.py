@@ -11,7 +11,7 @@ from pathlib import Path
 
 from . import batch_command, goldens, vpl
 from .build import BuildError, Sources, Toolchain
-from .ingest import MAX_SOURCE_BYTES
+from .ingest import read_source_file
 from .pipeline import empty_parts, grade_submission
 from .reporters import RENDERERS
 from .result import Report, Status
@@ -73,6 +73,11 @@ def _toolchain(args) -> Toolchain:
     return Toolchain(sources)
 
 
+def _allow_unsafe(args) -> bool:
+    """--unsafe-rlimits-only, or $KFGRADE_UNSAFE_RLIMITS_ONLY=1."""
+    return args.unsafe_rlimits_only or os.environ.get(UNSAFE_ENV) == "1"
+
+
 def _seed(args) -> int | None:
     if args.seed is not None:
         return args.seed
@@ -99,16 +104,15 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "vpl-bundle":
         return _vpl_bundle(args, assignment)
     if args.command == "batch":
-        return batch_command.run(args, assignment, _toolchain(args), args.unsafe_rlimits_only or
-                                 os.environ.get(UNSAFE_ENV) == "1")
+        return batch_command.run(args, assignment, _toolchain(args), _allow_unsafe(args))
     return _reference(args, assignment)
 
 
 def _vpl_evaluate(args, assignment) -> int:
     env = vpl.VplEnvironment.from_env(os.environ)
-    allow_unsafe = args.unsafe_rlimits_only or os.environ.get(UNSAFE_ENV) == "1"
     sources = _toolchain(args).sources
-    sys.stdout.write(vpl.evaluate(env, Path.cwd(), assignment=assignment, sources=sources, allow_unsafe=allow_unsafe,
+    sys.stdout.write(vpl.evaluate(env, Path.cwd(), assignment=assignment, sources=sources,
+                                  allow_unsafe=_allow_unsafe(args),
                                   jobs=args.jobs))
     return 0
 
@@ -127,15 +131,12 @@ def _vpl_bundle(args, assignment) -> int:
 
 def _grade(args, assignment) -> int:
     try:
-        with open(args.file, "rb") as f:
-            size = os.fstat(f.fileno()).st_size
-            data = f.read(MAX_SOURCE_BYTES + 1)  # enough to judge; a huge upload is refused unread
+        data, size = read_source_file(args.file)
     except OSError as e:
         print(f"kfgrade: cannot read {args.file}: {e.strerror}", file=sys.stderr)
         return 2
-    allow_unsafe = args.unsafe_rlimits_only or os.environ.get(UNSAFE_ENV) == "1"
     try:
-        sandbox = open_sandbox(allow_unsafe)
+        sandbox = open_sandbox(_allow_unsafe(args))
     except SandboxUnavailable as e:
         reason = (f"refusing to run submitted code without a sandbox: {e}. Run kfgrade where user namespaces are "
                   f"allowed, or, inside an outer sandbox only, pass --unsafe-rlimits-only.")

@@ -28,12 +28,6 @@ def frame_errors(frames: Frames, size: float) -> tuple[np.ndarray, np.ndarray]:
     return np.where(frames.drawn, pos, np.inf), np.where(frames.drawn, ang, np.inf)
 
 
-def keys_size(sc: PlaybackScenario) -> float:
-    """The keys' extent, at least 1."""
-    pos = np.array([k.pos for k in sc.keys])
-    return max(1.0, float(np.linalg.norm(pos.max(axis=0) - pos.min(axis=0))))
-
-
 def jumps(times: np.ndarray, end: float) -> np.ndarray:
     """How far the animation moved at each frame, modulo the loop."""
     return np.diff(np.concatenate([[0.0], times])) % end
@@ -64,7 +58,7 @@ class PlaybackPartGrader:
             if frames is None:
                 verdicts.append(ScenarioVerdict(sc.name, False))
                 continue
-            pos, ang = frame_errors(frames, keys_size(sc))
+            pos, ang = frame_errors(frames, sc.size)
             ok = (pos <= self.tol.position_relative) & (ang <= self.tol.orientation_rad)
             verdicts.append(ScenarioVerdict(sc.name, bool(ok.all())))
             if not ok.all():
@@ -123,7 +117,7 @@ class PlaybackPartGrader:
         if kind in TIMING_KINDS:
             expected = Sample(ValueKind.TIME, (expected_t,))
             got = Sample(ValueKind.TIME, (float(frames.estimated_time[f]),))
-        elif compare.position_errors(frames.drawn_pos[f], frames.own_pos[f], keys_size(sc)) > self.tol.position_relative:
+        elif compare.position_errors(frames.drawn_pos[f], frames.own_pos[f], sc.size) > self.tol.position_relative:
             expected = Sample(ValueKind.POSITION, tuple(map(float, frames.own_pos[f])))
             got = Sample(ValueKind.POSITION, tuple(map(float, frames.drawn_pos[f])))
         else:

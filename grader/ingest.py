@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import codecs
+import os
 from dataclasses import dataclass
 
 MAX_SOURCE_BYTES = 1 << 20
@@ -22,6 +23,13 @@ class Refusal:
 
     reason_en: str
     reason_ja: str
+
+
+def read_source_file(path) -> tuple[bytes, int]:
+    """A submitted file's first MAX_SOURCE_BYTES + 1 bytes (enough to judge it: a huge upload
+    is refused unread) and its real size, for decode_source."""
+    with open(path, "rb") as f:
+        return f.read(MAX_SOURCE_BYTES + 1), os.fstat(f.fileno()).st_size
 
 
 def _looks_binary(data: bytes) -> bool:

@@ -34,6 +34,12 @@ class Key:
         return geometry.from_glm(self.ori)
 
 
+def keys_extent(keys: tuple[Key, ...]) -> float:
+    """The scale that position errors are measured against: the keys' extent, at least 1."""
+    pos = np.array([k.pos for k in keys])
+    return max(1.0, float(np.linalg.norm(pos.max(axis=0) - pos.min(axis=0))))
+
+
 @dataclass(frozen=True)
 class FunctionScenario:
     """A keyframe set and the (segment, s) pairs at which a function is called."""
@@ -46,9 +52,8 @@ class FunctionScenario:
 
     @property
     def size(self) -> float:
-        """The scale that position errors are measured against: the keys' extent, at least 1."""
-        pos = np.array([k.pos for k in self.keys])
-        return max(1.0, float(np.linalg.norm(pos.max(axis=0) - pos.min(axis=0))))
+        """The scale that position errors are measured against (keys_extent)."""
+        return keys_extent(self.keys)
 
 
 @dataclass(frozen=True)
@@ -60,6 +65,11 @@ class PlaybackScenario:
     keys: tuple[Key, ...]
     start_ms: int
     clock_ms: tuple[int, ...]
+
+    @property
+    def size(self) -> float:
+        """The scale that position errors are measured against (keys_extent)."""
+        return keys_extent(self.keys)
 
     def expected_times(self) -> list[float]:
         """The animation time at each frame: elapsed clock time, clamped, looped."""

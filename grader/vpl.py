@@ -20,7 +20,7 @@ from typing import Mapping
 
 from . import catalogue
 from .build import Sources, Toolchain
-from .ingest import MAX_SOURCE_BYTES
+from .ingest import read_source_file
 from .limits import GradingLimits
 from .pipeline import empty_parts, grade_submission
 from .reporters import vpl as vpl_report
@@ -97,11 +97,9 @@ def evaluate(env: VplEnvironment, folder: Path, *, assignment: Assignment, sourc
         reason = f"refusing to run submitted code without a sandbox ({e}); see the instructor guide"
         report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), submission.name, reason=reason)
         return vpl_report.render(report, lang, with_grade=False)  # no grade: it would be wrong
-    with open(submission, "rb") as f:
-        data = f.read(MAX_SOURCE_BYTES + 1)
+    data, size = read_source_file(submission)
     report = grade_submission(data, assignment=assignment, toolchain=Toolchain(sources), sandbox=sandbox,
-                              file_name=submission.name, lang=lang, jobs=jobs, limits=limits,
-                              size=submission.stat().st_size)
+                              file_name=submission.name, lang=lang, jobs=jobs, limits=limits, size=size)
     return vpl_report.render(report, lang, grade_range)
 
 
