@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Everything kfgrade needs on a fresh Debian 12 machine: the C++ toolchain, GLM,
-# OSMesa, freeglut, Xvfb, bubblewrap, and a .venv with the package and its tests.
+# OSMesa, freeglut, Xvfb, bubblewrap, chromium (the browser test), and a .venv with the package and its tests.
 # Safe to run again. The Dockerfile runs this same script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ make cmake binutils libglm-dev libosmesa6-dev libglu1-mesa-dev freeglut3-dev
-          xvfb x11-apps bubblewrap python3 python3-venv)
+          xvfb x11-apps bubblewrap python3 python3-venv chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

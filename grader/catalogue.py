@@ -165,6 +165,17 @@ PHRASES: dict[str, tuple[str, str]] = {
     "program_output": ("Your program printed (first {size} bytes):", "プログラムの出力（先頭 {size} バイト）："),
     "all_correct": ("All correct.", "すべて正解です。"),
     "scenarios_passed": ("{passed} of {total} scenarios correct", "{total} シナリオ中 {passed} 正解"),
+    "service_too_large": ("The upload is larger than {limit_kib} KiB. Send only your keyframe_sample.cpp.",
+                          "アップロードが {limit_kib} KiB を超えています。keyframe_sample.cpp だけを送ってください。"),
+    "service_no_file": ("No file was sent. Choose your keyframe_sample.cpp (form field 'file').",
+                        "ファイルが送られていません。keyframe_sample.cpp を選んでください（フォームの 'file' 欄）。"),
+    "service_rate_limited": ("You have submitted many times in a short while. Please try again in {seconds} s.",
+                             "短い間に何度も提出されています。{seconds} 秒後にもう一度試してください。"),
+    "service_queue_full": ("The grader is busy: {queued} submissions are waiting. Please try again in {seconds} s.",
+                           "採点が混み合っています（{queued} 件が待機中）。{seconds} 秒後にもう一度試してください。"),
+    "service_not_found": ("There is no submission with this id.", "この ID の提出はありません。"),
+    "service_not_done": ("This submission has not been graded yet.", "この提出はまだ採点されていません。"),
+    "service_token": ("The instructor token is missing or wrong.", "教員用トークンがないか、正しくありません。"),
 }
 
 PART_TITLES: dict[str, tuple[str, str]] = {

@@ -1,4 +1,5 @@
-"""The command line: `kfgrade grade FILE` and `kfgrade reference --check|--update`."""
+"""The command line: `kfgrade grade FILE`, `vpl-evaluate`, `vpl-bundle`, `batch`, `serve` and
+`reference --check|--update`."""
 
 from __future__ import annotations
 
@@ -50,6 +51,19 @@ def _parser() -> argparse.ArgumentParser:
     batch.add_argument("--lang", choices=["en", "ja"], default="en")
     batch.add_argument("--unsafe-rlimits-only", action="store_true", help="as for grade")
     _common(batch)
+    serve = sub.add_parser("serve", help="the grading service: an HTTP API, a page for students, one for instructors")
+    serve.add_argument("--host", default="127.0.0.1")
+    serve.add_argument("--port", type=int, default=8000)
+    serve.add_argument("--data", type=Path, default=Path(os.environ.get("KFGRADE_DATA", "kfgrade-data")),
+                       help="folder of the job queue (jobs.sqlite) and the instructor token (default: $KFGRADE_DATA, "
+                            "else ./kfgrade-data)")
+    serve.add_argument("--queue-limit", type=int, default=200, help="queued jobs at most; then 429")
+    serve.add_argument("--max-upload-kib", type=int, default=2048, help="largest upload; then 413")
+    serve.add_argument("--rate-per-minute", type=float, default=12.0,
+                       help="submissions a client may make a minute on average (0: no limit)")
+    serve.add_argument("--rate-burst", type=int, default=6, help="submissions a client may make at once")
+    serve.add_argument("--unsafe-rlimits-only", action="store_true", help="as for grade")
+    _common(serve)
     ref = sub.add_parser("reference", help="check the reference against its golden answers, or update them")
     mode = ref.add_mutually_exclusive_group(required=True)
     mode.add_argument("--check", action="store_true", help="recompile, resample, fail on any drift")
@@ -65,7 +79,8 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=None,
                    help="seed of the random scenarios (default: $KFGRADE_SEED, else the assignment's)")
     p.add_argument("--reference", type=Path, default=None, help="an instructor's own model answer")
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 2, help="parallel processes")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 2,
+                   help="parallel processes (for serve: workers, each grading one submission)")
 
 
 def _toolchain(args) -> Toolchain:
@@ -105,6 +120,9 @@ def main(argv: list[str] | None = None) -> int:
         return _vpl_bundle(args, assignment)
     if args.command == "batch":
         return batch_command.run(args, assignment, _toolchain(args), _allow_unsafe(args))
+    if args.command == "serve":
+        from .service import command  # the web stack loads only for this command
+        return command.run(args, assignment, _toolchain(args), _allow_unsafe(args))
     return _reference(args, assignment)
 
 

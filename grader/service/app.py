@@ -1,0 +1,157 @@
+"""The HTTP API and the two pages (FastAPI). Handlers only accept, queue and read:
+grading happens in the worker pool, whose results they read from the job store."""
+
+from __future__ import annotations
+
+import contextlib
+import hmac
+import re
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+from fastapi import FastAPI, File, Form, Header, Request, UploadFile
+from fastapi.responses import HTMLResponse, JSONResponse
+
+from .. import catalogue
+from .guards import BodyLimit, RateLimiter, retry_after
+from .instructor import class_summary, recent_rows
+from .jobs import Job, JobState, JobStore, NewJob, QueueFull
+from .workers import WorkerPool
+
+SUBMISSIONS = "/api/submissions"
+# The report holds the student's own compiler and program output: no script, nothing
+# fetched, so whatever the submission printed stays text.
+REPORT_POLICY = "default-src 'none'; style-src 'unsafe-inline'; img-src data:"
+
+
+@dataclass(frozen=True)
+class ServiceConfig:
+    """How the service is run (the options of `kfgrade serve`)."""
+
+    data_dir: Path
+    instructor_token: str
+    workers: int = 2
+    max_queued: int = 200
+    max_upload_bytes: int = 2 * 1024 * 1024
+    rate_per_minute: float = 12.0  # submissions a client, on average; 0 for no limit
+    rate_burst: int = 6
+    stop_wait_s: float = 30.0
+
+
+def _page(name: str) -> str:
+    return resources.files("grader.service").joinpath("pages", name).read_text(encoding="utf-8")
+
+
+def _lang(form_lang: str | None, accept: str | None) -> str:
+    if form_lang in catalogue.LANGS:
+        return form_lang
+    return "ja" if (accept or "").lower().startswith("ja") else "en"
+
+
+def _file_name(uploaded: str | None) -> str:
+    """The uploaded file's own name (no folders, no control characters), as `kfgrade grade` reports it."""
+    name = re.split(r"[\\/]", uploaded or "")[-1]
+    name = re.sub(r"[\x00-\x1f\x7f]", "", name)[:120].strip()
+    return name or "keyframe_sample.cpp"
+
+
+def _refusal(status: int, error: str, lang: str, headers: dict | None = None, **facts) -> JSONResponse:
+    return JSONResponse({"error": error, "message": catalogue.phrase(f"service_{error}", lang, **facts)},
+                        status_code=status, headers=headers)
+
+
+def job_view(job: Job) -> dict:
+    """The API's view of a job: id, state and, when done, the contract's result."""
+    view = {"id": job.id, "state": job.state.value, "result": job.result if job.state is JobState.DONE else None,
+            "file": job.file_name, "lang": job.lang, "submitted_at": job.submitted_at,
+            "started_at": job.started_at, "finished_at": job.finished_at}
+    if job.position is not None:
+        view["position"] = job.position
+    return view
+
+
+def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, template: str,
+               limiter: RateLimiter | None = None) -> FastAPI:
+    """The application; it starts the pool when it starts and stops it when it stops."""
+    limiter = limiter or RateLimiter(config.rate_per_minute, config.rate_burst)
+
+    @contextlib.asynccontextmanager
+    async def lifespan(_app):
+        pool.start()
+        yield
+        pool.stop(config.stop_wait_s)
+
+    app = FastAPI(title="kfgrade", lifespan=lifespan, docs_url="/api/docs", openapi_url="/api/openapi.json")
+    app.add_middleware(BodyLimit, path=SUBMISSIONS, max_bytes=config.max_upload_bytes)
+
+    @app.get("/", response_class=HTMLResponse)
+    def student_page():
+        return _page("student.html")
+
+    @app.get("/instructor", response_class=HTMLResponse)
+    def instructor_page():
+        return _page("instructor.html")
+
+    @app.post(SUBMISSIONS, status_code=202)
+    async def submit(request: Request, file: UploadFile | None = File(None), lang: str | None = Form(None),
+                     student: str = Form(""), accept_language: str | None = Header(None)):
+        lang = _lang(lang, accept_language)
+        if file is None:
+            return _refusal(400, "no_file", lang)
+        source = await file.read()
+        client = request.client.host if request.client else "unknown"
+        wait = limiter.take(client)
+        if wait:
+            return _refusal(429, "rate_limited", lang, {"Retry-After": retry_after(wait)},
+                            seconds=retry_after(wait))
+        try:
+            job_id = store.submit(NewJob(source, _file_name(file.filename), lang, client, student.strip()[:100]))
+        except QueueFull:
+            limiter.refund(client)
+            queued = store.counts()[JobState.QUEUED.value]
+            wait = queued * (store.mean_seconds() or 2.0) / max(1, config.workers)
+            return _refusal(429, "queue_full", lang, {"Retry-After": retry_after(wait)}, queued=queued,
+                            seconds=retry_after(wait))
+        pool.notify()
+        return JSONResponse({"id": job_id}, status_code=202, headers={"Location": f"{SUBMISSIONS}/{job_id}"})
+
+    @app.get(SUBMISSIONS + "/{job_id}")
+    def status(job_id: str, accept_language: str | None = Header(None)):
+        job = store.get(job_id)
+        if job is None:
+            return _refusal(404, "not_found", _lang(None, accept_language))
+        return job_view(job)
+
+    @app.get(SUBMISSIONS + "/{job_id}/report", response_class=HTMLResponse)
+    def report(job_id: str, accept_language: str | None = Header(None)):
+        job = store.get(job_id)
+        lang = _lang(None, accept_language)
+        if job is None:
+            return _refusal(404, "not_found", lang)
+        if job.state is not JobState.DONE:
+            return _refusal(409, "not_done", lang)
+        return HTMLResponse(store.report_html(job_id), headers={"Content-Security-Policy": REPORT_POLICY})
+
+    def authorised(authorization: str | None) -> bool:
+        given = (authorization or "").removeprefix("Bearer ").strip()
+        return bool(given) and hmac.compare_digest(given.encode(), config.instructor_token.encode())
+
+    @app.get("/api/instructor/submissions")
+    def instructor_submissions(limit: int = 100, authorization: str | None = Header(None),
+                               accept_language: str | None = Header(None)):
+        if not authorised(authorization):
+            return _refusal(401, "token", _lang(None, accept_language))
+        return {"counts": store.counts(), "submissions": recent_rows(store.recent(max(1, min(limit, 1000))))}
+
+    @app.get("/api/instructor/summary")
+    def instructor_summary(authorization: str | None = Header(None), accept_language: str | None = Header(None)):
+        if not authorised(authorization):
+            return _refusal(401, "token", _lang(None, accept_language))
+        return class_summary(store, template)
+
+    @app.get("/api/health")
+    def health():
+        return {"ok": True, "workers": config.workers, "counts": store.counts()}
+
+    return app

@@ -1,0 +1,103 @@
+"""What keeps the service up when a class, or one script, presses at once: a cap on
+the size of an upload (checked as the bytes arrive, before any is parsed) and a
+per-client rate limit on submissions."""
+
+from __future__ import annotations
+
+import json
+import math
+import threading
+import time
+from .. import catalogue
+
+
+class RateLimiter:
+    """A token bucket a client: ``burst`` submissions at once, then one every 60/per_minute s.
+    per_minute 0 turns the limit off."""
+
+    def __init__(self, per_minute: float, burst: int, clock=time.monotonic):
+        self.per_minute, self.burst, self.clock = per_minute, burst, clock
+        self._buckets: dict[str, tuple[float, float]] = {}  # client -> (tokens, when)
+        self._lock = threading.Lock()
+
+    def take(self, client: str) -> float:
+        """0 if the client may submit now (and a token is taken), else seconds until it may."""
+        if self.per_minute <= 0:
+            return 0.0
+        rate = self.per_minute / 60.0
+        now = self.clock()
+        with self._lock:
+            tokens, when = self._buckets.get(client, (float(self.burst), now))
+            tokens = min(float(self.burst), tokens + (now - when) * rate)
+            if tokens >= 1.0:
+                self._buckets[client] = (tokens - 1.0, now)
+                if len(self._buckets) > 10000:  # forget full buckets: they are the default anyway
+                    self._buckets = {c: b for c, b in self._buckets.items() if b[0] < self.burst - 1e-9}
+                return 0.0
+            self._buckets[client] = (tokens, now)
+            return (1.0 - tokens) / rate
+
+
+    def refund(self, client: str) -> None:
+        """Give back the token of a submission that was refused for another reason."""
+        with self._lock:
+            if client in self._buckets:
+                tokens, when = self._buckets[client]
+                self._buckets[client] = (min(float(self.burst), tokens + 1.0), when)
+
+
+def retry_after(seconds: float) -> str:
+    """A Retry-After header value: whole seconds, at least 1."""
+    return str(max(1, math.ceil(seconds)))
+
+
+class TooLarge(Exception):
+    """The body went past the limit."""
+
+
+class BodyLimit:
+    """ASGI middleware: a POST to ``path`` whose body is over ``max_bytes`` gets 413 (by its
+    Content-Length at once, or as soon as the streamed bytes pass the limit)."""
+
+    def __init__(self, app, path: str, max_bytes: int):
+        self.app, self.path, self.max_bytes = app, path, max_bytes
+
+    async def __call__(self, scope, receive, send):
+        if scope["type"] != "http" or scope["method"] != "POST" or scope["path"] != self.path:
+            return await self.app(scope, receive, send)
+        headers = dict(scope.get("headers") or [])
+        lang = "ja" if headers.get(b"accept-language", b"").lower().startswith(b"ja") else "en"
+        length = headers.get(b"content-length", b"")
+        if length.isdigit() and int(length) > self.max_bytes:
+            return await self._refuse(send, lang)
+        seen = 0
+        started = False
+
+        async def counted_receive():
+            nonlocal seen
+            message = await receive()
+            if message["type"] == "http.request":
+                seen += len(message.get("body", b""))
+                if seen > self.max_bytes:
+                    raise TooLarge()
+            return message
+
+        async def watched_send(message):
+            nonlocal started
+            started = started or message["type"] == "http.response.start"
+            await send(message)
+
+        try:
+            await self.app(scope, counted_receive, watched_send)
+        except TooLarge:
+            if not started:
+                await self._refuse(send, lang)
+
+    async def _refuse(self, send, lang: str) -> None:
+        body = json.dumps({"error": "too_large",
+                           "message": catalogue.phrase("service_too_large", lang, limit_kib=self.max_bytes // 1024)},
+                          ensure_ascii=False).encode()
+        await send({"type": "http.response.start", "status": 413,
+                    "headers": [(b"content-type", b"application/json; charset=utf-8"),
+                                (b"connection", b"close")]})
+        await send({"type": "http.response.body", "body": body})
