@@ -70,28 +70,28 @@ class BodyLimit:
         length = headers.get(b"content-length", b"")
         if length.isdigit() and int(length) > self.max_bytes:
             return await self._refuse(send, lang)
-        seen = 0
-        started = False
+        seen, over = 0, False
 
         async def counted_receive():
-            nonlocal seen
+            nonlocal seen, over
             message = await receive()
             if message["type"] == "http.request":
                 seen += len(message.get("body", b""))
                 if seen > self.max_bytes:
+                    over = True
                     raise TooLarge()
             return message
 
         async def watched_send(message):
-            nonlocal started
-            started = started or message["type"] == "http.response.start"
-            await send(message)
+            if not over:  # once over, whatever the app answers (its parser's 400) gives way to 413
+                await send(message)
 
         try:
             await self.app(scope, counted_receive, watched_send)
         except TooLarge:
-            if not started:
-                await self._refuse(send, lang)
+            pass
+        if over:
+            await self._refuse(send, lang)
 
     async def _refuse(self, send, lang: str) -> None:
         body = json.dumps({"error": "too_large",

@@ -1,0 +1,98 @@
+"""A real `kfgrade serve` on 127.0.0.1, in a process of its own, for the service's tests,
+the browser test and the load script."""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import httpx
+
+PROJECT = Path(__file__).resolve().parent.parent
+TOKEN = "test-instructor-token"
+
+
+def free_port() -> int:
+    """A port nobody listens on now."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@dataclass
+class Server:
+    """One server process over a data folder that outlives it (so it can be restarted)."""
+
+    data: Path
+    options: tuple[str, ...] = ()
+    port: int = field(default_factory=free_port)
+    process: subprocess.Popen | None = None
+
+    @property
+    def url(self) -> str:
+        return f"http://127.0.0.1:{self.port}"
+
+    def start(self, timeout_s: float = 120.0) -> "Server":
+        """Start and wait until it answers /api/health."""
+        env = dict(os.environ, KFGRADE_INSTRUCTOR_TOKEN=TOKEN)
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "grader", "serve", "--port", str(self.port), "--data", str(self.data),
+             *self.options], cwd=PROJECT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+            start_new_session=True)
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if self.process.poll() is not None:
+                raise RuntimeError(f"kfgrade serve exited {self.process.returncode}: "
+                                   f"{self.process.stdout.read().decode(errors='replace')}")
+            try:
+                if httpx.get(self.url + "/api/health", timeout=2).status_code == 200:
+                    return self
+            except httpx.TransportError:
+                pass
+            time.sleep(0.2)
+        self.stop()
+        raise RuntimeError("kfgrade serve did not answer in time")
+
+    def kill(self) -> None:
+        """SIGKILL the server and everything it started: a crash, not a shutdown."""
+        os.killpg(self.process.pid, signal.SIGKILL)
+        self.process.wait()
+
+    def stop(self) -> None:
+        """SIGTERM (a clean shutdown), then SIGKILL if it lingers."""
+        if self.process is None or self.process.poll() is not None:
+            return
+        os.killpg(self.process.pid, signal.SIGTERM)
+        try:
+            self.process.wait(timeout=40)
+        except subprocess.TimeoutExpired:
+            self.kill()
+
+    def __enter__(self) -> "Server":
+        return self.start()
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+
+
+def submit(url: str, source: bytes, file_name: str = "keyframe_sample.cpp", **fields) -> httpx.Response:
+    """POST a file as the page does."""
+    return httpx.post(url + "/api/submissions", files={"file": (file_name, source, "text/x-c++src")},
+                      data=fields, timeout=30)
+
+
+def wait_done(url: str, job_id: str, timeout_s: float = 300.0) -> dict:
+    """Poll until the job is done; its API view."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        view = httpx.get(f"{url}/api/submissions/{job_id}", timeout=10).json()
+        if view["state"] == "done":
+            return view
+        time.sleep(0.2)
+    raise TimeoutError(f"job {job_id} not done in {timeout_s} s")

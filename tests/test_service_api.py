@@ -1,0 +1,151 @@
+"""The service's HTTP API against a real `kfgrade serve` on 127.0.0.1."""
+
+from __future__ import annotations
+
+import json
+
+import httpx
+import pytest
+
+from conftest import PROJECT, kfgrade
+from corpus_entries import CORPUS_DIR, CorpusEntry
+from service_server import TOKEN, Server, submit, wait_done
+
+REFERENCE = PROJECT / "reference" / "keyframe_sample.cpp"
+
+
+def corpus_source(name: str) -> bytes:
+    """A whole keyframe_sample.cpp of the corpus."""
+    return CorpusEntry(name, CORPUS_DIR / f"{name}.cpp").source().encode("utf-8")
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    with Server(tmp_path_factory.mktemp("service"), ("--rate-per-minute", "0")) as s:
+        yield s
+
+
+@pytest.mark.parametrize("name, lang, status", [("slerp_long_path", "en", "graded"), ("euler_no_yaw_wrap", "ja", "graded"),
+                                                ("compile_error_missing_semicolon", "en", "compile_error")])
+def test_a_posted_file_comes_back_with_the_result_of_kfgrade_grade(server, tmp_path, name, lang, status):
+    path = tmp_path / "keyframe_sample.cpp"
+    path.write_bytes(corpus_source(name))
+    accepted = submit(server.url, path.read_bytes(), path.name, lang=lang)
+    assert accepted.status_code == 202
+    job_id = accepted.json()["id"]
+    assert accepted.headers["location"] == f"/api/submissions/{job_id}"
+    view = wait_done(server.url, job_id)
+    assert view["id"] == job_id and view["state"] == "done"
+    cli = kfgrade("grade", "--format", "json", "--lang", lang, path)
+    assert view["result"] == cli.json()
+    assert view["result"]["status"] == status and view["result"]["lang"] == lang
+
+
+def test_a_waiting_job_says_queued_or_running_and_no_result(server):
+    job_id = submit(server.url, REFERENCE.read_bytes()).json()["id"]
+    view = httpx.get(f"{server.url}/api/submissions/{job_id}").json()
+    assert view["state"] in ("queued", "running", "done")
+    if view["state"] != "done":
+        assert view["result"] is None
+    assert wait_done(server.url, job_id)["result"]["score"] == 100.0
+
+
+def test_the_report_page_holds_the_score_and_may_run_no_script(server):
+    job_id = submit(server.url, corpus_source("slerp_long_path")).json()["id"]
+    wait_done(server.url, job_id)
+    page = httpx.get(f"{server.url}/api/submissions/{job_id}/report")
+    assert page.status_code == 200 and "text/html" in page.headers["content-type"]
+    assert "default-src 'none'" in page.headers["content-security-policy"]
+    assert "slerp.long_path" in page.text and "<script" not in page.text
+
+
+def test_an_unknown_id_is_404_in_the_students_language(server):
+    answer = httpx.get(f"{server.url}/api/submissions/nope", headers={"Accept-Language": "ja"})
+    assert answer.status_code == 404
+    assert answer.json()["message"] == "この ID の提出はありません。"
+    assert httpx.get(f"{server.url}/api/submissions/nope/report").status_code == 404
+
+
+def test_a_post_without_a_file_is_400_with_a_sentence(server):
+    answer = httpx.post(server.url + "/api/submissions", data={"lang": "en"})
+    assert answer.status_code == 400
+    assert "keyframe_sample.cpp" in answer.json()["message"]
+
+
+def test_an_upload_over_the_limit_is_413_whether_announced_or_streamed(server):
+    big = b"// x\n" * (3 * 1024 * 1024 // 5)
+    announced = submit(server.url, big)
+    assert announced.status_code == 413 and "2048 KiB" in announced.json()["message"]
+
+    def chunks():  # no Content-Length: the limit must hold as the bytes arrive
+        boundary = b"--b\r\nContent-Disposition: form-data; name=\"file\"; filename=\"k.cpp\"\r\n\r\n"
+        yield boundary
+        for _ in range(64):
+            yield b"x" * 65536
+        yield b"\r\n--b--\r\n"
+
+    streamed = httpx.post(server.url + "/api/submissions", content=chunks(),
+                          headers={"Content-Type": "multipart/form-data; boundary=b"})
+    assert streamed.status_code == 413
+    assert httpx.get(server.url + "/api/health").json()["ok"]
+
+
+def test_a_file_kfgrade_refuses_is_graded_as_rejected_like_the_cli(server, tmp_path):
+    binary = tmp_path / "keyframe_sample.cpp"
+    binary.write_bytes(b"\x7fELF\x00\x00\x01\x02" * 100)
+    view = wait_done(server.url, submit(server.url, binary.read_bytes()).json()["id"])
+    assert view["result"]["status"] == "rejected"
+    assert view["result"] == kfgrade("grade", "--format", "json", binary).json()
+
+
+def test_the_instructor_api_needs_the_token(server):
+    assert httpx.get(server.url + "/api/instructor/submissions").status_code == 401
+    wrong = httpx.get(server.url + "/api/instructor/summary", headers={"Authorization": "Bearer guess"})
+    assert wrong.status_code == 401
+    job_id = submit(server.url, REFERENCE.read_bytes(), student="s1234567").json()["id"]
+    wait_done(server.url, job_id)
+    auth = {"Authorization": f"Bearer {TOKEN}"}
+    recent = httpx.get(server.url + "/api/instructor/submissions", headers=auth).json()
+    row = next(r for r in recent["submissions"] if r["id"] == job_id)
+    assert row["student"] == "s1234567" and row["score"] == 100.0 and row["state"] == "done"
+    summary = httpx.get(server.url + "/api/instructor/summary", headers=auth).json()
+    assert summary["count"] >= 1 and "<html>" in summary["html"]
+    assert any(p["part"] == "slerp" for p in summary["part_averages"])
+
+
+def test_the_pages_are_served(server):
+    student = httpx.get(server.url + "/")
+    assert student.status_code == 200 and 'type="file"' in student.text and "keyframe_sample.cpp" in student.text
+    assert 'id="token"' in httpx.get(server.url + "/instructor").text
+
+
+def test_a_client_over_its_rate_gets_429_with_retry_after(tmp_path):
+    with Server(tmp_path, ("--rate-per-minute", "2", "--rate-burst", "2", "--jobs", "1")) as s:
+        answers = [submit(s.url, REFERENCE.read_bytes(), lang="ja") for _ in range(3)]
+        assert [a.status_code for a in answers] == [202, 202, 429]
+        assert int(answers[2].headers["retry-after"]) >= 1
+        assert "秒後" in answers[2].json()["message"]
+        other = httpx.post(s.url + "/api/submissions", files={"file": ("k.cpp", b"int x;")},
+                           headers={"X-Forwarded-For": "10.0.0.7"})  # another client behind the same proxy
+        assert other.status_code == 202
+        for a in answers[:2]:
+            wait_done(s.url, a.json()["id"])
+
+
+def test_a_full_queue_answers_429_and_loses_no_accepted_job(tmp_path):
+    with Server(tmp_path, ("--rate-per-minute", "0", "--queue-limit", "2", "--jobs", "1")) as s:
+        answers = [submit(s.url, REFERENCE.read_bytes()) for _ in range(8)]
+        codes = [a.status_code for a in answers]
+        assert set(codes) == {202, 429}, codes
+        full = next(a for a in answers if a.status_code == 429)
+        assert int(full.headers["retry-after"]) >= 1 and full.json()["error"] == "queue_full"
+        for a in answers:
+            if a.status_code == 202:
+                assert wait_done(s.url, a.json()["id"])["result"]["score"] == 100.0
+        counts = httpx.get(s.url + "/api/health").json()["counts"]
+        assert counts == {"queued": 0, "running": 0, "done": codes.count(202)}
+
+
+def test_the_api_is_described_by_openapi(server):
+    spec = json.loads(httpx.get(server.url + "/api/openapi.json").text)
+    assert "/api/submissions" in spec["paths"] and "/api/submissions/{job_id}" in spec["paths"]

@@ -1,0 +1,59 @@
+"""The server killed mid-queue and started again: every accepted job completes, once."""
+
+from __future__ import annotations
+
+import sqlite3
+import subprocess
+import time
+
+import httpx
+
+from service_server import Server, submit, wait_done
+from test_service_api import REFERENCE, corpus_source
+
+
+def _states(data) -> dict[str, str]:
+    with sqlite3.connect(data / "jobs.sqlite") as db:
+        return dict(db.execute("SELECT id, state FROM jobs").fetchall())
+
+
+def _completions(data) -> list[str]:
+    with sqlite3.connect(data / "jobs.sqlite") as db:
+        return [r[0] for r in db.execute("SELECT job_id FROM completions").fetchall()]
+
+
+def test_a_killed_server_resumes_every_accepted_job_and_does_none_twice(tmp_path):
+    sources = [REFERENCE.read_bytes(), corpus_source("slerp_long_path"), corpus_source("bezier_no_third")] * 2
+    server = Server(tmp_path, ("--jobs", "1", "--rate-per-minute", "0")).start()
+    try:
+        ids = [submit(server.url, s).json()["id"] for s in sources]
+        deadline = time.monotonic() + 60
+        while "running" not in _states(tmp_path).values():  # kill it while a job runs, others wait
+            assert time.monotonic() < deadline, "no job started"
+            time.sleep(0.05)
+    finally:
+        server.kill()
+    before = _states(tmp_path)
+    assert "running" in before.values() and "queued" in before.values(), before
+    deadline = time.monotonic() + 10
+    while subprocess.run(["pgrep", "-x", "bwrap"], capture_output=True).returncode == 0:
+        assert time.monotonic() < deadline, "a sandboxed run outlived the killed server"
+        time.sleep(0.1)
+
+    server = Server(tmp_path, ("--jobs", "2", "--rate-per-minute", "0"))
+    with server:
+        views = [wait_done(server.url, job_id) for job_id in ids]
+        assert httpx.get(server.url + "/api/health").json()["counts"]["done"] == len(ids)
+    assert [v["result"]["score"] for v in views[:3]] == [v["result"]["score"] for v in views[3:]]
+    assert views[0]["result"]["score"] == 100.0 and views[1]["result"]["score"] < 100.0
+    done = _completions(tmp_path)
+    assert sorted(done) == sorted(ids), "each accepted job is completed exactly once"
+
+
+def test_a_stopped_server_keeps_its_queue_for_the_next_start(tmp_path):
+    with Server(tmp_path, ("--jobs", "1", "--rate-per-minute", "0")) as server:
+        ids = [submit(server.url, REFERENCE.read_bytes()).json()["id"] for _ in range(4)]
+    assert set(_states(tmp_path)) == set(ids)
+    with Server(tmp_path, ("--jobs", "1", "--rate-per-minute", "0")) as server:
+        assert all(wait_done(server.url, i)["result"]["score"] == 100.0 for i in ids)
+    assert sorted(_completions(tmp_path)) == sorted(ids)
