@@ -1,0 +1,111 @@
+"""Load on the grading service: N students press the button at once.
+
+    .venv/bin/python bench/load.py [--count 40] [--concurrency 40] [--workers 2] [--queue-limit 200]
+
+Starts `kfgrade serve` on 127.0.0.1 over a fresh data folder, then COUNT clients
+(CONCURRENCY at a time) each post a submission (the model answer and corpus
+mistakes in turn), honour 429's Retry-After, and poll until their job is done.
+Prints throughput and latency (submit -> done), and checks against the server's
+SQLite file that every accepted job was done, and done once. Exit 1 if not.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sqlite3
+import statistics
+import sys
+import tempfile
+import threading
+import time
+from collections import Counter
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+PROJECT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(PROJECT / "tests"))
+
+import httpx  # noqa: E402
+from service_server import Server, submit, wait_done  # noqa: E402
+from test_service_api import REFERENCE, corpus_source  # noqa: E402
+
+MIX = ("slerp_long_path", "euler_no_yaw_wrap", "bezier_no_third", "hermite_swapped_basis",
+       "compile_error_missing_semicolon")
+
+
+def sources() -> list[bytes]:
+    """What the clients post, in turn."""
+    return [REFERENCE.read_bytes()] + [corpus_source(name) for name in MIX]
+
+
+def one_client(url: str, source: bytes, refusals: Counter, lock: threading.Lock) -> tuple[str, float, float]:
+    """Post (again after Retry-After while refused), wait for the result: id, latency, score."""
+    start = time.monotonic()
+    while True:
+        answer = submit(url, source)
+        if answer.status_code == 202:
+            break
+        if answer.status_code != 429:
+            raise RuntimeError(f"unexpected {answer.status_code}: {answer.text}")
+        with lock:
+            refusals[answer.json()["error"]] += 1
+        time.sleep(float(answer.headers["retry-after"]))
+    job_id = answer.json()["id"]
+    view = wait_done(url, job_id, timeout_s=1800)
+    return job_id, time.monotonic() - start, view["result"]["score"]
+
+
+def check(data: Path, accepted: list[str]) -> list[str]:
+    """Problems: accepted jobs not done, or done more than once, or done and never accepted."""
+    with sqlite3.connect(data / "jobs.sqlite") as db:
+        states = dict(db.execute("SELECT id, state FROM jobs").fetchall())
+        done = Counter(r[0] for r in db.execute("SELECT job_id FROM completions"))
+    problems = [f"lost: {i} ({states.get(i)})" for i in accepted if states.get(i) != "done"]
+    problems += [f"done {n} times: {i}" for i, n in done.items() if n != 1]
+    problems += [f"done but never accepted: {i}" for i in set(done) - set(accepted)]
+    return problems
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--count", type=int, default=40)
+    parser.add_argument("--concurrency", type=int, default=None, help="clients at once (default: count)")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--queue-limit", type=int, default=200)
+    args = parser.parse_args(argv)
+    files = sources()
+    refusals: Counter = Counter()
+    lock = threading.Lock()
+    with tempfile.TemporaryDirectory(prefix="kfgrade-load-") as tmp:
+        data = Path(tmp)
+        with Server(data, ("--jobs", str(args.workers), "--queue-limit", str(args.queue_limit),
+                           "--rate-per-minute", "0")) as server:
+            start = time.monotonic()
+            with ThreadPoolExecutor(max_workers=args.concurrency or args.count) as pool:
+                outcomes = list(pool.map(lambda n: one_client(server.url, files[n % len(files)], refusals, lock),
+                                         range(args.count)))
+            wall = time.monotonic() - start
+            counts = httpx.get(server.url + "/api/health").json()["counts"]
+        problems = check(data, [job_id for job_id, _, _ in outcomes])
+    latencies = sorted(latency for _, latency, _ in outcomes)
+    expected = [None] * len(files)
+    for n, (_, _, score) in enumerate(outcomes):
+        if expected[n % len(files)] is None:
+            expected[n % len(files)] = score
+        elif expected[n % len(files)] != score:
+            problems.append(f"the same file scored {score} and {expected[n % len(files)]}")
+    print(f"{args.count} submissions, {args.concurrency or args.count} clients at once, {args.workers} workers, "
+          f"queue limit {args.queue_limit}")
+    print(f"  wall {wall:.1f} s, throughput {args.count / wall * 60:.1f} a minute ({wall / args.count:.2f} s each)")
+    print(f"  latency submit->done: median {statistics.median(latencies):.1f} s, "
+          f"p95 {latencies[int(0.95 * (len(latencies) - 1))]:.1f} s, max {latencies[-1]:.1f} s")
+    print(f"  refused with 429 and retried: {sum(refusals.values())} {dict(refusals) or ''}")
+    print(f"  server counts at the end: {counts}")
+    for p in problems:
+        print(f"  PROBLEM: {p}")
+    print("  every accepted job done exactly once" if not problems else f"  {len(problems)} problems")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,85 @@
+"""The job store (a real SQLite file) and the rate limiter, without a server."""
+
+from __future__ import annotations
+
+import sqlite3
+import threading
+
+import pytest
+
+from grader.service.guards import RateLimiter, retry_after
+from grader.service.jobs import JobState, JobStore, NewJob, QueueFull
+
+
+def job(n: int = 0) -> NewJob:
+    return NewJob(f"// {n}".encode(), "keyframe_sample.cpp", "en", "127.0.0.1")
+
+
+def test_jobs_are_claimed_oldest_first_each_by_one_worker(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite", max_queued=100)
+    ids = [store.submit(job(n)) for n in range(40)]
+    claimed, lock = [], threading.Lock()
+
+    def worker():
+        while (c := store.claim()) is not None:
+            with lock:
+                claimed.append(c.id)
+            assert store.finish(c.id, threading.current_thread().name, {"status": "graded"}, "<p>")
+
+    threads = [threading.Thread(target=worker) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert sorted(claimed) == sorted(ids) and len(claimed) == len(set(claimed))
+    assert store.counts() == {"queued": 0, "running": 0, "done": 40}
+    with sqlite3.connect(tmp_path / "jobs.sqlite") as db:
+        assert db.execute("SELECT COUNT(*), COUNT(DISTINCT job_id) FROM completions").fetchone() == (40, 40)
+
+
+def test_a_job_is_finished_once_and_only_while_running(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite", max_queued=10)
+    job_id = store.submit(job())
+    assert not store.finish(job_id, "w", {}, "")  # still queued
+    assert store.get(job_id).position == 0
+    store.claim()
+    assert store.finish(job_id, "w", {"score": 1}, "")
+    assert not store.finish(job_id, "w", {"score": 2}, "")
+    assert store.get(job_id).result == {"score": 1} and store.get(job_id).state is JobState.DONE
+
+
+def test_the_queue_is_bounded_and_a_reopened_store_resumes_running_jobs(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite", max_queued=2)
+    first, second = store.submit(job(1)), store.submit(job(2))
+    with pytest.raises(QueueFull):
+        store.submit(job(3))
+    assert store.claim().id == first
+    store.submit(job(4))  # a place came free
+    store.close()
+    again = JobStore(tmp_path / "jobs.sqlite", max_queued=2)
+    assert again.resume() == 1
+    assert again.get(first).state is JobState.QUEUED and again.get(second).position == 1
+    assert again.claim().attempts == 2  # the job the dead server ran counts its second try
+
+
+def test_the_rate_limiter_lets_a_burst_through_then_one_a_period():
+    now = [0.0]
+    limiter = RateLimiter(per_minute=6, burst=2, clock=lambda: now[0])
+    assert limiter.take("a") == 0 and limiter.take("a") == 0
+    wait = limiter.take("a")
+    assert wait == pytest.approx(10.0) and retry_after(wait) == "10"
+    assert limiter.take("b") == 0, "clients have buckets of their own"
+    now[0] = 10.0
+    assert limiter.take("a") == 0 and limiter.take("a") > 0
+    limiter.refund("a")
+    assert limiter.take("a") == 0
+    assert RateLimiter(per_minute=0, burst=1).take("a") == 0
+
+
+def test_a_job_that_keeps_taking_the_server_down_ends_with_an_internal_error(assignment, toolchain, sandbox):
+    from grader.service.jobs import Claimed
+    from grader.service.workers import MAX_ATTEMPTS, Grading
+
+    report = Grading(assignment, toolchain, sandbox).grade(
+        Claimed("x", b"int main() {}", "keyframe_sample.cpp", "en", MAX_ATTEMPTS + 1))
+    assert report.status.value == "internal_error" and "not tried again" in report.reason
