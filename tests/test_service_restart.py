@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import sqlite3
 import subprocess
+import sys
 import time
 
 import httpx
 
-from service_server import Server, submit, wait_done
+from service_server import PROJECT, Server, submit, wait_done
 from test_service_api import REFERENCE, corpus_source
 
 
@@ -57,3 +58,10 @@ def test_a_stopped_server_keeps_its_queue_for_the_next_start(tmp_path):
     with Server(tmp_path, ("--jobs", "1", "--rate-per-minute", "0")) as server:
         assert all(wait_done(server.url, i)["result"]["score"] == 100.0 for i in ids)
     assert sorted(_completions(tmp_path)) == sorted(ids)
+
+
+def test_a_second_server_on_the_same_queue_is_refused(tmp_path):
+    with Server(tmp_path, ("--jobs", "1")):
+        second = subprocess.run([sys.executable, "-m", "grader", "serve", "--port", "0", "--data", str(tmp_path)],
+                                cwd=PROJECT, capture_output=True, text=True, timeout=120)
+    assert second.returncode == 1 and "another kfgrade serve" in second.stderr

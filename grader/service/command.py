@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import fcntl
 import os
 import secrets
 import sys
@@ -40,6 +41,12 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
         print(f"kfgrade: refusing to serve without a sandbox: {e}", file=sys.stderr)
         return 1
     args.data.mkdir(parents=True, exist_ok=True)
+    lock = open(args.data / "server.lock", "w")  # held while serving: resume() takes every running job
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        print(f"kfgrade: another kfgrade serve uses {args.data}; give this one its own --data", file=sys.stderr)
+        return 1
     token, token_from = instructor_token(args.data)
     toolchain.reference_binary()  # build the shared parts once, before the workers race for them
     store = JobStore(args.data / "jobs.sqlite", max_queued=args.queue_limit)
@@ -56,4 +63,5 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
         uvicorn.run(app, host=args.host, port=args.port, log_level="warning", timeout_graceful_shutdown=5)
     finally:
         store.close()
+        lock.close()
     return 0
