@@ -19,6 +19,7 @@ from pathlib import Path
 
 from .limits import COMPILE_LIMITS
 from .sandbox import Limits, Mount, Sandbox, run_limited
+from .timings import Timings
 
 PACKAGE_DIR = Path(__file__).parent
 PROJECT_DIR = PACKAGE_DIR.parent
@@ -53,8 +54,16 @@ class CompileResult:
 
 
 def default_cache_dir() -> Path:
-    """$KFGRADE_CACHE, else ~/.cache/kfgrade."""
-    return Path(os.environ.get("KFGRADE_CACHE") or Path.home() / ".cache" / "kfgrade")
+    """$KFGRADE_CACHE, else /var/cache/kfgrade for root (prisoner uids read the precompiled
+    header there, and cannot pass /root), else ~/.cache/kfgrade."""
+    if os.environ.get("KFGRADE_CACHE"):
+        return Path(os.environ["KFGRADE_CACHE"])
+    return Path("/var/cache/kfgrade") if os.geteuid() == 0 else Path.home() / ".cache" / "kfgrade"
+
+
+def readable_by_all(path: Path) -> bool:
+    """Whether any uid can reach and read ``path`` (every folder above it passable)."""
+    return all(os.stat(p).st_mode & 0o001 for p in [path, *path.parents]) and bool(os.stat(path).st_mode & 0o004)
 
 
 class BuildError(RuntimeError):
@@ -103,7 +112,7 @@ class Toolchain:
         final = self.cache_dir / f"{kind}-{key}"
         if final.is_dir():
             return final
-        self.cache_dir.mkdir(parents=True, exist_ok=True)
+        self.cache_dir.mkdir(mode=0o755, parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".{kind}-", dir=self.cache_dir))
         try:
             build(tmp)
@@ -154,12 +163,35 @@ class Toolchain:
 
         return self._cached("reference", inputs, build) / "reference"
 
+    def precompiled_header(self) -> Path:
+        """A folder with keyframe.h, model_mesh.h and keyframe.h.gch: the provided header and
+        GLM, precompiled with the submission's own flags. Searched first, so that g++ takes
+        the .gch wherever it is valid (keyframe.h included first, no macro that changes it)
+        and reads keyframe.h beside it where it is not: a submission compiles alike either way."""
+        headers = [self.sources.template_dir / name for name in PUBLIC_HEADERS]
+
+        def build(tmp: Path) -> None:
+            for header in headers:
+                shutil.copy(header, tmp / header.name)
+            argv = [CXX, *CXXFLAGS, *STUDENT_FLAGS, "-x", "c++-header", str(tmp / "keyframe.h"),
+                    "-o", str(tmp / "keyframe.h.gch")]
+            result = _result(run_limited(argv, tmp, TRUSTED_LIMITS, COMPILE_ENV), tmp / "keyframe.h.gch")
+            if not result.ok:
+                raise BuildError(f"keyframe.h does not precompile:\n{result.diagnostics}")
+            for f in tmp.iterdir():
+                f.chmod(0o644)
+            tmp.chmod(0o755)  # read by the prisoner uid, through a read-only mount
+
+        return self._cached("pch", headers, build)
+
     def build_submission(self, source_text: str, build: Path, sandbox: Sandbox,
-                         limits: Limits = COMPILE_LIMITS) -> CompileResult:
+                         limits: Limits = COMPILE_LIMITS, timings: Timings | None = None,
+                         extra_flags: tuple[str, ...] = ()) -> CompileResult:
         """Compile the submission (its main renamed) and link it against the harness, in the sandbox.
 
         The sandbox sees only ``build``: the source, copies of the public headers
-        (keyframe.h, the Windows shims) and of the harness's objects.
+        (keyframe.h, the Windows shims) and of the harness's objects; and, read-only,
+        the precompiled header. ``extra_flags`` go to the compile (tests pass -H).
         """
         include = build / "include"
         shutil.copytree(self.sources.harness_dir / "compat", include / "compat")
@@ -169,20 +201,30 @@ class Toolchain:
         source = build / "keyframe_sample.cpp"
         source.write_text(source_text, encoding="utf-8")
         mounts = [Mount(build, writable=True)]
-        compile_argv = [CXX, *CXXFLAGS, *STUDENT_FLAGS, "-I", str(include), "-I", str(include / "compat"),
-                        "-c", str(source), "-o", str(build / "keyframe_sample.o")]
-        compiled = _result(sandbox.run(compile_argv, build, limits, COMPILE_ENV, mounts),
-                           build / "keyframe_sample.o")
+        pch = self.precompiled_header()
+        if not sandbox.uses_other_uid or readable_by_all(pch):  # else compile without it: slower, the same
+            mounts.append(Mount(pch))
+            include_flags = ["-I", str(pch)]
+        else:
+            include_flags = []
+        compile_argv = [CXX, *CXXFLAGS, *STUDENT_FLAGS, *include_flags, "-I", str(include), "-I", str(include / "compat"),
+                        *extra_flags, "-c", str(source), "-o", str(build / "keyframe_sample.o")]
+        timings = timings or Timings()
+        with timings.span("compile"):
+            compiled = _result(sandbox.run(compile_argv, build, limits, COMPILE_ENV, mounts),
+                               build / "keyframe_sample.o")
         if not compiled.ok:
             return CompileResult(False, self.clean(compiled.diagnostics, build))
         link_argv = [CXX, *LINK_FLAGS, str(compiled.output), *map(str, objects), *LINK_LIBS, "-o", str(build / "harness")]
-        linked = _result(sandbox.run(link_argv, build, limits, COMPILE_ENV, mounts), build / "harness")
-        return CompileResult(linked.ok, self.clean(linked.diagnostics, build), linked.output)
+        with timings.span("link"):
+            linked = _result(sandbox.run(link_argv, build, limits, COMPILE_ENV, mounts), build / "harness")
+        return CompileResult(linked.ok, self.clean(compiled.diagnostics + linked.diagnostics, build), linked.output)
 
     def clean(self, text: str, build: Path) -> str:
         """Compiler output without the grader's paths, the way a student reads it."""
         text = text.replace(str(build / "include" / "compat") + "/", "").replace(str(build / "include") + "/", "")
         text = text.replace(str(build) + "/", "").replace(str(self.sources.template_dir) + "/", "")
+        text = re.sub(re.escape(str(self.cache_dir)) + r"/pch-\w+/", "", text)
         text = text.replace(str(self.cache_dir), "<cache>")
         text = re.sub(r"/usr/bin/ld: [^\n]*?keyframe_sample\.o: in function", "in function", text)
         return text.replace("kf_student_main", "main")

@@ -15,12 +15,12 @@ from .diagnose_playback import PlaybackPartGrader
 from .filmstrip import filmstrip
 from .ingest import Refusal, decode_source
 from .limits import GradingLimits
-from .model_mesh import load_model
 from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, Status, Trace
 from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
 from .run import PartRun, RunStatus, combine_playbacks, run_functions, run_playback, run_probe
 from .sandbox import Limits, Sandbox
+from .timings import Timings
 
 PROGRAM_OUTPUT_BYTES = 4096
 
@@ -33,10 +33,13 @@ def empty_parts(assignment: Assignment) -> tuple[PartResult, ...]:
 def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
                      file_name: str = "keyframe_sample.cpp", lang: str = "en", jobs: int = 2,
                      size: int | None = None, limits: GradingLimits = GradingLimits(),
-                     pictures: bool = False) -> Report:
+                     pictures: bool = False, timings: Timings | None = None) -> Report:
     """Grade one submitted file (its bytes, as submitted; ``size`` if they are only its start).
-    With ``pictures``, the report also holds a filmstrip of the drawn model."""
-    decoded = decode_source(data, size)
+    With ``pictures``, the report also holds a filmstrip of the drawn model; ``timings``
+    collects where the time went."""
+    timings = timings or Timings()
+    with timings.span("ingest"):
+        decoded = decode_source(data, size)
     if isinstance(decoded, Refusal):
         reason = decoded.reason_ja if lang == "ja" else decoded.reason_en
         return Report(Status.REJECTED, empty_parts(assignment), file_name, reason=reason, sandbox=sandbox.mode.value)
@@ -45,21 +48,22 @@ def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchai
             workdir = Path(tmp)
             os.chmod(workdir, 0o711)  # prisoner uids pass through to their own folders, no further
             report = _grade_source(decoded.text, workdir, assignment, toolchain, sandbox, file_name, jobs, limits,
-                                   pictures)
+                                   pictures, timings)
     except BuildError as e:
         report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), file_name, reason=str(e))
     return dataclasses.replace(report, sandbox=sandbox.mode.value)
 
 
 def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
-                  file_name: str, jobs: int, limits: GradingLimits, pictures: bool) -> Report:
+                  file_name: str, jobs: int, limits: GradingLimits, pictures: bool, timings: Timings) -> Report:
     references = ReferenceRuns(toolchain, workdir / "reference")
-    with ThreadPoolExecutor(max_workers=max(2, jobs)) as pool:
-        pool.submit(load_model)  # trimesh's import, while g++ works
-        reference_future = pool.submit(references.run_all, assignment)
+    # jobs processes at most at once (--jobs 1: one at a time). trimesh (half a second to
+    # import) is loaded only when a diagnosis measures an error on the model.
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        reference_future = pool.submit(_timed, timings, "reference", references.run_all, assignment)
         build = workdir / "build"
         build.mkdir()
-        built = toolchain.build_submission(text, build, sandbox, limits.compile)
+        built = toolchain.build_submission(text, build, sandbox, limits.compile, timings)
         if not built.ok:
             reference_future.cancel()
             return Report(Status.COMPILE_ERROR, empty_parts(assignment), file_name, compiler_output=built.diagnostics)
@@ -67,23 +71,27 @@ def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: T
         runs.mkdir(mode=0o711)
         probe_dir = runs / "probe"
         probe_dir.mkdir()
-        failed_start = run_probe(built.output, probe_dir, sandbox.run, limits.run)
+        with timings.span("probe"):
+            failed_start = run_probe(built.output, probe_dir, sandbox.run, limits.run)
         if failed_start is not None:  # every part would fail the same way: say it once a part
             student_runs = {p.id: failed_start for p in assignment.parts}
         else:
-            student_runs = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run)
-        reference = reference_future.result()
+            student_runs = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings)
+        with timings.span("waiting for the reference"):
+            reference = reference_future.result()
     playbacks = assignment.part("playback").playback_scenarios
     strip = ()
     if pictures and playbacks and failed_start is None:
-        strip = tuple(filmstrip(built.output, playbacks[0], runs, sandbox, toolchain, limits.run))
+        with timings.span("pictures"):
+            strip = tuple(filmstrip(built.output, playbacks[0], runs, sandbox, toolchain, limits.run))
     parts = []
-    for part in assignment.parts:
-        if part.id in FUNCTION_PARTS:
-            grader = FunctionPartGrader(part, student_runs[part.id], reference[part.id], assignment.tolerance)
-        else:
-            grader = PlaybackPartGrader(part, student_runs[part.id], assignment.tolerance)
-        parts.append(grader.grade())
+    with timings.span("compare and diagnose"):
+        for part in assignment.parts:
+            if part.id in FUNCTION_PARTS:
+                grader = FunctionPartGrader(part, student_runs[part.id], reference[part.id], assignment.tolerance)
+            else:
+                grader = PlaybackPartGrader(part, student_runs[part.id], assignment.tolerance)
+            parts.append(grader.grade())
     output = b"".join(run.stdout + run.stderr for run in {id(r): r for r in student_runs.values()}.values())
     return Report(Status.GRADED, tuple(parts), file_name,
                   program_output=output[:PROGRAM_OUTPUT_BYTES].decode("utf-8", "replace"),
@@ -105,19 +113,25 @@ def _traces(assignment: Assignment, student: dict[str, PartRun], reference: dict
     return tuple(traces)
 
 
+def _timed(timings: Timings, name: str, fn, *args, **kwargs):
+    with timings.span(name):
+        return fn(*args, **kwargs)
+
+
 def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, runs: Path,
-               sandbox: Sandbox, limits: Limits) -> dict[str, PartRun]:
+               sandbox: Sandbox, limits: Limits, timings: Timings) -> dict[str, PartRun]:
     """Every part's processes at once on the pool: a function part is one process, a
     playback scenario one more; each in a folder of its own, the only one it can write."""
     tasks = {}
     for part in assignment.parts:
         if part.id in FUNCTION_PARTS:
             folder = _folder(runs, part.id)
-            tasks[part.id] = pool.submit(run_functions, binary, part.id, part.function_scenarios, folder, sandbox.run,
-                                         limits=limits)
+            tasks[part.id] = pool.submit(_timed, timings, f"run {part.id}", run_functions, binary, part.id,
+                                         part.function_scenarios, folder, sandbox.run, limits=limits)
         else:
-            tasks[part.id] = [pool.submit(run_playback, binary, sc, _folder(runs, f"{part.id}-{sc.name}"), sandbox.run,
-                                          limits) for sc in part.playback_scenarios]
+            tasks[part.id] = [pool.submit(_timed, timings, f"run {part.id}", run_playback, binary, sc,
+                                          _folder(runs, f"{part.id}-{sc.name}"), sandbox.run, limits)
+                              for sc in part.playback_scenarios]
     return {part_id: combine_playbacks([f.result() for f in task]) if isinstance(task, list) else task.result()
             for part_id, task in tasks.items()}
 

@@ -144,6 +144,11 @@ class Sandbox:
     _root: bool = field(default_factory=lambda: os.geteuid() == 0)
 
     @property
+    def uses_other_uid(self) -> bool:
+        """Whether runs switch to a prisoner uid (as root), which reads only what all may read."""
+        return self._root
+
+    @property
     def safe(self) -> bool:
         """Whether namespaces confine the code (not only rlimits)."""
         return self.mode is SandboxMode.BUBBLEWRAP
