@@ -11,10 +11,17 @@ from .sandbox import Limits
 
 COMPILE_LIMITS = Limits(wall_s=20.0, cpu_s=20, memory_bytes=2 << 30, file_bytes=64 << 20, output_bytes=32 << 10)
 RUN_LIMITS = Limits(wall_s=3.0, cpu_s=3, memory_bytes=1 << 30)  # a part takes milliseconds
-PROCESSES_PER_GRADING = 11  # the probe, six function parts, four playback scenarios
+FIRST_ROUND = 5  # the function parts in one process, four playback scenarios
+FALLBACK = 6  # when that one process fails: a process a function part (after the probe)
 MIN_RUN_WALL_S = 1.0  # below this a slow but honest submission would time out
 MIN_COMPILE_WALL_S = 6.0  # a compile with GLM takes about 0.5 s here, more on a loaded server
 SLACK_S = 5.0  # Python, the reference, reporting
+
+
+def _rounds(jobs: int) -> int:
+    """How many run limits, one after another, a grading can take at worst."""
+    jobs = max(1, jobs)
+    return math.ceil(FIRST_ROUND / jobs) + 1 + math.ceil(FALLBACK / jobs)
 
 
 @dataclass(frozen=True)
@@ -25,15 +32,15 @@ class GradingLimits:
     run: Limits = RUN_LIMITS
 
     def worst_case_s(self, jobs: int) -> float:
-        """The longest a grading can take: compile and link, the probe, then the runs on ``jobs`` workers."""
-        rounds = 1 + math.ceil((PROCESSES_PER_GRADING - 1) / max(1, jobs))
+        """The longest a grading can take: compile and link, then the runs on ``jobs`` workers."""
+        rounds = _rounds(jobs)
         return 2 * self.compile.wall_s + rounds * self.run.wall_s + SLACK_S
 
     def fit(self, budget_s: float, jobs: int) -> GradingLimits | None:
         """These limits shrunk (never grown) to finish within ``budget_s``; None if that cannot be done."""
         if self.worst_case_s(jobs) <= budget_s:
             return self
-        rounds = 1 + math.ceil((PROCESSES_PER_GRADING - 1) / max(1, jobs))
+        rounds = _rounds(jobs)
         scale = (budget_s - SLACK_S) / (2 * self.compile.wall_s + rounds * self.run.wall_s)
         compile_wall, run_wall = self.compile.wall_s * scale, self.run.wall_s * scale
         if scale <= 0 or compile_wall < MIN_COMPILE_WALL_S or run_wall < MIN_RUN_WALL_S:
@@ -44,6 +51,6 @@ class GradingLimits:
 
     def minimum_budget_s(self, jobs: int) -> float:
         """The shortest budget that fit() accepts."""
-        rounds = 1 + math.ceil((PROCESSES_PER_GRADING - 1) / max(1, jobs))
+        rounds = _rounds(jobs)
         scale = max(MIN_COMPILE_WALL_S / self.compile.wall_s, MIN_RUN_WALL_S / self.run.wall_s)
         return math.ceil(SLACK_S + scale * (2 * self.compile.wall_s + rounds * self.run.wall_s))

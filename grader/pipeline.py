@@ -18,7 +18,8 @@ from .limits import GradingLimits
 from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, Status, Trace
 from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
-from .run import PartRun, RunStatus, combine_playbacks, run_functions, run_playback, run_probe
+from .run import (PartRun, RunStatus, combine_playbacks, run_function_parts, run_functions, run_playback,
+                  run_probe)
 from .sandbox import Limits, Sandbox
 from .timings import Timings
 
@@ -69,14 +70,7 @@ def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: T
             return Report(Status.COMPILE_ERROR, empty_parts(assignment), file_name, compiler_output=built.diagnostics)
         runs = workdir / "runs"
         runs.mkdir(mode=0o711)
-        probe_dir = runs / "probe"
-        probe_dir.mkdir()
-        with timings.span("probe"):
-            failed_start = run_probe(built.output, probe_dir, sandbox.run, limits.run)
-        if failed_start is not None:  # every part would fail the same way: say it once a part
-            student_runs = {p.id: failed_start for p in assignment.parts}
-        else:
-            student_runs = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings)
+        student_runs, failed_start = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings)
         with timings.span("waiting for the reference"):
             reference = reference_future.result()
     playbacks = assignment.part("playback").playback_scenarios
@@ -118,22 +112,41 @@ def _timed(timings: Timings, name: str, fn, *args, **kwargs):
         return fn(*args, **kwargs)
 
 
-def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, runs: Path,
-               sandbox: Sandbox, limits: Limits, timings: Timings) -> dict[str, PartRun]:
-    """Every part's processes at once on the pool: a function part is one process, a
-    playback scenario one more; each in a folder of its own, the only one it can write."""
-    tasks = {}
-    for part in assignment.parts:
-        if part.id in FUNCTION_PARTS:
-            folder = _folder(runs, part.id)
-            tasks[part.id] = pool.submit(_timed, timings, f"run {part.id}", run_functions, binary, part.id,
-                                         part.function_scenarios, folder, sandbox.run, limits=limits)
-        else:
-            tasks[part.id] = [pool.submit(_timed, timings, f"run {part.id}", run_playback, binary, sc,
-                                          _folder(runs, f"{part.id}-{sc.name}"), sandbox.run, limits)
-                              for sc in part.playback_scenarios]
-    return {part_id: combine_playbacks([f.result() for f in task]) if isinstance(task, list) else task.result()
-            for part_id, task in tasks.items()}
+def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, runs: Path, sandbox: Sandbox,
+               limits: Limits, timings: Timings) -> tuple[dict[str, PartRun], PartRun | None]:
+    """Every part's run, and the start-up failure if the program fails before any part.
+
+    The fast way first: all function parts in one process, beside a process for each
+    playback scenario. If that one process fails, a probe tells whether the program
+    fails at start-up (then every part fails the same way, said once a part), and
+    otherwise each function part runs in a process of its own, to tell which failed.
+    Each process has a folder of its own, the only one it can write."""
+    function_parts = [(p.id, p.function_scenarios) for p in assignment.parts if p.id in FUNCTION_PARTS]
+    together = pool.submit(_timed, timings, "run function parts together", run_function_parts, binary,
+                           function_parts, _folder(runs, "functions"), sandbox.run, limits)
+    playbacks = {part.id: [pool.submit(_timed, timings, f"run {part.id}", run_playback, binary, sc,
+                                       _folder(runs, f"{part.id}-{sc.name}"), sandbox.run, limits)
+                           for sc in part.playback_scenarios]
+                 for part in assignment.parts if part.id not in FUNCTION_PARTS}
+    function_runs = together.result()
+    if function_runs is None:
+        with timings.span("probe"):
+            failed_start = run_probe(binary, _folder(runs, "probe"), sandbox.run, limits)
+        if failed_start is not None:
+            for futures in playbacks.values():
+                for f in futures:
+                    f.cancel()
+            for futures in playbacks.values():
+                for f in futures:
+                    if not f.cancelled():
+                        f.exception()  # let a running one end before the folder goes
+            return {p.id: failed_start for p in assignment.parts}, failed_start
+        alone = {part: pool.submit(_timed, timings, f"run {part}", run_functions, binary, part, scenarios,
+                                   _folder(runs, part), sandbox.run, limits=limits)
+                 for part, scenarios in function_parts}
+        function_runs = {part: f.result() for part, f in alone.items()}
+    playback_runs = {part: combine_playbacks([f.result() for f in futures]) for part, futures in playbacks.items()}
+    return {p.id: function_runs.get(p.id) or playback_runs[p.id] for p in assignment.parts}, None
 
 
 def _folder(runs: Path, name: str) -> Path:

@@ -100,7 +100,7 @@ void WriteMatrix(FILE* out, const glm::mat3& m) {
         for (int r = 0; r < 3; ++r) std::fprintf(out, " %.9g", m[c][r]);
 }
 
-[[noreturn]] void RunFunctions(const std::string& part, const char* in_path, const char* out_path, bool all_variants) {
+void RunFunctions(const std::string& part, const char* in_path, const char* out_path, bool all_variants) {
     std::vector<Variant> variants;
     for (const Variant& v : kStudentVariants)
         if (v.part == part) variants.push_back(v);
@@ -127,7 +127,6 @@ void WriteMatrix(FILE* out, const glm::mat3& m) {
     }
     std::fputs("end\n", out);
     std::fclose(out);
-    Finish();
 }
 
 // ---- playback --------------------------------------------------------------------
@@ -307,8 +306,15 @@ int main(int argc, char** argv) {
         std::fclose(out);
         Finish();
     }
-    if (argc >= 5 && std::strcmp(argv[1], "functions") == 0)
-        RunFunctions(argv[2], argv[3], argv[4], argc >= 6 && std::strcmp(argv[5], "--all-variants") == 0);
+    if (argc >= 5 && std::strcmp(argv[1], "functions") == 0) {
+        // functions PART IN OUT [PART IN OUT ...] [--all-variants]: the parts one after another
+        // in this one process (the grader falls back to a process a part if it fails)
+        const bool all_variants = std::strcmp(argv[argc - 1], "--all-variants") == 0;
+        const int last = all_variants ? argc - 1 : argc;
+        if ((last - 2) % 3 != 0) Fail("functions takes PART IN OUT triples");
+        for (int i = 2; i + 2 < last; i += 3) RunFunctions(argv[i], argv[i + 1], argv[i + 2], all_variants);
+        Finish();
+    }
     if (argc == 4 && std::strcmp(argv[1], "playback") == 0) {
         playback = ReadPlaybackScenario(argv[2]);
         playback_out_path = argv[3];
@@ -322,6 +328,6 @@ int main(int argc, char** argv) {
         else Fail("the program has no main function");
         Fail("the program's main returned without starting glutMainLoop");
     }
-    std::fprintf(stderr, "usage: harness functions PART IN OUT [--all-variants] | harness playback IN OUT\n");
+    std::fprintf(stderr, "usage: harness functions PART IN OUT [PART IN OUT ...] [--all-variants] | harness playback IN OUT\n");
     return 2;
 }
