@@ -10,16 +10,14 @@ import sys
 import tempfile
 from pathlib import Path
 
-from . import batch_command, goldens, vpl
+# Only light modules here: `grade` starts the compiler before the rest (numpy, the
+# scenarios, the reporters) is imported, inside the commands.
 from .build import BuildError, Sources, Toolchain
 from .ingest import read_source_file
-from .pipeline import empty_parts, grade_submission
-from .reporters import RENDERERS
-from .result import Report, Status
-from .rubric import DEFAULT_ASSIGNMENT, RubricError, load_assignment
 from .sandbox import SandboxUnavailable, open_sandbox
 
 UNSAFE_ENV = "KFGRADE_UNSAFE_RLIMITS_ONLY"
+REPORT_FORMATS = ("json", "text", "vpl")  # reporters.RENDERERS' keys, without importing them
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -27,7 +25,7 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     grade = sub.add_parser("grade", help="grade one keyframe_sample.cpp")
     grade.add_argument("file", type=Path)
-    grade.add_argument("--format", choices=sorted(RENDERERS), default="text")
+    grade.add_argument("--format", choices=REPORT_FORMATS, default="text")
     grade.add_argument("--lang", choices=["en", "ja"], default="en")
     grade.add_argument("--unsafe-rlimits-only", action="store_true",
                        help=f"UNSAFE: where bubblewrap cannot run, confine the submission by rlimits alone "
@@ -73,7 +71,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _common(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--assignment", default=str(DEFAULT_ASSIGNMENT),
+    p.add_argument("--assignment", default="report",
                    help="the rubric: an assignment TOML file, or the name of one that comes with kfgrade "
                         "(report, drill_yaw_wrap, drill_conjugate)")
     p.add_argument("--seed", type=int, default=None,
@@ -107,18 +105,17 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as e:
         return int(e.code or 0)
-    try:
-        assignment = load_assignment(args.assignment, _seed(args))
-    except (OSError, RubricError, KeyError, ValueError) as e:
-        print(f"kfgrade: cannot read the assignment {args.assignment}: {e}", file=sys.stderr)
-        return 2
     if args.command == "grade":
-        return _grade(args, assignment)
+        return _grade(args)
+    assignment = _assignment(args)
+    if assignment is None:
+        return 2
     if args.command == "vpl-evaluate":
         return _vpl_evaluate(args, assignment)
     if args.command == "vpl-bundle":
         return _vpl_bundle(args, assignment)
     if args.command == "batch":
+        from . import batch_command
         return batch_command.run(args, assignment, _toolchain(args), _allow_unsafe(args))
     if args.command == "serve":
         from .service import command  # the web stack loads only for this command
@@ -126,7 +123,18 @@ def main(argv: list[str] | None = None) -> int:
     return _reference(args, assignment)
 
 
+def _assignment(args):
+    """The assignment of --assignment, or None (and why, on stderr)."""
+    from .rubric import RubricError, load_assignment
+    try:
+        return load_assignment(args.assignment, _seed(args))
+    except (OSError, RubricError, KeyError, ValueError) as e:
+        print(f"kfgrade: cannot read the assignment {args.assignment}: {e}", file=sys.stderr)
+        return None
+
+
 def _vpl_evaluate(args, assignment) -> int:
+    from . import vpl
     env = vpl.VplEnvironment.from_env(os.environ)
     sources = _toolchain(args).sources
     sys.stdout.write(vpl.evaluate(env, Path.cwd(), assignment=assignment, sources=sources,
@@ -136,6 +144,7 @@ def _vpl_evaluate(args, assignment) -> int:
 
 
 def _vpl_bundle(args, assignment) -> int:
+    from . import vpl
     if args.reference is not None and not args.reference.is_file():
         print(f"kfgrade: no such model answer: {args.reference}", file=sys.stderr)
         return 2
@@ -147,7 +156,7 @@ def _vpl_bundle(args, assignment) -> int:
     return 0
 
 
-def _grade(args, assignment) -> int:
+def _grade(args) -> int:
     try:
         data, size = read_source_file(args.file)
     except OSError as e:
@@ -156,19 +165,42 @@ def _grade(args, assignment) -> int:
     try:
         sandbox = open_sandbox(_allow_unsafe(args))
     except SandboxUnavailable as e:
-        reason = (f"refusing to run submitted code without a sandbox: {e}. Run kfgrade where user namespaces are "
-                  f"allowed, or, inside an outer sandbox only, pass --unsafe-rlimits-only.")
-        print(f"kfgrade: {reason}", file=sys.stderr)
-        report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), args.file.name, reason=reason)
-        sys.stdout.write(RENDERERS[args.format](report, args.lang))
-        return 1
-    report = grade_submission(data, assignment=assignment, toolchain=_toolchain(args), sandbox=sandbox,
-                              file_name=args.file.name, lang=args.lang, jobs=args.jobs, size=max(size, len(data)))
+        return _refuse_without_sandbox(args, e)
+    toolchain = _toolchain(args)
+    from .head_start import HeadStart
+    started = HeadStart(data, toolchain=toolchain, sandbox=sandbox, size=max(size, len(data)))  # g++ starts now
+    try:
+        assignment = _assignment(args)  # numpy and the rest load meanwhile
+        if assignment is None:
+            return 2
+        from .pipeline import grade_submission
+        from .reporters import RENDERERS
+        from .result import Status
+        report = grade_submission(data, assignment=assignment, toolchain=toolchain, sandbox=sandbox,
+                                  file_name=args.file.name, lang=args.lang, jobs=args.jobs, head_start=started)
+    finally:
+        started.close()
     sys.stdout.write(RENDERERS[args.format](report, args.lang))
     return 1 if report.status is Status.INTERNAL_ERROR else 0
 
 
+def _refuse_without_sandbox(args, e: SandboxUnavailable) -> int:
+    from .pipeline import empty_parts
+    from .reporters import RENDERERS
+    from .result import Report, Status
+    reason = (f"refusing to run submitted code without a sandbox: {e}. Run kfgrade where user namespaces are "
+              f"allowed, or, inside an outer sandbox only, pass --unsafe-rlimits-only.")
+    print(f"kfgrade: {reason}", file=sys.stderr)
+    assignment = _assignment(args)
+    if assignment is None:
+        return 2
+    report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), args.file.name, reason=reason)
+    sys.stdout.write(RENDERERS[args.format](report, args.lang))
+    return 1
+
+
 def _reference(args, assignment) -> int:
+    from . import goldens
     try:
         with tempfile.TemporaryDirectory(prefix="kfgrade-fresh-") as fresh:  # recompile: no cached build
             toolchain = _toolchain(args)

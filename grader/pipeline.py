@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import os
-import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -13,7 +11,7 @@ from .build import BuildError, Toolchain
 from .diagnose_functions import FunctionPartGrader
 from .diagnose_playback import PlaybackPartGrader
 from .filmstrip import filmstrip
-from .ingest import Refusal, decode_source
+from .head_start import HeadStart
 from .limits import GradingLimits
 from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, Status, Trace
@@ -34,37 +32,35 @@ def empty_parts(assignment: Assignment) -> tuple[PartResult, ...]:
 def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
                      file_name: str = "keyframe_sample.cpp", lang: str = "en", jobs: int = 2,
                      size: int | None = None, limits: GradingLimits = GradingLimits(),
-                     pictures: bool = False, timings: Timings | None = None) -> Report:
+                     pictures: bool = False, timings: Timings | None = None,
+                     head_start: HeadStart | None = None) -> Report:
     """Grade one submitted file (its bytes, as submitted; ``size`` if they are only its start).
     With ``pictures``, the report also holds a filmstrip of the drawn model; ``timings``
-    collects where the time went."""
-    timings = timings or Timings()
-    with timings.span("ingest"):
-        decoded = decode_source(data, size)
-    if isinstance(decoded, Refusal):
-        reason = decoded.reason_ja if lang == "ja" else decoded.reason_en
-        return Report(Status.REJECTED, empty_parts(assignment), file_name, reason=reason, sandbox=sandbox.mode.value)
-    try:
-        with tempfile.TemporaryDirectory(prefix="kfgrade-") as tmp:
-            workdir = Path(tmp)
-            os.chmod(workdir, 0o711)  # prisoner uids pass through to their own folders, no further
-            report = _grade_source(decoded.text, workdir, assignment, toolchain, sandbox, file_name, jobs, limits,
-                                   pictures, timings)
-    except BuildError as e:
-        report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), file_name, reason=str(e))
+    collects where the time went; ``head_start`` is this file's build begun earlier
+    (with limits.compile), else it begins here."""
+    started = head_start or HeadStart(data, toolchain=toolchain, sandbox=sandbox, size=size, limits=limits.compile,
+                                      timings=timings)
+    with started:
+        if started.refused:
+            reason = started.refused.reason_ja if lang == "ja" else started.refused.reason_en
+            return Report(Status.REJECTED, empty_parts(assignment), file_name, reason=reason,
+                          sandbox=sandbox.mode.value)
+        try:
+            report = _grade_source(started, assignment, toolchain, sandbox, file_name, jobs, limits, pictures)
+        except BuildError as e:
+            report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), file_name, reason=str(e))
     return dataclasses.replace(report, sandbox=sandbox.mode.value)
 
 
-def _grade_source(text: str, workdir: Path, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
-                  file_name: str, jobs: int, limits: GradingLimits, pictures: bool, timings: Timings) -> Report:
+def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
+                  file_name: str, jobs: int, limits: GradingLimits, pictures: bool) -> Report:
+    workdir, timings = started.workdir, started.timings
     references = ReferenceRuns(toolchain, workdir / "reference")
     # jobs processes at most at once (--jobs 1: one at a time). trimesh (half a second to
     # import) is loaded only when a diagnosis measures an error on the model.
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
         reference_future = pool.submit(_timed, timings, "reference", references.run_all, assignment)
-        build = workdir / "build"
-        build.mkdir()
-        built = toolchain.build_submission(text, build, sandbox, limits.compile, timings)
+        built = started.built()
         if not built.ok:
             reference_future.cancel()
             return Report(Status.COMPILE_ERROR, empty_parts(assignment), file_name, compiler_output=built.diagnostics)

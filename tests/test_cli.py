@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import re
 import subprocess
+import sys
 
 import pytest
 
@@ -132,3 +133,13 @@ def test_an_instructors_own_model_answer_replaces_the_reference(tmp_path):
     assert codes == {"hermite.not_implemented", "bezier.not_implemented", "bspline.not_implemented",
                      "slerp.not_implemented"}
     assert kfgrade("grade", own, "--format", "json", "--reference", own).json()["score"] == 100
+
+
+def test_the_cli_offers_every_report_format_and_loads_no_numpy_before_the_compiler_starts():
+    from grader.cli import REPORT_FORMATS
+    from grader.reporters import RENDERERS
+
+    assert sorted(REPORT_FORMATS) == sorted(RENDERERS)
+    probe = "import sys, grader.cli, grader.head_start; print('numpy' in sys.modules)"
+    assert subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          check=True).stdout.strip() == "False"

@@ -36,6 +36,7 @@ struct GlutCallbacks {
 };
 GlutCallbacks& RegisteredCallbacks();
 void SetSimulatedClockMs(int ms);
+void WantPictures(bool wanted);  // before the window is made: a full-size buffer, for snapshots
 bool WindowCreated();
 const unsigned char* Framebuffer(int& width, int& height);
 

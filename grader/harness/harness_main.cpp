@@ -319,6 +319,7 @@ int main(int argc, char** argv) {
         playback = ReadPlaybackScenario(argv[2]);
         playback_out_path = argv[3];
         SetSimulatedClockMs(playback.start_ms);
+        WantPictures(!playback.snapshots.empty());
         char name[] = "keyframe_sample";
         char* student_argv[] = {name, nullptr};
         int (*main_with_args)(int, char**) = kf_student_main;

@@ -13,12 +13,14 @@ namespace {
 GlutCallbacks callbacks;
 int clock_ms = 0;
 OSMesaContext context = nullptr;
-const int kWidth = 160, kHeight = 120;
+const int kWidth = 160, kHeight = 120;  // the window the program is told it has
 std::vector<unsigned char> framebuffer(kWidth * kHeight * 4);
+bool pictures = false;  // without pictures, draw into one pixel: rasterising is most of a frame's time
 }  // namespace
 
 GlutCallbacks& RegisteredCallbacks() { return callbacks; }
 void SetSimulatedClockMs(int ms) { clock_ms = ms; }
+void WantPictures(bool wanted) { pictures = wanted; }
 bool WindowCreated() { return context != nullptr; }
 const unsigned char* Framebuffer(int& width, int& height) {
     width = kWidth;
@@ -45,7 +47,8 @@ void glutInitWindowPosition(int, int) {}
 int glutCreateWindow(const char*) {
     if (!context) {
         context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
-        if (!context || !OSMesaMakeCurrent(context, framebuffer.data(), GL_UNSIGNED_BYTE, kWidth, kHeight)) {
+        if (!context || !OSMesaMakeCurrent(context, framebuffer.data(), GL_UNSIGNED_BYTE, pictures ? kWidth : 1,
+                                           pictures ? kHeight : 1)) {
             std::abort();
         }
     }
