@@ -25,13 +25,14 @@ PACKAGE_DIR = Path(__file__).parent
 PROJECT_DIR = PACKAGE_DIR.parent
 HARNESS_DIR = PACKAGE_DIR / "harness"
 CXX = "g++"
-CXXFLAGS = ["-std=c++17", "-O0", "-fno-diagnostics-color", "-fmax-errors=20"]
+CXXFLAGS = ["-std=c++17", "-O0", "-pipe", "-fno-diagnostics-color", "-fmax-errors=20"]
 STUDENT_FLAGS = ["-Dmain=kf_student_main", "-w"]
 LINK_LIBS = ["-lOSMesa", "-lGLU", "-lm"]
 LINK_FLAGS = ["-fuse-ld=gold"]  # ten times faster than ld.bfd here, and linking is on every grading's path
 COMPILE_ENV = {"PATH": "/usr/local/bin:/usr/bin:/bin", "LC_ALL": "C"}  # plain ASCII quotes in diagnostics
 TRUSTED_LIMITS = Limits(wall_s=120.0, cpu_s=120, memory_bytes=4 << 30, file_bytes=256 << 20)
 PUBLIC_HEADERS = ("keyframe.h", "model_mesh.h")
+PRECOMPILED = '#include "keyframe.h"\n#include <GL/glut.h>\n'  # what keyframe.h.gch holds
 
 
 @dataclass(frozen=True)
@@ -105,10 +106,11 @@ class Toolchain:
         argv = [CXX, *LINK_FLAGS, *map(str, objects), *LINK_LIBS, "-o", str(output)]
         return _result(run_limited(argv, output.parent, TRUSTED_LIMITS, COMPILE_ENV), output)
 
-    def _cached(self, kind: str, inputs: list[Path], build) -> Path:
-        """The directory of a cached build, made by build(tmpdir) on a miss (atomically)."""
+    def _cached(self, kind: str, inputs: list[Path], build, recipe: str = "") -> Path:
+        """The directory of a cached build, made by build(tmpdir) on a miss (atomically);
+        keyed by the compiler, the flags, the inputs and whatever else the recipe says."""
         key = _digest(self.compiler_version, " ".join(CXXFLAGS + STUDENT_FLAGS + LINK_FLAGS + LINK_LIBS).encode(),
-                      *(p.name.encode() + p.read_bytes() for p in inputs))
+                      recipe.encode(), *(p.name.encode() + p.read_bytes() for p in inputs))
         final = self.cache_dir / f"{kind}-{key}"
         if final.is_dir():
             return final
@@ -164,16 +166,19 @@ class Toolchain:
         return self._cached("reference", inputs, build) / "reference"
 
     def precompiled_header(self) -> Path:
-        """A folder with keyframe.h, model_mesh.h and keyframe.h.gch: the provided header and
-        GLM, precompiled with the submission's own flags. Searched first, so that g++ takes
-        the .gch wherever it is valid (keyframe.h included first, no macro that changes it)
-        and reads keyframe.h beside it where it is not: a submission compiles alike either way."""
+        """A folder with keyframe.h, model_mesh.h and keyframe.h.gch: the provided header, GLM
+        and GLUT (which the sample program includes next), precompiled with the submission's
+        own flags. Searched first, so that g++ takes the .gch wherever it is valid (keyframe.h
+        included first, no macro that changes it) and reads keyframe.h beside it where it is
+        not. The one difference: with the .gch, GLUT is declared even in a file that forgot
+        to include it."""
         headers = [self.sources.template_dir / name for name in PUBLIC_HEADERS]
 
         def build(tmp: Path) -> None:
             for header in headers:
                 shutil.copy(header, tmp / header.name)
-            argv = [CXX, *CXXFLAGS, *STUDENT_FLAGS, "-x", "c++-header", str(tmp / "keyframe.h"),
+            (tmp / "precompiled.h").write_text(PRECOMPILED)
+            argv = [CXX, *CXXFLAGS, *STUDENT_FLAGS, "-x", "c++-header", str(tmp / "precompiled.h"),
                     "-o", str(tmp / "keyframe.h.gch")]
             result = _result(run_limited(argv, tmp, TRUSTED_LIMITS, COMPILE_ENV), tmp / "keyframe.h.gch")
             if not result.ok:
@@ -182,7 +187,7 @@ class Toolchain:
                 f.chmod(0o644)
             tmp.chmod(0o755)  # read by the prisoner uid, through a read-only mount
 
-        return self._cached("pch", headers, build)
+        return self._cached("pch", headers, build, recipe=PRECOMPILED)
 
     def build_submission(self, source_text: str, build: Path, sandbox: Sandbox,
                          limits: Limits = COMPILE_LIMITS, timings: Timings | None = None,

@@ -227,5 +227,12 @@ def _reference(args, assignment) -> int:
 
 
 def entry() -> None:
-    """console_scripts entry."""
-    sys.exit(main())
+    """console_scripts entry. Everything is written and closed when main returns: exit at
+    once, without tearing down numpy and the rest (a tenth of `kfgrade grade`'s time)."""
+    status = main()
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except BrokenPipeError:
+        pass
+    os._exit(status)

@@ -16,8 +16,8 @@ from .limits import GradingLimits
 from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, Status, Trace
 from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
-from .run import (PartRun, RunStatus, combine_playbacks, run_function_parts, run_functions, run_playback,
-                  run_probe)
+from .run import PartRun, RunStatus, combine_playbacks, run_functions, run_playback, run_probe
+from .run_together import Together, run_together
 from .sandbox import Limits, Sandbox
 from .timings import Timings
 
@@ -66,7 +66,8 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
             return Report(Status.COMPILE_ERROR, empty_parts(assignment), file_name, compiler_output=built.diagnostics)
         runs = workdir / "runs"
         runs.mkdir(mode=0o711)
-        student_runs, failed_start = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings)
+        student_runs, failed_start = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings,
+                                                jobs)
         with timings.span("waiting for the reference"):
             reference = reference_future.result()
     playbacks = assignment.part("playback").playback_scenarios
@@ -109,39 +110,38 @@ def _timed(timings: Timings, name: str, fn, *args, **kwargs):
 
 
 def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, runs: Path, sandbox: Sandbox,
-               limits: Limits, timings: Timings) -> tuple[dict[str, PartRun], PartRun | None]:
+               limits: Limits, timings: Timings, jobs: int) -> tuple[dict[str, PartRun], PartRun | None]:
     """Every part's run, and the start-up failure if the program fails before any part.
 
-    The fast way first: all function parts in one process, beside a process for each
-    playback scenario. If that one process fails, a probe tells whether the program
-    fails at start-up (then every part fails the same way, said once a part), and
-    otherwise each function part runs in a process of its own, to tell which failed.
-    Each process has a folder of its own, the only one it can write."""
+    The fast way first: every part from one start of the program (run_together.py).
+    If that process fails, a probe tells whether the program fails at start-up (then
+    every part fails the same way, said once a part). Whatever did not work the fast
+    way runs again in a process of its own, each in a folder of its own, the only one
+    it can write: so a failing program is graded and told as it would be alone."""
     function_parts = [(p.id, p.function_scenarios) for p in assignment.parts if p.id in FUNCTION_PARTS]
-    together = pool.submit(_timed, timings, "run function parts together", run_function_parts, binary,
-                           function_parts, _folder(runs, "functions"), sandbox.run, limits)
-    playbacks = {part.id: [pool.submit(_timed, timings, f"run {part.id}", run_playback, binary, sc,
-                                       _folder(runs, f"{part.id}-{sc.name}"), sandbox.run, limits)
-                           for sc in part.playback_scenarios]
-                 for part in assignment.parts if part.id not in FUNCTION_PARTS}
-    function_runs = together.result()
-    if function_runs is None:
+    playback_parts = [p for p in assignment.parts if p.id not in FUNCTION_PARTS]
+    scenarios = tuple(sc for p in playback_parts for sc in p.playback_scenarios)
+    with timings.span("run together"):
+        together = run_together(binary, function_parts, scenarios, _folder(runs, "together"), sandbox.run, limits,
+                                parallel=max(1, jobs))
+    if together is None:
         with timings.span("probe"):
             failed_start = run_probe(binary, _folder(runs, "probe"), sandbox.run, limits)
         if failed_start is not None:
-            for futures in playbacks.values():
-                for f in futures:
-                    f.cancel()
-            for futures in playbacks.values():
-                for f in futures:
-                    if not f.cancelled():
-                        f.exception()  # let a running one end before the folder goes
             return {p.id: failed_start for p in assignment.parts}, failed_start
-        alone = {part: pool.submit(_timed, timings, f"run {part}", run_functions, binary, part, scenarios,
-                                   _folder(runs, part), sandbox.run, limits=limits)
-                 for part, scenarios in function_parts}
-        function_runs = {part: f.result() for part, f in alone.items()}
-    playback_runs = {part: combine_playbacks([f.result() for f in futures]) for part, futures in playbacks.items()}
+        together = Together(None, {})
+    for job, seconds in together.job_seconds.items():
+        timings.add(job, seconds)
+    alone_functions = {} if together.functions is not None else {
+        part: pool.submit(_timed, timings, f"run {part}", run_functions, binary, part, part_scenarios,
+                          _folder(runs, part), sandbox.run, limits=limits)
+        for part, part_scenarios in function_parts}
+    alone_playbacks = {sc.name: pool.submit(_timed, timings, f"run {sc.name}", run_playback, binary, sc,
+                                            _folder(runs, f"playback-{sc.name}"), sandbox.run, limits)
+                       for sc in scenarios if sc.name not in together.playbacks}
+    function_runs = together.functions or {part: f.result() for part, f in alone_functions.items()}
+    playback_runs = {p.id: combine_playbacks([together.playbacks.get(sc.name) or alone_playbacks[sc.name].result()
+                                              for sc in p.playback_scenarios]) for p in playback_parts}
     return {p.id: function_runs.get(p.id) or playback_runs[p.id] for p in assignment.parts}, None
 
 

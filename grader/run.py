@@ -207,31 +207,6 @@ def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ..
     return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr)
 
 
-def run_function_parts(binary: Path, parts: list[tuple[str, tuple[FunctionScenario, ...]]], workdir: Path,
-                       runner: Runner, limits: Limits = RUN_LIMITS) -> dict[str, PartRun] | None:
-    """Every function part in one process, one after another: the fast way for a program
-    that works. None if that process failed in any way; the caller then runs each part
-    in a process of its own, to tell which part failed and how."""
-    argv = [str(binary), "functions"]
-    for part, scenarios in parts:
-        (workdir / f"{part}.in").write_text(function_input(scenarios))
-        argv += [part, f"{part}.in", f"{part}.out"]
-    outcome = runner(argv, workdir, limits, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)])
-    if not outcome.ok:
-        return None
-    runs = {}
-    for n, (part, scenarios) in enumerate(parts):
-        try:
-            samples = parse_function_samples((workdir / f"{part}.out").read_text(encoding="ascii", errors="replace"),
-                                             part, scenarios)
-        except (OSError, SampleFileError):
-            return None
-        # what the program printed belongs to the run, told once
-        runs[part] = PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout if n == 0 else b"",
-                             stderr=outcome.stderr if n == 0 else b"")
-    return runs
-
-
 def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path, runner: Runner,
                  limits: Limits = RUN_LIMITS, snapshots: tuple[int, ...] = ()) -> tuple[RunOutcome, Frames | str]:
     """Drive the program through one playback scenario; frames, or why there are none.

@@ -26,6 +26,7 @@ import shutil
 import signal
 import subprocess
 import tempfile
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -103,11 +104,17 @@ def run_limited(argv: list[str], cwd: Path, limits: Limits, env: dict[str, str] 
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         proc = subprocess.Popen(argv, cwd=cwd, stdin=subprocess.DEVNULL, stdout=out, stderr=err, env=env,
                                 start_new_session=True, preexec_fn=_preexec(limits, uid))
-        timed_out = False
+        # A watchdog thread kills it at the deadline, and we wait without polling:
+        # Popen.wait(timeout) sleeps in steps of up to 50 ms, which every run would pay.
+        expired = threading.Event()
+        watchdog = threading.Timer(limits.wall_s, lambda: (expired.set(), _kill_group(proc.pid)))
+        watchdog.daemon = True
+        watchdog.start()
         try:
-            proc.wait(timeout=limits.wall_s)
-        except subprocess.TimeoutExpired:
-            timed_out = True
+            proc.wait()
+        finally:
+            watchdog.cancel()
+        timed_out = expired.is_set()
         _kill_group(proc.pid)  # whatever it started in its group goes too
         proc.wait()
         out.seek(0)

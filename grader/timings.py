@@ -23,3 +23,8 @@ class Timings:
         finally:
             with self._lock:
                 self.seconds[name] = self.seconds.get(name, 0.0) + time.perf_counter() - start
+
+    def add(self, name: str, seconds: float) -> None:
+        """Add a span measured elsewhere (a job's child, timed by the harness)."""
+        with self._lock:
+            self.seconds[name] = self.seconds.get(name, 0.0) + seconds

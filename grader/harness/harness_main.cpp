@@ -4,13 +4,22 @@
 //   harness probe OUT                                start up (global constructors) and stop
 //   harness functions PART IN OUT [--all-variants]   call PART's function(s) on the scenarios in IN
 //   harness playback IN OUT                          drive the program with a simulated clock
+//   harness all SPEC STATUS PARALLEL WALL_S          each job of SPEC (a line: functions PART IN OUT
+//                                                    ..., or playback IN OUT) in a child of its own
 //
 // Samples go to the file OUT, never to stdout, which belongs to the student's code.
 #include <GL/gl.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <string>
+#include <vector>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -298,6 +307,105 @@ extern "C" void kf_on_model_drawn() {
     Finish();
 }
 
+[[noreturn]] void RunPlayback(const char* in_path, const char* out_path) {
+    playback = ReadPlaybackScenario(in_path);
+    playback_out_path = out_path;
+    SetSimulatedClockMs(playback.start_ms);
+    WantPictures(!playback.snapshots.empty());
+    char name[] = "keyframe_sample";
+    char* student_argv[] = {name, nullptr};
+    int (*main_with_args)(int, char**) = kf_student_main;
+    int (*main_without_args)() = kf_student_main;
+    if (main_with_args) main_with_args(1, student_argv);
+    else if (main_without_args) main_without_args();
+    else Fail("the program has no main function");
+    Fail("the program's main returned without starting glutMainLoop");
+}
+
+// ---- every part from one start: a fork a job -----------------------------------------
+// The program starts once (its global constructors run once, the libraries load once),
+// then each job runs in a child of its own, with fresh copies of the program's globals.
+// A job that fails is told in STATUS; the grader runs it again in a process of its own.
+
+double Seconds() {
+    timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+[[noreturn]] void RunJob(const std::vector<std::string>& job, size_t index) {
+    for (int fd = 1; fd <= 2; ++fd) {  // the job's own stdout and stderr
+        const std::string path = "job-" + std::to_string(index) + (fd == 1 ? ".stdout" : ".stderr");
+        const int file = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (file < 0 || dup2(file, fd) < 0) _exit(4);
+        close(file);
+    }
+    if (job[0] == "functions") {
+        for (size_t i = 1; i + 2 < job.size(); i += 3) RunFunctions(job[i], job[i + 1].c_str(), job[i + 2].c_str(), false);
+        Finish();
+    }
+    if (job[0] == "playback" && job.size() == 3) RunPlayback(job[1].c_str(), job[2].c_str());
+    Fail("unknown job");
+}
+
+[[noreturn]] void RunAll(const char* spec_path, const char* status_path, int parallel, double wall_s) {
+    std::ifstream in(spec_path);
+    std::vector<std::vector<std::string>> jobs;
+    for (std::string line; std::getline(in, line);) {
+        std::istringstream words(line);
+        std::vector<std::string> job;
+        for (std::string w; words >> w;) job.push_back(w);
+        if (!job.empty()) jobs.push_back(job);
+    }
+    FILE* status = std::fopen(status_path, "w");
+    if (!status) Fail("cannot write the status file");
+    struct Running {
+        pid_t pid;
+        size_t job;
+        double start;
+    };
+    std::vector<Running> running;
+    size_t next = 0;
+    std::fflush(nullptr);
+    std::cout.flush();
+    bool window = false;
+    while (next < jobs.size() || !running.empty()) {
+        while (next < jobs.size() && int(running.size()) < parallel) {
+            if (!window && jobs[next][0] != "functions") {
+                PrepareWindow();  // once, for every playback job (a function job started before runs meanwhile)
+                window = true;
+            }
+            std::fflush(nullptr);  // or the children would write our buffers again
+            const pid_t pid = fork();
+            if (pid == 0) RunJob(jobs[next], next);
+            if (pid < 0) std::fprintf(status, "job %zu unstarted\n", next);
+            else running.push_back({pid, next, Seconds()});
+            ++next;
+        }
+        int wstatus = 0;
+        const pid_t done = waitpid(-1, &wstatus, WNOHANG);
+        for (size_t r = 0; r < running.size(); ++r) {
+            const bool ended = running[r].pid == done;
+            const bool late = !ended && Seconds() - running[r].start > wall_s;
+            if (!ended && !late) continue;
+            if (late) {
+                kill(running[r].pid, SIGKILL);
+                waitpid(running[r].pid, &wstatus, 0);
+            }
+            std::fprintf(status, "job %zu exit %d signal %d timeout %d seconds %.4f\n", running[r].job,
+                         WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1, WIFSIGNALED(wstatus) ? WTERMSIG(wstatus) : 0,
+                         late ? 1 : 0, Seconds() - running[r].start);
+            std::fflush(status);
+            running.erase(running.begin() + r);
+            break;
+        }
+        if (done <= 0) usleep(500);
+    }
+    std::fputs("end\n", status);
+    std::fclose(status);
+    Finish();
+}
+
 int main(int argc, char** argv) {
     if (argc == 3 && std::strcmp(argv[1], "probe") == 0) {
         FILE* out = std::fopen(argv[2], "w");
@@ -315,20 +423,9 @@ int main(int argc, char** argv) {
         for (int i = 2; i + 2 < last; i += 3) RunFunctions(argv[i], argv[i + 1], argv[i + 2], all_variants);
         Finish();
     }
-    if (argc == 4 && std::strcmp(argv[1], "playback") == 0) {
-        playback = ReadPlaybackScenario(argv[2]);
-        playback_out_path = argv[3];
-        SetSimulatedClockMs(playback.start_ms);
-        WantPictures(!playback.snapshots.empty());
-        char name[] = "keyframe_sample";
-        char* student_argv[] = {name, nullptr};
-        int (*main_with_args)(int, char**) = kf_student_main;
-        int (*main_without_args)() = kf_student_main;
-        if (main_with_args) main_with_args(1, student_argv);
-        else if (main_without_args) main_without_args();
-        else Fail("the program has no main function");
-        Fail("the program's main returned without starting glutMainLoop");
-    }
-    std::fprintf(stderr, "usage: harness functions PART IN OUT [PART IN OUT ...] [--all-variants] | harness playback IN OUT\n");
+    if (argc == 4 && std::strcmp(argv[1], "playback") == 0) RunPlayback(argv[2], argv[3]);
+    if (argc == 6 && std::strcmp(argv[1], "all") == 0) RunAll(argv[2], argv[3], std::atoi(argv[4]), std::atof(argv[5]));
+    std::fprintf(stderr, "usage: harness functions PART IN OUT [PART IN OUT ...] [--all-variants] | "
+                         "harness playback IN OUT | harness all SPEC STATUS PARALLEL WALL_S\n");
     return 2;
 }

@@ -16,12 +16,14 @@ OSMesaContext context = nullptr;
 const int kWidth = 160, kHeight = 120;  // the window the program is told it has
 std::vector<unsigned char> framebuffer(kWidth * kHeight * 4);
 bool pictures = false;  // without pictures, draw into one pixel: rasterising is most of a frame's time
+
+bool window_created = false;  // by the program (PrepareWindow's context does not count)
 }  // namespace
 
 GlutCallbacks& RegisteredCallbacks() { return callbacks; }
 void SetSimulatedClockMs(int ms) { clock_ms = ms; }
 void WantPictures(bool wanted) { pictures = wanted; }
-bool WindowCreated() { return context != nullptr; }
+bool WindowCreated() { return window_created; }
 const unsigned char* Framebuffer(int& width, int& height) {
     width = kWidth;
     height = kHeight;
@@ -39,12 +41,7 @@ void* glutBitmapHelvetica10;
 void* glutBitmapHelvetica12;
 void* glutBitmapHelvetica18;
 
-extern "C" {
-void glutInit(int*, char**) {}
-void glutInitDisplayMode(unsigned int) {}
-void glutInitWindowSize(int, int) {}
-void glutInitWindowPosition(int, int) {}
-int glutCreateWindow(const char*) {
+static void MakeContext() {
     if (!context) {
         context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
         if (!context || !OSMesaMakeCurrent(context, framebuffer.data(), GL_UNSIGNED_BYTE, pictures ? kWidth : 1,
@@ -52,6 +49,35 @@ int glutCreateWindow(const char*) {
             std::abort();
         }
     }
+}
+
+void PrepareWindow() {
+    MakeContext();
+    // a frame like the sample program's, so that the state it needs is set up once here
+    glEnable(GL_DEPTH_TEST);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glBegin(GL_TRIANGLES);
+    glColor3f(1.0f, 1.0f, 1.0f);
+    glVertex3f(0.0f, 0.0f, 0.0f);
+    glVertex3f(1.0f, 0.0f, 0.0f);
+    glVertex3f(0.0f, 1.0f, 0.0f);
+    glEnd();
+    glBegin(GL_POINTS);
+    glVertex3f(0.0f, 0.0f, 0.0f);
+    glEnd();
+    glFinish();
+    glDisable(GL_DEPTH_TEST);  // back to a new context's state
+    glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
+}
+
+extern "C" {
+void glutInit(int*, char**) {}
+void glutInitDisplayMode(unsigned int) {}
+void glutInitWindowSize(int, int) {}
+void glutInitWindowPosition(int, int) {}
+int glutCreateWindow(const char*) {
+    MakeContext();
+    window_created = true;
     return 1;
 }
 void glutDisplayFunc(void (*fn)()) { callbacks.display = fn; }

@@ -1,0 +1,47 @@
+"""Every part from one start of the program, and the slow way for what fails there."""
+
+from __future__ import annotations
+
+from corpus_entries import CORPUS_DIR, HOSTILE_DIR, CorpusEntry
+from grader.pipeline import grade_submission
+from grader.run_together import _status
+from grader.timings import Timings
+
+ALONE = ("probe", "run hermite", "run bezier", "run bspline", "run slerp", "run euler", "run linear")
+
+
+def graded(name, folder, assignment, toolchain, sandbox):
+    source = CorpusEntry(name, folder / f"{name}.cpp").source().encode()
+    timings = Timings()
+    report = grade_submission(source, assignment=assignment, toolchain=toolchain, sandbox=sandbox, timings=timings)
+    return report, set(timings.seconds)
+
+
+def test_a_working_program_is_run_once_for_every_part(assignment, toolchain, sandbox):
+    report, spans = graded("correct_glm_slerp", CORPUS_DIR, assignment, toolchain, sandbox)
+    assert report.score == report.max_score
+    assert "run together" in spans
+    assert not spans & set(ALONE) and not any(s.startswith("run steady") for s in spans), spans
+
+
+def test_a_crashing_part_is_run_again_alone_and_told_as_before(assignment, toolchain, sandbox):
+    report, spans = graded("bspline_crashed", CORPUS_DIR, assignment, toolchain, sandbox)
+    assert {"run together", "run bspline", "run hermite"} <= spans and "probe" not in spans
+    assert not any(s.startswith("run steady") for s in spans), "the playback jobs worked the fast way"
+    bspline = next(p for p in report.parts if p.id == "bspline")
+    assert bspline.score == 0 and any(d.code == "bspline.crashed" for d in bspline.diagnoses)
+    assert next(p for p in report.parts if p.id == "hermite").score == 25
+
+
+def test_a_program_that_kills_the_grader_s_process_is_graded_the_slow_way(assignment, toolchain, sandbox):
+    report, spans = graded("run_kill_parent", HOSTILE_DIR, assignment, toolchain, sandbox)
+    assert {"run together", "probe"} <= spans
+
+
+def test_the_status_lines_are_read_strictly():
+    ended = _status("job 0 exit 0 signal 0 timeout 0 seconds 0.0100\n"
+                    "job 1 exit -1 signal 9 timeout 1 seconds 3.0001\n"
+                    "job 2 exit 3 signal 0 timeout 0 seconds 0.0200\n"
+                    "job 3 unstarted\nforged line\nend\n")
+    assert ended[0].ok and not ended[1].ok and ended[1].timed_out and ended[1].signal == 9
+    assert ended[2].returncode == 3 and 3 not in ended
