@@ -8,11 +8,12 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import multiprocessing
 import sqlite3
 import sys
 import threading
 import time
-from concurrent.futures import ThreadPoolExecutor, as_completed
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -138,27 +139,34 @@ class Progress:
             print(line, file=sys.stderr, flush=True)
 
 
+def grade_student(student: StudentSubmission, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
+                  lang: str) -> tuple[dict, str]:
+    """One participant's result: the contract's JSON and the HTML report (run in a worker process)."""
+    if student.source is None:
+        report = missing_report(student, assignment)
+    else:
+        report = grade_submission(student.source, assignment=assignment, toolchain=toolchain, sandbox=sandbox,
+                                  file_name=Path(student.chosen).name, lang=lang, jobs=1, pictures=True)
+    return to_dict(report, lang), html_report.render(report, lang, student.name)
+
+
 def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignment: Assignment, toolchain: Toolchain,
               sandbox: Sandbox, jobs: int, lang: str, regrade: bool, config: str) -> int:
-    """Grade every participant not yet done; returns how many were graded now."""
+    """Grade every participant not yet done; returns how many were graded now. Each of the
+    ``jobs`` workers is a process of its own (the comparison, the pictures and the reports
+    are Python, which threads would take turns at); results are stored here, as they come."""
     todo = [s for s in students if regrade or not store.is_done(s.participant_id, content_hash(s), config)]
     if not todo:
         return 0
     toolchain.reference_binary()  # build the shared parts once, before the workers race for them
+    toolchain.precompiled_header()
     progress = Progress(len(todo), len(students) - len(todo))
-
-    def grade(student: StudentSubmission) -> None:
-        if student.source is None:
-            report = missing_report(student, assignment)
-        else:
-            report = grade_submission(student.source, assignment=assignment, toolchain=toolchain, sandbox=sandbox,
-                                      file_name=Path(student.chosen).name, lang=lang, jobs=1, pictures=True)
-        store.save(student, content_hash(student), config, to_dict(report, lang),
-                   html_report.render(report, lang, student.name))
-
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        for future in as_completed([pool.submit(grade, s) for s in todo]):
-            future.result()
+    with ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=multiprocessing.get_context("fork")) as pool:
+        futures = {pool.submit(grade_student, s, assignment, toolchain, sandbox, lang): s for s in todo}
+        for future in as_completed(futures):
+            result, html = future.result()
+            student = futures[future]
+            store.save(student, content_hash(student), config, result, html)
             progress.step()
     return len(todo)
 

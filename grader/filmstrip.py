@@ -4,13 +4,15 @@ a playback scenario; as PNG images for the HTML report."""
 
 from __future__ import annotations
 
+import hashlib
+import os
 import struct
 import zlib
 from pathlib import Path
 
 from .build import Toolchain
 from .limits import RUN_LIMITS
-from .run import run_playback, trusted_runner
+from .run import playback_input, run_playback, trusted_runner
 from .sandbox import Limits, Sandbox
 from .scenarios import PlaybackScenario
 
@@ -56,6 +58,25 @@ def filmstrip(binary: Path, scenario: PlaybackScenario, workdir: Path, sandbox: 
     mine.mkdir()
     theirs.mkdir()
     run_playback(binary, scenario, mine, sandbox.run, limits, frames)
-    run_playback(toolchain.reference_binary(), scenario, theirs, trusted_runner, RUN_LIMITS, frames)
     times = scenario.expected_times()
-    return [(times[f], a, b) for f, a, b in zip(frames, _pictures(mine, frames), _pictures(theirs, frames))]
+    return [(times[f], a, b) for f, a, b in zip(frames, _pictures(mine, frames),
+                                                 reference_pictures(toolchain, scenario, frames, theirs))]
+
+
+def reference_pictures(toolchain: Toolchain, scenario: PlaybackScenario, frames: tuple[int, ...],
+                       workdir: Path) -> list[bytes | None]:
+    """The reference's pictures of these frames: drawn once, then kept beside its binary,
+    keyed by the binary and the scenario (the same for every submission of a class)."""
+    binary = toolchain.reference_binary()
+    key = hashlib.sha256(str(binary).encode() + playback_input(scenario, frames).encode()).hexdigest()[:24]
+    cached = [binary.parent / "filmstrip" / f"{key}-{f}.png" for f in frames]
+    if all(p.is_file() for p in cached):
+        return [p.read_bytes() or None for p in cached]
+    run_playback(binary, scenario, workdir, trusted_runner, RUN_LIMITS, frames)
+    pictures = _pictures(workdir, frames)
+    cached[0].parent.mkdir(exist_ok=True)
+    for path, picture in zip(cached, pictures):
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_bytes(picture or b"")
+        os.replace(tmp, path)
+    return pictures
