@@ -51,13 +51,17 @@ def _pictures(folder: Path, frames: tuple[int, ...]) -> list[bytes | None]:
 
 
 def filmstrip(binary: Path, scenario: PlaybackScenario, workdir: Path, sandbox: Sandbox, toolchain: Toolchain,
-              limits: Limits = RUN_LIMITS) -> list[tuple[float, bytes | None, bytes | None]]:
-    """(animation time, the submission's picture, the reference's) at each snapshot frame."""
+              limits: Limits = RUN_LIMITS, taken: Path | None = None) -> list[tuple[float, bytes | None, bytes | None]]:
+    """(animation time, the submission's picture, the reference's) at each snapshot frame;
+    the submission's from ``taken`` if its snapshots were taken already (run_together)."""
     frames = snapshot_frames(scenario)
     mine, theirs = workdir / "filmstrip-student", workdir / "filmstrip-reference"
     mine.mkdir()
     theirs.mkdir()
-    run_playback(binary, scenario, mine, sandbox.run, limits, frames)
+    if taken is not None:
+        mine = taken
+    else:
+        run_playback(binary, scenario, mine, sandbox.run, limits, frames)
     times = scenario.expected_times()
     return [(times[f], a, b) for f, a, b in zip(frames, _pictures(mine, frames),
                                                  reference_pictures(toolchain, scenario, frames, theirs))]

@@ -11,9 +11,9 @@ from .sandbox import Limits
 
 COMPILE_LIMITS = Limits(wall_s=20.0, cpu_s=20, memory_bytes=2 << 30, file_bytes=64 << 20, output_bytes=32 << 10)
 RUN_LIMITS = Limits(wall_s=3.0, cpu_s=3, memory_bytes=1 << 30)  # a part takes milliseconds
-TOGETHER_JOBS = 5  # from one start (run_together.py): the function parts, four playback scenarios
+TOGETHER_JOBS = 6  # from one start (run_together.py): the function parts, four playback scenarios, the filmstrip
 TOGETHER_MARGIN_S = 1.0  # that process's own start, beyond its jobs' limits
-ALONE_RUNS = 10  # when it fails: after the probe, a process a function part and a playback scenario
+ALONE_RUNS = 11  # when it fails: after the probe, a process a function part, a playback scenario, the filmstrip
 MIN_RUN_WALL_S = 1.0  # below this a slow but honest submission would time out
 MIN_COMPILE_WALL_S = 6.0  # a compile with GLM takes about 0.5 s here, more on a loaded server
 SLACK_S = 5.0 + TOGETHER_MARGIN_S  # Python, the reference, reporting

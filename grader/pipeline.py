@@ -10,7 +10,7 @@ from . import compare
 from .build import BuildError, Toolchain
 from .diagnose_functions import FunctionPartGrader
 from .diagnose_playback import PlaybackPartGrader
-from .filmstrip import filmstrip
+from .filmstrip import filmstrip, snapshot_frames
 from .head_start import HeadStart
 from .limits import GradingLimits
 from .reference_runs import ReferenceRuns
@@ -19,6 +19,7 @@ from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
 from .run import PartRun, RunStatus, combine_playbacks, run_functions, run_playback, run_probe
 from .run_together import Together, run_together
 from .sandbox import Limits, Sandbox
+from .scenarios import PlaybackScenario
 from .timings import Timings
 
 PROGRAM_OUTPUT_BYTES = 4096
@@ -66,15 +67,16 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
             return Report(Status.COMPILE_ERROR, empty_parts(assignment), file_name, compiler_output=built.diagnostics)
         runs = workdir / "runs"
         runs.mkdir(mode=0o711)
-        student_runs, failed_start = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings,
-                                                jobs)
+        playbacks = assignment.part("playback").playback_scenarios
+        wanted = (playbacks[0], snapshot_frames(playbacks[0])) if pictures and playbacks else None
+        student_runs, failed_start, taken = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run,
+                                                       timings, jobs, wanted)
         with timings.span("waiting for the reference"):
             reference = reference_future.result()
-    playbacks = assignment.part("playback").playback_scenarios
     strip = ()
-    if pictures and playbacks and failed_start is None:
+    if wanted and failed_start is None:
         with timings.span("pictures"):
-            strip = tuple(filmstrip(built.output, playbacks[0], runs, sandbox, toolchain, limits.run))
+            strip = tuple(filmstrip(built.output, playbacks[0], runs, sandbox, toolchain, limits.run, taken))
     parts = []
     with timings.span("compare and diagnose"):
         for part in assignment.parts:
@@ -110,8 +112,11 @@ def _timed(timings: Timings, name: str, fn, *args, **kwargs):
 
 
 def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, runs: Path, sandbox: Sandbox,
-               limits: Limits, timings: Timings, jobs: int) -> tuple[dict[str, PartRun], PartRun | None]:
-    """Every part's run, and the start-up failure if the program fails before any part.
+               limits: Limits, timings: Timings, jobs: int,
+               pictures: tuple[PlaybackScenario, tuple[int, ...]] | None
+               ) -> tuple[dict[str, PartRun], PartRun | None, Path | None]:
+    """Every part's run, the start-up failure if the program fails before any part, and
+    the folder of the filmstrip's snapshots if they were taken on the way.
 
     The fast way first: every part from one start of the program (run_together.py).
     If that process fails, a probe tells whether the program fails at start-up (then
@@ -123,12 +128,12 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
     scenarios = tuple(sc for p in playback_parts for sc in p.playback_scenarios)
     with timings.span("run together"):
         together = run_together(binary, function_parts, scenarios, _folder(runs, "together"), sandbox.run, limits,
-                                parallel=max(1, jobs))
+                                parallel=max(1, jobs), pictures=pictures)
     if together is None:
         with timings.span("probe"):
             failed_start = run_probe(binary, _folder(runs, "probe"), sandbox.run, limits)
         if failed_start is not None:
-            return {p.id: failed_start for p in assignment.parts}, failed_start
+            return {p.id: failed_start for p in assignment.parts}, failed_start, None
         together = Together(None, {})
     for job, seconds in together.job_seconds.items():
         timings.add(job, seconds)
@@ -142,7 +147,7 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
     function_runs = together.functions or {part: f.result() for part, f in alone_functions.items()}
     playback_runs = {p.id: combine_playbacks([together.playbacks.get(sc.name) or alone_playbacks[sc.name].result()
                                               for sc in p.playback_scenarios]) for p in playback_parts}
-    return {p.id: function_runs.get(p.id) or playback_runs[p.id] for p in assignment.parts}, None
+    return {p.id: function_runs.get(p.id) or playback_runs[p.id] for p in assignment.parts}, None, together.pictures
 
 
 def _folder(runs: Path, name: str) -> Path:

@@ -28,6 +28,7 @@ class Together:
     functions: dict[str, PartRun] | None
     playbacks: dict[str, tuple[RunOutcome, Frames]]
     job_seconds: dict[str, float] = field(default_factory=dict)  # each job's child, as the harness timed it
+    pictures: Path | None = None  # the folder of the filmstrip's snapshots, if that job worked
 
 
 def _status(text: str) -> dict[int, RunOutcome]:
@@ -43,15 +44,19 @@ def _status(text: str) -> dict[int, RunOutcome]:
 
 def run_together(binary: Path, functions: list[tuple[str, tuple[FunctionScenario, ...]]],
                  playbacks: tuple[PlaybackScenario, ...], workdir: Path, runner: Runner, limits: Limits,
-                 parallel: int) -> Together | None:
+                 parallel: int, pictures: tuple[PlaybackScenario, tuple[int, ...]] | None = None) -> Together | None:
     """Run every job from one start, ``parallel`` children at a time, each within
-    ``limits``; None if the process itself failed (at start-up, or killed)."""
+    ``limits``; None if the process itself failed (at start-up, or killed). With
+    ``pictures`` (a scenario and frames), one more job takes the filmstrip's snapshots."""
     jobs = [" ".join(["functions"] + [f"{p} {p}.in {p}.out" for p, _ in functions])]
     for part, scenarios in functions:
         (workdir / f"{part}.in").write_text(function_input(scenarios))
     for sc in playbacks:
         (workdir / f"playback-{sc.name}.in").write_text(playback_input(sc))
         jobs.append(f"playback playback-{sc.name}.in playback-{sc.name}.out")
+    if pictures:
+        (workdir / "filmstrip.in").write_text(playback_input(*pictures))
+        jobs.append("playback filmstrip.in filmstrip.out")
     (workdir / "jobs").write_text("\n".join(jobs) + "\n")
     rounds = math.ceil(len(jobs) / max(1, parallel))
     whole = replace(limits, wall_s=rounds * limits.wall_s + TOGETHER_MARGIN_S)
@@ -63,11 +68,12 @@ def run_together(binary: Path, functions: list[tuple[str, tuple[FunctionScenario
     every = _status(status.read_text(errors="replace"))
     ended = {i: replace(o, stdout=_read(workdir / f"job-{i}.stdout", limits),
                         stderr=_read(workdir / f"job-{i}.stderr", limits)) for i, o in every.items() if o.ok}
-    names = ["functions"] + [f"playback {sc.name}" for sc in playbacks]
+    names = ["functions"] + [f"playback {sc.name}" for sc in playbacks] + ["filmstrip"] * bool(pictures)
     return Together(_functions(ended.get(0), functions, workdir),
                     {sc.name: (ended[i], frames) for i, sc in enumerate(playbacks, start=1) if i in ended
                      for frames in [_frames(workdir / f"playback-{sc.name}.out", sc)] if frames is not None},
-                    {f"  job: {names[i]}": o.wall_s for i, o in every.items() if i < len(names)})
+                    {f"  job: {names[i]}": o.wall_s for i, o in every.items() if i < len(names)},
+                    workdir if pictures and len(playbacks) + 1 in ended else None)
 
 
 def _read(path: Path, limits: Limits) -> bytes:

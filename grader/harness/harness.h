@@ -36,7 +36,7 @@ struct GlutCallbacks {
 };
 GlutCallbacks& RegisteredCallbacks();
 void SetSimulatedClockMs(int ms);
-void WantPictures(bool wanted);  // before the window is made: a full-size buffer, for snapshots
+void WantPictures(bool wanted);  // a full-size buffer, for snapshots
 void PrepareWindow();  // make the (one-pixel) context and draw once, so that forked jobs share the set-up
 bool WindowCreated();
 const unsigned char* Framebuffer(int& width, int& height);

@@ -22,7 +22,11 @@ bool window_created = false;  // by the program (PrepareWindow's context does no
 
 GlutCallbacks& RegisteredCallbacks() { return callbacks; }
 void SetSimulatedClockMs(int ms) { clock_ms = ms; }
-void WantPictures(bool wanted) { pictures = wanted; }
+void WantPictures(bool wanted) {
+    pictures = wanted;
+    // a job forked from "all" finds the one-pixel context made: give it the whole buffer
+    if (context && wanted) OSMesaMakeCurrent(context, framebuffer.data(), GL_UNSIGNED_BYTE, kWidth, kHeight);
+}
 bool WindowCreated() { return window_created; }
 const unsigned char* Framebuffer(int& width, int& height) {
     width = kWidth;
