@@ -55,27 +55,27 @@ def filmstrip(binary: Path, scenario: PlaybackScenario, workdir: Path, sandbox: 
     """(animation time, the submission's picture, the reference's) at each snapshot frame;
     the submission's from ``taken`` if its snapshots were taken already (run_together)."""
     frames = snapshot_frames(scenario)
-    mine, theirs = workdir / "filmstrip-student", workdir / "filmstrip-reference"
-    mine.mkdir()
-    theirs.mkdir()
-    if taken is not None:
-        mine = taken
-    else:
+    mine = taken
+    if mine is None:
+        mine = workdir / "filmstrip-student"
+        mine.mkdir()
         run_playback(binary, scenario, mine, sandbox.run, limits, frames)
     times = scenario.expected_times()
-    return [(times[f], a, b) for f, a, b in zip(frames, _pictures(mine, frames),
-                                                 reference_pictures(toolchain, scenario, frames, theirs))]
+    theirs = reference_pictures(toolchain, scenario, frames, workdir / "filmstrip-reference")
+    return [(times[f], a, b) for f, a, b in zip(frames, _pictures(mine, frames), theirs)]
 
 
 def reference_pictures(toolchain: Toolchain, scenario: PlaybackScenario, frames: tuple[int, ...],
                        workdir: Path) -> list[bytes | None]:
-    """The reference's pictures of these frames: drawn once, then kept beside its binary,
-    keyed by the binary and the scenario (the same for every submission of a class)."""
+    """The reference's pictures of these frames: drawn once (in ``workdir``, made then), then
+    kept beside its binary, keyed by the binary and the scenario (the same for every
+    submission of a class)."""
     binary = toolchain.reference_binary()
     key = hashlib.sha256(str(binary).encode() + playback_input(scenario, frames).encode()).hexdigest()[:24]
     cached = [binary.parent / "filmstrip" / f"{key}-{f}.png" for f in frames]
     if all(p.is_file() for p in cached):
         return [p.read_bytes() or None for p in cached]
+    workdir.mkdir()
     run_playback(binary, scenario, workdir, trusted_runner, RUN_LIMITS, frames)
     pictures = _pictures(workdir, frames)
     cached[0].parent.mkdir(exist_ok=True)

@@ -19,10 +19,12 @@ MIN_COMPILE_WALL_S = 6.0  # a compile with GLM takes about 0.5 s here, more on a
 SLACK_S = 5.0 + TOGETHER_MARGIN_S  # Python, the reference, reporting
 
 
-def _rounds(jobs: int) -> int:
-    """How many run limits, one after another, a grading can take at worst."""
+def _limited_s(compile_wall_s: float, run_wall_s: float, jobs: int) -> float:
+    """The most a grading's steps can take under these limits: compile and link, then as
+    many run limits one after another as the runs fill on ``jobs`` workers at worst."""
     jobs = max(1, jobs)
-    return math.ceil(TOGETHER_JOBS / jobs) + 1 + math.ceil(ALONE_RUNS / jobs)
+    rounds = math.ceil(TOGETHER_JOBS / jobs) + 1 + math.ceil(ALONE_RUNS / jobs)
+    return 2 * compile_wall_s + rounds * run_wall_s
 
 
 @dataclass(frozen=True)
@@ -34,15 +36,13 @@ class GradingLimits:
 
     def worst_case_s(self, jobs: int) -> float:
         """The longest a grading can take: compile and link, then the runs on ``jobs`` workers."""
-        rounds = _rounds(jobs)
-        return 2 * self.compile.wall_s + rounds * self.run.wall_s + SLACK_S
+        return _limited_s(self.compile.wall_s, self.run.wall_s, jobs) + SLACK_S
 
     def fit(self, budget_s: float, jobs: int) -> GradingLimits | None:
         """These limits shrunk (never grown) to finish within ``budget_s``; None if that cannot be done."""
         if self.worst_case_s(jobs) <= budget_s:
             return self
-        rounds = _rounds(jobs)
-        scale = (budget_s - SLACK_S) / (2 * self.compile.wall_s + rounds * self.run.wall_s)
+        scale = (budget_s - SLACK_S) / _limited_s(self.compile.wall_s, self.run.wall_s, jobs)
         compile_wall, run_wall = self.compile.wall_s * scale, self.run.wall_s * scale
         if scale <= 0 or compile_wall < MIN_COMPILE_WALL_S or run_wall < MIN_RUN_WALL_S:
             return None
@@ -52,6 +52,5 @@ class GradingLimits:
 
     def minimum_budget_s(self, jobs: int) -> float:
         """The shortest budget that fit() accepts."""
-        rounds = _rounds(jobs)
         scale = max(MIN_COMPILE_WALL_S / self.compile.wall_s, MIN_RUN_WALL_S / self.run.wall_s)
-        return math.ceil(SLACK_S + scale * (2 * self.compile.wall_s + rounds * self.run.wall_s))
+        return math.ceil(SLACK_S + scale * _limited_s(self.compile.wall_s, self.run.wall_s, jobs))

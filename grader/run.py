@@ -180,6 +180,24 @@ def describe(outcome: RunOutcome, limits: Limits = RUN_LIMITS) -> str:
     return f"it exited with status {outcome.returncode}"
 
 
+def read_function_samples(path: Path, part: str, scenarios: tuple[FunctionScenario, ...]) -> dict[str, list[np.ndarray]]:
+    """A part's sample file, read and checked (SampleFileError if missing or malformed)."""
+    try:
+        text = path.read_text(encoding="ascii", errors="replace")
+    except OSError as e:
+        raise SampleFileError(str(e)) from e
+    return parse_function_samples(text, part, scenarios)
+
+
+def read_frames(path: Path, scenario: PlaybackScenario) -> Frames:
+    """A playback scenario's frame file, read and checked (SampleFileError if missing or malformed)."""
+    try:
+        text = path.read_text(encoding="ascii", errors="replace")
+    except OSError as e:
+        raise SampleFileError(str(e)) from e
+    return parse_frames(text, len(scenario.clock_ms))
+
+
 def run_probe(binary: Path, workdir: Path, runner: Runner, limits: Limits = RUN_LIMITS) -> PartRun | None:
     """Start the program once and stop before any part: None if that works, else the failure
     (a hang or crash in a global constructor, which would fail every part the same way)."""
@@ -201,8 +219,8 @@ def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ..
     if not outcome.ok:
         return _failure(outcome, describe(outcome, limits))
     try:
-        samples = parse_function_samples(out.read_text(encoding="ascii", errors="replace"), part, scenarios)
-    except (OSError, SampleFileError) as e:
+        samples = read_function_samples(out, part, scenarios)
+    except SampleFileError as e:
         return PartRun(RunStatus.CRASHED, detail=str(e), stdout=outcome.stdout, stderr=outcome.stderr)
     return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr)
 
@@ -222,8 +240,8 @@ def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path, runner
             return outcome, reason.split(marker, 1)[1].strip()
         return outcome, describe(outcome, limits)
     try:
-        return outcome, parse_frames(out.read_text(encoding="ascii", errors="replace"), len(scenario.clock_ms))
-    except (OSError, SampleFileError) as e:
+        return outcome, read_frames(out, scenario)
+    except SampleFileError as e:
         return outcome, str(e)
 
 

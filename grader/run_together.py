@@ -14,8 +14,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from .limits import TOGETHER_MARGIN_S
-from .run import (RUN_ENV, Frames, PartRun, RunStatus, Runner, SampleFileError, function_input, parse_frames,
-                  parse_function_samples, playback_input)
+from .run import (RUN_ENV, Frames, PartRun, RunStatus, Runner, SampleFileError, function_input, playback_input,
+                  read_frames, read_function_samples)
 from .sandbox import Limits, Mount, RunOutcome
 from .scenarios import FunctionScenario, PlaybackScenario
 
@@ -90,9 +90,8 @@ def _functions(outcome: RunOutcome | None, functions, workdir: Path) -> dict[str
     runs = {}
     for n, (part, scenarios) in enumerate(functions):
         try:
-            samples = parse_function_samples((workdir / f"{part}.out").read_text(encoding="ascii", errors="replace"),
-                                             part, scenarios)
-        except (OSError, SampleFileError):
+            samples = read_function_samples(workdir / f"{part}.out", part, scenarios)
+        except SampleFileError:
             return None
         # what the program printed belongs to the one job, told once
         runs[part] = PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout if n == 0 else b"",
@@ -102,6 +101,6 @@ def _functions(outcome: RunOutcome | None, functions, workdir: Path) -> dict[str
 
 def _frames(path: Path, scenario: PlaybackScenario) -> Frames | None:
     try:
-        return parse_frames(path.read_text(encoding="ascii", errors="replace"), len(scenario.clock_ms))
-    except (OSError, SampleFileError):
+        return read_frames(path, scenario)
+    except SampleFileError:
         return None

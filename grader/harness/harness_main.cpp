@@ -18,11 +18,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <string>
-#include <vector>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "harness.h"
 
@@ -415,17 +415,12 @@ int main(int argc, char** argv) {
         Finish();
     }
     if (argc >= 5 && std::strcmp(argv[1], "functions") == 0) {
-        // functions PART IN OUT [PART IN OUT ...] [--all-variants]: the parts one after another
-        // in this one process (the grader falls back to a process a part if it fails)
-        const bool all_variants = std::strcmp(argv[argc - 1], "--all-variants") == 0;
-        const int last = all_variants ? argc - 1 : argc;
-        if ((last - 2) % 3 != 0) Fail("functions takes PART IN OUT triples");
-        for (int i = 2; i + 2 < last; i += 3) RunFunctions(argv[i], argv[i + 1], argv[i + 2], all_variants);
+        RunFunctions(argv[2], argv[3], argv[4], argc >= 6 && std::strcmp(argv[5], "--all-variants") == 0);
         Finish();
     }
     if (argc == 4 && std::strcmp(argv[1], "playback") == 0) RunPlayback(argv[2], argv[3]);
     if (argc == 6 && std::strcmp(argv[1], "all") == 0) RunAll(argv[2], argv[3], std::atoi(argv[4]), std::atof(argv[5]));
-    std::fprintf(stderr, "usage: harness functions PART IN OUT [PART IN OUT ...] [--all-variants] | "
+    std::fprintf(stderr, "usage: harness functions PART IN OUT [--all-variants] | "
                          "harness playback IN OUT | harness all SPEC STATUS PARALLEL WALL_S\n");
     return 2;
 }

@@ -22,10 +22,15 @@ bool window_created = false;  // by the program (PrepareWindow's context does no
 
 GlutCallbacks& RegisteredCallbacks() { return callbacks; }
 void SetSimulatedClockMs(int ms) { clock_ms = ms; }
+// Draw into the whole buffer with pictures, else into its first pixel.
+static bool Bind() {
+    return OSMesaMakeCurrent(context, framebuffer.data(), GL_UNSIGNED_BYTE, pictures ? kWidth : 1,
+                             pictures ? kHeight : 1);
+}
+
 void WantPictures(bool wanted) {
     pictures = wanted;
-    // a job forked from "all" finds the one-pixel context made: give it the whole buffer
-    if (context && wanted) OSMesaMakeCurrent(context, framebuffer.data(), GL_UNSIGNED_BYTE, kWidth, kHeight);
+    if (context && wanted) Bind();  // a job forked from "all" finds the one-pixel context made
 }
 bool WindowCreated() { return window_created; }
 const unsigned char* Framebuffer(int& width, int& height) {
@@ -48,10 +53,7 @@ void* glutBitmapHelvetica18;
 static void MakeContext() {
     if (!context) {
         context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
-        if (!context || !OSMesaMakeCurrent(context, framebuffer.data(), GL_UNSIGNED_BYTE, pictures ? kWidth : 1,
-                                           pictures ? kHeight : 1)) {
-            std::abort();
-        }
+        if (!context || !Bind()) std::abort();
     }
 }
 
