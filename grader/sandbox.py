@@ -22,6 +22,7 @@ import fcntl
 import os
 import resource
 import secrets
+import select
 import shutil
 import signal
 import subprocess
@@ -33,6 +34,7 @@ from pathlib import Path
 
 PRISONER_UIDS = range(61000, 62000)
 LOCK_DIR = Path("/run/kfgrade-uids") if os.path.isdir("/run") else Path(tempfile.gettempdir()) / "kfgrade-uids"
+SWEEP_GRACE_S = 0.05  # how long what is left of a run may take to end before it is killed
 SYSTEM_DIRS = ("/usr", "/etc/alternatives", "/etc/ld.so.cache")
 
 
@@ -223,17 +225,45 @@ def processes_of(uid: int) -> list[int]:
 
 
 def sweep(uid: int, wait_s: float = 5.0) -> None:
-    """Kill every process of a prisoner uid and wait until none is left.
+    """Wait until no process of a prisoner uid is left, killing those that stay.
 
-    The PID namespace dies with the sandbox, but the kernel tears a fork bomb
-    down asynchronously: without this wait, processes outlive the run by a moment.
+    The PID namespace dies with the sandbox, but the kernel tears it down
+    asynchronously: its init is still exiting when bubblewrap has returned, and a
+    fork bomb takes a moment to go. Those are waited for (woken the moment they
+    end, not by polling); whatever still runs after a grace period is killed.
     """
     deadline = time.monotonic() + wait_s
-    while processes_of(uid) and time.monotonic() < deadline:
-        # kill(-1) as the prisoner itself: every process of that uid, wherever it is
-        subprocess.run(["/bin/kill", "-KILL", "-1"], preexec_fn=lambda: _become(uid),
-                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(0.01)
+    grace = True
+    while (pids := processes_of(uid)) and (left := deadline - time.monotonic()) > 0:
+        if not grace:
+            # kill(-1) as the prisoner itself: every process of that uid, wherever it is
+            subprocess.run(["/bin/kill", "-KILL", "-1"], preexec_fn=lambda: _become(uid),
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        _wait_for_exit(pids, min(left, SWEEP_GRACE_S))
+        grace = False
+
+
+def _wait_for_exit(pids: list[int], timeout_s: float) -> None:
+    """Return when every one of pids has ended, or after timeout_s."""
+    fds = []
+    for pid in pids:
+        try:
+            fds.append(os.pidfd_open(pid))
+        except OSError:  # ended already
+            pass
+    try:
+        deadline = time.monotonic() + timeout_s
+        poller = select.poll()
+        for fd in fds:
+            poller.register(fd, select.POLLIN)
+        waiting = len(fds)
+        while waiting and (left := deadline - time.monotonic()) > 0:
+            for fd, _ in poller.poll(left * 1000):
+                poller.unregister(fd)
+                waiting -= 1
+    finally:
+        for fd in fds:
+            os.close(fd)
 
 
 def _give(folder: Path, uid: int) -> None:

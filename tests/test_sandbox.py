@@ -6,13 +6,15 @@ import json
 import os
 import shutil
 import stat
+import subprocess
 import tempfile
 from pathlib import Path
 
 import pytest
 
 from conftest import PROJECT, kfgrade
-from grader.sandbox import Limits, Mount, SandboxUnavailable, open_sandbox, probe_bubblewrap
+from grader.sandbox import (Limits, Mount, SandboxUnavailable, open_sandbox, prisoner_uid, probe_bubblewrap,
+                            processes_of, sweep)
 
 ENV = {"PATH": "/usr/bin:/bin"}
 
@@ -53,6 +55,14 @@ def test_processes_are_limited(sandbox, folder):
 def test_wall_clock_watchdog_kills_a_sleeper(sandbox, folder):
     out = run_sh(sandbox, folder, "sleep 100", wall_s=1)
     assert out.timed_out and out.wall_s < 5
+
+
+def test_the_sweep_kills_what_a_prisoner_left():
+    with prisoner_uid(True) as uid:
+        stays = subprocess.Popen(["/bin/sleep", "60"], user=uid, start_new_session=True)
+        sweep(uid)
+        assert processes_of(uid) == []
+        assert stays.wait(timeout=1) == -9
 
 
 def test_memory_is_limited(sandbox, folder):
