@@ -5,9 +5,9 @@ submissions (the template's own code left out) for the instructor to look at."""
 from __future__ import annotations
 
 import html
-import itertools
+import math
 import re
-from collections import Counter
+from collections import Counter, defaultdict
 from dataclasses import dataclass
 
 from .batch import StoredResult
@@ -33,18 +33,37 @@ def shingles(tokens: list[str]) -> set[int]:
 
 
 def near_identical(sources: dict[str, str], template: str) -> list[tuple[str, str, float]]:
-    """Pairs of participants whose own code (what is not the template's) is near-identical."""
+    """Pairs of participants whose own code (what is not the template's) is near-identical:
+    Jaccard similarity of their shingles at least NEAR_IDENTICAL, most similar first."""
     given = shingles(normalised_tokens(template))
     own = {pid: shingles(normalised_tokens(text)) - given for pid, text in sources.items()}
+    return similar_pairs({pid: s for pid, s in own.items() if len(s) >= 20})  # less is too little to compare
+
+
+def similar_pairs(sets: dict[str, set[int]], threshold: float = NEAR_IDENTICAL) -> list[tuple[str, str, float]]:
+    """Every pair of sets with a Jaccard similarity of at least threshold, without comparing
+    every pair (a class of n would take n^2/2): prefix filtering (Bayardo et al., "Scaling
+    up all pairs similarity search", 2007). Two such sets share at least threshold x the
+    larger's size, so, with every set's elements ordered rarest first, the first
+    n - ceil(threshold x n) + 1 elements of each must meet; and a set is compared only with
+    sets of at least threshold x its size. Exact: the same pairs as comparing all of them."""
+    frequency = Counter(e for s in sets.values() for e in s)
+    seen: dict[int, list[str]] = defaultdict(list)  # element -> the sets (so far) with it in their prefix
     pairs = []
-    for a, b in itertools.combinations(sorted(own), 2):
-        sa, sb = own[a], own[b]
-        if len(sa) < 20 or len(sb) < 20:  # too little of their own to compare
-            continue
-        similarity = len(sa & sb) / len(sa | sb)
-        if similarity >= NEAR_IDENTICAL:
-            pairs.append((a, b, round(similarity, 3)))
-    return sorted(pairs, key=lambda p: -p[2])
+    for pid in sorted(sets, key=lambda p: (len(sets[p]), p)):  # the smaller first: each meets only those before
+        mine = sets[pid]
+        size = len(mine)
+        least = threshold * size - 1e-9  # the least size, and shared count, of a match (rounding in its favour)
+        candidates = set()
+        for element in sorted(mine, key=lambda e: (frequency[e], e))[:size - math.ceil(least) + 1]:
+            candidates.update(other for other in seen[element] if len(sets[other]) >= least)
+            seen[element].append(pid)
+        for other in candidates:
+            shared = len(mine & sets[other])
+            similarity = shared / (size + len(sets[other]) - shared)
+            if similarity >= threshold:
+                pairs.append((*sorted((pid, other)), round(similarity, 3)))
+    return sorted(pairs, key=lambda p: (-p[2], p[0], p[1]))
 
 
 @dataclass(frozen=True)

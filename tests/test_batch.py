@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import csv
 import io
+import itertools
 import json
 import os
+import random
 import signal
 import sqlite3
 import subprocess
@@ -16,6 +18,7 @@ import zipfile
 import pytest
 
 from conftest import PROJECT, kfgrade
+from grader.class_summary import NEAR_IDENTICAL, near_identical, similar_pairs
 from corpus_entries import corpus_entries
 from moodle_class import make_class, make_worksheet
 
@@ -141,3 +144,26 @@ def test_killed_halfway_and_rerun_ends_with_the_same_grades(tmp_path):
                            timeout=900)
     assert again.returncode == 0 and b"[" not in again.stderr  # nothing left to grade: no progress bar
     assert (out / "grades.csv").read_bytes() == (tmp_path / "whole" / "grades.csv").read_bytes()
+
+
+def test_near_identical_pairs_are_exactly_those_of_comparing_every_pair():
+    rng = random.Random(7)
+    sets = {}
+    for i in range(120):
+        base = set(rng.sample(range(3000), rng.randint(20, 400))) if i % 4 == 0 else set(sets[f"{i - 1:03d}"])
+        for _ in range(rng.randint(0, 25)):  # copies, each changed a little
+            base.symmetric_difference_update({rng.randrange(3000)})
+        sets[f"{i:03d}"] = base
+    every = sorted(((a, b, round(len(sets[a] & sets[b]) / len(sets[a] | sets[b]), 3))
+                    for a, b in itertools.combinations(sorted(sets), 2)
+                    if len(sets[a] & sets[b]) / len(sets[a] | sets[b]) >= NEAR_IDENTICAL), key=lambda p: (-p[2], p[0], p[1]))
+    assert len(every) > 20 and any(p[2] < 1.0 for p in every)
+    assert similar_pairs(sets) == every
+
+
+def test_a_copied_submission_is_paired_and_others_are_not():
+    entries = {e.name: e.source() for e in corpus_entries()}
+    template = (PROJECT / "student_template" / "keyframe_sample.cpp").read_text(encoding="utf-8")
+    sources = {"1": entries["hermite_reversed_s"], "2": entries["hermite_reversed_s"].replace("keys", "frames"),
+               "3": entries["correct_matrix_forms"]}
+    assert [p[:2] for p in near_identical(sources, template)] == [("1", "2")]
