@@ -11,7 +11,7 @@ from .sandbox import Limits
 
 COMPILE_LIMITS = Limits(wall_s=20.0, cpu_s=20, memory_bytes=2 << 30, file_bytes=64 << 20, output_bytes=32 << 10)
 RUN_LIMITS = Limits(wall_s=3.0, cpu_s=3, memory_bytes=1 << 30)  # a part takes milliseconds
-TOGETHER_JOBS = 6  # from one start (run_together.py): the function parts, four playback scenarios, the filmstrip
+TOGETHER_RUNS = 6  # the run limits the one start of every part may take (run_together.py); then it is killed
 TOGETHER_MARGIN_S = 1.0  # that process's own start, beyond its jobs' limits
 ALONE_RUNS = 11  # when it fails: after the probe, a process a function part, a playback scenario, the filmstrip
 MIN_RUN_WALL_S = 1.0  # below this a slow but honest submission would time out
@@ -23,7 +23,7 @@ def _limited_s(compile_wall_s: float, run_wall_s: float, jobs: int) -> float:
     """The most a grading's steps can take under these limits: compile and link, then as
     many run limits one after another as the runs fill on ``jobs`` workers at worst."""
     jobs = max(1, jobs)
-    rounds = math.ceil(TOGETHER_JOBS / jobs) + 1 + math.ceil(ALONE_RUNS / jobs)
+    rounds = math.ceil(TOGETHER_RUNS / jobs) + 1 + math.ceil(ALONE_RUNS / jobs)
     return 2 * compile_wall_s + rounds * run_wall_s
 
 

@@ -120,9 +120,9 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
 
     The fast way first: every part from one start of the program (run_together.py).
     If that process fails, a probe tells whether the program fails at start-up (then
-    every part fails the same way, said once a part). Whatever did not work the fast
-    way runs again in a process of its own, each in a folder of its own, the only one
-    it can write: so a failing program is graded and told as it would be alone."""
+    every part fails the same way, said once a part). Whatever that start did not
+    settle runs again in a process of its own, each in a folder of its own, the only
+    one it can write: so a failing program is graded and told as it would be alone."""
     function_parts = [(p.id, p.function_scenarios) for p in assignment.parts if p.id in FUNCTION_PARTS]
     playback_parts = [p for p in assignment.parts if p.id not in FUNCTION_PARTS]
     scenarios = tuple(sc for p in playback_parts for sc in p.playback_scenarios)
@@ -134,17 +134,16 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
             failed_start = run_probe(binary, _folder(runs, "probe"), sandbox.run, limits)
         if failed_start is not None:
             return {p.id: failed_start for p in assignment.parts}, failed_start, None
-        together = Together(None, {})
+        together = Together({}, {})
     for job, seconds in together.job_seconds.items():
         timings.add(job, seconds)
-    alone_functions = {} if together.functions is not None else {
-        part: pool.submit(_timed, timings, f"run {part}", run_functions, binary, part, part_scenarios,
-                          _folder(runs, part), sandbox.run, limits=limits)
-        for part, part_scenarios in function_parts}
+    alone_functions = {part: pool.submit(_timed, timings, f"run {part}", run_functions, binary, part, part_scenarios,
+                                         _folder(runs, part), sandbox.run, limits=limits)
+                       for part, part_scenarios in function_parts if part not in together.functions}
     alone_playbacks = {sc.name: pool.submit(_timed, timings, f"run {sc.name}", run_playback, binary, sc,
                                             _folder(runs, f"playback-{sc.name}"), sandbox.run, limits)
                        for sc in scenarios if sc.name not in together.playbacks}
-    function_runs = together.functions or {part: f.result() for part, f in alone_functions.items()}
+    function_runs = {part: together.functions.get(part) or alone_functions[part].result() for part, _ in function_parts}
     playback_runs = {p.id: combine_playbacks([together.playbacks.get(sc.name) or alone_playbacks[sc.name].result()
                                               for sc in p.playback_scenarios]) for p in playback_parts}
     return {p.id: function_runs.get(p.id) or playback_runs[p.id] for p in assignment.parts}, None, together.pictures

@@ -1,11 +1,13 @@
 """Every part of a grading from one start of the program: the harness starts once in
 the sandbox (the libraries load once, the OSMesa context is made once) and forks a
-child for each job: the function parts one after another in one child, and a child
-for each playback scenario, with fresh copies of the program's globals.
+child for each job (each function part, each playback scenario, the filmstrip's
+snapshots), with fresh copies of the program's globals and a run's whole limits.
 
-This is the fast way for a program that works. What fails here (the whole process,
-or one job) the pipeline runs again the slow way, each in a process of its own, so
-that a failing program is graded, and told, exactly as before."""
+This is the fast way for a program that works. A job that ran out of time here
+would run out of time alone too (it had the same limit, without the program's
+start), so it is told here. What failed otherwise (the whole process, or one job)
+the pipeline runs again the slow way, each in a process of its own, so that a
+failing program is graded, and told, exactly as before."""
 
 from __future__ import annotations
 
@@ -13,22 +15,22 @@ import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from .limits import TOGETHER_MARGIN_S
-from .run import (RUN_ENV, Frames, PartRun, RunStatus, Runner, SampleFileError, function_input, playback_input,
-                  read_frames, read_function_samples)
+from .limits import TOGETHER_MARGIN_S, TOGETHER_RUNS
+from .run import (RUN_ENV, Frames, PartRun, RunStatus, Runner, SampleFileError, describe, function_input,
+                  playback_input, read_frames, read_function_samples)
 from .sandbox import Limits, Mount, RunOutcome
 from .scenarios import FunctionScenario, PlaybackScenario
 
 
 @dataclass(frozen=True)
 class Together:
-    """What the one process gave: the function parts' runs if their job worked, and the
-    playback scenarios whose job worked (by name)."""
+    """What the one process settled: the function parts' runs and the playback scenarios'
+    (by name) whose job worked or ran out of time; the others are to run alone."""
 
-    functions: dict[str, PartRun] | None
-    playbacks: dict[str, tuple[RunOutcome, Frames]]
+    functions: dict[str, PartRun]
+    playbacks: dict[str, tuple[RunOutcome, Frames | str]]
     job_seconds: dict[str, float] = field(default_factory=dict)  # each job's child, as the harness timed it
-    pictures: Path | None = None  # the folder of the filmstrip's snapshots, if that job worked
+    pictures: Path | None = None  # the folder of the filmstrip's snapshots, if that job worked or ran out of time
 
 
 def _status(text: str) -> dict[int, RunOutcome]:
@@ -46,9 +48,10 @@ def run_together(binary: Path, functions: list[tuple[str, tuple[FunctionScenario
                  playbacks: tuple[PlaybackScenario, ...], workdir: Path, runner: Runner, limits: Limits,
                  parallel: int, pictures: tuple[PlaybackScenario, tuple[int, ...]] | None = None) -> Together | None:
     """Run every job from one start, ``parallel`` children at a time, each within
-    ``limits``; None if the process itself failed (at start-up, or killed). With
-    ``pictures`` (a scenario and frames), one more job takes the filmstrip's snapshots."""
-    jobs = [" ".join(["functions"] + [f"{p} {p}.in {p}.out" for p, _ in functions])]
+    ``limits``; None if the process itself failed (at start-up, or killed: it may take
+    TOGETHER_RUNS run limits). With ``pictures`` (a scenario and frames), one more job
+    takes the filmstrip's snapshots."""
+    jobs = [f"functions {part} {part}.in {part}.out" for part, _ in functions]
     for part, scenarios in functions:
         (workdir / f"{part}.in").write_text(function_input(scenarios))
     for sc in playbacks:
@@ -58,22 +61,31 @@ def run_together(binary: Path, functions: list[tuple[str, tuple[FunctionScenario
         (workdir / "filmstrip.in").write_text(playback_input(*pictures))
         jobs.append("playback filmstrip.in filmstrip.out")
     (workdir / "jobs").write_text("\n".join(jobs) + "\n")
-    rounds = math.ceil(len(jobs) / max(1, parallel))
-    whole = replace(limits, wall_s=rounds * limits.wall_s + TOGETHER_MARGIN_S)
-    argv = [str(binary), "all", "jobs", "status", str(max(1, parallel)), f"{limits.wall_s:g}"]
+    parallel = max(1, parallel)
+    whole = replace(limits, wall_s=math.ceil(TOGETHER_RUNS / parallel) * limits.wall_s + TOGETHER_MARGIN_S)
+    argv = [str(binary), "all", "jobs", "status", str(parallel), f"{limits.wall_s:g}"]
     outcome = runner(argv, workdir, whole, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)])
     status = workdir / "status"
     if not outcome.ok or not status.is_file() or not status.read_text(errors="replace").endswith("end\n"):
         return None
     every = _status(status.read_text(errors="replace"))
+    # a job is settled if it worked, or ran out of its time (told as alone); its output is its own
     ended = {i: replace(o, stdout=_read(workdir / f"job-{i}.stdout", limits),
-                        stderr=_read(workdir / f"job-{i}.stderr", limits)) for i, o in every.items() if o.ok}
-    names = ["functions"] + [f"playback {sc.name}" for sc in playbacks] + ["filmstrip"] * bool(pictures)
-    return Together(_functions(ended.get(0), functions, workdir),
-                    {sc.name: (ended[i], frames) for i, sc in enumerate(playbacks, start=1) if i in ended
-                     for frames in [_frames(workdir / f"playback-{sc.name}.out", sc)] if frames is not None},
+                        stderr=_read(workdir / f"job-{i}.stderr", limits))
+             for i, o in every.items() if o.ok or o.timed_out}
+    names = [f"functions {part}" for part, _ in functions] + [f"playback {sc.name}" for sc in playbacks] + \
+        ["filmstrip"] * bool(pictures)
+    settled_functions = {}
+    for i, (part, scenarios) in enumerate(functions):
+        if i in ended and (run := _function_run(ended[i], part, scenarios, workdir, limits)) is not None:
+            settled_functions[part] = run
+    settled_playbacks = {}
+    for i, sc in enumerate(playbacks, start=len(functions)):
+        if i in ended and (result := _playback_result(ended[i], sc, workdir, limits)) is not None:
+            settled_playbacks[sc.name] = result
+    return Together(settled_functions, settled_playbacks,
                     {f"  job: {names[i]}": o.wall_s for i, o in every.items() if i < len(names)},
-                    workdir if pictures and len(playbacks) + 1 in ended else None)
+                    workdir if pictures and len(names) - 1 in ended else None)
 
 
 def _read(path: Path, limits: Limits) -> bytes:
@@ -84,23 +96,25 @@ def _read(path: Path, limits: Limits) -> bytes:
         return b""
 
 
-def _functions(outcome: RunOutcome | None, functions, workdir: Path) -> dict[str, PartRun] | None:
-    if outcome is None:
-        return None
-    runs = {}
-    for n, (part, scenarios) in enumerate(functions):
-        try:
-            samples = read_function_samples(workdir / f"{part}.out", part, scenarios)
-        except SampleFileError:
-            return None
-        # what the program printed belongs to the one job, told once
-        runs[part] = PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout if n == 0 else b"",
-                             stderr=outcome.stderr if n == 0 else b"")
-    return runs
-
-
-def _frames(path: Path, scenario: PlaybackScenario) -> Frames | None:
+def _function_run(outcome: RunOutcome, part: str, scenarios: tuple[FunctionScenario, ...], workdir: Path,
+                  limits: Limits) -> PartRun | None:
+    """The part's run as run_functions tells it; None if its samples do not read (run it alone)."""
+    if outcome.timed_out:
+        return PartRun(RunStatus.TIMEOUT, detail=describe(outcome, limits), stdout=outcome.stdout,
+                       stderr=outcome.stderr)
     try:
-        return read_frames(path, scenario)
+        samples = read_function_samples(workdir / f"{part}.out", part, scenarios)
+    except SampleFileError:
+        return None
+    return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr)
+
+
+def _playback_result(outcome: RunOutcome, scenario: PlaybackScenario, workdir: Path,
+                     limits: Limits) -> tuple[RunOutcome, Frames | str] | None:
+    """The scenario's run as run_playback tells it; None if its frames do not read (run it alone)."""
+    if outcome.timed_out:
+        return outcome, describe(outcome, limits)
+    try:
+        return outcome, read_frames(workdir / f"playback-{scenario.name}.out", scenario)
     except SampleFileError:
         return None

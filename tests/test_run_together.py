@@ -37,11 +37,20 @@ def test_the_filmstrip_is_taken_on_the_way(assignment, toolchain, sandbox):
 
 def test_a_crashing_part_is_run_again_alone_and_told_as_before(assignment, toolchain, sandbox):
     report, spans = graded("bspline_crashed", CORPUS_DIR, assignment, toolchain, sandbox)
-    assert {"run together", "run bspline", "run hermite"} <= spans and "probe" not in spans
+    assert {"run together", "run bspline"} <= spans and "probe" not in spans
+    assert "run hermite" not in spans, "the other parts worked the fast way"
     assert not any(s.startswith("run steady") for s in spans), "the playback jobs worked the fast way"
     bspline = next(p for p in report.parts if p.id == "bspline")
     assert bspline.score == 0 and any(d.code == "bspline.crashed" for d in bspline.diagnoses)
     assert next(p for p in report.parts if p.id == "hermite").score == 25
+
+
+def test_a_part_that_runs_out_of_time_is_told_so_and_not_run_again(assignment, toolchain, sandbox):
+    report, spans = graded("bezier_timeout", CORPUS_DIR, assignment, toolchain, sandbox)
+    assert "run together" in spans and not spans & set(ALONE), spans
+    bezier = next(p for p in report.parts if p.id == "bezier")
+    assert bezier.score == 0 and any(d.code == "bezier.timeout" for d in bezier.diagnoses), bezier.diagnoses
+    assert all(p.score == p.max_score for p in report.parts if p.id != "bezier")
 
 
 def test_a_program_that_kills_the_grader_s_process_is_graded_the_slow_way(assignment, toolchain, sandbox):
