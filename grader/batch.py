@@ -9,6 +9,7 @@ import dataclasses
 import hashlib
 import json
 import multiprocessing
+import os
 import sqlite3
 import sys
 import threading
@@ -161,7 +162,13 @@ def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignme
     toolchain.reference_binary()  # build the shared parts once, before the workers race for them
     toolchain.precompiled_header()
     progress = Progress(len(todo), len(students) - len(todo))
-    with ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=multiprocessing.get_context("fork")) as pool:
+    context = multiprocessing.get_context("fork")
+    cpus = sorted(os.sched_getaffinity(0))
+    # As many workers as cores, or more: each worker on a core of its own (its compiler and
+    # runs with it), which saves the scheduler's moving them about; fewer: they float.
+    pinned = context.Value("i", 0) if jobs >= len(cpus) else None
+    with ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=context, initializer=_pin_worker,
+                             initargs=(pinned, cpus)) as pool:
         futures = {pool.submit(grade_student, s, assignment, toolchain, sandbox, lang): s for s in todo}
         for future in as_completed(futures):
             result, html = future.result()
@@ -169,6 +176,16 @@ def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignme
             store.save(student, content_hash(student), config, result, html)
             progress.step()
     return len(todo)
+
+
+def _pin_worker(counter, cpus: list[int]) -> None:
+    """A new worker takes the next core, if workers are pinned (counter is not None)."""
+    if counter is None:
+        return
+    with counter.get_lock():
+        n = counter.value
+        counter.value += 1
+    os.sched_setaffinity(0, {cpus[n % len(cpus)]})
 
 
 def current_results(store: ResultStore, students: list[StudentSubmission]) -> list[StoredResult]:

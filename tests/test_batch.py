@@ -7,6 +7,7 @@ import csv
 import io
 import itertools
 import json
+import multiprocessing
 import os
 import random
 import signal
@@ -14,10 +15,12 @@ import sqlite3
 import subprocess
 import time
 import zipfile
+from concurrent.futures import ProcessPoolExecutor
 
 import pytest
 
 from conftest import PROJECT, kfgrade
+from grader.batch import _pin_worker
 from grader.class_summary import NEAR_IDENTICAL, near_identical, similar_pairs
 from corpus_entries import corpus_entries
 from moodle_class import make_class, make_worksheet
@@ -167,3 +170,21 @@ def test_a_copied_submission_is_paired_and_others_are_not():
     sources = {"1": entries["hermite_reversed_s"], "2": entries["hermite_reversed_s"].replace("keys", "frames"),
                "3": entries["correct_matrix_forms"]}
     assert [p[:2] for p in near_identical(sources, template)] == [("1", "2")]
+
+
+def _affinity_after_a_while() -> tuple[int, ...]:
+    time.sleep(0.3)  # long enough for every worker to have taken one
+    return tuple(sorted(os.sched_getaffinity(0)))
+
+
+def test_workers_as_many_as_cores_get_a_core_each_and_fewer_float():
+    cpus = sorted(os.sched_getaffinity(0))
+    context = multiprocessing.get_context("fork")
+
+    def affinities(count: int, counter) -> list[tuple[int, ...]]:
+        with ProcessPoolExecutor(max_workers=count, mp_context=context, initializer=_pin_worker,
+                                 initargs=(counter, cpus)) as pool:
+            return sorted(f.result() for f in [pool.submit(_affinity_after_a_while) for _ in range(count)])
+
+    assert affinities(len(cpus), context.Value("i", 0)) == [(c,) for c in cpus]
+    assert affinities(1, None) == [tuple(cpus)]
