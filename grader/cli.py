@@ -14,7 +14,7 @@ from pathlib import Path
 # scenarios, the reporters) is imported, inside the commands.
 from .build import BuildError, Sources, Toolchain
 from .ingest import read_source_file
-from .sandbox import SandboxUnavailable, open_sandbox
+from .sandbox import Sandbox, SandboxMode, SandboxUnavailable, open_sandbox, probe_bubblewrap
 
 UNSAFE_ENV = "KFGRADE_UNSAFE_RLIMITS_ONLY"
 REPORT_FORMATS = ("json", "text", "vpl")  # reporters.RENDERERS' keys, without importing them
@@ -162,13 +162,19 @@ def _grade(args) -> int:
     except OSError as e:
         print(f"kfgrade: cannot read {args.file}: {e.strerror}", file=sys.stderr)
         return 2
-    try:
-        sandbox = open_sandbox(_allow_unsafe(args))
-    except SandboxUnavailable as e:
-        return _refuse_without_sandbox(args, e)
     toolchain = _toolchain(args)
     from .head_start import HeadStart
-    started = HeadStart(data, toolchain=toolchain, sandbox=sandbox, size=max(size, len(data)))  # g++ starts now
+    # g++ starts now, in bubblewrap, and whether bubblewrap works here is asked meanwhile
+    # (where it does not, that compile fails at once, without running anything)
+    started = HeadStart(data, toolchain=toolchain, sandbox=Sandbox(SandboxMode.BUBBLEWRAP), size=max(size, len(data)))
+    try:
+        sandbox = open_sandbox(_allow_unsafe(args), probe_bubblewrap())
+    except SandboxUnavailable as e:
+        started.close()
+        return _refuse_without_sandbox(args, e)
+    if not sandbox.safe:  # rlimits only, as asked: begin again without bubblewrap
+        started.close()
+        started = HeadStart(data, toolchain=toolchain, sandbox=sandbox, size=max(size, len(data)))
     try:
         assignment = _assignment(args)  # numpy and the rest load meanwhile
         if assignment is None:

@@ -308,9 +308,10 @@ def probe_bubblewrap() -> str:
     return "bubblewrap cannot create its namespaces here" + (f" ({detail[-1]})" if detail else "")
 
 
-def open_sandbox(allow_rlimits_only: bool) -> Sandbox:
-    """The sandbox to use: bubblewrap, or (only if allowed) rlimits alone; else SandboxUnavailable."""
-    problem = probe_bubblewrap()
+def open_sandbox(allow_rlimits_only: bool, problem: str | None = None) -> Sandbox:
+    """The sandbox to use: bubblewrap, or (only if allowed) rlimits alone; else SandboxUnavailable.
+    ``problem`` is probe_bubblewrap()'s answer, if asked already."""
+    problem = probe_bubblewrap() if problem is None else problem
     if not problem:
         return Sandbox(SandboxMode.BUBBLEWRAP)
     if allow_rlimits_only:
