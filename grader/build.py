@@ -27,6 +27,10 @@ HARNESS_DIR = PACKAGE_DIR / "harness"
 CXX = "g++"
 CXXFLAGS = ["-std=c++17", "-O0", "-pipe", "-fno-diagnostics-color", "-fmax-errors=20"]
 STUDENT_FLAGS = ["-Dmain=kf_student_main", "-w"]
+# The harness's own code, trusted and built once: optimised (GLM at -O0 is a call an
+# operator, and the harness measures every frame). The same IEEE arithmetic: x86-64's
+# baseline has no FMA to contract into, and nothing here allows reassociation.
+HARNESS_FLAGS = ["-O2"]
 LINK_LIBS = ["-lOSMesa", "-lGLU", "-lm"]
 LINK_FLAGS = ["-fuse-ld=gold"]  # ten times faster than ld.bfd here, and linking is on every grading's path
 COMPILE_ENV = {"PATH": "/usr/local/bin:/usr/bin:/bin", "LC_ALL": "C"}  # plain ASCII quotes in diagnostics
@@ -141,11 +145,11 @@ class Toolchain:
 
         def build(tmp: Path) -> None:
             for unit in self.HARNESS_UNITS:
-                result = self._compile(sources[unit], tmp / f"{unit}.o", [])
+                result = self._compile(sources[unit], tmp / f"{unit}.o", HARNESS_FLAGS)
                 if not result.ok:
                     raise BuildError(f"the harness does not build ({unit}):\n{result.diagnostics}")
 
-        folder = self._cached("harness", self._harness_inputs(), build)
+        folder = self._cached("harness", self._harness_inputs(), build, " ".join(HARNESS_FLAGS))
         return [folder / f"{unit}.o" for unit in self.HARNESS_UNITS]
 
     def reference_binary(self) -> Path:
@@ -163,7 +167,7 @@ class Toolchain:
             if not linked.ok:
                 raise BuildError(f"the reference does not link:\n{linked.diagnostics}")
 
-        return self._cached("reference", inputs, build) / "reference"
+        return self._cached("reference", inputs, build, harness[0].parent.name) / "reference"
 
     def precompiled_header(self) -> Path:
         """A folder with keyframe.h, model_mesh.h and keyframe.h.gch: the provided header, GLM

@@ -29,3 +29,35 @@ def test_reference_is_a_cmake_target(tmp_path):
     proc = subprocess.run(["cmake", "--build", str(tmp_path)], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert (tmp_path / "keyframe_reference").is_file()
+
+
+def test_the_harness_optimised_answers_as_unoptimised(tmp_path, monkeypatch, assignment):
+    """HARNESS_FLAGS builds the harness's own code with -O2: every sample and picture of
+    the reference stays the same to the bit as with the harness at -O0."""
+    import grader.build as build
+    from grader.filmstrip import snapshot_frames
+    from grader.rubric import FUNCTION_PARTS
+    from grader.run import RUN_ENV, function_input, playback_input
+
+    binaries = {}
+    for level in ("-O0", "-O2"):
+        monkeypatch.setattr(build, "HARNESS_FLAGS", [level])
+        binaries[level] = build.Toolchain(build.Sources(), tmp_path / f"cache{level}").reference_binary()
+    assert binaries["-O0"].read_bytes() != binaries["-O2"].read_bytes()
+    outputs = {}
+    for level, binary in binaries.items():
+        work = tmp_path / f"run{level}"
+        work.mkdir()
+        for part in assignment.parts:
+            if part.id in FUNCTION_PARTS:
+                (work / f"{part.id}.in").write_text(function_input(part.function_scenarios))
+                subprocess.run([str(binary), "functions", part.id, f"{part.id}.in", f"{part.id}.out", "--all-variants"],
+                               cwd=work, check=True, timeout=60)
+            else:
+                for sc in part.playback_scenarios:
+                    (work / f"{sc.name}.in").write_text(playback_input(sc, snapshot_frames(sc)))
+                    subprocess.run([str(binary), "playback", f"{sc.name}.in", f"{sc.name}.out"], cwd=work,
+                                   env=RUN_ENV, check=True, timeout=60)
+        outputs[level] = {p.name: p.read_bytes() for p in work.iterdir() if p.suffix in (".out", ".ppm")}
+    assert len(outputs["-O0"]) > 10 and any(name.endswith(".ppm") for name in outputs["-O0"])
+    assert outputs["-O2"] == outputs["-O0"]
