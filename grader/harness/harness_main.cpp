@@ -11,6 +11,7 @@
 #include <GL/gl.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -334,6 +335,15 @@ double Seconds() {
 }
 
 [[noreturn]] void RunJob(const std::vector<std::string>& job, size_t index) {
+    // The parent's watchdog is this job's time limit. Its CPU limit goes up to the hard
+    // limit (a second more), or a busy loop, which has used as much CPU as time since the
+    // fork, would race the watchdog to SIGXCPU; alone, the watchdog wins (the program's
+    // start is in its time, not in the CPU time), and it is told as a timeout.
+    rlimit cpu;
+    if (getrlimit(RLIMIT_CPU, &cpu) == 0 && cpu.rlim_cur < cpu.rlim_max) {
+        cpu.rlim_cur = cpu.rlim_max;
+        setrlimit(RLIMIT_CPU, &cpu);
+    }
     for (int fd = 1; fd <= 2; ++fd) {  // the job's own stdout and stderr
         const std::string path = "job-" + std::to_string(index) + (fd == 1 ? ".stdout" : ".stderr");
         const int file = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
