@@ -128,7 +128,7 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
     scenarios = tuple(sc for p in playback_parts for sc in p.playback_scenarios)
     with timings.span("run together"):
         together = run_together(binary, function_parts, scenarios, _folder(runs, "together"), sandbox.run, limits,
-                                parallel=max(1, jobs), pictures=pictures)
+                                parallel=jobs, pictures=pictures)
     if together is None:
         with timings.span("probe"):
             failed_start = run_probe(binary, _folder(runs, "probe"), sandbox.run, limits)

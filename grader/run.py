@@ -148,7 +148,8 @@ def _glm_stack(values: np.ndarray) -> np.ndarray:
     return values.reshape(-1, 3, 3).transpose(0, 2, 1)
 
 
-def _failure(outcome: RunOutcome, detail: str) -> PartRun:
+def failed_run(outcome: RunOutcome, detail: str) -> PartRun:
+    """A part's run that failed: a timeout or a crash, with what it printed."""
     status = RunStatus.TIMEOUT if outcome.timed_out else RunStatus.CRASHED
     return PartRun(status, detail=detail, stdout=outcome.stdout, stderr=outcome.stderr)
 
@@ -180,22 +181,22 @@ def describe(outcome: RunOutcome, limits: Limits = RUN_LIMITS) -> str:
     return f"it exited with status {outcome.returncode}"
 
 
-def read_function_samples(path: Path, part: str, scenarios: tuple[FunctionScenario, ...]) -> dict[str, list[np.ndarray]]:
-    """A part's sample file, read and checked (SampleFileError if missing or malformed)."""
+def _sample_text(path: Path) -> str:
+    """A file the harness wrote (SampleFileError if it cannot be read)."""
     try:
-        text = path.read_text(encoding="ascii", errors="replace")
+        return path.read_text(encoding="ascii", errors="replace")
     except OSError as e:
         raise SampleFileError(str(e)) from e
-    return parse_function_samples(text, part, scenarios)
+
+
+def read_function_samples(path: Path, part: str, scenarios: tuple[FunctionScenario, ...]) -> dict[str, list[np.ndarray]]:
+    """A part's sample file, read and checked (SampleFileError if missing or malformed)."""
+    return parse_function_samples(_sample_text(path), part, scenarios)
 
 
 def read_frames(path: Path, scenario: PlaybackScenario) -> Frames:
     """A playback scenario's frame file, read and checked (SampleFileError if missing or malformed)."""
-    try:
-        text = path.read_text(encoding="ascii", errors="replace")
-    except OSError as e:
-        raise SampleFileError(str(e)) from e
-    return parse_frames(text, len(scenario.clock_ms))
+    return parse_frames(_sample_text(path), len(scenario.clock_ms))
 
 
 def run_probe(binary: Path, workdir: Path, runner: Runner, limits: Limits = RUN_LIMITS) -> PartRun | None:
@@ -206,7 +207,7 @@ def run_probe(binary: Path, workdir: Path, runner: Runner, limits: Limits = RUN_
                      [Mount(binary), Mount(workdir, writable=True)])
     if outcome.ok and out.is_file() and out.read_text(errors="replace") == "ok\n":
         return None
-    return _failure(outcome, "while starting up, before main: " + describe(outcome, limits))
+    return failed_run(outcome, "while starting up, before main: " + describe(outcome, limits))
 
 
 def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ...], workdir: Path,
@@ -217,7 +218,7 @@ def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ..
     argv = [str(binary), "functions", part, inp.name, out.name] + (["--all-variants"] if all_variants else [])
     outcome = runner(argv, workdir, limits, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)])
     if not outcome.ok:
-        return _failure(outcome, describe(outcome, limits))
+        return failed_run(outcome, describe(outcome, limits))
     try:
         samples = read_function_samples(out, part, scenarios)
     except SampleFileError as e:

@@ -16,8 +16,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from .limits import TOGETHER_MARGIN_S, TOGETHER_RUNS
-from .run import (RUN_ENV, Frames, PartRun, RunStatus, Runner, SampleFileError, describe, function_input,
-                  playback_input, read_frames, read_function_samples)
+from .run import (RUN_ENV, Frames, PartRun, RunStatus, Runner, SampleFileError, describe, failed_run,
+                  function_input, playback_input, read_frames, read_function_samples)
 from .sandbox import Limits, Mount, RunOutcome
 from .scenarios import FunctionScenario, PlaybackScenario
 
@@ -100,8 +100,7 @@ def _function_run(outcome: RunOutcome, part: str, scenarios: tuple[FunctionScena
                   limits: Limits) -> PartRun | None:
     """The part's run as run_functions tells it; None if its samples do not read (run it alone)."""
     if outcome.timed_out:
-        return PartRun(RunStatus.TIMEOUT, detail=describe(outcome, limits), stdout=outcome.stdout,
-                       stderr=outcome.stderr)
+        return failed_run(outcome, describe(outcome, limits))
     try:
         samples = read_function_samples(workdir / f"{part}.out", part, scenarios)
     except SampleFileError:

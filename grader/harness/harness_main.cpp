@@ -4,8 +4,8 @@
 //   harness probe OUT                                start up (global constructors) and stop
 //   harness functions PART IN OUT [--all-variants]   call PART's function(s) on the scenarios in IN
 //   harness playback IN OUT                          drive the program with a simulated clock
-//   harness all SPEC STATUS PARALLEL WALL_S          each job of SPEC (a line: functions PART IN OUT
-//                                                    ..., or playback IN OUT) in a child of its own
+//   harness all SPEC STATUS PARALLEL WALL_S          each job of SPEC (a line: functions PART IN OUT,
+//                                                    or playback IN OUT) in a child of its own
 //
 // Samples go to the file OUT, never to stdout, which belongs to the student's code.
 #include <GL/gl.h>
@@ -326,7 +326,8 @@ extern "C" void kf_on_model_drawn() {
 // ---- every part from one start: a fork a job -----------------------------------------
 // The program starts once (its global constructors run once, the libraries load once),
 // then each job runs in a child of its own, with fresh copies of the program's globals.
-// A job that fails is told in STATUS; the grader runs it again in a process of its own.
+// How each job ended is told in STATUS (one still running at WALL_S is killed); the
+// grader runs again, in a process of its own, what failed otherwise than by time.
 
 double Seconds() {
     timespec t;
@@ -350,8 +351,8 @@ double Seconds() {
         if (file < 0 || dup2(file, fd) < 0) _exit(4);
         close(file);
     }
-    if (job[0] == "functions") {
-        for (size_t i = 1; i + 2 < job.size(); i += 3) RunFunctions(job[i], job[i + 1].c_str(), job[i + 2].c_str(), false);
+    if (job[0] == "functions" && job.size() == 4) {
+        RunFunctions(job[1], job[2].c_str(), job[3].c_str(), false);
         Finish();
     }
     if (job[0] == "playback" && job.size() == 3) RunPlayback(job[1].c_str(), job[2].c_str());
