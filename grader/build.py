@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
+from .cache import default_cache_dir  # noqa: F401 (re-exported: the cache is the toolchain's)
 from .limits import COMPILE_LIMITS
 from .sandbox import Limits, Mount, Sandbox, run_limited
 from .timings import Timings
@@ -56,14 +57,6 @@ class CompileResult:
     ok: bool
     diagnostics: str
     output: Path | None = None
-
-
-def default_cache_dir() -> Path:
-    """$KFGRADE_CACHE, else /var/cache/kfgrade for root (prisoner uids read the precompiled
-    header there, and cannot pass /root), else ~/.cache/kfgrade."""
-    if os.environ.get("KFGRADE_CACHE"):
-        return Path(os.environ["KFGRADE_CACHE"])
-    return Path("/var/cache/kfgrade") if os.geteuid() == 0 else Path.home() / ".cache" / "kfgrade"
 
 
 def readable_by_all(path: Path) -> bool:

@@ -14,7 +14,7 @@ from pathlib import Path
 # scenarios, the reporters) is imported, inside the commands.
 from .build import BuildError, Sources, Toolchain
 from .ingest import read_source_file
-from .sandbox import Sandbox, SandboxMode, SandboxUnavailable, open_sandbox, probe_bubblewrap
+from .sandbox import Sandbox, SandboxMode, SandboxUnavailable, filter_or_none, open_sandbox, probe_bubblewrap
 
 UNSAFE_ENV = "KFGRADE_UNSAFE_RLIMITS_ONLY"
 REPORT_FORMATS = ("json", "text", "vpl")  # reporters.RENDERERS' keys, without importing them
@@ -166,7 +166,8 @@ def _grade(args) -> int:
     from .head_start import HeadStart
     # g++ starts now, in bubblewrap, and whether bubblewrap works here is asked meanwhile
     # (where it does not, that compile fails at once, without running anything)
-    started = HeadStart(data, toolchain=toolchain, sandbox=Sandbox(SandboxMode.BUBBLEWRAP), size=max(size, len(data)))
+    started = HeadStart(data, toolchain=toolchain, sandbox=Sandbox(SandboxMode.BUBBLEWRAP, seccomp=filter_or_none()),
+                        size=max(size, len(data)))
     try:
         sandbox = open_sandbox(_allow_unsafe(args), probe_bubblewrap())
     except SandboxUnavailable as e:

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from .build import Toolchain
 from .limits import RUN_LIMITS
-from .run import playback_input, run_playback, trusted_runner
+from .run import PICTURE_SIZE, playback_input, run_playback, trusted_runner
 from .sandbox import Limits, Sandbox
 from .scenarios import PlaybackScenario
 
@@ -25,12 +25,9 @@ def snapshot_frames(scenario: PlaybackScenario) -> tuple[int, ...]:
     return tuple(sorted({int(n * (i + 1) / (SNAPSHOT_COUNT + 1)) for i in range(SNAPSHOT_COUNT)}))
 
 
-def ppm_to_png(ppm: bytes) -> bytes:
-    """A binary PPM (P6, 8 bits) as a PNG."""
-    header, _, rest = ppm.partition(b"\n255\n")
-    _, size = header.split(b"\n", 1)
-    width, height = map(int, size.split())
-    rows = b"".join(b"\0" + rest[y * width * 3:(y + 1) * width * 3] for y in range(height))
+def rgb_to_png(rgb: bytes, width: int = PICTURE_SIZE[0], height: int = PICTURE_SIZE[1]) -> bytes:
+    """RGB bytes (8 bits, top row first; exactly width x height, as run.parse_pictures checked) as a PNG."""
+    rows = b"".join(b"\0" + rgb[y * width * 3:(y + 1) * width * 3] for y in range(height))
 
     def chunk(kind: bytes, data: bytes) -> bytes:
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
@@ -39,30 +36,24 @@ def ppm_to_png(ppm: bytes) -> bytes:
             + chunk(b"IDAT", zlib.compress(rows, 6)) + chunk(b"IEND", b""))
 
 
-def _pictures(folder: Path, frames: tuple[int, ...]) -> list[bytes | None]:
-    out = []
-    for f in frames:
-        path = folder / f"snapshot-{f}.ppm"
-        try:
-            out.append(ppm_to_png(path.read_bytes()) if path.is_file() else None)
-        except (ValueError, IndexError):
-            out.append(None)  # the submission's process wrote it: trust nothing
-    return out
+def _pngs(pictures: dict[int, bytes], frames: tuple[int, ...]) -> list[bytes | None]:
+    return [rgb_to_png(pictures[f]) if f in pictures else None for f in frames]
 
 
 def filmstrip(binary: Path, scenario: PlaybackScenario, workdir: Path, sandbox: Sandbox, toolchain: Toolchain,
-              limits: Limits = RUN_LIMITS, taken: Path | None = None) -> list[tuple[float, bytes | None, bytes | None]]:
+              limits: Limits = RUN_LIMITS, taken: dict[int, bytes] | None = None
+              ) -> list[tuple[float, bytes | None, bytes | None]]:
     """(animation time, the submission's picture, the reference's) at each snapshot frame;
     the submission's from ``taken`` if its snapshots were taken already (run_together)."""
     frames = snapshot_frames(scenario)
     mine = taken
     if mine is None:
-        mine = workdir / "filmstrip-student"
-        mine.mkdir()
-        run_playback(binary, scenario, mine, sandbox.run, limits, frames)
+        folder = workdir / "filmstrip-student"
+        folder.mkdir()
+        mine = run_playback(binary, scenario, folder, sandbox.run, limits, frames).pictures
     times = scenario.expected_times()
     theirs = reference_pictures(toolchain, scenario, frames, workdir / "filmstrip-reference")
-    return [(times[f], a, b) for f, a, b in zip(frames, _pictures(mine, frames), theirs)]
+    return [(times[f], a, b) for f, a, b in zip(frames, _pngs(mine, frames), theirs)]
 
 
 def reference_pictures(toolchain: Toolchain, scenario: PlaybackScenario, frames: tuple[int, ...],
@@ -76,8 +67,7 @@ def reference_pictures(toolchain: Toolchain, scenario: PlaybackScenario, frames:
     if all(p.is_file() for p in cached):
         return [p.read_bytes() or None for p in cached]
     workdir.mkdir()
-    run_playback(binary, scenario, workdir, trusted_runner, RUN_LIMITS, frames)
-    pictures = _pictures(workdir, frames)
+    pictures = _pngs(run_playback(binary, scenario, workdir, trusted_runner, RUN_LIMITS, frames).pictures, frames)
     cached[0].parent.mkdir(exist_ok=True)
     for path, picture in zip(cached, pictures):
         tmp = path.with_suffix(f".{os.getpid()}.tmp")

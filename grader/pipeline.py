@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+from dataclasses import dataclass
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -69,14 +70,14 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
         runs.mkdir(mode=0o711)
         playbacks = assignment.part("playback").playback_scenarios
         wanted = (playbacks[0], snapshot_frames(playbacks[0])) if pictures and playbacks else None
-        student_runs, failed_start, taken = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run,
-                                                       timings, jobs, wanted)
+        student = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings, jobs, wanted)
+        student_runs = student.parts
         with timings.span("waiting for the reference"):
             reference = reference_future.result()
     strip = ()
-    if wanted and failed_start is None:
+    if wanted and student.failed_start is None:
         with timings.span("pictures"):
-            strip = tuple(filmstrip(built.output, playbacks[0], runs, sandbox, toolchain, limits.run, taken))
+            strip = tuple(filmstrip(built.output, playbacks[0], runs, sandbox, toolchain, limits.run, student.pictures))
     parts = []
     with timings.span("compare and diagnose"):
         for part in assignment.parts:
@@ -111,18 +112,27 @@ def _timed(timings: Timings, name: str, fn, *args, **kwargs):
         return fn(*args, **kwargs)
 
 
+@dataclass(frozen=True)
+class StudentRuns:
+    """Every part's run of the submission, and how they came about."""
+
+    parts: dict[str, PartRun]  # part id -> its run
+    failed_start: PartRun | None = None  # the program failed before any part: every part is this run
+    pictures: dict[int, bytes] | None = None  # the filmstrip's snapshots, if taken in the one start
+    alone: tuple[str, ...] = ()  # the jobs that ran again in a process of their own
+
+
 def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, runs: Path, sandbox: Sandbox,
                limits: Limits, timings: Timings, jobs: int,
-               pictures: tuple[PlaybackScenario, tuple[int, ...]] | None
-               ) -> tuple[dict[str, PartRun], PartRun | None, Path | None]:
-    """Every part's run, the start-up failure if the program fails before any part, and
-    the folder of the filmstrip's snapshots if they were taken on the way.
+               pictures: tuple[PlaybackScenario, tuple[int, ...]] | None) -> StudentRuns:
+    """Every part's run, by an explicit plan:
 
-    The fast way first: every part from one start of the program (run_together.py).
-    If that process fails, a probe tells whether the program fails at start-up (then
-    every part fails the same way, said once a part). Whatever that start did not
-    settle runs again in a process of its own, each in a folder of its own, the only
-    one it can write: so a failing program is graded and told as it would be alone."""
+    1. every part from one start of the program (run_together.py): what it settles is kept;
+    2. if that process failed as a whole, a probe tells whether the program fails at
+       start-up: then every part fails the same way (said once a part), and that is all;
+    3. whatever the one start did not settle runs again in a process of its own, each in a
+       folder of its own (the only one it can write): so a failing program is graded, and
+       told, exactly as it would be alone."""
     function_parts = [(p.id, p.function_scenarios) for p in assignment.parts if p.id in FUNCTION_PARTS]
     playback_parts = [p for p in assignment.parts if p.id not in FUNCTION_PARTS]
     scenarios = tuple(sc for p in playback_parts for sc in p.playback_scenarios)
@@ -133,7 +143,7 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
         with timings.span("probe"):
             failed_start = run_probe(binary, _folder(runs, "probe"), sandbox.run, limits)
         if failed_start is not None:
-            return {p.id: failed_start for p in assignment.parts}, failed_start, None
+            return StudentRuns({p.id: failed_start for p in assignment.parts}, failed_start)
         together = Together({}, {})
     for job, seconds in together.job_seconds.items():
         timings.add(job, seconds)
@@ -143,10 +153,13 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
     alone_playbacks = {sc.name: pool.submit(_timed, timings, f"run {sc.name}", run_playback, binary, sc,
                                             _folder(runs, f"playback-{sc.name}"), sandbox.run, limits)
                        for sc in scenarios if sc.name not in together.playbacks}
-    function_runs = {part: together.functions.get(part) or alone_functions[part].result() for part, _ in function_parts}
-    playback_runs = {p.id: combine_playbacks([together.playbacks.get(sc.name) or alone_playbacks[sc.name].result()
-                                              for sc in p.playback_scenarios]) for p in playback_parts}
-    return {p.id: function_runs.get(p.id) or playback_runs[p.id] for p in assignment.parts}, None, together.pictures
+    parts: dict[str, PartRun] = {}
+    for part, _ in function_parts:
+        parts[part] = together.functions[part] if part not in alone_functions else alone_functions[part].result()
+    for p in playback_parts:
+        parts[p.id] = combine_playbacks([together.playbacks[sc.name] if sc.name not in alone_playbacks
+                                         else alone_playbacks[sc.name].result() for sc in p.playback_scenarios])
+    return StudentRuns(parts, None, together.pictures, tuple(alone_functions) + tuple(alone_playbacks))
 
 
 def _folder(runs: Path, name: str) -> Path:

@@ -44,7 +44,7 @@ class ReferenceRuns:
             raise BuildError(f"the reference failed on part {part.id}: {run.detail}")
         cached.parent.mkdir(exist_ok=True)
         tmp = cached.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text((self._folder(part.id) / f"{part.id}.out").read_text())
+        tmp.write_text(run.sample_text)
         os.replace(tmp, cached)
         return run
 

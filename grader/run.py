@@ -1,8 +1,10 @@
 """Running a built harness on a part's scenarios, and reading back what it sampled.
 
-The sample file is the only channel from the student's process to the grader; it is
-checked for shape and count here, and anything else is the part's failure, never
-a grade.
+The harness writes its samples to a channel the grader opened before the run
+(channels.py), the only way from the student's process to the grader; what comes
+back is checked for size, shape and count here, and anything else is the part's
+failure, never a grade. The harness's own failures come back as a code of a fixed
+list, worded here: no text of the run reaches a report as the grader's words.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from typing import Callable
 import numpy as np
 
 from . import rubric
+from .channels import Channel, ChannelOverflow, Channels
 from .limits import RUN_LIMITS
 from .sandbox import Limits, Mount, RunOutcome, run_limited
 from .scenarios import FunctionScenario, Key, PlaybackScenario
@@ -25,13 +28,50 @@ from .scenarios import FunctionScenario, Key, PlaybackScenario
 RUN_ENV = {"PATH": "/usr/bin:/bin", "GALLIUM_DRIVER": "softpipe", "LP_NUM_THREADS": "0", "LANG": "C.UTF-8"}
 
 
-# How a process is started: Sandbox.run for the submission, trusted_runner for the grader's own.
-Runner = Callable[[list[str], Path, Limits, dict[str, str], list[Mount]], RunOutcome]
+# How a process is started: Sandbox.run for the submission, trusted_runner for the grader's own;
+# the last argument is the descriptors the run inherits (its channels).
+Runner = Callable[[list[str], Path, Limits, dict[str, str], list[Mount], tuple[int, ...]], RunOutcome]
+
+PICTURE_SIZE = (160, 120)  # the harness's framebuffer (offscreen_glut.cpp): every snapshot is this size
+NUMBER_CHARS = 17  # the most a " %.9g" takes
+HARNESS_FAILURES = {  # the harness's failure codes (harness_main.cpp's Fail), in the grader's words
+    "no_window": "the program started the main loop without creating a window",
+    "no_display": "the program registered no display callback",
+    "no_main": "the program has no main function",
+    "main_returned": "the program's main returned without starting glutMainLoop",
+}
+HARNESS_OWN_FAILURE = "the grader's harness could not run this part"
 
 
-def trusted_runner(argv: list[str], cwd: Path, limits: Limits, env: dict[str, str], mounts: list[Mount]) -> RunOutcome:
+def trusted_runner(argv: list[str], cwd: Path, limits: Limits, env: dict[str, str], mounts: list[Mount],
+                   pass_fds: tuple[int, ...] = ()) -> RunOutcome:
     """The reference's runs: limits, no namespaces."""
-    return run_limited(argv, cwd, limits, env)
+    return run_limited(argv, cwd, limits, env, pass_fds=pass_fds)
+
+
+def sample_bound(part: str, scenarios: tuple[FunctionScenario, ...], variants: int = 1) -> int:
+    """The most a sample file of ``variants`` variants can take."""
+    width = 3 if part in rubric.POSITION_PARTS else 9
+    rows = sum(len(sc.queries) for sc in scenarios)
+    return variants * (64 + rows * (24 + width * NUMBER_CHARS)) + 8
+
+
+def frame_bound(scenario: PlaybackScenario) -> int:
+    """The most a playback scenario's frame file can take."""
+    return len(scenario.clock_ms) * (32 + 27 * NUMBER_CHARS) + 8
+
+
+def picture_bound(count: int) -> int:
+    """The most ``count`` snapshots can take."""
+    return count * (64 + PICTURE_SIZE[0] * PICTURE_SIZE[1] * 3)
+
+
+def harness_failure(text: str) -> str | None:
+    """The grader's words for the harness's failure record ("fail CODE"), if that is what text is."""
+    words = text.split("\n")
+    if len(words) == 2 and words[1] == "" and words[0].startswith("fail "):
+        return HARNESS_FAILURES.get(words[0][5:], HARNESS_OWN_FAILURE)
+    return None
 
 
 class RunStatus(enum.Enum):
@@ -55,6 +95,17 @@ class Frames:
 
 
 @dataclass(frozen=True)
+class ScenarioRun:
+    """One playback scenario's run: how it ended, its frames or why there are none, and the
+    pictures of the frames asked for (frame -> RGB bytes of PICTURE_SIZE)."""
+
+    outcome: RunOutcome
+    frames: Frames | None
+    failure: str = ""
+    pictures: dict[int, bytes] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
 class PartRun:
     """A part's run: per scenario, the samples of each variant (or frames), or why there are none."""
 
@@ -65,6 +116,7 @@ class PartRun:
     detail: str = ""  # what went wrong, in the grader's words
     stdout: bytes = b""
     stderr: bytes = b""
+    sample_text: str = ""  # the sample file as it came back (the reference's runs cache it)
 
 
 def _key_line(key: Key) -> str:
@@ -98,7 +150,7 @@ def _floats(words: list[str]) -> list[float]:
     try:
         return [float(w) for w in words]
     except ValueError as e:
-        raise SampleFileError(f"not a number in {' '.join(words)[:60]!r}") from e
+        raise SampleFileError("a sample is not a number") from e  # never the run's text: it is data
 
 
 def parse_function_samples(text: str, part: str, scenarios: tuple[FunctionScenario, ...]) -> dict[str, list[np.ndarray]]:
@@ -148,6 +200,21 @@ def _glm_stack(values: np.ndarray) -> np.ndarray:
     return values.reshape(-1, 3, 3).transpose(0, 2, 1)
 
 
+def parse_pictures(data: bytes, frames: tuple[int, ...]) -> dict[int, bytes]:
+    """Frame -> its RGB bytes (PICTURE_SIZE, top row first), for the frames that came back in
+    order; the header of each is checked against what was asked before its bytes are taken."""
+    width, height = PICTURE_SIZE
+    size = width * height * 3
+    pictures, pos = {}, 0
+    for frame in frames:
+        end = data.find(b"\n", pos, pos + 64)
+        if end < 0 or data[pos:end] != f"snapshot {frame} {width} {height}".encode() or end + 1 + size > len(data):
+            break
+        pictures[frame] = data[end + 1: end + 1 + size]
+        pos = end + 1 + size
+    return pictures
+
+
 def failed_run(outcome: RunOutcome, detail: str) -> PartRun:
     """A part's run that failed: a timeout or a crash, with what it printed."""
     status = RunStatus.TIMEOUT if outcome.timed_out else RunStatus.CRASHED
@@ -166,8 +233,16 @@ SIGNAL_MEANINGS = {
 }
 
 
-def describe(outcome: RunOutcome, limits: Limits = RUN_LIMITS) -> str:
-    """Why a run failed, in a few words a student can act on."""
+def describe(outcome: RunOutcome, limits: Limits = RUN_LIMITS, out: Channel | None = None) -> str:
+    """Why a run failed, in a few words a student can act on; ``out`` is its sample channel,
+    where the harness records its own failures."""
+    if out is not None and outcome.returncode == 3 and not outcome.timed_out:
+        try:
+            failure = harness_failure(out.text())
+        except ChannelOverflow:
+            failure = None
+        if failure:
+            return failure
     if outcome.timed_out:
         return f"it did not finish within {limits.wall_s:.0f} s"
     # bubblewrap's init exits with 128 + the signal that killed the program
@@ -181,80 +256,82 @@ def describe(outcome: RunOutcome, limits: Limits = RUN_LIMITS) -> str:
     return f"it exited with status {outcome.returncode}"
 
 
-def _sample_text(path: Path) -> str:
-    """A file the harness wrote (SampleFileError if it cannot be read)."""
+def read_channel(channel: Channel) -> str:
+    """A channel's text as the harness wrote it (SampleFileError if it wrote too much)."""
     try:
-        return path.read_text(encoding="ascii", errors="replace")
-    except OSError as e:
-        raise SampleFileError(str(e)) from e
-
-
-def read_function_samples(path: Path, part: str, scenarios: tuple[FunctionScenario, ...]) -> dict[str, list[np.ndarray]]:
-    """A part's sample file, read and checked (SampleFileError if missing or malformed)."""
-    return parse_function_samples(_sample_text(path), part, scenarios)
-
-
-def read_frames(path: Path, scenario: PlaybackScenario) -> Frames:
-    """A playback scenario's frame file, read and checked (SampleFileError if missing or malformed)."""
-    return parse_frames(_sample_text(path), len(scenario.clock_ms))
+        return channel.text()
+    except ChannelOverflow as e:
+        raise SampleFileError("the sample file is larger than the samples asked for") from e
 
 
 def run_probe(binary: Path, workdir: Path, runner: Runner, limits: Limits = RUN_LIMITS) -> PartRun | None:
     """Start the program once and stop before any part: None if that works, else the failure
     (a hang or crash in a global constructor, which would fail every part the same way)."""
-    out = workdir / "probe.out"
-    outcome = runner([str(binary), "probe", out.name], workdir, limits, RUN_ENV,
-                     [Mount(binary), Mount(workdir, writable=True)])
-    if outcome.ok and out.is_file() and out.read_text(errors="replace") == "ok\n":
-        return None
+    with Channels() as channels:
+        out = channels.open(16)
+        outcome = runner([str(binary), "probe", str(out.fd)], workdir, limits, RUN_ENV,
+                         [Mount(binary), Mount(workdir, writable=True)], channels.fds)
+        if outcome.ok and out.head() == b"ok\n":
+            return None
     return failed_run(outcome, "while starting up, before main: " + describe(outcome, limits))
 
 
 def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ...], workdir: Path,
                   runner: Runner, all_variants: bool = False, limits: Limits = RUN_LIMITS) -> PartRun:
-    """Call the part's function on its scenarios in a process of its own."""
-    inp, out = workdir / f"{part}.in", workdir / f"{part}.out"
+    """Call the part's function on its scenarios in a process of its own (in ``workdir``, a
+    folder the grader has just made: nothing of the submission's has been in it)."""
+    inp = workdir / f"{part}.in"
     inp.write_text(function_input(scenarios))
-    argv = [str(binary), "functions", part, inp.name, out.name] + (["--all-variants"] if all_variants else [])
-    outcome = runner(argv, workdir, limits, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)])
-    if not outcome.ok:
-        return failed_run(outcome, describe(outcome, limits))
-    try:
-        samples = read_function_samples(out, part, scenarios)
-    except SampleFileError as e:
-        return PartRun(RunStatus.CRASHED, detail=str(e), stdout=outcome.stdout, stderr=outcome.stderr)
-    return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr)
+    with Channels() as channels:
+        out = channels.open(sample_bound(part, scenarios, 64 if all_variants else 1))
+        argv = [str(binary), "functions", part, inp.name, str(out.fd)] + (["--all-variants"] if all_variants else [])
+        outcome = runner(argv, workdir, limits, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)], channels.fds)
+        if not outcome.ok:
+            return failed_run(outcome, describe(outcome, limits, out))
+        try:
+            text = read_channel(out)
+            samples = parse_function_samples(text, part, scenarios)
+        except SampleFileError as e:
+            return PartRun(RunStatus.CRASHED, detail=str(e), stdout=outcome.stdout, stderr=outcome.stderr)
+    return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr, sample_text=text)
 
 
 def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path, runner: Runner,
-                 limits: Limits = RUN_LIMITS, snapshots: tuple[int, ...] = ()) -> tuple[RunOutcome, Frames | str]:
-    """Drive the program through one playback scenario; frames, or why there are none.
-    Pictures of the ``snapshots`` frames are left in workdir as snapshot-F.ppm."""
-    inp, out = workdir / f"playback-{scenario.name}.in", workdir / f"playback-{scenario.name}.out"
+                 limits: Limits = RUN_LIMITS, snapshots: tuple[int, ...] = ()) -> ScenarioRun:
+    """Drive the program through one playback scenario (in a folder the grader has just made):
+    how it ended, its frames or why there are none, and the pictures of the ``snapshots`` frames."""
+    inp = workdir / f"playback-{scenario.name}.in"
     inp.write_text(playback_input(scenario, snapshots))
-    outcome = runner([str(binary), "playback", inp.name, out.name], workdir, limits, RUN_ENV,
-                     [Mount(binary), Mount(workdir, writable=True)])
-    if not outcome.ok:
-        reason = outcome.stderr.decode("utf-8", "replace")
-        marker = "kfgrade harness: "
-        if outcome.returncode == 3 and marker in reason:
-            return outcome, reason.split(marker, 1)[1].strip()
-        return outcome, describe(outcome, limits)
+    with Channels() as channels:
+        out, pictures = channels.open(frame_bound(scenario)), channels.open(picture_bound(len(snapshots)))
+        outcome = runner([str(binary), "playback", inp.name, str(out.fd), str(pictures.fd)], workdir, limits,
+                         RUN_ENV, [Mount(binary), Mount(workdir, writable=True)], channels.fds)
+        taken = read_pictures(pictures, snapshots)
+        if not outcome.ok:
+            return ScenarioRun(outcome, None, describe(outcome, limits, out), taken)
+        try:
+            return ScenarioRun(outcome, parse_frames(read_channel(out), len(scenario.clock_ms)), "", taken)
+        except SampleFileError as e:
+            return ScenarioRun(outcome, None, str(e), taken)
+
+
+def read_pictures(channel: Channel, frames: tuple[int, ...]) -> dict[int, bytes]:
+    """The pictures of ``frames`` that came back on a channel (none if it holds more than they take)."""
     try:
-        return outcome, read_frames(out, scenario)
-    except SampleFileError as e:
-        return outcome, str(e)
+        return parse_pictures(channel.read(), frames) if frames else {}
+    except ChannelOverflow:
+        return {}
 
 
-def combine_playbacks(results: list[tuple[RunOutcome, Frames | str]]) -> PartRun:
+def combine_playbacks(results: list[ScenarioRun]) -> PartRun:
     """The playback part from its scenarios' runs; it fails as a whole only if every scenario failed."""
-    frames = [r if isinstance(r, Frames) else None for _, r in results]
-    failures = [None if isinstance(r, Frames) else (RunStatus.TIMEOUT if o.timed_out else RunStatus.CRASHED, r)
-                for o, r in results]
-    stdout = b"".join(o.stdout for o, _ in results)
-    stderr = b"".join(o.stderr for o, _ in results)
-    if results and not any(frames):
-        status = RunStatus.TIMEOUT if all(o.timed_out for o, _ in results) else RunStatus.CRASHED
+    frames = [r.frames for r in results]
+    failures = [None if r.frames is not None else
+                (RunStatus.TIMEOUT if r.outcome.timed_out else RunStatus.CRASHED, r.failure) for r in results]
+    stdout = b"".join(r.outcome.stdout for r in results)
+    stderr = b"".join(r.outcome.stderr for r in results)
+    if results and not any(f is not None for f in frames):
+        status = RunStatus.TIMEOUT if all(r.outcome.timed_out for r in results) else RunStatus.CRASHED
         return PartRun(status, frames=frames, failures=failures, detail=failures[0][1], stdout=stdout, stderr=stderr)
     return PartRun(RunStatus.OK, frames=frames, failures=failures, stdout=stdout, stderr=stderr)
 

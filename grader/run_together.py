@@ -12,14 +12,21 @@ failing program is graded, and told, exactly as before."""
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from .channels import Channel, ChannelOverflow, Channels
 from .limits import TOGETHER_MARGIN_S, TOGETHER_RUNS
-from .run import (RUN_ENV, Frames, PartRun, RunStatus, Runner, SampleFileError, describe, failed_run,
-                  function_input, playback_input, read_frames, read_function_samples)
+from .run import (RUN_ENV, PartRun, RunStatus, Runner, SampleFileError, ScenarioRun, describe,
+                  failed_run, frame_bound, function_input, parse_frames, parse_function_samples, picture_bound,
+                  playback_input, read_channel, read_pictures, sample_bound)
 from .sandbox import Limits, Mount, RunOutcome
 from .scenarios import FunctionScenario, PlaybackScenario
+
+STATUS_VERSION = 1
+STATUS_HEAD = re.compile(r"kfgrade-status (\d+) (\d+)")
+STATUS_JOB = re.compile(r"job (\d+) (?:unstarted|exit (-?\d+) signal (\d+) timeout ([01]) seconds (\d+(?:\.\d+)?))")
 
 
 @dataclass(frozen=True)
@@ -28,20 +35,47 @@ class Together:
     (by name) whose job worked or ran out of time; the others are to run alone."""
 
     functions: dict[str, PartRun]
-    playbacks: dict[str, tuple[RunOutcome, Frames | str]]
+    playbacks: dict[str, ScenarioRun]
     job_seconds: dict[str, float] = field(default_factory=dict)  # each job's child, as the harness timed it
-    pictures: Path | None = None  # the folder of the filmstrip's snapshots, if that job worked or ran out of time
+    pictures: dict[int, bytes] | None = None  # the filmstrip's snapshots, if that job worked or ran out of time
 
 
-def _status(text: str) -> dict[int, RunOutcome]:
-    """Job index -> how its child ended (stdout and stderr still to be read)."""
-    ended = {}
-    for line in text.splitlines():
-        words = line.split()
-        if len(words) == 10 and words[0] == "job" and words[2] == "exit":
-            code, sig, late, seconds = int(words[3]), int(words[5]), words[7] == "1", float(words[9])
-            ended[int(words[1])] = RunOutcome(-sig if sig else code, late, b"", b"", seconds)
+class StatusRecordError(ValueError):
+    """The status record is not what the harness writes."""
+
+
+def parse_status(text: str, jobs: int) -> dict[int, RunOutcome]:
+    """Job index -> how its child ended (its output still to be read), from the status
+    record; StatusRecordError on any deviation (a wrong version, a line out of place, a
+    job told twice or unknown, no end): the record comes from a process the submission shares."""
+    lines = text.split("\n")
+    head = STATUS_HEAD.fullmatch(lines[0])
+    if not head or int(head[1]) != STATUS_VERSION or int(head[2]) != jobs:
+        raise StatusRecordError("not a status record of this version and job count")
+    if lines[-2:] != ["end", ""]:
+        raise StatusRecordError("the status record has no end")
+    ended: dict[int, RunOutcome] = {}
+    seen = set()
+    for line in lines[1:-2]:
+        m = STATUS_JOB.fullmatch(line)
+        if not m or int(m[1]) >= jobs or int(m[1]) in seen:
+            raise StatusRecordError("a malformed status line")
+        seen.add(int(m[1]))
+        if m[2] is not None:
+            code, sig, late = int(m[2]), int(m[3]), m[4] == "1"
+            ended[int(m[1])] = RunOutcome(-sig if sig else code, late, b"", b"", float(m[5]))
     return ended
+
+
+@dataclass(frozen=True)
+class _Job:
+    """One job of the one start: its line of the spec and the channels it writes."""
+
+    name: str
+    out: Channel
+    stdout: Channel
+    stderr: Channel
+    pictures: Channel | None = None
 
 
 def run_together(binary: Path, functions: list[tuple[str, tuple[FunctionScenario, ...]]],
@@ -50,70 +84,77 @@ def run_together(binary: Path, functions: list[tuple[str, tuple[FunctionScenario
     """Run every job from one start, ``parallel`` children at a time, each within
     ``limits``; None if the process itself failed (at start-up, or killed: it may take
     TOGETHER_RUNS run limits). With ``pictures`` (a scenario and frames), one more job
-    takes the filmstrip's snapshots."""
-    jobs = [f"functions {part} {part}.in {part}.out" for part, _ in functions]
-    for part, scenarios in functions:
-        (workdir / f"{part}.in").write_text(function_input(scenarios))
-    for sc in playbacks:
-        (workdir / f"playback-{sc.name}.in").write_text(playback_input(sc))
-        jobs.append(f"playback playback-{sc.name}.in playback-{sc.name}.out")
-    if pictures:
-        (workdir / "filmstrip.in").write_text(playback_input(*pictures))
-        jobs.append("playback filmstrip.in filmstrip.out")
-    (workdir / "jobs").write_text("\n".join(jobs) + "\n")
-    parallel = max(1, parallel)
-    whole = replace(limits, wall_s=math.ceil(TOGETHER_RUNS / parallel) * limits.wall_s + TOGETHER_MARGIN_S)
-    argv = [str(binary), "all", "jobs", "status", str(parallel), f"{limits.wall_s:g}"]
-    outcome = runner(argv, workdir, whole, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)])
-    status = workdir / "status"
-    if not outcome.ok or not status.is_file() or not status.read_text(errors="replace").endswith("end\n"):
-        return None
-    every = _status(status.read_text(errors="replace"))
-    # a job is settled if it worked, or ran out of its time (told as alone); its output is its own
-    ended = {i: replace(o, stdout=_read(workdir / f"job-{i}.stdout", limits),
-                        stderr=_read(workdir / f"job-{i}.stderr", limits))
-             for i, o in every.items() if o.ok or o.timed_out}
-    names = [f"functions {part}" for part, _ in functions] + [f"playback {sc.name}" for sc in playbacks] + \
-        ["filmstrip"] * bool(pictures)
-    settled_functions = {}
-    for i, (part, scenarios) in enumerate(functions):
-        if i in ended and (run := _function_run(ended[i], part, scenarios, workdir, limits)) is not None:
-            settled_functions[part] = run
-    settled_playbacks = {}
-    for i, sc in enumerate(playbacks, start=len(functions)):
-        if i in ended and (result := _playback_result(ended[i], sc, workdir, limits)) is not None:
-            settled_playbacks[sc.name] = result
-    return Together(settled_functions, settled_playbacks,
-                    {f"  job: {names[i]}": o.wall_s for i, o in every.items() if i < len(names)},
-                    workdir if pictures and len(names) - 1 in ended else None)
+    takes the filmstrip's snapshots. ``workdir`` is a folder the grader has just made."""
+    with Channels() as channels:
+        jobs, spec = [], []
+
+        def job(name: str, out_bound: int, line: str, playback: bool = False, picture_count: int = 0) -> None:
+            j = _Job(name, channels.open(out_bound), channels.open(limits.output_bytes),
+                     channels.open(limits.output_bytes), channels.open(picture_bound(picture_count)) if picture_count else None)
+            jobs.append(j)
+            pictures_fd = [str(j.pictures.fd if j.pictures else -1)] if playback else []
+            spec.append(" ".join([line, str(j.out.fd), *pictures_fd, str(j.stdout.fd), str(j.stderr.fd)]))
+
+        for part, scenarios in functions:
+            (workdir / f"{part}.in").write_text(function_input(scenarios))
+            job(f"functions {part}", sample_bound(part, scenarios), f"functions {part} {part}.in")
+        for sc in playbacks:
+            (workdir / f"playback-{sc.name}.in").write_text(playback_input(sc))
+            job(f"playback {sc.name}", frame_bound(sc), f"playback playback-{sc.name}.in", playback=True)
+        if pictures:
+            (workdir / "filmstrip.in").write_text(playback_input(*pictures))
+            job("filmstrip", frame_bound(pictures[0]), "playback filmstrip.in", playback=True,
+                picture_count=len(pictures[1]))
+        (workdir / "jobs").write_text("\n".join(spec) + "\n")
+        status = channels.open(64 + 96 * len(jobs))
+        parallel = max(1, parallel)
+        whole = replace(limits, wall_s=math.ceil(TOGETHER_RUNS / parallel) * limits.wall_s + TOGETHER_MARGIN_S,
+                        open_files=limits.open_files + len(channels.fds))
+        argv = [str(binary), "all", "jobs", str(status.fd), str(parallel), f"{limits.wall_s:g}"]
+        outcome = runner(argv, workdir, whole, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)], channels.fds)
+        if not outcome.ok:
+            return None
+        try:
+            every = parse_status(status.text(), len(jobs))
+        except (StatusRecordError, ChannelOverflow):
+            return None
+        # a job is settled if it worked, or ran out of its time (told as alone); its output is its own
+        ended = {i: replace(o, stdout=jobs[i].stdout.head(), stderr=jobs[i].stderr.head())
+                 for i, o in every.items() if o.ok or o.timed_out}
+        settled_functions = {}
+        for i, (part, scenarios) in enumerate(functions):
+            if i in ended and (run := _function_run(ended[i], part, scenarios, jobs[i].out, limits)) is not None:
+                settled_functions[part] = run
+        settled_playbacks = {}
+        for i, sc in enumerate(playbacks, start=len(functions)):
+            if i in ended and (result := _playback_result(ended[i], sc, jobs[i].out, limits)) is not None:
+                settled_playbacks[sc.name] = result
+        taken = None
+        if pictures and len(jobs) - 1 in ended:
+            taken = read_pictures(jobs[-1].pictures, pictures[1])
+        return Together(settled_functions, settled_playbacks,
+                        {f"  job: {jobs[i].name}": o.wall_s for i, o in every.items()}, taken)
 
 
-def _read(path: Path, limits: Limits) -> bytes:
-    try:
-        with open(path, "rb") as f:
-            return f.read(limits.output_bytes)
-    except OSError:
-        return b""
-
-
-def _function_run(outcome: RunOutcome, part: str, scenarios: tuple[FunctionScenario, ...], workdir: Path,
+def _function_run(outcome: RunOutcome, part: str, scenarios: tuple[FunctionScenario, ...], out: Channel,
                   limits: Limits) -> PartRun | None:
     """The part's run as run_functions tells it; None if its samples do not read (run it alone)."""
     if outcome.timed_out:
         return failed_run(outcome, describe(outcome, limits))
     try:
-        samples = read_function_samples(workdir / f"{part}.out", part, scenarios)
+        text = read_channel(out)
+        samples = parse_function_samples(text, part, scenarios)
     except SampleFileError:
         return None
-    return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr)
+    return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr, sample_text=text)
 
 
-def _playback_result(outcome: RunOutcome, scenario: PlaybackScenario, workdir: Path,
-                     limits: Limits) -> tuple[RunOutcome, Frames | str] | None:
+def _playback_result(outcome: RunOutcome, scenario: PlaybackScenario, out: Channel,
+                     limits: Limits) -> ScenarioRun | None:
     """The scenario's run as run_playback tells it; None if its frames do not read (run it alone)."""
     if outcome.timed_out:
-        return outcome, describe(outcome, limits)
+        return ScenarioRun(outcome, None, describe(outcome, limits))
     try:
-        return outcome, read_frames(workdir / f"playback-{scenario.name}.out", scenario)
+        return ScenarioRun(outcome, parse_frames(read_channel(out), len(scenario.clock_ms)))
     except SampleFileError:
         return None

@@ -17,6 +17,7 @@ mode is unsafe, and every result says it was used.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import enum
 import fcntl
 import os
@@ -31,6 +32,8 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from .seccomp_filter import SeccompUnavailable, seccomp_filter
 
 PRISONER_UIDS = range(61000, 62000)
 LOCK_DIR = Path("/run/kfgrade-uids") if os.path.isdir("/run") else Path(tempfile.gettempdir()) / "kfgrade-uids"
@@ -100,12 +103,13 @@ def _kill_group(pgid: int) -> None:
 
 
 def run_limited(argv: list[str], cwd: Path, limits: Limits, env: dict[str, str] | None = None,
-                uid: int | None = None) -> RunOutcome:
-    """Run argv in cwd under limits (no namespaces); never raises for anything the program does."""
+                uid: int | None = None, pass_fds: tuple[int, ...] = ()) -> RunOutcome:
+    """Run argv in cwd under limits (no namespaces), inheriting ``pass_fds``; never raises
+    for anything the program does."""
     start = time.monotonic()
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         proc = subprocess.Popen(argv, cwd=cwd, stdin=subprocess.DEVNULL, stdout=out, stderr=err, env=env,
-                                start_new_session=True, preexec_fn=_preexec(limits, uid))
+                                start_new_session=True, preexec_fn=_preexec(limits, uid), pass_fds=pass_fds)
         # A watchdog thread kills it at the deadline, and we wait without polling:
         # Popen.wait(timeout) sleeps in steps of up to 50 ms, which every run would pay.
         expired = threading.Event()
@@ -150,6 +154,7 @@ class Sandbox:
 
     mode: SandboxMode
     why_unsafe: str = ""  # what made bubblewrap unusable, when mode is RLIMITS_ONLY
+    seccomp: Path | None = None  # the BPF filter bubblewrap loads (seccomp_filter.py)
     _root: bool = field(default_factory=lambda: os.geteuid() == 0)
 
     @property
@@ -162,17 +167,24 @@ class Sandbox:
         """Whether namespaces confine the code (not only rlimits)."""
         return self.mode is SandboxMode.BUBBLEWRAP
 
-    def run(self, argv: list[str], cwd: Path, limits: Limits, env: dict[str, str], mounts: list[Mount]) -> RunOutcome:
-        """Run argv confined; only ``mounts`` (and the read-only system) are visible."""
+    def run(self, argv: list[str], cwd: Path, limits: Limits, env: dict[str, str], mounts: list[Mount],
+            pass_fds: tuple[int, ...] = ()) -> RunOutcome:
+        """Run argv confined; only ``mounts`` (and the read-only system) are visible, and of
+        the grader's descriptors only ``pass_fds`` (the run's channels) are inherited."""
         with prisoner_uid(self._root) as uid:
             if uid is not None:
                 for m in mounts:
                     if m.writable:
                         _give(m.path, uid)
             if self.mode is SandboxMode.RLIMITS_ONLY:
-                outcome = run_limited(argv, cwd, limits, env, uid)
+                outcome = run_limited(argv, cwd, limits, env, uid, pass_fds)
+            elif self.seccomp is None:
+                outcome = run_limited(bwrap_argv(argv, cwd, env, mounts), cwd, limits, None, uid, pass_fds)
             else:
-                outcome = run_limited(bwrap_argv(argv, cwd, env, mounts), cwd, limits, None, uid)
+                with open(self.seccomp, "rb") as bpf:
+                    outcome = run_limited(bwrap_argv(argv, cwd, env, mounts, bpf.fileno()), cwd,
+                                          dataclasses.replace(limits, open_files=limits.open_files + 1), None, uid,
+                                          (*pass_fds, bpf.fileno()))
             if uid is not None:
                 sweep(uid)
             return outcome
@@ -274,10 +286,14 @@ def _give(folder: Path, uid: int) -> None:
             os.chown(os.path.join(root, name), uid, uid, follow_symlinks=False)
 
 
-def bwrap_argv(argv: list[str], cwd: Path, env: dict[str, str], mounts: list[Mount]) -> list[str]:
-    """The bubblewrap command line that confines argv."""
+def bwrap_argv(argv: list[str], cwd: Path, env: dict[str, str], mounts: list[Mount],
+               seccomp_fd: int | None = None) -> list[str]:
+    """The bubblewrap command line that confines argv (with the seccomp filter read from
+    ``seccomp_fd``, if given)."""
     out = [shutil.which("bwrap") or "bwrap", "--unshare-all", "--die-with-parent", "--new-session",
            "--cap-drop", "ALL", "--proc", "/proc", "--dev", "/dev", "--tmpfs", "/tmp", "--clearenv"]
+    if seccomp_fd is not None:
+        out += ["--seccomp", str(seccomp_fd)]
     for d in SYSTEM_DIRS:
         if os.path.exists(d):
             out += ["--ro-bind", d, d]
@@ -308,12 +324,23 @@ def probe_bubblewrap() -> str:
     return "bubblewrap cannot create its namespaces here" + (f" ({detail[-1]})" if detail else "")
 
 
+def filter_or_none() -> Path | None:
+    """The seccomp filter, or None where it cannot be built (open_sandbox then says why)."""
+    try:
+        return seccomp_filter()
+    except SeccompUnavailable:
+        return None
+
+
 def open_sandbox(allow_rlimits_only: bool, problem: str | None = None) -> Sandbox:
-    """The sandbox to use: bubblewrap, or (only if allowed) rlimits alone; else SandboxUnavailable.
-    ``problem`` is probe_bubblewrap()'s answer, if asked already."""
+    """The sandbox to use: bubblewrap with the seccomp filter, or (only if allowed) rlimits
+    alone; else SandboxUnavailable. ``problem`` is probe_bubblewrap()'s answer, if asked already."""
     problem = probe_bubblewrap() if problem is None else problem
     if not problem:
-        return Sandbox(SandboxMode.BUBBLEWRAP)
+        try:
+            return Sandbox(SandboxMode.BUBBLEWRAP, seccomp=seccomp_filter())
+        except SeccompUnavailable as e:
+            problem = str(e)
     if allow_rlimits_only:
         return Sandbox(SandboxMode.RLIMITS_ONLY, why_unsafe=problem)
     raise SandboxUnavailable(problem)

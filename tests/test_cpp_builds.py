@@ -51,13 +51,17 @@ def test_the_harness_optimised_answers_as_unoptimised(tmp_path, monkeypatch, ass
         for part in assignment.parts:
             if part.id in FUNCTION_PARTS:
                 (work / f"{part.id}.in").write_text(function_input(part.function_scenarios))
-                subprocess.run([str(binary), "functions", part.id, f"{part.id}.in", f"{part.id}.out", "--all-variants"],
-                               cwd=work, check=True, timeout=60)
+                with open(work / f"{part.id}.out", "wb") as out:
+                    subprocess.run([str(binary), "functions", part.id, f"{part.id}.in", str(out.fileno()),
+                                    "--all-variants"], cwd=work, check=True, timeout=60, pass_fds=[out.fileno()])
             else:
                 for sc in part.playback_scenarios:
                     (work / f"{sc.name}.in").write_text(playback_input(sc, snapshot_frames(sc)))
-                    subprocess.run([str(binary), "playback", f"{sc.name}.in", f"{sc.name}.out"], cwd=work,
-                                   env=RUN_ENV, check=True, timeout=60)
-        outputs[level] = {p.name: p.read_bytes() for p in work.iterdir() if p.suffix in (".out", ".ppm")}
-    assert len(outputs["-O0"]) > 10 and any(name.endswith(".ppm") for name in outputs["-O0"])
+                    with open(work / f"{sc.name}.out", "wb") as out, open(work / f"{sc.name}.rgb", "wb") as rgb:
+                        subprocess.run([str(binary), "playback", f"{sc.name}.in", str(out.fileno()), str(rgb.fileno())],
+                                       cwd=work, env=RUN_ENV, check=True, timeout=60,
+                                       pass_fds=[out.fileno(), rgb.fileno()])
+        outputs[level] = {p.name: p.read_bytes() for p in work.iterdir() if p.suffix in (".out", ".rgb")}
+    assert len(outputs["-O0"]) > 10 and all(outputs["-O0"][f"{sc.name}.rgb"].startswith(b"snapshot ")
+                                            for p in assignment.parts for sc in p.playback_scenarios)
     assert outputs["-O2"] == outputs["-O0"]

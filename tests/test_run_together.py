@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from corpus_entries import CORPUS_DIR, HOSTILE_DIR, CorpusEntry
 from grader.pipeline import grade_submission
-from grader.run_together import _status
+import pytest
+
+from grader.run_together import StatusRecordError, parse_status
 from grader.timings import Timings
 
 ALONE = ("probe", "run hermite", "run bezier", "run bspline", "run slerp", "run euler", "run linear")
@@ -58,10 +60,23 @@ def test_a_program_that_kills_the_grader_s_process_is_graded_the_slow_way(assign
     assert {"run together", "probe"} <= spans
 
 
-def test_the_status_lines_are_read_strictly():
-    ended = _status("job 0 exit 0 signal 0 timeout 0 seconds 0.0100\n"
-                    "job 1 exit -1 signal 9 timeout 1 seconds 3.0001\n"
-                    "job 2 exit 3 signal 0 timeout 0 seconds 0.0200\n"
-                    "job 3 unstarted\nforged line\nend\n")
+def test_the_status_record_is_read_strictly():
+    """The record comes from a process the submission shares: any line out of place voids it
+    (broken copy tried: a parser that skips unknown lines, as before, passes the forged record)."""
+    good = ("kfgrade-status 1 4\n"
+            "job 0 exit 0 signal 0 timeout 0 seconds 0.0100\n"
+            "job 1 exit -1 signal 9 timeout 1 seconds 3.0001\n"
+            "job 2 exit 3 signal 0 timeout 0 seconds 0.0200\n"
+            "job 3 unstarted\nend\n")
+    ended = parse_status(good, 4)
     assert ended[0].ok and not ended[1].ok and ended[1].timed_out and ended[1].signal == 9
     assert ended[2].returncode == 3 and 3 not in ended
+    forged = [good.replace("job 3 unstarted\n", "job 3 unstarted\nforged line\n"),
+              good.replace("kfgrade-status 1 4", "kfgrade-status 2 4"),
+              good.replace("kfgrade-status 1 4", "kfgrade-status 1 5"),
+              good.replace("job 3 unstarted", "job 0 exit 0 signal 0 timeout 0 seconds 0.0100"),
+              good.replace("job 3 unstarted", "job 7 unstarted"),
+              good[:-4], good + "end\n", good.replace("\n", "\r\n")]
+    for text in forged:
+        with pytest.raises(StatusRecordError):
+            parse_status(text, 4)

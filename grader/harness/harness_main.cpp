@@ -1,13 +1,19 @@
 // harness_main.cpp: the harness's main. It owns the process: the submission's own
 // main is renamed (-Dmain=kf_student_main) and only called for playback.
 //
-//   harness probe OUT                                start up (global constructors) and stop
-//   harness functions PART IN OUT [--all-variants]   call PART's function(s) on the scenarios in IN
-//   harness playback IN OUT                          drive the program with a simulated clock
-//   harness all SPEC STATUS PARALLEL WALL_S          each job of SPEC (a line: functions PART IN OUT,
-//                                                    or playback IN OUT) in a child of its own
+//   harness probe OUT                                  start up (global constructors) and stop
+//   harness functions PART IN OUT [--all-variants]     call PART's function(s) on the scenarios in IN
+//   harness playback IN OUT PICTURES                   drive the program with a simulated clock
+//   harness all SPEC STATUS PARALLEL WALL_S            each job of SPEC in a child of its own: a line
+//                                                      functions PART IN OUT JOB_STDOUT JOB_STDERR, or
+//                                                      playback IN OUT PICTURES JOB_STDOUT JOB_STDERR
 //
-// Samples go to the file OUT, never to stdout, which belongs to the student's code.
+// IN and SPEC are files the grader wrote before the run. Every output (OUT, PICTURES,
+// STATUS, a job's stdout and stderr) is a file descriptor the grader opened before the
+// run and passed in (a number; PICTURES -1 for none): the grader reads them back
+// through its own descriptors, never through a path the submission could replace.
+// Samples go to OUT, never to stdout, which belongs to the student's code. The
+// harness's own failures are a record on OUT ("fail CODE"), never free text.
 #include <GL/gl.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -61,10 +67,32 @@ const Variant kStudentVariants[] = {
     _exit(0);
 }
 
-[[noreturn]] void Fail(const char* why) {
+int result_fd = -1;  // OUT of the current run or job: where a failure is recorded
+
+// The harness's own failure: a code of a fixed list (the grader words it), on OUT.
+[[noreturn]] void Fail(const char* code) {
     std::fflush(nullptr);
-    std::fprintf(stderr, "kfgrade harness: %s\n", why);
+    if (result_fd >= 0) {
+        const std::string record = std::string("fail ") + code + "\n";
+        if (ftruncate(result_fd, 0) == 0 && lseek(result_fd, 0, SEEK_SET) == 0)
+            (void)!write(result_fd, record.data(), record.size());
+    }
     _exit(3);
+}
+
+// A descriptor the grader passed in, as a number; the run's failure if it is not one.
+int DescriptorArgument(const std::string& text) {
+    char* end = nullptr;
+    const long fd = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || fd < -1 || fd > 1 << 20 || (fd >= 0 && fcntl(int(fd), F_GETFD) < 0))
+        Fail("bad_descriptor");
+    return int(fd);
+}
+
+FILE* OutputStream(int fd) {
+    FILE* out = fdopen(fd, "w");
+    if (!out) Fail("cannot_write");
+    return out;
 }
 
 Keyframe ReadKey(std::istream& in) {
@@ -72,7 +100,7 @@ Keyframe ReadKey(std::istream& in) {
     in >> key.time >> key.pos.x >> key.pos.y >> key.pos.z;
     for (int c = 0; c < 3; ++c)
         for (int r = 0; r < 3; ++r) in >> key.ori[c][r];
-    if (!in) Fail("malformed keyframe");
+    if (!in) Fail("malformed_input");
     return key;
 }
 
@@ -86,18 +114,18 @@ std::vector<FunctionScenario> ReadFunctionScenarios(const char* path) {
     std::string magic, word;
     int version = 0, count = 0;
     in >> magic >> version >> count;
-    if (magic != "kfgrade-functions" || version != 1) Fail("not a function scenario file");
+    if (magic != "kfgrade-functions" || version != 1) Fail("malformed_input");
     std::vector<FunctionScenario> scenarios(count);
     for (FunctionScenario& sc : scenarios) {
         int nkeys = 0, nqueries = 0;
         in >> word >> nkeys >> nqueries;
-        if (word != "scenario" || nkeys < 2 || nqueries < 0) Fail("malformed scenario header");
+        if (word != "scenario" || nkeys < 2 || nqueries < 0) Fail("malformed_input");
         for (int k = 0; k < nkeys; ++k) sc.keys.push_back(ReadKey(in));
         for (int q = 0; q < nqueries; ++q) {
             int seg;
             float s;
             in >> seg >> s;
-            if (!in || seg < 0 || seg > nkeys - 2) Fail("malformed query");
+            if (!in || seg < 0 || seg > nkeys - 2) Fail("malformed_input");
             sc.queries.push_back({seg, s});
         }
     }
@@ -110,17 +138,16 @@ void WriteMatrix(FILE* out, const glm::mat3& m) {
         for (int r = 0; r < 3; ++r) std::fprintf(out, " %.9g", m[c][r]);
 }
 
-void RunFunctions(const std::string& part, const char* in_path, const char* out_path, bool all_variants) {
+void RunFunctions(const std::string& part, const char* in_path, int out_fd, bool all_variants) {
     std::vector<Variant> variants;
     for (const Variant& v : kStudentVariants)
         if (v.part == part) variants.push_back(v);
-    if (variants.empty()) Fail("unknown part");
+    if (variants.empty()) Fail("unknown_part");
     if (all_variants)
         for (const Variant& v : VariantRegistry())
             if (v.part == part) variants.push_back(v);
     const std::vector<FunctionScenario> scenarios = ReadFunctionScenarios(in_path);
-    FILE* out = std::fopen(out_path, "w");
-    if (!out) Fail("cannot write the sample file");
+    FILE* out = OutputStream(out_fd);
     for (const Variant& v : variants) {
         std::fprintf(out, "variant %s\n", v.name.c_str());
         for (size_t i = 0; i < scenarios.size(); ++i) {
@@ -146,12 +173,13 @@ struct PlaybackScenario {
     std::vector<int> clock_ms;         // the clock at each frame
     std::vector<double> expected_time;  // the animation time the contract gives for it
     int start_ms = 0;                   // the clock while main runs
-    std::vector<size_t> snapshots;      // frames whose picture is saved (snapshot-F.ppm)
+    std::vector<size_t> snapshots;      // frames whose picture is written to PICTURES
 };
 
 PlaybackScenario playback;
 const double kTimeSlack = 5e-5;  // seconds: float accumulation over a few hundred frames
-const char* playback_out_path = nullptr;
+int playback_out_fd = -1;
+FILE* playback_pictures = nullptr;
 glm::mat4 camera_view(1.0f);
 glm::mat4 drawn_pose(1.0f);
 bool model_drawn = false;
@@ -162,10 +190,10 @@ PlaybackScenario ReadPlaybackScenario(const char* path) {
     int version = 0, nkeys = 0, nframes = 0;
     PlaybackScenario sc;
     in >> magic >> version >> word >> nkeys;
-    if (magic != "kfgrade-playback" || version != 1 || word != "keys" || nkeys < 2) Fail("not a playback file");
+    if (magic != "kfgrade-playback" || version != 1 || word != "keys" || nkeys < 2) Fail("malformed_input");
     for (int k = 0; k < nkeys; ++k) sc.keys.push_back(ReadKey(in));
     in >> word >> nframes >> sc.start_ms;
-    if (word != "frames" || nframes < 1) Fail("malformed frames");
+    if (word != "frames" || nframes < 1) Fail("malformed_input");
     for (int f = 0; f < nframes; ++f) {
         int ms;
         double t;
@@ -173,7 +201,7 @@ PlaybackScenario ReadPlaybackScenario(const char* path) {
         sc.clock_ms.push_back(ms);
         sc.expected_time.push_back(t);
     }
-    if (!in) Fail("malformed playback file");
+    if (!in) Fail("malformed_input");
     int nsnapshots = 0;
     if (in >> word >> nsnapshots && word == "snapshots") {
         for (int i = 0; i < nsnapshots; ++i) {
@@ -220,19 +248,17 @@ double EstimateAnimationTime(const glm::vec3& drawn) {
     return best_t;
 }
 
-// The picture of the framebuffer as a binary PPM, top row first (OpenGL's is the bottom).
+// The picture of the framebuffer on PICTURES: a line "snapshot FRAME WIDTH HEIGHT", then
+// its RGB bytes, top row first (OpenGL's is the bottom).
 void WriteSnapshot(size_t frame) {
+    if (!playback_pictures) return;
     int width, height;
     glFinish();
     const unsigned char* rgba = Framebuffer(width, height);
-    char name[64];
-    std::snprintf(name, sizeof name, "snapshot-%zu.ppm", frame);
-    FILE* out = std::fopen(name, "wb");
-    if (!out) return;
-    std::fprintf(out, "P6\n%d %d\n255\n", width, height);
+    std::fprintf(playback_pictures, "snapshot %zu %d %d\n", frame, width, height);
     for (int y = height - 1; y >= 0; --y)
-        for (int x = 0; x < width; ++x) std::fwrite(rgba + 4 * (y * width + x), 1, 3, out);
-    std::fclose(out);
+        for (int x = 0; x < width; ++x) std::fwrite(rgba + 4 * (y * width + x), 1, 3, playback_pictures);
+    std::fflush(playback_pictures);
 }
 
 void WritePose(FILE* out, const glm::vec3& p, const glm::mat3& r) {
@@ -257,8 +283,8 @@ extern "C" void kf_on_model_drawn() {
 
 [[noreturn]] void RunPlaybackMainLoop() {
     GlutCallbacks& cb = RegisteredCallbacks();
-    if (!WindowCreated()) Fail("the program started the main loop without creating a window");
-    if (!cb.display) Fail("the program registered no display callback");
+    if (!WindowCreated()) Fail("no_window");
+    if (!cb.display) Fail("no_display");
     keyframes = playback.keys;
     int width, height;
     Framebuffer(width, height);
@@ -267,8 +293,7 @@ extern "C" void kf_on_model_drawn() {
         cb.keyboard('1', 0, 0);  // linear positions, Euler orientations: the given parts
         cb.keyboard('e', 0, 0);
     }
-    FILE* out = std::fopen(playback_out_path, "w");
-    if (!out) Fail("cannot write the sample file");
+    FILE* out = OutputStream(playback_out_fd);
     for (size_t f = 0; f < playback.clock_ms.size(); ++f) {
         SetSimulatedClockMs(playback.clock_ms[f]);
         if (cb.idle) cb.idle();
@@ -308,9 +333,10 @@ extern "C" void kf_on_model_drawn() {
     Finish();
 }
 
-[[noreturn]] void RunPlayback(const char* in_path, const char* out_path) {
+[[noreturn]] void RunPlayback(const char* in_path, int out_fd, int pictures_fd) {
     playback = ReadPlaybackScenario(in_path);
-    playback_out_path = out_path;
+    playback_out_fd = out_fd;
+    if (!playback.snapshots.empty() && pictures_fd >= 0) playback_pictures = OutputStream(pictures_fd);
     SetSimulatedClockMs(playback.start_ms);
     WantPictures(!playback.snapshots.empty());
     char name[] = "keyframe_sample";
@@ -319,8 +345,8 @@ extern "C" void kf_on_model_drawn() {
     int (*main_without_args)() = kf_student_main;
     if (main_with_args) main_with_args(1, student_argv);
     else if (main_without_args) main_without_args();
-    else Fail("the program has no main function");
-    Fail("the program's main returned without starting glutMainLoop");
+    else Fail("no_main");
+    Fail("main_returned");
 }
 
 // ---- every part from one start: a fork a job -----------------------------------------
@@ -335,7 +361,7 @@ double Seconds() {
     return t.tv_sec + t.tv_nsec * 1e-9;
 }
 
-[[noreturn]] void RunJob(const std::vector<std::string>& job, size_t index) {
+[[noreturn]] void RunJob(const std::vector<std::string>& job, int status_fd) {
     // The parent's watchdog is this job's time limit. Its CPU limit goes up to the hard
     // limit (a second more), or a busy loop, which has used as much CPU as time since the
     // fork, would race the watchdog to SIGXCPU; alone, the watchdog wins (the program's
@@ -345,21 +371,23 @@ double Seconds() {
         cpu.rlim_cur = cpu.rlim_max;
         setrlimit(RLIMIT_CPU, &cpu);
     }
-    for (int fd = 1; fd <= 2; ++fd) {  // the job's own stdout and stderr
-        const std::string path = "job-" + std::to_string(index) + (fd == 1 ? ".stdout" : ".stderr");
-        const int file = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (file < 0 || dup2(file, fd) < 0) _exit(4);
-        close(file);
-    }
-    if (job[0] == "functions" && job.size() == 4) {
-        RunFunctions(job[1], job[2].c_str(), job[3].c_str(), false);
+    close(status_fd);  // the parent's record, not the job's
+    result_fd = -1;
+    const bool functions = job[0] == "functions" && job.size() == 6;
+    if (!functions && !(job[0] == "playback" && job.size() == 6)) _exit(4);
+    result_fd = DescriptorArgument(job[functions ? 3 : 2]);
+    for (int fd = 1; fd <= 2; ++fd)  // the job's own stdout and stderr
+        if (dup2(DescriptorArgument(job[3 + fd]), fd) < 0) _exit(4);
+    if (functions) {
+        RunFunctions(job[1], job[2].c_str(), result_fd, false);
         Finish();
     }
-    if (job[0] == "playback" && job.size() == 3) RunPlayback(job[1].c_str(), job[2].c_str());
-    Fail("unknown job");
+    RunPlayback(job[1].c_str(), result_fd, DescriptorArgument(job[3]));
 }
 
-[[noreturn]] void RunAll(const char* spec_path, const char* status_path, int parallel, double wall_s) {
+// STATUS is a record of its own version: "kfgrade-status 1 JOBS", a line a job
+// ("job I exit CODE signal SIG timeout 0|1 seconds S", or "job I unstarted"), "end".
+[[noreturn]] void RunAll(const char* spec_path, int status_fd, int parallel, double wall_s) {
     std::ifstream in(spec_path);
     std::vector<std::vector<std::string>> jobs;
     for (std::string line; std::getline(in, line);) {
@@ -368,8 +396,8 @@ double Seconds() {
         for (std::string w; words >> w;) job.push_back(w);
         if (!job.empty()) jobs.push_back(job);
     }
-    FILE* status = std::fopen(status_path, "w");
-    if (!status) Fail("cannot write the status file");
+    FILE* status = OutputStream(status_fd);
+    std::fprintf(status, "kfgrade-status 1 %zu\n", jobs.size());
     struct Running {
         pid_t pid;
         size_t job;
@@ -388,7 +416,7 @@ double Seconds() {
             }
             std::fflush(nullptr);  // or the children would write our buffers again
             const pid_t pid = fork();
-            if (pid == 0) RunJob(jobs[next], next);
+            if (pid == 0) RunJob(jobs[next], status_fd);
             if (pid < 0) std::fprintf(status, "job %zu unstarted\n", next);
             else running.push_back({pid, next, Seconds()});
             ++next;
@@ -419,19 +447,26 @@ double Seconds() {
 
 int main(int argc, char** argv) {
     if (argc == 3 && std::strcmp(argv[1], "probe") == 0) {
-        FILE* out = std::fopen(argv[2], "w");
-        if (!out) Fail("cannot write the probe file");
+        result_fd = DescriptorArgument(argv[2]);
+        FILE* out = OutputStream(result_fd);
         std::fputs("ok\n", out);
         std::fclose(out);
         Finish();
     }
     if (argc >= 5 && std::strcmp(argv[1], "functions") == 0) {
-        RunFunctions(argv[2], argv[3], argv[4], argc >= 6 && std::strcmp(argv[5], "--all-variants") == 0);
+        result_fd = DescriptorArgument(argv[4]);
+        RunFunctions(argv[2], argv[3], result_fd, argc >= 6 && std::strcmp(argv[5], "--all-variants") == 0);
         Finish();
     }
-    if (argc == 4 && std::strcmp(argv[1], "playback") == 0) RunPlayback(argv[2], argv[3]);
-    if (argc == 6 && std::strcmp(argv[1], "all") == 0) RunAll(argv[2], argv[3], std::atoi(argv[4]), std::atof(argv[5]));
+    if (argc == 5 && std::strcmp(argv[1], "playback") == 0) {
+        result_fd = DescriptorArgument(argv[3]);
+        RunPlayback(argv[2], result_fd, DescriptorArgument(argv[4]));
+    }
+    if (argc == 6 && std::strcmp(argv[1], "all") == 0) {
+        result_fd = DescriptorArgument(argv[3]);
+        RunAll(argv[2], result_fd, std::atoi(argv[4]), std::atof(argv[5]));
+    }
     std::fprintf(stderr, "usage: harness functions PART IN OUT [--all-variants] | "
-                         "harness playback IN OUT | harness all SPEC STATUS PARALLEL WALL_S\n");
+                         "harness playback IN OUT PICTURES | harness all SPEC STATUS PARALLEL WALL_S\n");
     return 2;
 }

@@ -7,7 +7,7 @@ import unicodedata
 
 from .. import catalogue
 from ..result import Report, Status
-from .words import compiler_errors, message, notices, quoted
+from .words import compiler_errors, message, notices, one_line, printable, quoted
 
 
 def _points(x: float) -> str:
@@ -25,15 +25,15 @@ def _pad(text: str, width: int) -> str:
 
 def render(report: Report, lang: str) -> str:
     """The text report."""
-    lines = [f"kfgrade: {report.file}  {report.status.value}  {_points(report.score)} / {_points(report.max_score)}",
+    lines = [f"kfgrade: {one_line(report.file)}  {report.status.value}  {_points(report.score)} / {_points(report.max_score)}",
              *notices(report, lang), ""]
     if report.status is Status.COMPILE_ERROR:
         lines += [catalogue.phrase("compile_error", lang), ""]
-        lines += ["    " + line for line in compiler_errors(report.compiler_output)]
+        lines += ["    " + line for line in compiler_errors(printable(report.compiler_output))]
         return "\n".join(lines) + "\n"
     if report.status is not Status.GRADED:
         key = "rejected" if report.status is Status.REJECTED else "internal_error"
-        return "\n".join(lines + [catalogue.phrase(key, lang, reason=report.reason)]) + "\n"
+        return "\n".join(lines + [printable(catalogue.phrase(key, lang, reason=report.reason))]) + "\n"
     width = max(_width(catalogue.part_title(p.id, lang)) for p in report.parts)
     for p in report.parts:
         passed = sum(s.passed for s in p.scenarios)

@@ -1,13 +1,31 @@
 """Moodle VPL's evaluation protocol: a comment block with a title per part, then the
 grade line, last and alone. Anything the student's code wrote (the compiler's
 echo of their source included) is quoted with '>' so that it can never be read
-as a grade or a comment marker."""
+as a grade or a comment marker. Every other line is the grader's own words, which
+may still hold facts from outside (a submitted file's name): each is put on one
+line without control characters, and one that would read as a marker, a title or a
+grade is quoted too. The output has no '\r' at all, so that Moodle's parsers, which
+split on CRLF wherever the text has one, read the lines this module wrote."""
 
 from __future__ import annotations
 
+import re
+
 from .. import catalogue
 from ..result import Report, Status
-from .words import compiler_errors, message, notices, quoted, value_lines
+from .words import compiler_errors, message, notices, one_line, quoted, value_lines
+
+MARKER = re.compile(r"^[ \t]*(-|>|<\|--|--\|>|Comment :=>>|Grade :=>>)")
+
+
+def _own(text: str) -> str:
+    """A plain comment line of the grader's words: one line, and never a marker."""
+    line = one_line(text)
+    return ">" + line if MARKER.match(line) else line
+
+
+def _title(text: str) -> str:
+    return "-" + one_line(text)
 
 
 def scaled(report: Report, grade_range: tuple[float, float] | None) -> float:
@@ -21,25 +39,26 @@ def scaled(report: Report, grade_range: tuple[float, float] | None) -> float:
 def render(report: Report, lang: str, grade_range: tuple[float, float] | None = None, with_grade: bool = True) -> str:
     """The VPL output; the grade is scaled into ``grade_range`` when given, and left out
     where it would be wrong (the grader could not grade)."""
-    lines = ["<|--", *("-" + n for n in notices(report, lang))]
+    lines = ["<|--", *(_title(n) for n in notices(report, lang))]
     if report.status is Status.COMPILE_ERROR:
-        lines += ["-" + catalogue.phrase("compile_error", lang), *quoted("\n".join(compiler_errors(report.compiler_output)))]
+        lines += [_title(catalogue.phrase("compile_error", lang)),
+                  *quoted("\n".join(compiler_errors(report.compiler_output)))]
     elif report.status is Status.REJECTED:
-        lines.append("-" + catalogue.phrase("rejected", lang, reason=report.reason))
+        lines.append(_title(catalogue.phrase("rejected", lang, reason=report.reason)))
     elif report.status is Status.INTERNAL_ERROR:
-        lines.append("-" + report.reason)
+        lines.append(_title(report.reason))
     else:
         for p in report.parts:
-            lines.append(f"-{catalogue.part_title(p.id, lang)} ({p.score:g} / {p.max_score:g})")
+            lines.append(_title(f"{catalogue.part_title(p.id, lang)} ({p.score:g} / {p.max_score:g})"))
             for d in p.diagnoses:
-                lines.append(f"{d.code}: {message(d, lang)}")
-                lines += [">" + line for line in value_lines(d, lang)]
+                lines.append(_own(f"{d.code}: {message(d, lang)}"))
+                lines += quoted("\n".join(value_lines(d, lang)))
         if report.program_output:
-            lines += ["-" + catalogue.phrase("program_output", lang, size=len(report.program_output.encode())),
+            lines += [_title(catalogue.phrase("program_output", lang, size=len(report.program_output.encode()))),
                       *quoted(report.program_output)]
     if grade_range is not None:
-        lines.append(catalogue.phrase("vpl_total", lang, score=report.score, max_score=report.max_score,
-                                      grade=scaled(report, grade_range), grade_max=grade_range[1]))
+        lines.append(_own(catalogue.phrase("vpl_total", lang, score=report.score, max_score=report.max_score,
+                                           grade=scaled(report, grade_range), grade_max=grade_range[1])))
     lines.append("--|>")
     if with_grade:
         lines.append(f"Grade :=>>{scaled(report, grade_range):g}")

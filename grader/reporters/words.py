@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 
@@ -92,7 +93,23 @@ def notices(report: Report, lang: str) -> list[str]:
     return [catalogue.phrase("unsafe_sandbox", lang)] if report.sandbox == SandboxMode.RLIMITS_ONLY.value else []
 
 
+# C0 and C1 control characters (terminal escapes: ESC, CSI), DEL, and Unicode's line and
+# paragraph separators, which some readers take for line ends
+CONTROL = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u2028\u2029]")
+
+
+def printable(text: str) -> str:
+    """Text from a run (or a file name) without control characters: each becomes '?';
+    line ends (\\n) and tabs stay. '\\r' goes too: a reader that splits on CRLF when it
+    finds one must see the same lines as one that splits on LF."""
+    return CONTROL.sub("?", text)
+
+
+def one_line(text: str) -> str:
+    """printable(), on one line: line ends and tabs become spaces."""
+    return printable(text).replace("\n", " ").replace("\t", " ")
+
+
 def quoted(text: str) -> list[str]:
     """Student-controlled text, each line behind '>' and without NULs or other control characters."""
-    clean = "".join(c if c == "\n" or c == "\t" or c >= " " else "?" for c in text)
-    return [">" + line for line in clean.rstrip().splitlines()]
+    return [">" + line for line in printable(text).rstrip().split("\n")] if text.strip() else []

@@ -1,0 +1,68 @@
+/* export_filter.c: writes the seccomp filter of kfgrade's sandbox, as the BPF program
+ * bubblewrap's --seccomp FD loads, to the file named by its argument. Built with
+ * libseccomp (no hand-written BPF); grader/seccomp_filter.py builds and caches it.
+ *
+ * The filter allows everything but the kernel's attack surface that neither g++ nor a
+ * keyframe program needs, which fails with EPERM (docs/sandbox.md says why each):
+ * namespaces and mounts (the sandbox's own walls), tracing and other processes'
+ * memory, the kernel's keyrings, BPF, perf events, userfaultfd and io_uring (the
+ * usual doors to kernel exploits), modules, kexec, reboot, swap, the clock, and
+ * injecting keystrokes into a terminal. Another architecture's system calls (a
+ * 32-bit int 0x80) are killed by libseccomp's bad-architecture action. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
+#include <sched.h>
+#include <seccomp.h>
+#include <stdio.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+static const char* const kDenied[] = {
+    "perf_event_open", "keyctl", "add_key", "request_key", "bpf", "userfaultfd",
+    "io_uring_setup", "io_uring_enter", "io_uring_register",
+    "unshare", "setns", "mount", "umount2", "pivot_root", "chroot",
+    "fsopen", "fsconfig", "fsmount", "fspick", "move_mount", "open_tree", "mount_setattr",
+    "ptrace", "process_vm_readv", "process_vm_writev", "kcmp",
+    "kexec_load", "kexec_file_load", "init_module", "finit_module", "delete_module",
+    "reboot", "swapon", "swapoff", "acct", "quotactl", "syslog", "vhangup",
+    "open_by_handle_at", "name_to_handle_at", "lookup_dcookie", "uselib", "iopl", "ioperm",
+    "settimeofday", "clock_settime", "clock_adjtime", "adjtimex",
+};
+
+/* clone's flags that make a namespace: refused like unshare. */
+static const unsigned long kNamespaceFlags[] = {
+    CLONE_NEWNS, CLONE_NEWUSER, CLONE_NEWPID, CLONE_NEWNET, CLONE_NEWIPC, CLONE_NEWUTS, CLONE_NEWCGROUP,
+};
+
+int main(int argc, char** argv) {
+    if (argc != 2) {
+        fprintf(stderr, "usage: export_filter OUT\n");
+        return 2;
+    }
+    scmp_filter_ctx ctx = seccomp_init(SCMP_ACT_ALLOW);
+    if (!ctx) return 1;
+    int failed = 0;
+    for (size_t i = 0; i < sizeof kDenied / sizeof *kDenied; ++i) {
+        const int nr = seccomp_syscall_resolve_name(kDenied[i]);
+        if (nr == __NR_SCMP_ERROR || seccomp_rule_add(ctx, SCMP_ACT_ERRNO(EPERM), nr, 0) != 0) {
+            fprintf(stderr, "export_filter: cannot deny %s\n", kDenied[i]);
+            failed = 1;
+        }
+    }
+    for (size_t i = 0; i < sizeof kNamespaceFlags / sizeof *kNamespaceFlags; ++i)
+        failed |= seccomp_rule_add(ctx, SCMP_ACT_ERRNO(EPERM), SCMP_SYS(clone), 1,
+                                   SCMP_A0(SCMP_CMP_MASKED_EQ, kNamespaceFlags[i], kNamespaceFlags[i])) != 0;
+    /* clone3 passes its flags in memory, where a filter cannot look: ENOSYS makes glibc
+     * fall back to clone, whose flags the rules above see. */
+    failed |= seccomp_rule_add(ctx, SCMP_ACT_ERRNO(ENOSYS), SCMP_SYS(clone3), 0) != 0;
+    failed |= seccomp_rule_add(ctx, SCMP_ACT_ERRNO(EPERM), SCMP_SYS(ioctl), 1,
+                               SCMP_A1(SCMP_CMP_MASKED_EQ, 0xffffffffu, TIOCSTI)) != 0;
+    const int fd = open(argv[1], O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (failed || fd < 0 || seccomp_export_bpf(ctx, fd) != 0 || close(fd) != 0) {
+        fprintf(stderr, "export_filter: the filter was not written\n");
+        return 1;
+    }
+    seccomp_release(ctx);
+    return 0;
+}
