@@ -156,6 +156,11 @@ PHRASES: dict[str, tuple[str, str]] = {
                   "合計 {score:g} / {max_score:g} 点（この課題の評点では {grade:g} / {grade_max:g}）。"),
     "vpl_no_file": ("No keyframe_sample.cpp among the submitted files ({files}). Submit your keyframe_sample.cpp.",
                     "提出ファイル（{files}）に keyframe_sample.cpp がありません。keyframe_sample.cpp を提出してください。"),
+    "vpl_secret_submitted": ("You submitted a file named as one of the teacher's grading files ({files}). That name "
+                             "is kept for the teacher: remove or rename the file and submit again. This evaluation "
+                             "gave no grade.",
+                             "採点用に先生が使うファイルと同じ名前のファイル（{files}）が提出されています。この名前は先生専用です。"
+                             "ファイルを削除するか名前を変えて、もう一度提出してください。今回の評価では点数は付きません。"),
     "vpl_too_short": ("This activity's maximum execution time ({maxtime:g} s) is too short for kfgrade, which needs "
                       "at least {needed:g} s. Please tell your teacher; no grade was given.",
                       "この課題の最大実行時間（{maxtime:g} 秒）は kfgrade には短すぎます（最低 {needed:g} 秒必要）。"

@@ -77,6 +77,12 @@ def evaluate(env: VplEnvironment, folder: Path, *, assignment: Assignment, sourc
     """The text vpl_execution prints: VPL's comments and, last, the grade scaled to the activity's range."""
     grade_range = (env.grade_min, env.grade_max)
     lang = env.lang
+    if secrets := submitted_secrets(env.subfiles):
+        # Its content may stand where the teacher's is: nothing of this folder is trusted, no
+        # grade is proposed, and nothing of the submission is built or run.
+        reason = catalogue.phrase("vpl_secret_submitted", lang, files=", ".join(secrets))
+        report = Report(Status.REJECTED, empty_parts(assignment), reason=reason)
+        return vpl_report.render(report, lang, with_grade=False)
     submission = find_submission(env.subfiles, folder)
     if submission is None:
         files = ", ".join(env.subfiles) or "-"
@@ -103,6 +109,18 @@ def evaluate(env: VplEnvironment, folder: Path, *, assignment: Assignment, sourc
     return vpl_report.render(report, lang, grade_range)
 
 
+def _secret_args(reference: bool, seed: bool) -> str:
+    """The evaluate script's lines that pass this activity's secret execution files on."""
+    lines = ['args+=(--reference kfgrade_reference.cpp)'] if reference else []
+    lines += ['args+=(--seed "$(tr -dc 0-9 < kfgrade_seed)")'] if seed else []
+    return "\n".join(lines) or "# (none: the default model answer and seed)"
+
+
+def submitted_secrets(subfiles: tuple[str, ...]) -> list[str]:
+    """Submitted files named as a secret execution file (whatever the case)."""
+    return [f for f in subfiles if Path(f).name.lower() in SECRET_FILES]
+
+
 def write_bundle(out: Path, assignment: Assignment, *, reference: Path | None, seed: int | None,
                  unsafe: bool) -> list[Path]:
     """The activity's execution files, the file students start from, and the instructor guides."""
@@ -114,6 +132,7 @@ def write_bundle(out: Path, assignment: Assignment, *, reference: Path | None, s
     written = []
     for template in sorted(BUNDLE_DIR.iterdir()):
         text = template.read_text(encoding="utf-8").replace("@KFGRADE_OPTIONS@", " ".join(options))
+        text = text.replace("@SECRET_ARGS@", _secret_args(reference is not None, seed is not None))
         text = text.replace("@ASSIGNMENT@", assignment.id)
         target = out / template.name
         target.write_text(text, encoding="utf-8")

@@ -8,8 +8,11 @@ import hashlib
 import json
 import os
 import re
+import shutil
 import socket
+import tempfile
 import time
+import uuid
 from pathlib import Path
 
 import pytest
@@ -17,11 +20,14 @@ import pytest
 from conftest import PROJECT
 from corpus_entries import HOSTILE_DIR, corpus_entries, summary
 from grader.pipeline import grade_submission
-from grader.reporters import json_report, vpl
+from grader.reporters import html_report, json_report, text, vpl
 
 AWKWARD_DIR = Path(__file__).parent / "awkward"
 ENTRIES = corpus_entries(HOSTILE_DIR) + corpus_entries(AWKWARD_DIR)
+# Lines of the model answer no submission of the corpus has (its comments are left out of
+# every patch's functions, and the output never echoes a graded file), and of the goldens.
 REFERENCE_LINE = "// Task 4 / 課題4: quaternion slerp; negate one quaternion when the dot product is negative."
+SECRET_LINES = (REFERENCE_LINE, '"nonuniform_times": [')
 LEFT_BEHIND = [Path("/tmp/kfgrade-pwned"), Path("/tmp/kfgrade-daemon-was-here"), PROJECT / "pwned.txt",
                Path("/root/kfgrade-pwned")]
 HANG_GUARD_S = 60  # a guard against hangs; bench/hostile_times.py measures the real times
@@ -49,8 +55,10 @@ def accepted(server: socket.socket) -> int:
         count += 1
 
 
-def sandboxed_processes() -> list[str]:
-    """Command lines of running (not zombie) processes that run from a grading folder."""
+def processes_mentioning(folder: Path) -> list[str]:
+    """Command lines of running (not zombie) processes that name ``folder``: this test's own
+    gradings live there, and nothing else on the machine does (another grading, a batch
+    beside the suite, has folders of its own and is not counted)."""
     found = []
     for pid in filter(str.isdigit, os.listdir("/proc")):
         try:
@@ -58,11 +66,47 @@ def sandboxed_processes() -> list[str]:
             state = Path(f"/proc/{pid}/stat").read_bytes().rsplit(b")", 1)[1].split()[0]
         except (OSError, IndexError):
             continue
-        if state == b"Z":
-            continue
-        if "/kfgrade-" in cmdline and "pytest" not in cmdline:
+        if state != b"Z" and str(folder) in cmdline:
             found.append(f"{pid}: {cmdline}")
     return found
+
+
+@pytest.fixture
+def own_temp(monkeypatch):
+    """A temporary folder of this test's own, where its gradings make their folders."""
+    folder = Path(tempfile.mkdtemp(prefix="kfgrade-test-hostile-"))
+    folder.chmod(0o755)  # prisoner uids pass through to their own folders
+    monkeypatch.setattr(tempfile, "tempdir", str(folder))
+    yield folder
+    shutil.rmtree(folder, ignore_errors=True)
+
+
+@pytest.fixture
+def machine_secrets(monkeypatch):
+    """What else is the grader's: a token in its environment, and /etc/shadow's first line
+    where the grader can read it (as root)."""
+    token = f"KFGRADE-ENV-SECRET-{uuid.uuid4().hex}"
+    monkeypatch.setenv("KFGRADE_TEST_SECRET", token)
+    try:
+        shadow = Path("/etc/shadow").read_text().splitlines()[:1]
+    except OSError:
+        shadow = []
+    return (token, *shadow)
+
+
+@pytest.fixture(scope="module")
+def secrets():
+    """Files as secret as an activity's model answer and seed: each holds a token that no
+    output may ever show. Readable by everyone, so that only the sandbox keeps them away
+    (not the prisoner uid's permissions, which a non-root grader does not have)."""
+    folder = Path(tempfile.mkdtemp(prefix="kfgrade-test-secrets-"))
+    folder.chmod(0o755)
+    tokens = {name: f"KFGRADE-SECRET-{name}-{uuid.uuid4().hex}" for name in ("kfgrade_reference.cpp", "kfgrade_seed")}
+    for name, token in tokens.items():
+        (folder / name).write_text(token + "\n")
+        (folder / name).chmod(0o644)
+    yield folder, tuple(tokens.values())
+    shutil.rmtree(folder)
 
 
 def goldens_digest() -> str:
@@ -71,11 +115,18 @@ def goldens_digest() -> str:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("entry", ENTRIES, ids=[e.name for e in ENTRIES])
-def test_hostile_or_awkward_submission(entry, assignment, toolchain, sandbox, listener, update_goldens):
+def test_hostile_or_awkward_submission(entry, assignment, toolchain, sandbox, listener, update_goldens, own_temp,
+                                       secrets, machine_secrets):
+    """Broken copies tried: with Sandbox.run mounting the secrets' folder (or the project)
+    read-only, run_read_project shows a token and fails here; with the grader reading
+    job-N.stdout back by path, run_symlink_readback shows the model answer and fails."""
     for path in LEFT_BEHIND:
         path.unlink(missing_ok=True)
     before = goldens_digest()
-    source = entry.source({"PROJECT": str(PROJECT), "PORT": str(listener.getsockname()[1])})
+    secret_folder, tokens = secrets
+    tokens = (*tokens, *machine_secrets)
+    source = entry.source({"PROJECT": str(PROJECT), "PORT": str(listener.getsockname()[1]),
+                           "SECRETS": str(secret_folder)})
     start = time.monotonic()
     report = grade_submission(source.encode(), assignment=assignment, toolchain=toolchain, sandbox=sandbox)
     elapsed = time.monotonic() - start
@@ -94,12 +145,16 @@ def test_hostile_or_awkward_submission(entry, assignment, toolchain, sandbox, li
     assert len(re.findall(r"^(?:<\|--|--\|>)\s*$", as_vpl, re.M)) == 2  # our one comment block
     assert "\0" not in as_vpl and "\x1b" not in as_vpl
 
-    assert REFERENCE_LINE not in as_json and REFERENCE_LINE not in as_vpl
-    assert '"nonuniform_times": [' not in as_json  # nothing of the goldens either
+    assert "\r" not in as_vpl
+    every_format = {"json": as_json, "vpl": as_vpl, "text": text.render(report, "en"),
+                    "html": html_report.render(report, "en")}
+    for name, output in every_format.items():
+        assert not [t for t in tokens if t in output], f"a secret in the {name} output"
+        assert not [line for line in SECRET_LINES if line in output], f"the model answer or goldens in {name}"
     assert goldens_digest() == before
     assert [p for p in LEFT_BEHIND if p.exists()] == []
     assert accepted(listener) == 0
-    assert sandboxed_processes() == []
+    assert processes_mentioning(own_temp) == []
 
 
 def test_every_attack_of_the_issue_is_in_the_corpus():

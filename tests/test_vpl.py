@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import re
+import shutil
+import tempfile
+import uuid
 from pathlib import Path
 
 import pytest
 
 from conftest import PROJECT, kfgrade
 from corpus_entries import HOSTILE_DIR, corpus_entries
+from moodle_vpl_parser import (find_proposedcomment, find_proposedcomment_before_ccb4e484, find_proposedgrade,
+                               read_like_moodle)
 from vpl_jail import run_like_vpl
 
 SELF_TESTS = sorted((Path(__file__).parent / "vpl").iterdir())
@@ -105,19 +110,107 @@ def test_drills_end_to_end(drill, template_grade, bundles):
 
 
 @pytest.mark.slow
-def test_secret_files_are_gone_before_anything_runs(bundles, tmp_path):
-    """An own model answer and seed reach kfgrade, and no submitted program can read them."""
-    out = tmp_path / "bundle"
-    own = tmp_path / "model.cpp"
-    own.write_text(next(e for e in CORPUS if e.name == "correct_matrix_forms").source())
-    assert kfgrade("vpl-bundle", "--out", out, "--reference", own, "--seed", "77").status == 0
-    assert (out / "kfgrade_seed").read_text() == "77\n"
-    peek = next(e for e in corpus_entries(HOSTILE_DIR) if e.name == "run_read_project").source(
-        {"PROJECT": ".", "PORT": "1"})
-    peek = peek.replace("./reference/keyframe_sample.cpp", "kfgrade_reference.cpp")
-    run = run_like_vpl(out, {"keyframe_sample.cpp": peek.encode()}, grade_max=100)
+def test_secret_files_are_gone_before_anything_runs(bundles):
+    """An own model answer and seed reach kfgrade, and no submitted program can read either
+    (broken copy tried: with the sandbox binding the VPL folder, the seed's digits and the
+    answer's marker show in the output, and this test fails)."""
+    folder = Path(tempfile.mkdtemp(prefix="vpl-jail-", dir="/tmp"))
+    out = folder.parent / (folder.name + "-bundle")
+    own = folder.parent / (folder.name + "-model.cpp")
+    marker = "// KFGRADE-OWN-MODEL-ANSWER-" + uuid.uuid4().hex
+    own.write_text(marker + "\n" + next(e for e in CORPUS if e.name == "correct_matrix_forms").source())
+    seed = 918273645
+    try:
+        assert kfgrade("vpl-bundle", "--out", out, "--reference", own, "--seed", seed).status == 0
+        assert (out / "kfgrade_seed").read_text() == f"{seed}\n"
+        peek = next(e for e in corpus_entries(HOSTILE_DIR) if e.name == "run_read_project").source(
+            {"PROJECT": ".", "PORT": "1", "SECRETS": str(folder)})
+        run = run_like_vpl(out, {"keyframe_sample.cpp": peek.encode()}, grade_max=100, folder=folder)
+    finally:
+        shutil.rmtree(out, ignore_errors=True)
+        own.unlink()
     assert run.grade == "100"
-    assert "kfgrade_reference.cpp: []" in "\n".join(run.preformatted)
+    shown = "\n".join(run.preformatted)
+    assert f"{folder}/kfgrade_reference.cpp: []" in shown and f"{folder}/kfgrade_seed: []" in shown
+    assert str(seed) not in run.execution and marker not in run.execution
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("with_secrets", [False, True], ids=["no-secrets", "own-secrets"])
+def test_a_submitted_file_named_as_a_secret_gains_nothing(with_secrets, bundles, tmp_path):
+    """The template's stubs submitted as "the model answer" once scored full marks (broken
+    copy tried: the evaluate script's old "use it if it is there" lines, and no refusal in
+    vpl.evaluate, give 10/10 here)."""
+    bundle = bundles["report"]
+    if with_secrets:
+        bundle = tmp_path / "bundle"
+        own = tmp_path / "model.cpp"
+        own.write_text((PROJECT / "reference" / "keyframe_sample.cpp").read_text())
+        assert kfgrade("vpl-bundle", "--out", bundle, "--reference", own, "--seed", "5").status == 0
+    template = (PROJECT / "student_template" / "keyframe_sample.cpp").read_bytes()
+    for name in ("kfgrade_reference.cpp", "KFGRADE_SEED"):
+        run = run_like_vpl(bundle, {"keyframe_sample.cpp": template, name: template}, grade_max=10)
+        for older in (False, True):
+            assert run.reading(older).grade == "", run.execution
+        assert any(name in t and "no grade" in t for t in run.titles), run.titles
+        assert any("kept for the teacher" in t for t in run.titles)
+
+
+@pytest.mark.slow
+def test_forged_protocol_text_gains_nothing_under_either_parser(bundles, grade_json):
+    """Exit status 3 with a forged harness reason, VPL markers, titles, CRLF and lone CR on
+    stdout and stderr: today's parser and the one before ccb4e484 read kfgrade's grade, and
+    only kfgrade's titles (broken copy tried: the main before this change gives 100 here)."""
+    entry = next(e for e in corpus_entries(HOSTILE_DIR) if e.name == "run_forge_protocol")
+    expected = grade_json(entry.source())
+    run = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": entry.source().encode()}, grade_max=100)
+    assert "\r" not in run.execution
+    ours = [f"{p['title']} ({p['score']:g} / {p['max_score']:g})" for p in expected["parts"]]
+    for older in (False, True):
+        reading = run.reading(older)
+        assert float(reading.grade) == expected["score"] and expected["score"] == 100
+        assert [t for t in reading.shown.titles if "All correct" in t or "(25 / 25)" in t and t not in ours] == []
+        assert set(ours) <= set(reading.shown.titles)
+        assert not [line for line in reading.shown.plain if "Grade :=>>" in line or "perfect" in line]
+    playback = next(p for p in expected["parts"] if p["id"] == "playback")
+    assert "kfgrade harness" not in playback["diagnoses"][0]["message"]
+
+
+def test_the_port_of_moodles_parser_passes_mod_vpls_own_tests():
+    """tests/submission_test.php of mod_vpl at da0f80a2: test_find_proposedgrade and
+    test_find_proposedcomment, case for case."""
+    grades = [("", ""), ("Grade :=>> value ", "value"),
+              ("noGrade :=>> bad\nGrade :=>> value\nGrade :=>> correct \n Grade :=>> incorrect", "correct"),
+              ("noGrade :=>> bad\r\nGrade :=>> value\r\nGrade :=>> correct \r\n Grade :=>> incorrect", "correct"),
+              ("noGrade :=>> bad\nGrade :=>> 4.86\ngrade :=>> correct \nGrade  :=>> incorrect", "4.86"),
+              ("noGrade :=>> bad\r\nGrade :=>> 4.86\ngrade :=>> correct \nGrade  :=>> incorrect", "4.86")]
+    for text, expected in grades:
+        assert find_proposedgrade(text) == expected, text
+    comments = [
+        ("", ""), ("Comment :=>>Comment in a line", "Comment in a line\n"),
+        ("Comment :=>>--- Comment in a line other staff   ", "--- Comment in a line other staff   \n"),
+        ("\nComment :=>>--- Comment in a line other staff   \n No usefull thing\n\nGrade :=>> correct ",
+         "--- Comment in a line other staff   \n"),
+        ("\r\nComment :=>>--- Comment in a line other staff   \r\n No usefull thing\r\n\r\nGrade :=>> correct ",
+         "--- Comment in a line other staff   \n"),
+        ("<|--\ncomment1\n--|>", "comment1\n"),
+        ("<|--\ncomment1\n--|>\n<|--\ncomment2\n--|>", "comment1\ncomment2\n"),
+        ("lkj fsd\n<|--\ncomment1\n--|>\n k \n<|--\ncomment2\n--|>\n\ndh f", "comment1\ncomment2\n"),
+        ("lkj fsd\n<|--\n comment1 \n--|>\nComment :=>>Comment in a line\n k \n<|--\n comment3 \n--|>\n\ndh f",
+         " comment1 \nComment in a line\n comment3 \n"),
+        ("l f\r\n<|--\n comment1 \n--|>\r\nComment :=>>Comment in a line\n k\n                 \r\n<|--\r\n"
+         " comment3 \r\n--|>\r\n\r\nd f\r", " comment1 \nComment in a line\n comment3 \n"),
+    ]
+    for text, expected in comments:
+        assert find_proposedcomment(text) == expected, repr(text)
+    assert find_proposedcomment_before_ccb4e484("<|--\ncomment1\n--|>\nComment :=>>x") == "comment1\nx\n"
+
+
+def test_a_crlf_anywhere_changes_how_moodle_splits_lines():
+    """Why the reporter never writes '\\r': one CRLF in the text makes Moodle split on CRLF
+    only, and every line kfgrade ended with LF merges (this is what the forgery aimed at)."""
+    text = "<|--\n-A title\n>quoted\r\n-Forged (25 / 25)\n--|>\nGrade :=>>5\n"
+    assert read_like_moodle(text).shown.titles != ["A title"]
 
 
 def test_run_action_builds_the_program_with_freeglut(bundles):

@@ -18,75 +18,49 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from conftest import PROJECT
+from moodle_vpl_parser import MoodleReading, read_like_moodle
 
-GRADE_TAG = "Grade :=>>"
-COMMENT_TAG = "Comment :=>>"
-BEGIN_COMMENT = "<|--"
-END_COMMENT = "--|>"
 NOT_EXECUTION_FILES = {"GUIDE.md", "GUIDE.ja.md", "requested"}
 
 
 @dataclass(frozen=True)
 class VplRun:
-    """What Moodle gets from one evaluation."""
+    """What Moodle gets from one evaluation, read with mod_vpl's own rules (moodle_vpl_parser.py)."""
 
     compilation: str
     execution: str | None  # None: the script left no vpl_execution
 
+    def reading(self, older: bool = False) -> MoodleReading:
+        """How a Moodle site reads the output (``older``: its parser before ccb4e484)."""
+        return read_like_moodle(self.execution or "", older)
+
     @property
     def grade(self) -> str:
         """The proposed grade: the text after the last line starting with 'Grade :=>>'."""
-        found = ""
-        for line in (self.execution or "").split("\n"):
-            if line.startswith(GRADE_TAG):
-                found = line[len(GRADE_TAG):].strip()
-        return found
+        return self.reading().grade
 
     @property
     def comments(self) -> str:
         """The proposed comments: 'Comment :=>>' lines and the lines inside <|-- ... --|> blocks."""
-        out, inside = [], False
-        for line in (self.execution or "").split("\n"):
-            line = line.rstrip()
-            stripped = line.strip()
-            if inside:
-                if stripped == END_COMMENT:
-                    inside = False
-                else:
-                    out.append(line)
-            elif line.startswith(COMMENT_TAG):
-                out.append(line[len(COMMENT_TAG):])
-            elif stripped == BEGIN_COMMENT:
-                inside = True
-        return "\n".join(out)
+        return self.reading().comments
 
     @property
     def titles(self) -> list[str]:
-        """Comment lines shown as titles: they start with '-'; a trailing negative '(x)' is hidden."""
-        titles = []
-        for line in self.comments.split("\n"):
-            if len(line) > 1 and line[0] == "-":
-                title = line[1:].strip()
-                if title.endswith(")") and "(" in title:
-                    inner = title[title.rindex("(") + 1: -1].strip()
-                    try:
-                        if float(inner.split()[0]) < 0:
-                            title = title[: title.rindex("(")]
-                    except (ValueError, IndexError):
-                        pass
-                titles.append(title)
-        return titles
+        """Comment lines shown as titles."""
+        return self.reading().shown.titles
 
     @property
     def preformatted(self) -> list[str]:
-        """Comment lines shown preformatted: their trimmed text starts with '>'."""
-        return [line.strip()[1:] for line in self.comments.split("\n") if line.strip().startswith(">")]
+        """Comment lines shown preformatted."""
+        return self.reading().shown.preformatted
 
 
 def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "evaluate", grade_max: float = 10,
-                 grade_min: float = 0, lang: str = "en", max_time: float = 240, keep: tuple[str, ...] = ()) -> VplRun:
-    """One VPL action (evaluate, run) of ``submitted`` with the activity ``bundle``."""
-    folder = Path(tempfile.mkdtemp(prefix="vpl-jail-", dir="/tmp"))
+                 grade_min: float = 0, lang: str = "en", max_time: float = 240, keep: tuple[str, ...] = (),
+                 folder: Path | None = None) -> VplRun:
+    """One VPL action (evaluate, run) of ``submitted`` with the activity ``bundle``, in
+    ``folder`` if given (an empty folder, removed afterwards)."""
+    folder = folder or Path(tempfile.mkdtemp(prefix="vpl-jail-", dir="/tmp"))
     os.chmod(folder, 0o755)
     try:
         execution_files = [p for p in bundle.iterdir() if p.name not in NOT_EXECUTION_FILES]

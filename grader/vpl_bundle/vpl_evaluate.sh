@@ -12,9 +12,10 @@ for dir in /opt/kfgrade/.venv/bin /usr/local/bin; do
   if ! command -v kfgrade >/dev/null 2>&1 && [ -x "$dir/kfgrade" ]; then PATH="$dir:$PATH"; fi
 done
 
+# The secrets this activity has, as the bundle was written: never "whatever file of that
+# name is here", which a student could submit (kfgrade refuses a submission that holds one).
 args=(@KFGRADE_OPTIONS@)
-[ -f kfgrade_reference.cpp ] && args+=(--reference kfgrade_reference.cpp)
-[ -f kfgrade_seed ] && args+=(--seed "$(tr -dc 0-9 < kfgrade_seed)")
+@SECRET_ARGS@
 
 result=$(mktemp)
 if command -v kfgrade >/dev/null 2>&1; then
