@@ -31,11 +31,12 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
         print(f"kfgrade: --formats takes {', '.join(FORMATS)}", file=sys.stderr)
         return 2
     try:
-        files = read_input(args.input)
+        download = read_input(args.input)
     except IntakeError as e:
         print(f"kfgrade: cannot read the submissions: {e}", file=sys.stderr)
         return 2
-    students, stray = group_submissions(files)
+    skipped = list(download.budget.skipped)  # the download's own; a submission's zips are in its notes
+    students, stray = group_submissions(download.files, download.budget)
     if not students:
         print(f"kfgrade: {args.input} holds no Moodle submission folders or files "
               "(named 'Full Name_12345_assignsubmission_file...')", file=sys.stderr)
@@ -58,6 +59,7 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
     write_formats(results, args.out / "results", formats)
     write_feedback_zip(results, args.out / "feedback.zip")
     notes = [f"not a Moodle submission, ignored: {p}" for p in stray[:50]]
+    notes += skipped[:50]
     if args.worksheet:
         notes += fill_worksheet(args.worksheet, results, args.out / "worksheet.csv")
     sources = {s.participant_id: s.source.decode("utf-8", "replace") for s in students if s.source}

@@ -16,14 +16,23 @@ GRADES_COLUMNS = ("participant_id", "name", "file", "status", "score", "max_scor
 REPORT_NAME = "kfgrade_report.html"
 
 
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")  # what a spreadsheet may run (OWASP, CSV injection)
+
+
+def spreadsheet_text(text: str) -> str:
+    """A cell of a file meant for spreadsheets: text a spreadsheet would take for a formula
+    (names and file names come from the download) gets a leading apostrophe, shown as text."""
+    return "'" + text if text.startswith(FORMULA_STARTS) else text
+
+
 def write_grades_csv(results: list[StoredResult], path: Path) -> None:
-    """One row per participant, by participant id."""
+    """One row per participant, by participant id; no cell a spreadsheet would run."""
     with open(path, "w", newline="", encoding="utf-8") as f:
         writer = csv.writer(f)
         writer.writerow(GRADES_COLUMNS)
         for r in results:
-            writer.writerow([r.participant_id, r.name, r.file or "", r.status, f"{r.score:g}", f"{r.max_score:g}",
-                             "; ".join(r.notes)])
+            writer.writerow([r.participant_id, spreadsheet_text(r.name), spreadsheet_text(r.file or ""), r.status,
+                             f"{r.score:g}", f"{r.max_score:g}", spreadsheet_text("; ".join(r.notes))])
 
 
 def write_results_json(results: list[StoredResult], folder: Path) -> None:

@@ -15,10 +15,20 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
+from .ingest import MAX_SOURCE_BYTES
+
 SUBMISSION = "keyframe_sample.cpp"
 ENTRY = re.compile(r"^(?P<name>[^_]*)_(?P<id>\d+)_(?P<plugin>assign(?:submission|feedback)_[a-z]+)(?:_(?P<rest>.*))?$")
 NUMBERED_COPY = re.compile(r"^keyframe[ _-]?sample[ _-]*(\(\d+\)|-\d+|_\d+|\s\d+)?\.cpp$", re.I)
-MAX_MEMBER_BYTES = 16 << 20  # more than any source file; a bigger member is read only this far
+# The bounds of one download, so that an archive made to explode (a zip bomb, nested
+# zips, a million members) costs little. Only the content that can matter is kept: a
+# .cpp (read as far as ingest needs to judge it) and a zip inside a submission (opened
+# once: a zip inside that is listed, not opened); of the rest, the names.
+MAX_MEMBER_BYTES = MAX_SOURCE_BYTES + 1  # ingest refuses a bigger file; this much tells it so
+KEPT_SUFFIXES = (".cpp", ".zip")
+MAX_NESTED_ZIP_BYTES = 4 << 20  # a zip inside a submission, as packed (its directory is parsed whole)
+MAX_MEMBERS = 50_000  # of the whole download, nested zips included
+MAX_KEPT_BYTES = 256 << 20  # all content kept from one download
 
 
 class IntakeError(ValueError):
@@ -52,32 +62,92 @@ def _zip_name(info: zipfile.ZipInfo) -> str:
         return info.filename
 
 
-def _read_zip(data: bytes, what: str) -> dict[str, bytes]:
+@dataclass
+class IntakeBudget:
+    """What one download may still cost, and what was skipped for it (for the summary)."""
+
+    members: int = field(default_factory=lambda: MAX_MEMBERS)
+    kept_bytes: int = field(default_factory=lambda: MAX_KEPT_BYTES)
+    skipped: list[str] = field(default_factory=list)
+
+    def take(self, name: str, data_size: int) -> bool:
+        """Whether a member of ``data_size`` kept bytes still fits; if not, it is noted as skipped."""
+        if self.members <= 0 or data_size > self.kept_bytes:
+            self.skipped.append(f"{name}: skipped (the download is larger than kfgrade reads: "
+                                f"{MAX_MEMBERS} files, {MAX_KEPT_BYTES >> 20} MiB of sources)")
+            return False
+        self.members -= 1
+        self.kept_bytes -= data_size
+        return True
+
+
+def _kept(name: str) -> bool:
+    return name.lower().endswith(KEPT_SUFFIXES)
+
+
+def _read_zip(source, what: str, budget: IntakeBudget, limit_of=lambda name: MAX_MEMBER_BYTES) -> dict[str, bytes]:
+    """The members of a zip (a path or bytes), streamed: each kept member read only as far
+    as its bound, the others by name (b"")."""
     try:
-        archive = zipfile.ZipFile(io.BytesIO(data))
-        members = {}
-        for info in archive.infolist():
-            if info.is_dir():
-                continue
-            with archive.open(info) as f:
-                members[_zip_name(info)] = f.read(MAX_MEMBER_BYTES + 1)
-        return members
-    except (zipfile.BadZipFile, zipfile.LargeZipFile, EOFError, OSError, NotImplementedError) as e:
+        with zipfile.ZipFile(io.BytesIO(source) if isinstance(source, bytes) else source) as archive:
+            members = {}
+            for info in archive.infolist():
+                if info.is_dir():
+                    continue
+                name = _zip_name(info)
+                if not _kept(name):
+                    if budget.take(name, 0):
+                        members[name] = b""
+                    continue
+                with archive.open(info) as f:
+                    data = f.read(limit_of(name))
+                if budget.take(name, len(data)):
+                    members[name] = data
+            return members
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, EOFError, OSError, NotImplementedError, RuntimeError,
+            ValueError) as e:
         raise IntakeError(f"{what} is not a readable zip file ({e})") from e
 
 
-def read_input(path: Path) -> dict[str, bytes]:
-    """Every file of a Moodle download, zip or folder, by its path inside it."""
+@dataclass(frozen=True)
+class Download:
+    """Every file of a Moodle download by its path inside it, and what was skipped reading it."""
+
+    files: dict[str, bytes]
+    budget: IntakeBudget
+
+
+def read_input(path: Path) -> Download:
+    """Every file of a Moodle download, zip or folder, by its path inside it (content only for
+    what can matter, within the bounds above)."""
+    budget = IntakeBudget()
     if path.is_dir():
-        return {p.relative_to(path).as_posix(): p.read_bytes()[: MAX_MEMBER_BYTES + 1]
-                for p in sorted(path.rglob("*")) if p.is_file()}
+        files = {}
+        for p in sorted(path.rglob("*")):
+            if p.is_file() and not p.is_symlink():
+                name = p.relative_to(path).as_posix()
+                data = b""
+                if _kept(name):
+                    with open(p, "rb") as f:
+                        data = f.read(_read_limit(name))
+                if budget.take(name, len(data)):
+                    files[name] = data
+        return Download(files, budget)
     if not path.is_file():
         raise IntakeError(f"{path} does not exist")
-    return _read_zip(path.read_bytes(), str(path))
+    return Download(_read_zip(path, str(path), budget, _read_limit), budget)
 
 
-def group_submissions(files: dict[str, bytes]) -> tuple[list[StudentSubmission], list[str]]:
-    """Participants and their files; and the paths that fit no participant (for the summary)."""
+def _read_limit(name: str) -> int:
+    """How far a kept member of the download is read: a source as far as ingest needs, a zip
+    one byte past the size that is opened (so that a bigger one is seen to be bigger)."""
+    return MAX_NESTED_ZIP_BYTES + 1 if name.lower().endswith(".zip") else MAX_MEMBER_BYTES
+
+
+def group_submissions(files: dict[str, bytes], budget: IntakeBudget | None = None
+                      ) -> tuple[list[StudentSubmission], list[str]]:
+    """Participants and their files; and the paths that fit no participant (for the summary).
+    ``budget`` is what the download may still cost (the zips inside submissions draw on it)."""
     by_id: dict[str, dict] = {}
     stray = []
     for path, data in sorted(files.items()):
@@ -95,7 +165,7 @@ def group_submissions(files: dict[str, bytes]) -> tuple[list[StudentSubmission],
             continue  # online text and other plugins: nothing to grade
         entry = by_id.setdefault(m.group("id"), {"name": m.group("name"), "folder": parts[index], "files": {}})
         entry["files"][inner] = data
-    students = [choose_file(StudentSubmission(pid, e["name"], _folder_name(e["folder"]), e["files"]))
+    students = [choose_file(StudentSubmission(pid, e["name"], _folder_name(e["folder"]), e["files"]), budget)
                 for pid, e in sorted(by_id.items(), key=lambda kv: int(kv[0]))]
     return students, stray
 
@@ -106,17 +176,28 @@ def _folder_name(first: str) -> str:
     return f"{m.group('name')}_{m.group('id')}_{m.group('plugin')}"
 
 
-def choose_file(student: StudentSubmission) -> StudentSubmission:
-    """Pick the file to grade: keyframe_sample.cpp, else a look-alike, else the only .cpp; open nested zips."""
+def choose_file(student: StudentSubmission, budget: IntakeBudget | None = None) -> StudentSubmission:
+    """Pick the file to grade: keyframe_sample.cpp, else a look-alike, else the only .cpp; open
+    the zips inside the submission (once: a zip in such a zip is not opened)."""
+    budget = budget or IntakeBudget()
     files, notes = dict(student.files), []
     for name in [n for n in files if n.lower().endswith(".zip")]:
+        if len(files[name]) > MAX_NESTED_ZIP_BYTES:
+            notes.append(f"{name}: not opened (larger than {MAX_NESTED_ZIP_BYTES >> 20} MiB)")
+            continue
+        skipped_before = len(budget.skipped)
         try:
-            inner = _read_zip(files[name], name)
+            inner = _read_zip(files.pop(name), name, budget)
         except IntakeError as e:
             notes.append(f"{name}: {e}")
             continue
         notes.append(f"{name}: opened the zip inside the submission")
-        files.update({f"{name}/{k}": v for k, v in inner.items()})
+        notes += budget.skipped[skipped_before:]
+        nested = [k for k in inner if k.lower().endswith(".zip")]
+        if nested:
+            notes.append(f"{name}: a zip inside it was not opened ({', '.join(sorted(nested)[:5])})")
+        files[name] = b""
+        files.update({f"{name}/{k}": (b"" if k in nested else v) for k, v in inner.items()})
     cpp = [n for n in files if n.lower().endswith(".cpp") and "__MACOSX" not in n]
     base = {n: PurePosixPath(n).name for n in cpp}
     exact = [n for n in cpp if base[n] == SUBMISSION]

@@ -188,3 +188,21 @@ def test_workers_as_many_as_cores_get_a_core_each_and_fewer_float():
 
     assert affinities(len(cpus), context.Value("i", 0)) == [(c,) for c in cpus]
     assert affinities(1, None) == [tuple(cpus)]
+
+
+def test_names_and_file_names_never_reach_grades_csv_as_formulas(tmp_path):
+    """Names and file names come from the download; a spreadsheet opening grades.csv must not
+    run any (broken copy tried: without spreadsheet_text, the cells start with '=' and '@')."""
+    source = (PROJECT / "reference" / "keyframe_sample.cpp").read_bytes()
+    with zipfile.ZipFile(tmp_path / "download.zip", "w") as z:
+        z.writestr('=HYPERLINK("evil.example";"x")_12345_assignsubmission_file/keyframe_sample.cpp', source)
+        z.writestr("@SUM(1+1)cmd_12346_assignsubmission_file/=cmd|' /C calc'!A0.cpp", source)
+        z.writestr("+Taro -Yamada_12347_assignsubmission_file/\tkeyframe.cpp", source)
+    assert kfgrade("batch", tmp_path / "download.zip", "--out", tmp_path / "out").status == 0
+    with open(tmp_path / "out" / "grades.csv", newline="", encoding="utf-8") as f:
+        rows = list(csv.reader(f))
+    cells = [cell for row in rows[1:] for cell in row]
+    assert len(rows) == 4 and not [c for c in cells if c[:1] in ("=", "+", "-", "@", "\t", "\r")], rows
+    names = {row[0]: row[1] for row in rows[1:]}
+    assert names["12345"].startswith("'=HYPERLINK(") and names["12346"] == "'@SUM(1+1)cmd"
+    assert [row[2] for row in rows[1:] if row[0] == "12346"] == ["'=cmd|' /C calc'!A0.cpp"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import tracemalloc
 import zipfile
 
 import pytest
@@ -19,7 +20,8 @@ def students_of(members: dict[str, bytes], tmp_path, cp932: tuple[str, ...] = ()
     with zipfile.ZipFile(path, "w") as z:
         for name, data in members.items():
             _member(z, name, data, cp932_name=name in cp932)
-    students, stray = group_submissions(read_input(path))
+    download = read_input(path)
+    students, stray = group_submissions(download.files, download.budget)
     return {s.participant_id: s for s in students}, stray
 
 
@@ -83,3 +85,54 @@ def test_a_corrupt_download_is_a_clear_usage_error(tmp_path):
     empty.mkdir()
     result = kfgrade("batch", empty, "--out", tmp_path / "out2")
     assert result.status == 2 and "no Moodle submission" in result.stderr
+
+
+def _bomb(members: int, member_bytes: int, suffix: str) -> bytes:
+    """A zip of ``members`` files of zeros: megabytes each unpacked, a few kilobytes packed."""
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED, compresslevel=9) as z:
+        zeros = bytes(member_bytes)
+        for i in range(members):
+            z.writestr(f"part-{i:02}{suffix}", zeros)
+    return buffer.getvalue()
+
+
+@pytest.mark.parametrize("suffix", [".cpp", ".bin"])
+def test_a_zip_bomb_inside_a_submission_costs_little(suffix, tmp_path):
+    """48 members of 16 MiB of zeros in a zip inside a submission, itself inside another zip
+    (under 1 MB packed) once took a batch to 2.3 GB. Now what is kept is bounded, a nested
+    zip is opened once, and the notes say what was skipped (broken copy tried: the intake
+    before this change, reading every member to 16 MiB, peaks at 784 MiB here and fails)."""
+    inner = _bomb(48, 16 << 20, suffix)
+    nested = io.BytesIO()
+    with zipfile.ZipFile(nested, "w") as z:
+        z.writestr("bomb.zip", inner)
+    packed = nested.getvalue()
+    assert len(packed) < 1 << 20
+    tracemalloc.start()
+    try:
+        students, _ = students_of({"Taro Yamada_12345_assignsubmission_file/keyframe_sample.cpp": SOURCE,
+                                   "Taro Yamada_12345_assignsubmission_file/all.zip": packed,
+                                   "Hanako Sato_12346_assignsubmission_file/bomb.zip": inner}, tmp_path)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 200 << 20, f"{peak >> 20} MiB"
+    taro, hanako = students["12345"], students["12346"]
+    assert taro.chosen == "keyframe_sample.cpp" and taro.source == SOURCE
+    assert any("a zip inside it was not opened" in n for n in taro.notes), taro.notes
+    kept = sum(len(v) for v in hanako.files.values())
+    assert kept <= 48 * ((1 << 20) + 1)
+    assert hanako.source is None or len(hanako.source) == (1 << 20) + 1  # read as far as ingest needs to refuse it
+
+
+def test_past_the_download_s_bounds_members_are_skipped_and_said(tmp_path, monkeypatch):
+    import grader.moodle as moodle
+    monkeypatch.setattr(moodle, "MAX_MEMBERS", 3)
+    path = tmp_path / "download.zip"
+    with zipfile.ZipFile(path, "w") as z:
+        for i in range(5):
+            z.writestr(f"Student {i}_{100 + i}_assignsubmission_file/keyframe_sample.cpp", SOURCE)
+    download = read_input(path)
+    assert len(download.files) == 3 and len(download.budget.skipped) == 2
+    assert all("skipped" in n for n in download.budget.skipped)
