@@ -60,6 +60,9 @@ def _parser() -> argparse.ArgumentParser:
     serve.add_argument("--rate-per-minute", type=float, default=12.0,
                        help="submissions a client may make a minute on average (0: no limit)")
     serve.add_argument("--rate-burst", type=int, default=6, help="submissions a client may make at once")
+    serve.add_argument("--forwarded-allow-ips", default="", metavar="IPS",
+                       help="proxies (comma-separated addresses) whose X-Forwarded-For names the client; "
+                            "default none: the client is the connection's peer")
     serve.add_argument("--unsafe-rlimits-only", action="store_true", help="as for grade")
     _common(serve)
     ref = sub.add_parser("reference", help="check the reference against its golden answers, or update them")

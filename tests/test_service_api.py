@@ -125,11 +125,48 @@ def test_a_client_over_its_rate_gets_429_with_retry_after(tmp_path):
         assert [a.status_code for a in answers] == [202, 202, 429]
         assert int(answers[2].headers["retry-after"]) >= 1
         assert "秒後" in answers[2].json()["message"]
-        other = httpx.post(s.url + "/api/submissions", files={"file": ("k.cpp", b"int x;")},
-                           headers={"X-Forwarded-For": "10.0.0.7"})  # another client behind the same proxy
-        assert other.status_code == 202
+        forged = httpx.post(s.url + "/api/submissions", files={"file": ("k.cpp", b"int x;")},
+                            headers={"X-Forwarded-For": "10.0.0.7"})
+        assert forged.status_code == 429, "a forwarded header names no client unless its proxy is trusted"
         for a in answers[:2]:
             wait_done(s.url, a.json()["id"])
+        recent = httpx.get(s.url + "/api/instructor/submissions", headers={"Authorization": f"Bearer {TOKEN}"})
+        assert {r["client"] for r in recent.json()["submissions"]} == {"127.0.0.1"}
+
+
+def test_a_named_proxy_s_forwarded_header_names_the_client(tmp_path):
+    """Broken copy tried: uvicorn's default (FORWARDED_ALLOW_IPS 127.0.0.1, as before this
+    change) makes the forged header of the test above win a bucket of its own."""
+    with Server(tmp_path, ("--rate-per-minute", "2", "--rate-burst", "1", "--jobs", "1",
+                           "--forwarded-allow-ips", "127.0.0.1")) as s:
+        first = submit(s.url, REFERENCE.read_bytes())
+        assert first.status_code == 202
+        other = httpx.post(s.url + "/api/submissions", files={"file": ("k.cpp", b"int x;")},
+                           headers={"X-Forwarded-For": "10.0.0.7"})  # another client behind the trusted proxy
+        assert other.status_code == 202
+        for a in (first, other):
+            wait_done(s.url, a.json()["id"])
+        recent = httpx.get(s.url + "/api/instructor/submissions", headers={"Authorization": f"Bearer {TOKEN}"})
+        assert {r["client"] for r in recent.json()["submissions"]} == {"127.0.0.1", "10.0.0.7"}
+
+
+def test_a_typed_name_is_unverified_and_never_replaces_another_client_s_line(tmp_path):
+    """Anyone can type anyone's student number: the summary keeps each client's line and marks
+    them (broken copy tried: the summary keyed by the typed name alone, as before, shows
+    only the later submission's score for s1234567)."""
+    with Server(tmp_path, ("--rate-per-minute", "0", "--jobs", "1", "--forwarded-allow-ips", "127.0.0.1")) as s:
+        honest = submit(s.url, REFERENCE.read_bytes(), student="s1234567")
+        wait_done(s.url, honest.json()["id"])
+        template = (PROJECT / "student_template" / "keyframe_sample.cpp").read_bytes()
+        forged = httpx.post(s.url + "/api/submissions", files={"file": ("keyframe_sample.cpp", template)},
+                            data={"student": "s1234567"}, headers={"X-Forwarded-For": "10.9.9.9"})
+        wait_done(s.url, forged.json()["id"])
+        auth = {"Authorization": f"Bearer {TOKEN}"}
+        rows = httpx.get(s.url + "/api/instructor/submissions", headers=auth).json()["submissions"]
+        assert all(not r["verified"] and r["shown_as"] == "s1234567 (typed name, unverified)" for r in rows)
+        summary = httpx.get(s.url + "/api/instructor/summary", headers=auth).json()
+        assert summary["count"] == 2, "both lines are kept: the later one from elsewhere replaced nothing"
+        assert "s1234567 (typed name, unverified): submitted from 2 different addresses" in summary["text"]
 
 
 def test_a_full_queue_answers_429_and_loses_no_accepted_job(tmp_path):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sqlite3
 import threading
+from pathlib import Path
 
 import pytest
 
@@ -83,3 +84,41 @@ def test_a_job_that_keeps_taking_the_server_down_ends_with_an_internal_error(ass
     report = Grading(assignment, toolchain, sandbox).grade(
         Claimed("x", b"int main() {}", "keyframe_sample.cpp", "en", MAX_ATTEMPTS + 1))
     assert report.status.value == "internal_error" and "not tried again" in report.reason
+
+
+def test_a_job_graded_twice_shows_in_the_completions_log(tmp_path):
+    """Every grading attempt that ends is logged, taken or discarded, so the load script's
+    "exactly once" sees a second grading (broken copy tried: logging only the running->done
+    transition, as before, leaves one row and the check passes)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("load", Path(__file__).parent.parent / "bench" / "load.py")
+    load = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(load)
+    store = JobStore(tmp_path / "jobs.sqlite", max_queued=10)
+    job_id = store.submit(job())
+    store.claim()
+    store.resume()  # as after a restart: the job runs again while the first attempt still works
+    store.claim()
+    assert store.finish(job_id, "second", {"score": 1}, "")
+    assert not store.finish(job_id, "first", {"score": 2}, "")  # late: discarded, but logged
+    store.close()
+    with sqlite3.connect(tmp_path / "jobs.sqlite") as db:
+        assert db.execute("SELECT worker, accepted FROM completions ORDER BY at").fetchall() == [("second", 1),
+                                                                                                  ("first", 0)]
+    assert load.check(tmp_path, [job_id]) == [f"done 2 times: {job_id}"]
+
+
+def test_an_older_queue_file_gains_the_new_columns(tmp_path):
+    path = tmp_path / "jobs.sqlite"
+    with sqlite3.connect(path) as db:
+        db.executescript("CREATE TABLE jobs (seq INTEGER PRIMARY KEY AUTOINCREMENT, id TEXT NOT NULL UNIQUE, "
+                         "state TEXT NOT NULL, client TEXT NOT NULL, student TEXT NOT NULL, file_name TEXT NOT NULL, "
+                         "lang TEXT NOT NULL, source BLOB NOT NULL, attempts INTEGER NOT NULL DEFAULT 0, "
+                         "submitted_at REAL NOT NULL, started_at REAL, finished_at REAL, result_json TEXT, "
+                         "report_html TEXT);"
+                         "CREATE TABLE completions (job_id TEXT NOT NULL, worker TEXT NOT NULL, at REAL NOT NULL);")
+    store = JobStore(path, max_queued=10)
+    job_id = store.submit(job())
+    assert store.get(job_id).verified is False
+    store.close()

@@ -60,7 +60,11 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
           f"({sandbox.mode.value}); {resumed} unfinished jobs resumed; instructor page /instructor, "
           f"token in {token_from}", file=sys.stderr, flush=True)
     try:
-        uvicorn.run(app, host=args.host, port=args.port, log_level="warning", timeout_graceful_shutdown=5)
+        # X-Forwarded-For is believed only from the proxies the operator names: by default
+        # uvicorn believes 127.0.0.1, and anyone on the host could then choose a rate bucket.
+        proxies = args.forwarded_allow_ips.strip()
+        uvicorn.run(app, host=args.host, port=args.port, log_level="warning", timeout_graceful_shutdown=5,
+                    proxy_headers=bool(proxies), forwarded_allow_ips=proxies or "")
     finally:
         store.close()
         lock.close()

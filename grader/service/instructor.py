@@ -1,6 +1,10 @@
 """What the instructor page shows: the recent submissions, and the class summary of
-the batch mode made from every finished job (a student's latest submission only,
-when they gave their name or number)."""
+the batch mode made from every finished job.
+
+A name typed on the student page is not an identity: anyone can type anyone's. So
+every view marks a typed name as unverified, and the summary keeps a typed name's
+latest submission per client address, never letting one from elsewhere replace it;
+a verified record (none can exist yet) is never replaced by a typed one."""
 
 from __future__ import annotations
 
@@ -9,6 +13,7 @@ from ..class_summary import summarise
 from .jobs import Job, JobStore
 
 SUMMARY_LIMIT = 500  # the newest students' submissions the summary compares
+UNVERIFIED = "(typed name, unverified)"
 
 
 def recent_rows(jobs: list[Job]) -> list[dict]:
@@ -16,7 +21,8 @@ def recent_rows(jobs: list[Job]) -> list[dict]:
     rows = []
     for job in jobs:
         result = job.result or {}
-        rows.append({"id": job.id, "state": job.state.value, "student": job.student, "file": job.file_name,
+        rows.append({"id": job.id, "state": job.state.value, "student": job.student, "verified": job.verified,
+                     "shown_as": shown_name(job), "file": job.file_name,
                      "client": job.client, "submitted_at": job.submitted_at, "finished_at": job.finished_at,
                      "status": result.get("status"), "score": result.get("score"),
                      "max_score": result.get("max_score"),
@@ -24,18 +30,48 @@ def recent_rows(jobs: list[Job]) -> list[dict]:
     return rows
 
 
+def shown_name(job: Job) -> str:
+    """The name as an instructor view shows it: a typed one says that it is unverified."""
+    if not job.student:
+        return "-"
+    return job.student if job.verified else f"{job.student} {UNVERIFIED}"
+
+
+def summary_key(job: Job) -> tuple:
+    """Whose line of the summary a job is: a verified student's, or a typed name's from one
+    client address (so a submission from elsewhere under the same name is a line of its own)."""
+    if job.verified:
+        return ("verified", job.student)
+    if job.student:
+        return ("typed", job.student, job.client)
+    return ("anonymous", job.id)
+
+
 def class_summary(store: JobStore, template: str) -> dict:
     """The class summary (figures, text and a self-contained page) of the finished jobs."""
-    latest: dict[str, tuple[Job, bytes]] = {}
+    latest: dict[tuple, tuple[Job, bytes]] = {}
     for job, source in store.done_with_sources():
-        latest[job.student or job.id] = (job, source)  # later jobs replace earlier ones
+        latest[summary_key(job)] = (job, source)  # a later job of the same line replaces an earlier one
     chosen = list(latest.values())[-SUMMARY_LIMIT:]
-    results = [StoredResult(job.id, job.student or "-", "", job.file_name, job.result["status"],
+    clients = {}
+    for job, _ in chosen:
+        if job.student and not job.verified:
+            clients.setdefault(job.student, set()).add(job.client)
+    results = [StoredResult(job.id, _summary_name(job, clients), "", job.file_name, job.result["status"],
                             job.result["score"], job.result["max_score"], (), job.result, "")
                for job, _ in chosen]
     sources = {job.id: source.decode("utf-8", "replace") for job, source in chosen}
-    summary = summarise(results, sources, template, [])
+    notes = [f"{name} {UNVERIFIED}: submitted from {len(addresses)} different addresses"
+             for name, addresses in sorted(clients.items()) if len(addresses) > 1]
+    summary = summarise(results, sources, template, notes)
     return {"count": summary.count, "histogram": summary.histogram,
             "part_averages": [{"part": p, "average": avg, "max_score": mx} for p, avg, mx in summary.part_averages],
             "diagnoses": summary.diagnoses, "near_identical": summary.pairs,
             "text": summary.text(), "html": summary.html()}
+
+
+def _summary_name(job: Job, clients: dict[str, set[str]]) -> str:
+    name = shown_name(job)
+    if job.student and not job.verified and len(clients.get(job.student, ())) > 1:
+        name += f" from {job.client}"
+    return name

@@ -1,8 +1,13 @@
 """The service's job queue, persisted in SQLite: every accepted submission is a row
 the moment it is accepted, so a restart (or a crash) loses none. A job goes
 queued -> running -> done; a job still running when the server died is queued
-again at the next start. Each completion is also logged in its own table, which
-is how the load script proves that no job was done twice."""
+again at the next start. Every grading attempt that ends is logged in its own
+table, whether its result was taken (the job was running) or discarded (it was not):
+so a job graded twice shows as two rows, and "each job done exactly once" can be
+checked, not assumed.
+
+Names are typed by whoever submits: ``verified`` is false for every submission the
+public API takes (the service has no verified identities yet)."""
 
 from __future__ import annotations
 
@@ -30,15 +35,20 @@ CREATE TABLE IF NOT EXISTS jobs (
     started_at REAL,
     finished_at REAL,
     result_json TEXT,
-    report_html TEXT
+    report_html TEXT,
+    verified INTEGER NOT NULL DEFAULT 0
 );
 CREATE INDEX IF NOT EXISTS jobs_state ON jobs (state, seq);
 CREATE TABLE IF NOT EXISTS completions (
     job_id TEXT NOT NULL,
     worker TEXT NOT NULL,
-    at REAL NOT NULL
+    at REAL NOT NULL,
+    accepted INTEGER NOT NULL DEFAULT 1
 );
 """
+# Columns added since the first schema: (table, column, its definition), added to older files at start.
+MIGRATIONS = (("jobs", "verified", "INTEGER NOT NULL DEFAULT 0"),
+              ("completions", "accepted", "INTEGER NOT NULL DEFAULT 1"))
 
 
 class JobState(enum.Enum):
@@ -62,6 +72,7 @@ class NewJob:
     lang: str
     client: str
     student: str = ""
+    verified: bool = False  # the name was checked by someone the service trusts (none can be, yet)
 
 
 @dataclass(frozen=True)
@@ -79,6 +90,7 @@ class Job:
     started_at: float | None
     finished_at: float | None
     result: dict | None  # the contract's JSON, when done
+    verified: bool = False  # whether ``student`` was checked; a typed name is not
     position: int | None = None  # how many queued jobs are ahead, when queued
 
 
@@ -93,12 +105,13 @@ class Claimed:
     attempts: int
 
 
-_COLUMNS = "id, state, student, file_name, lang, client, attempts, submitted_at, started_at, finished_at, result_json"
+_COLUMNS = ("id, state, student, file_name, lang, client, attempts, submitted_at, started_at, finished_at, "
+            "result_json, verified")
 
 
 def _job(row: tuple, position: int | None = None) -> Job:
     return Job(row[0], JobState(row[1]), row[2], row[3], row[4], row[5], row[6], row[7], row[8], row[9],
-               json.loads(row[10]) if row[10] else None, position)
+               json.loads(row[10]) if row[10] else None, bool(row[11]), position)
 
 
 class JobStore:
@@ -112,6 +125,9 @@ class JobStore:
         self._db.execute("PRAGMA journal_mode=WAL")
         self._db.execute("PRAGMA synchronous=FULL")  # an accepted job survives a power cut, not only a kill
         self._db.executescript(SCHEMA)
+        for table, column, definition in MIGRATIONS:
+            if column not in {r[1] for r in self._db.execute(f"PRAGMA table_info({table})")}:
+                self._db.execute(f"ALTER TABLE {table} ADD COLUMN {column} {definition}")
 
     def submit(self, job: NewJob) -> str:
         """Accept a job (QueueFull when max_queued are already waiting); returns its id,
@@ -122,9 +138,9 @@ class JobStore:
             if queued >= self.max_queued:
                 raise QueueFull()
             self._db.execute(
-                "INSERT INTO jobs (id, state, client, student, file_name, lang, source, submitted_at) "
-                "VALUES (?, 'queued', ?, ?, ?, ?, ?, ?)",
-                (job_id, job.client, job.student, job.file_name, job.lang, job.source, time.time()))
+                "INSERT INTO jobs (id, state, client, student, file_name, lang, source, submitted_at, verified) "
+                "VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, ?)",
+                (job_id, job.client, job.student, job.file_name, job.lang, job.source, time.time(), int(job.verified)))
         return job_id
 
     def resume(self) -> int:
@@ -143,7 +159,8 @@ class JobStore:
         return Claimed(*row) if row else None
 
     def finish(self, job_id: str, worker: str, result: dict, report_html: str) -> bool:
-        """Store a job's result; False (and nothing written) if it was not running."""
+        """Store a job's result; False (and the result discarded) if it was not running.
+        The attempt is logged either way."""
         with self._lock:
             self._db.execute("BEGIN IMMEDIATE")
             try:
@@ -151,8 +168,8 @@ class JobStore:
                     "UPDATE jobs SET state = 'done', finished_at = ?, result_json = ?, report_html = ? "
                     "WHERE id = ? AND state = 'running'",
                     (time.time(), json.dumps(result, ensure_ascii=False), report_html, job_id)).rowcount
-                if changed:
-                    self._db.execute("INSERT INTO completions VALUES (?, ?, ?)", (job_id, worker, time.time()))
+                self._db.execute("INSERT INTO completions (job_id, worker, at, accepted) VALUES (?, ?, ?, ?)",
+                                 (job_id, worker, time.time(), int(bool(changed))))
                 self._db.execute("COMMIT")
             except BaseException:
                 self._db.execute("ROLLBACK")
