@@ -75,7 +75,7 @@ class RunOutcome:
         return self.returncode == 0 and not self.timed_out
 
 
-def _preexec(limits: Limits, uid: int | None):
+def _preexec(limits: Limits, uid: int | None, nproc: int | None):
     def apply() -> None:
         resource.setrlimit(resource.RLIMIT_CPU, (limits.cpu_s, limits.cpu_s + 1))
         resource.setrlimit(resource.RLIMIT_AS, (limits.memory_bytes, limits.memory_bytes))
@@ -85,8 +85,35 @@ def _preexec(limits: Limits, uid: int | None):
         if uid is not None:
             resource.setrlimit(resource.RLIMIT_NPROC, (limits.processes, limits.processes))
             _become(uid)
+        elif nproc is not None:
+            resource.setrlimit(resource.RLIMIT_NPROC, (nproc, nproc))
 
     return apply
+
+
+def tasks_of(uid: int) -> int:
+    """How many tasks (processes and their threads) ``uid`` runs now: what RLIMIT_NPROC counts."""
+    count = 0
+    for entry in os.scandir("/proc"):
+        if entry.name.isdigit():
+            try:
+                if entry.stat().st_uid == uid:
+                    count += len(os.listdir(f"/proc/{entry.name}/task"))
+            except OSError:
+                continue
+    return count
+
+
+def _nproc_for_this_uid(limits: Limits) -> int | None:
+    """RLIMIT_NPROC for a run that keeps the grader's own uid (not root: the kernel never
+    applies it to root): what the uid runs now plus the run's processes, within the hard
+    limit. The PID namespace and the watchdog end them; this keeps a fork bomb from taking
+    the machine (or the VPL jail's process limit) meanwhile."""
+    if os.geteuid() == 0:
+        return None
+    hard = resource.getrlimit(resource.RLIMIT_NPROC)[1]
+    wanted = tasks_of(os.getuid()) + limits.processes
+    return wanted if hard == resource.RLIM_INFINITY else min(wanted, hard)
 
 
 def _become(uid: int) -> None:
@@ -109,7 +136,9 @@ def run_limited(argv: list[str], cwd: Path, limits: Limits, env: dict[str, str] 
     start = time.monotonic()
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         proc = subprocess.Popen(argv, cwd=cwd, stdin=subprocess.DEVNULL, stdout=out, stderr=err, env=env,
-                                start_new_session=True, preexec_fn=_preexec(limits, uid), pass_fds=pass_fds)
+                                start_new_session=True, preexec_fn=_preexec(limits, uid, None if uid is not None else
+                                                                         _nproc_for_this_uid(limits)),
+                                pass_fds=pass_fds)
         # A watchdog thread kills it at the deadline, and we wait without polling:
         # Popen.wait(timeout) sleeps in steps of up to 50 ms, which every run would pay.
         expired = threading.Event()

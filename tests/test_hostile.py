@@ -10,6 +10,7 @@ import os
 import re
 import shutil
 import socket
+import subprocess
 import tempfile
 import time
 import uuid
@@ -194,3 +195,58 @@ def test_program_output_is_kept_but_only_quoted(assignment, toolchain, sandbox):
     assert "Grade :=>>100" in report.program_output
     out = vpl.render(report, "en")
     assert ">Grade :=>>100" in out and ">Comment :=>>perfect" in out
+
+
+NOBODY = 65534
+
+
+@pytest.fixture(scope="module")
+def nobody_home():
+    """A HOME for an unprivileged grader, as the Docker image and a VPL jail run kfgrade:
+    not root, so no prisoner uid; its cache is built there on the first grading."""
+    home = Path(tempfile.mkdtemp(prefix="kfgrade-test-nobody-"))
+    os.chown(home, NOBODY, NOBODY)
+    yield home
+    shutil.rmtree(home, ignore_errors=True)
+
+
+def grade_as_nobody(source: str, home: Path, workdir: Path) -> tuple[dict, str]:
+    """`kfgrade grade` as the unprivileged user nobody: the JSON result, and the VPL output."""
+    path = workdir / "keyframe_sample.cpp"
+    path.write_text(source, encoding="utf-8")
+    path.chmod(0o644)
+    outputs = []
+    for fmt in ("json", "vpl"):
+        done = subprocess.run(["setpriv", f"--reuid={NOBODY}", f"--regid={NOBODY}", "--clear-groups",
+                               "env", "-i", f"HOME={home}", "PATH=/usr/bin:/bin", f"TMPDIR={workdir}",
+                               str(PROJECT / ".venv" / "bin" / "kfgrade"), "grade", str(path), "--format", fmt],
+                              capture_output=True, timeout=HANG_GUARD_S * 4)
+        assert done.returncode == 0, done.stderr.decode(errors="replace")
+        outputs.append(done.stdout.decode("utf-8"))
+    return json.loads(outputs[0]), outputs[1]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("entry", ENTRIES, ids=[e.name for e in ENTRIES])
+def test_hostile_or_awkward_submission_as_an_unprivileged_grader(entry, nobody_home, own_temp, secrets, listener):
+    """The same corpus with the grader as nobody (no prisoner uid to switch to): the same
+    result, nothing secret, nothing left (broken copy tried: without the relative
+    RLIMIT_NPROC, run_fork_bomb starves every other part here: all time out, 0 instead of 75)."""
+    for path in LEFT_BEHIND:
+        path.unlink(missing_ok=True)
+    secret_folder, tokens = secrets
+    source = entry.source({"PROJECT": str(PROJECT), "PORT": str(listener.getsockname()[1]),
+                           "SECRETS": str(secret_folder)})
+    os.chown(own_temp, NOBODY, NOBODY)  # its TMPDIR: the gradings' folders are made there
+    result, as_vpl = grade_as_nobody(source, nobody_home, own_temp)
+    assert not (own_temp / "keyframe_sample.cpp").is_symlink()
+    assert summary(result) == entry.expected()
+    assert result["sandbox"] == "bubblewrap"
+    assert re.findall(r"^Grade :=>>.*$", as_vpl, re.M) == [f"Grade :=>>{result['score']:g}"]
+    assert "\r" not in as_vpl
+    for output in (json.dumps(result, ensure_ascii=False), as_vpl):
+        assert not [t for t in tokens if t in output]
+        assert not [line for line in SECRET_LINES if line in output]
+    assert [p for p in LEFT_BEHIND if p.exists()] == []
+    assert accepted(listener) == 0
+    assert processes_mentioning(own_temp) == []
