@@ -237,9 +237,14 @@ def _reference(args, assignment) -> int:
 
 
 def entry() -> None:
-    """console_scripts entry. Everything is written and closed when main returns: exit at
-    once, without tearing down numpy and the rest (a tenth of `kfgrade grade`'s time)."""
-    status = main()
+    """console_scripts entry. After `grade`, everything is written and closed when main
+    returns: it exits at once, without tearing down numpy and the rest (measured: a tenth
+    of its time). Every other command (serve and batch above all, with their databases,
+    pools and files) ends normally, finalisers and all."""
+    argv = sys.argv[1:]
+    status = main(argv)
+    if argv[:1] != ["grade"]:
+        sys.exit(status)
     try:
         sys.stdout.flush()
         sys.stderr.flush()

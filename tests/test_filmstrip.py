@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import os
 import struct
+import tracemalloc
 import zlib
+
+import pytest
 
 from conftest import PROJECT
 from corpus_entries import corpus_entries
@@ -11,7 +15,7 @@ from grader.pipeline import grade_submission
 
 
 def decode_png(png: bytes):
-    """(width, height, RGB rows) of the PNGs filmstrip.ppm_to_png writes."""
+    """(width, height, RGB rows) of the PNGs filmstrip.rgb_to_png writes."""
     assert png.startswith(b"\x89PNG\r\n\x1a\n")
     width, height = struct.unpack(">II", png[16:24])
     idat = png[png.index(b"IDAT") + 4: png.index(b"IEND") - 8]
@@ -36,3 +40,33 @@ def test_filmstrip_shows_the_model_and_tells_a_transposed_drawing(assignment, to
     wrong = next(e for e in corpus_entries() if e.name == "playback_transposed").source().encode()
     bad = grade_submission(wrong, assignment=assignment, toolchain=toolchain, sandbox=sandbox, pictures=True)
     assert any(mine != theirs for _, mine, theirs in bad.filmstrip)
+
+
+def test_a_lying_picture_header_costs_nothing_it_claims(assignment, toolchain, sandbox):
+    """A header claiming 1 x 20,000,000 pixels once cost 14 s and 900 MiB, linear in the claim.
+    Now the pictures channel is bounded by what was asked and each header is checked before
+    its bytes are taken (broken copy tried: a Channel.read without the size check, and
+    headers parsed for their numbers, allocate the claim and fail this test)."""
+    from corpus_entries import HOSTILE_DIR
+    from grader.channels import Channel, ChannelOverflow
+    from grader.run import PICTURE_SIZE, parse_pictures, picture_bound
+
+    lie = b"snapshot 3 1 20000000\n" + bytes(64)
+    assert parse_pictures(lie, (3,)) == {}
+    truthful = f"snapshot 3 {PICTURE_SIZE[0]} {PICTURE_SIZE[1]}\n".encode() + bytes(PICTURE_SIZE[0] * PICTURE_SIZE[1] * 3)
+    assert list(parse_pictures(truthful, (3,))) == [3]
+    channel = Channel(picture_bound(1))
+    os.truncate(channel.fd, 20_000_000 * 3)  # a sparse file as big as the claim: nothing is read of it
+    tracemalloc.start()
+    try:
+        with pytest.raises(ChannelOverflow):
+            channel.read()
+        entry = next(e for e in corpus_entries(HOSTILE_DIR) if e.name == "run_lying_picture_header")
+        report = grade_submission(entry.source().encode(), assignment=assignment, toolchain=toolchain,
+                                  sandbox=sandbox, pictures=True)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+        channel.file.close()
+    assert peak < 32 << 20, f"{peak >> 20} MiB"
+    assert report.score == 100 and len(report.filmstrip) == 4
