@@ -12,12 +12,11 @@ import os
 import re
 import shutil
 import subprocess
-import tempfile
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
-from .cache import default_cache_dir  # noqa: F401 (re-exported: the cache is the toolchain's)
+from .cache import built_once, default_cache_dir  # noqa: F401 (default_cache_dir re-exported)
 from .limits import COMPILE_LIMITS
 from .sandbox import Limits, Mount, Sandbox, run_limited
 from .timings import Timings
@@ -108,20 +107,7 @@ class Toolchain:
         keyed by the compiler, the flags, the inputs and whatever else the recipe says."""
         key = _digest(self.compiler_version, " ".join(CXXFLAGS + STUDENT_FLAGS + LINK_FLAGS + LINK_LIBS).encode(),
                       recipe.encode(), *(p.name.encode() + p.read_bytes() for p in inputs))
-        final = self.cache_dir / f"{kind}-{key}"
-        if final.is_dir():
-            return final
-        self.cache_dir.mkdir(mode=0o755, parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{kind}-", dir=self.cache_dir))
-        try:
-            build(tmp)
-            os.rename(tmp, final)
-        except OSError:
-            if not final.is_dir():
-                raise
-        finally:
-            shutil.rmtree(tmp, ignore_errors=True)
-        return final
+        return built_once(self.cache_dir, f"{kind}-{key}", build)
 
     def _harness_inputs(self) -> list[Path]:
         t, h = self.sources.template_dir, self.sources.harness_dir

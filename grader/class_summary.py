@@ -10,6 +10,7 @@ import re
 from collections import Counter, defaultdict
 from dataclasses import dataclass
 
+from .reporters.words import one_line
 from .batch import StoredResult
 from .reporters.charts import bar_chart
 
@@ -90,7 +91,8 @@ class ClassSummary:
         lines += [f"near-identical: {a} and {b} ({s:.0%} of their own code)" for a, b, s in self.pairs[:20]]
         if len(self.pairs) > 20:
             lines.append(f"near-identical: {len(self.pairs) - 20} more pairs in summary.html")
-        return "\n".join(lines) + "\n"
+        # names, file names and notes come from the download: no terminal escape reaches the terminal
+        return "".join(one_line(line) + "\n" for line in lines)
 
     def html(self) -> str:
         """summary.html, self-contained."""

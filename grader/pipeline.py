@@ -119,7 +119,6 @@ class StudentRuns:
     parts: dict[str, PartRun]  # part id -> its run
     failed_start: PartRun | None = None  # the program failed before any part: every part is this run
     pictures: dict[int, bytes] | None = None  # the filmstrip's snapshots, if taken in the one start
-    alone: tuple[str, ...] = ()  # the jobs that ran again in a process of their own
 
 
 def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, runs: Path, sandbox: Sandbox,
@@ -155,11 +154,11 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
                        for sc in scenarios if sc.name not in together.playbacks}
     parts: dict[str, PartRun] = {}
     for part, _ in function_parts:
-        parts[part] = together.functions[part] if part not in alone_functions else alone_functions[part].result()
+        parts[part] = alone_functions[part].result() if part in alone_functions else together.functions[part]
     for p in playback_parts:
-        parts[p.id] = combine_playbacks([together.playbacks[sc.name] if sc.name not in alone_playbacks
-                                         else alone_playbacks[sc.name].result() for sc in p.playback_scenarios])
-    return StudentRuns(parts, None, together.pictures, tuple(alone_functions) + tuple(alone_playbacks))
+        parts[p.id] = combine_playbacks([alone_playbacks[sc.name].result() if sc.name in alone_playbacks
+                                         else together.playbacks[sc.name] for sc in p.playback_scenarios])
+    return StudentRuns(parts, None, together.pictures)
 
 
 def _folder(runs: Path, name: str) -> Path:

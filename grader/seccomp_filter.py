@@ -6,14 +6,11 @@ runs the program."""
 from __future__ import annotations
 
 import hashlib
-import os
 import platform
-import shutil
 import subprocess
-import tempfile
 from pathlib import Path
 
-from .cache import default_cache_dir
+from .cache import built_once, default_cache_dir
 
 SOURCE = Path(__file__).parent / "seccomp" / "export_filter.c"
 CC = "gcc"
@@ -25,34 +22,23 @@ class SeccompUnavailable(RuntimeError):
 
 def seccomp_filter(cache_dir: Path | None = None) -> Path:
     """The filter as bubblewrap reads it (a BPF program), built on the first call."""
-    cache_dir = cache_dir or default_cache_dir()
-    source = SOURCE.read_bytes()
-    key = hashlib.sha256(source + platform.machine().encode()).hexdigest()[:20]
-    final = cache_dir / f"seccomp-{key}" / "filter.bpf"
-    if final.is_file():
-        return final
-    cache_dir.mkdir(mode=0o755, parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=".seccomp-", dir=cache_dir))
+    key = hashlib.sha256(SOURCE.read_bytes() + platform.machine().encode()).hexdigest()[:20]
+    return built_once(cache_dir or default_cache_dir(), f"seccomp-{key}", _build) / "filter.bpf"
+
+
+def _build(folder: Path) -> None:
+    """Compile export_filter.c against libseccomp in ``folder`` and leave its filter there."""
     try:
-        try:
-            built = subprocess.run([CC, "-O2", "-o", str(tmp / "export_filter"), str(SOURCE), "-lseccomp"],
-                                   capture_output=True, text=True, timeout=120)
-        except OSError as e:
-            raise SeccompUnavailable(f"no C compiler ({CC}) to build the seccomp filter") from e
-        if built.returncode != 0:
-            raise SeccompUnavailable("the seccomp filter does not build (is libseccomp-dev installed? "
-                                     "ci/setup.sh installs it): " + built.stderr.strip()[-300:])
-        exported = subprocess.run([str(tmp / "export_filter"), str(tmp / "filter.bpf")], capture_output=True,
-                                  text=True, timeout=60)
-        if exported.returncode != 0:
-            raise SeccompUnavailable("the seccomp filter cannot be made: " + exported.stderr.strip()[-300:])
-        (tmp / "export_filter").unlink()
-        tmp.chmod(0o755)
-        try:
-            os.rename(tmp, final.parent)
-        except OSError:
-            if not final.is_file():
-                raise
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-    return final
+        built = subprocess.run([CC, "-O2", "-o", str(folder / "export_filter"), str(SOURCE), "-lseccomp"],
+                               capture_output=True, text=True, timeout=120)
+    except OSError as e:
+        raise SeccompUnavailable(f"no C compiler ({CC}) to build the seccomp filter") from e
+    if built.returncode != 0:
+        raise SeccompUnavailable("the seccomp filter does not build (is libseccomp-dev installed? "
+                                 "ci/setup.sh installs it): " + built.stderr.strip()[-300:])
+    exported = subprocess.run([str(folder / "export_filter"), str(folder / "filter.bpf")], capture_output=True,
+                              text=True, timeout=60)
+    if exported.returncode != 0:
+        raise SeccompUnavailable("the seccomp filter cannot be made: " + exported.stderr.strip()[-300:])
+    (folder / "export_filter").unlink()
+    folder.chmod(0o755)

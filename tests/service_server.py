@@ -32,6 +32,7 @@ class Server:
     data: Path
     options: tuple[str, ...] = ()
     port: int = field(default_factory=free_port)
+    tmpdir: Path | None = None  # where its gradings make their folders (a test's own, to find its processes)
     process: subprocess.Popen | None = None
 
     @property
@@ -41,6 +42,8 @@ class Server:
     def start(self, timeout_s: float = 120.0) -> "Server":
         """Start and wait until it answers /api/health."""
         env = dict(os.environ, KFGRADE_INSTRUCTOR_TOKEN=TOKEN)
+        if self.tmpdir is not None:
+            env["TMPDIR"] = str(self.tmpdir)
         self.process = subprocess.Popen(
             [sys.executable, "-m", "grader", "serve", "--port", str(self.port), "--data", str(self.data),
              *self.options], cwd=PROJECT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,

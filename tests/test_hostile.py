@@ -20,6 +20,7 @@ import pytest
 
 from conftest import PROJECT
 from corpus_entries import HOSTILE_DIR, corpus_entries, summary
+from own_processes import own_folder, processes_mentioning
 from grader.pipeline import grade_submission
 from grader.reporters import html_report, json_report, text, vpl
 
@@ -56,30 +57,12 @@ def accepted(server: socket.socket) -> int:
         count += 1
 
 
-def processes_mentioning(folder: Path) -> list[str]:
-    """Command lines of running (not zombie) processes that name ``folder``: this test's own
-    gradings live there, and nothing else on the machine does (another grading, a batch
-    beside the suite, has folders of its own and is not counted)."""
-    found = []
-    for pid in filter(str.isdigit, os.listdir("/proc")):
-        try:
-            cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
-            state = Path(f"/proc/{pid}/stat").read_bytes().rsplit(b")", 1)[1].split()[0]
-        except (OSError, IndexError):
-            continue
-        if state != b"Z" and str(folder) in cmdline:
-            found.append(f"{pid}: {cmdline}")
-    return found
-
-
 @pytest.fixture
 def own_temp(monkeypatch):
     """A temporary folder of this test's own, where its gradings make their folders."""
-    folder = Path(tempfile.mkdtemp(prefix="kfgrade-test-hostile-"))
-    folder.chmod(0o755)  # prisoner uids pass through to their own folders
-    monkeypatch.setattr(tempfile, "tempdir", str(folder))
-    yield folder
-    shutil.rmtree(folder, ignore_errors=True)
+    with own_folder("kfgrade-test-hostile-") as folder:
+        monkeypatch.setattr(tempfile, "tempdir", str(folder))
+        yield folder
 
 
 @pytest.fixture

@@ -9,6 +9,7 @@ import time
 
 import httpx
 
+from own_processes import own_folder, processes_mentioning
 from service_server import PROJECT, Server, submit, wait_done
 from test_service_api import REFERENCE, corpus_source
 
@@ -24,8 +25,16 @@ def _completions(data) -> list[str]:
 
 
 def test_a_killed_server_resumes_every_accepted_job_and_does_none_twice(tmp_path):
+    """The leftover check counts only this server's runs (their folders are in a TMPDIR of
+    this test's own): counting every bwrap on the machine, as before, failed whenever
+    another grading ran beside the suite."""
+    with own_folder("kfgrade-test-restart-") as runs:
+        _kill_and_resume(tmp_path, runs)
+
+
+def _kill_and_resume(tmp_path, runs):
     sources = [REFERENCE.read_bytes(), corpus_source("slerp_long_path"), corpus_source("bezier_no_third")] * 2
-    server = Server(tmp_path, ("--jobs", "1", "--rate-per-minute", "0")).start()
+    server = Server(tmp_path, ("--jobs", "1", "--rate-per-minute", "0"), tmpdir=runs).start()
     try:
         ids = [submit(server.url, s).json()["id"] for s in sources]
         deadline = time.monotonic() + 60
@@ -37,8 +46,8 @@ def test_a_killed_server_resumes_every_accepted_job_and_does_none_twice(tmp_path
     before = _states(tmp_path)
     assert "running" in before.values() and "queued" in before.values(), before
     deadline = time.monotonic() + 10
-    while subprocess.run(["pgrep", "-x", "bwrap"], capture_output=True).returncode == 0:
-        assert time.monotonic() < deadline, "a sandboxed run outlived the killed server"
+    while processes_mentioning(runs):
+        assert time.monotonic() < deadline, f"a sandboxed run outlived the killed server: {processes_mentioning(runs)}"
         time.sleep(0.1)
 
     server = Server(tmp_path, ("--jobs", "2", "--rate-per-minute", "0"))
