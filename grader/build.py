@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
-from .cache import built_once, default_cache_dir  # noqa: F401 (default_cache_dir re-exported)
+from .cache import INSTALLED_CACHE, built_once, default_cache_dir  # noqa: F401 (default_cache_dir re-exported)
 from .limits import COMPILE_LIMITS
 from .sandbox import Limits, Mount, Sandbox, run_limited
 from .timings import Timings
@@ -212,8 +212,9 @@ class Toolchain:
         """Compiler output without the grader's paths, the way a student reads it."""
         text = text.replace(str(build / "include" / "compat") + "/", "").replace(str(build / "include") + "/", "")
         text = text.replace(str(build) + "/", "").replace(str(self.sources.template_dir) + "/", "")
-        text = re.sub(re.escape(str(self.cache_dir)) + r"/pch-\w+/", "", text)
-        text = text.replace(str(self.cache_dir), "<cache>")
+        for cache in {str(self.cache_dir), str(INSTALLED_CACHE)}:
+            text = re.sub(re.escape(cache) + r"/pch-\w+/", "", text)
+            text = text.replace(cache, "<cache>")
         text = re.sub(r"/usr/bin/ld: [^\n]*?keyframe_sample\.o: in function", "in function", text)
         return text.replace("kf_student_main", "main")
 

@@ -65,6 +65,10 @@ def _parser() -> argparse.ArgumentParser:
                             "default none: the client is the connection's peer")
     serve.add_argument("--unsafe-rlimits-only", action="store_true", help="as for grade")
     _common(serve)
+    cache = sub.add_parser("cache", help="build what every grading shares, once (at install time, as root: "
+                                         "then every VPL evaluation starts warm)")
+    cache.add_argument("--build", action="store_true", required=True)
+    _common(cache)
     ref = sub.add_parser("reference", help="check the reference against its golden answers, or update them")
     mode = ref.add_mutually_exclusive_group(required=True)
     mode.add_argument("--check", action="store_true", help="recompile, resample, fail on any drift")
@@ -120,6 +124,14 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "batch":
         from . import batch_command
         return batch_command.run(args, assignment, _toolchain(args), _allow_unsafe(args))
+    if args.command == "cache":
+        from .cache_command import build_cache
+        toolchain = _toolchain(args)
+        for line in build_cache(toolchain):
+            print(f"kfgrade: built {line}")
+        print(f"kfgrade: the cache {toolchain.cache_dir} is ready"
+              + ("; other users read it, and cannot change it" if os.geteuid() == 0 else ""))
+        return 0
     if args.command == "serve":
         from .service import command  # the web stack loads only for this command
         return command.run(args, assignment, _toolchain(args), _allow_unsafe(args))

@@ -68,9 +68,12 @@ def reference_pictures(toolchain: Toolchain, scenario: PlaybackScenario, frames:
         return [p.read_bytes() or None for p in cached]
     workdir.mkdir()
     pictures = _pngs(run_playback(binary, scenario, workdir, trusted_runner, RUN_LIMITS, frames).pictures, frames)
-    cached[0].parent.mkdir(exist_ok=True)
-    for path, picture in zip(cached, pictures):
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_bytes(picture or b"")
-        os.replace(tmp, path)
+    try:
+        cached[0].parent.mkdir(exist_ok=True)
+        for path, picture in zip(cached, pictures):
+            tmp = path.with_suffix(f".{os.getpid()}.tmp")
+            tmp.write_bytes(picture or b"")
+            os.replace(tmp, path)
+    except OSError:
+        pass  # the installed cache is read-only to this user: drawn again next time
     return pictures

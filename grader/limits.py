@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
+import resource
 from dataclasses import dataclass
 
-from .sandbox import Limits
+from .sandbox import Limits, tasks_of
 
 COMPILE_LIMITS = Limits(wall_s=20.0, cpu_s=20, memory_bytes=2 << 30, file_bytes=64 << 20, output_bytes=32 << 10)
 RUN_LIMITS = Limits(wall_s=3.0, cpu_s=3, memory_bytes=1 << 30)  # a part takes milliseconds
@@ -54,3 +56,35 @@ class GradingLimits:
         """The shortest budget that fit() accepts."""
         scale = max(MIN_COMPILE_WALL_S / self.compile.wall_s, MIN_RUN_WALL_S / self.run.wall_s)
         return math.ceil(SLACK_S + scale * _limited_s(self.compile.wall_s, self.run.wall_s, jobs))
+
+
+# Below these hard limits (a VPL jail server's MAXFILESIZE, MAXMEMORY, MAXPROCESSES, set
+# before kfgrade starts), a grading cannot be trusted: kfgrade says so instead.
+MIN_FILE_BYTES = 1 << 20  # measured: 256 KB works (the harness binary is 130 KB), 100 KB kills the linker
+MIN_MEMORY_BYTES = 512 << 20  # measured: 384 MiB of address space works, 256 MiB does not
+MIN_SPARE_PROCESSES = 16  # g++ and its helpers, the harness and its children
+
+
+@dataclass(frozen=True)
+class Shortfall:
+    """A hard limit found below what a grading needs, and the jail server's setting for it."""
+
+    setting: str
+    found_mb: float
+    needed_mb: float
+
+
+def hard_limit_shortfalls() -> list[Shortfall]:
+    """The hard limits this process already has (and cannot raise) that are too low to grade."""
+    found = []
+    for kind, setting, needed in ((resource.RLIMIT_FSIZE, "MAXFILESIZE", MIN_FILE_BYTES),
+                                  (resource.RLIMIT_AS, "MAXMEMORY", MIN_MEMORY_BYTES)):
+        hard = resource.getrlimit(kind)[1]
+        if hard != resource.RLIM_INFINITY and hard < needed:
+            found.append(Shortfall(setting, hard / 2**20, needed / 2**20))
+    hard = resource.getrlimit(resource.RLIMIT_NPROC)[1]
+    if os.geteuid() != 0 and hard != resource.RLIM_INFINITY:
+        needed = tasks_of(os.getuid()) + MIN_SPARE_PROCESSES
+        if hard < needed:
+            found.append(Shortfall("MAXPROCESSES", hard, needed))
+    return found

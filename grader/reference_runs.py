@@ -42,10 +42,13 @@ class ReferenceRuns:
                             all_variants=True)
         if run.status is not RunStatus.OK:
             raise BuildError(f"the reference failed on part {part.id}: {run.detail}")
-        cached.parent.mkdir(exist_ok=True)
-        tmp = cached.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(run.sample_text)
-        os.replace(tmp, cached)
+        try:
+            cached.parent.mkdir(exist_ok=True)
+            tmp = cached.with_suffix(f".{os.getpid()}.tmp")
+            tmp.write_text(run.sample_text)
+            os.replace(tmp, cached)
+        except OSError:
+            pass  # the installed cache is read-only to this user: run again next time (milliseconds)
         return run
 
     def _folder(self, name: str) -> Path:

@@ -215,9 +215,24 @@ def parse_pictures(data: bytes, frames: tuple[int, ...]) -> dict[int, bytes]:
     return pictures
 
 
+def killed_by(outcome: RunOutcome) -> int | None:
+    """The signal that ended the program, directly or through bubblewrap's init (which exits
+    with 128 + that signal)."""
+    if outcome.signal:
+        return outcome.signal
+    code = outcome.returncode
+    return code - 128 if code is not None and 128 < code < 160 else None
+
+
+def out_of_time(outcome: RunOutcome) -> bool:
+    """Whether the run ran out of time: the wall-clock watchdog, or its CPU limit (SIGXCPU),
+    which a busy loop reaches about when the watchdog does: an endless loop either way."""
+    return outcome.timed_out or killed_by(outcome) == signal.SIGXCPU
+
+
 def failed_run(outcome: RunOutcome, detail: str) -> PartRun:
     """A part's run that failed: a timeout or a crash, with what it printed."""
-    status = RunStatus.TIMEOUT if outcome.timed_out else RunStatus.CRASHED
+    status = RunStatus.TIMEOUT if out_of_time(outcome) else RunStatus.CRASHED
     return PartRun(status, detail=detail, stdout=outcome.stdout, stderr=outcome.stderr)
 
 
@@ -226,7 +241,6 @@ SIGNAL_MEANINGS = {
     signal.SIGABRT: "abort: an exception nobody caught, a failed assert, or out of memory",
     signal.SIGFPE: "an arithmetic error, such as an integer division by zero",
     signal.SIGXFSZ: "it wrote more than {file_mb} MB of output",
-    signal.SIGXCPU: "it used more than {cpu_s} s of CPU time",
     signal.SIGKILL: "it was killed (memory or process limits)",
     signal.SIGBUS: "a bus error: a bad memory access",
     signal.SIGILL: "an illegal instruction",
@@ -243,10 +257,9 @@ def describe(outcome: RunOutcome, limits: Limits = RUN_LIMITS, out: Channel | No
             failure = None
         if failure:
             return failure
-    if outcome.timed_out:
+    if out_of_time(outcome):
         return f"it did not finish within {limits.wall_s:.0f} s"
-    # bubblewrap's init exits with 128 + the signal that killed the program
-    sig = outcome.signal or (outcome.returncode - 128 if outcome.returncode and 128 < outcome.returncode < 160 else None)
+    sig = killed_by(outcome)
     if sig:
         name = signal.Signals(sig).name if sig in signal.Signals._value2member_map_ else ""
         meaning = SIGNAL_MEANINGS.get(sig, "").format(file_mb=limits.file_bytes >> 20, cpu_s=limits.cpu_s)
@@ -327,11 +340,11 @@ def combine_playbacks(results: list[ScenarioRun]) -> PartRun:
     """The playback part from its scenarios' runs; it fails as a whole only if every scenario failed."""
     frames = [r.frames for r in results]
     failures = [None if r.frames is not None else
-                (RunStatus.TIMEOUT if r.outcome.timed_out else RunStatus.CRASHED, r.failure) for r in results]
+                (RunStatus.TIMEOUT if out_of_time(r.outcome) else RunStatus.CRASHED, r.failure) for r in results]
     stdout = b"".join(r.outcome.stdout for r in results)
     stderr = b"".join(r.outcome.stderr for r in results)
     if results and not any(f is not None for f in frames):
-        status = RunStatus.TIMEOUT if all(r.outcome.timed_out for r in results) else RunStatus.CRASHED
+        status = RunStatus.TIMEOUT if all(out_of_time(r.outcome) for r in results) else RunStatus.CRASHED
         return PartRun(status, frames=frames, failures=failures, detail=failures[0][1], stdout=stdout, stderr=stderr)
     return PartRun(RunStatus.OK, frames=frames, failures=failures, stdout=stdout, stderr=stderr)
 

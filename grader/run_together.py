@@ -18,8 +18,8 @@ from pathlib import Path
 
 from .channels import Channel, ChannelOverflow, Channels
 from .limits import TOGETHER_MARGIN_S, TOGETHER_RUNS
-from .run import (RUN_ENV, PartRun, RunStatus, Runner, SampleFileError, ScenarioRun, describe,
-                  failed_run, frame_bound, function_input, parse_frames, parse_function_samples, picture_bound,
+from .run import (RUN_ENV, PartRun, RunStatus, Runner, SampleFileError, ScenarioRun, describe, failed_run,
+                  frame_bound, function_input, out_of_time, parse_frames, parse_function_samples, picture_bound,
                   playback_input, read_channel, read_pictures, sample_bound)
 from .sandbox import Limits, Mount, RunOutcome
 from .scenarios import FunctionScenario, PlaybackScenario
@@ -120,7 +120,7 @@ def run_together(binary: Path, functions: list[tuple[str, tuple[FunctionScenario
             return None
         # a job is settled if it worked, or ran out of its time (told as alone); its output is its own
         ended = {i: replace(o, stdout=jobs[i].stdout.head(), stderr=jobs[i].stderr.head())
-                 for i, o in every.items() if o.ok or o.timed_out}
+                 for i, o in every.items() if o.ok or out_of_time(o)}
         settled_functions = {}
         for i, (part, scenarios) in enumerate(functions):
             if i in ended and (run := _function_run(ended[i], part, scenarios, jobs[i].out, limits)) is not None:
@@ -139,7 +139,7 @@ def run_together(binary: Path, functions: list[tuple[str, tuple[FunctionScenario
 def _function_run(outcome: RunOutcome, part: str, scenarios: tuple[FunctionScenario, ...], out: Channel,
                   limits: Limits) -> PartRun | None:
     """The part's run as run_functions tells it; None if its samples do not read (run it alone)."""
-    if outcome.timed_out:
+    if out_of_time(outcome):
         return failed_run(outcome, describe(outcome, limits))
     try:
         text = read_channel(out)
@@ -152,7 +152,7 @@ def _function_run(outcome: RunOutcome, part: str, scenarios: tuple[FunctionScena
 def _playback_result(outcome: RunOutcome, scenario: PlaybackScenario, out: Channel,
                      limits: Limits) -> ScenarioRun | None:
     """The scenario's run as run_playback tells it; None if its frames do not read (run it alone)."""
-    if outcome.timed_out:
+    if out_of_time(outcome):
         return ScenarioRun(outcome, None, describe(outcome, limits))
     try:
         return ScenarioRun(outcome, parse_frames(read_channel(out), len(scenario.clock_ms)))

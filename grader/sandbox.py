@@ -75,18 +75,31 @@ class RunOutcome:
         return self.returncode == 0 and not self.timed_out
 
 
+def within_hard_limit(kind: int, wanted: int) -> int:
+    """``wanted``, or the hard limit this process already has if that is lower: a process that
+    is not root cannot raise a hard limit (a VPL jail has set its server's before we start),
+    and asking makes setrlimit fail."""
+    hard = resource.getrlimit(kind)[1]
+    return wanted if hard == resource.RLIM_INFINITY else min(wanted, hard)
+
+
+def _set(kind: int, soft: int, hard: int | None = None) -> None:
+    hard = soft if hard is None else hard
+    resource.setrlimit(kind, (within_hard_limit(kind, soft), within_hard_limit(kind, hard)))
+
+
 def _preexec(limits: Limits, uid: int | None, nproc: int | None):
     def apply() -> None:
-        resource.setrlimit(resource.RLIMIT_CPU, (limits.cpu_s, limits.cpu_s + 1))
-        resource.setrlimit(resource.RLIMIT_AS, (limits.memory_bytes, limits.memory_bytes))
-        resource.setrlimit(resource.RLIMIT_FSIZE, (limits.file_bytes, limits.file_bytes))
-        resource.setrlimit(resource.RLIMIT_NOFILE, (limits.open_files, limits.open_files))
-        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+        _set(resource.RLIMIT_CPU, limits.cpu_s, limits.cpu_s + 1)
+        _set(resource.RLIMIT_AS, limits.memory_bytes)
+        _set(resource.RLIMIT_FSIZE, limits.file_bytes)
+        _set(resource.RLIMIT_NOFILE, limits.open_files)
+        _set(resource.RLIMIT_CORE, 0)
         if uid is not None:
-            resource.setrlimit(resource.RLIMIT_NPROC, (limits.processes, limits.processes))
+            _set(resource.RLIMIT_NPROC, limits.processes)
             _become(uid)
         elif nproc is not None:
-            resource.setrlimit(resource.RLIMIT_NPROC, (nproc, nproc))
+            _set(resource.RLIMIT_NPROC, nproc)
 
     return apply
 
@@ -111,9 +124,7 @@ def _nproc_for_this_uid(limits: Limits) -> int | None:
     the machine (or the VPL jail's process limit) meanwhile."""
     if os.geteuid() == 0:
         return None
-    hard = resource.getrlimit(resource.RLIMIT_NPROC)[1]
-    wanted = tasks_of(os.getuid()) + limits.processes
-    return wanted if hard == resource.RLIM_INFINITY else min(wanted, hard)
+    return within_hard_limit(resource.RLIMIT_NPROC, tasks_of(os.getuid()) + limits.processes)
 
 
 def _become(uid: int) -> None:

@@ -21,7 +21,7 @@ from typing import Mapping
 from . import catalogue
 from .build import Sources, Toolchain
 from .ingest import read_source_file
-from .limits import GradingLimits
+from .limits import GradingLimits, hard_limit_shortfalls
 from .pipeline import empty_parts, grade_submission
 from .reporters import vpl as vpl_report
 from .result import Report, Status
@@ -97,6 +97,13 @@ def evaluate(env: VplEnvironment, folder: Path, *, assignment: Assignment, sourc
             report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), submission.name, reason=reason)
             return vpl_report.render(report, lang, with_grade=False)
         limits = fitted
+    if shortfalls := hard_limit_shortfalls():
+        reason = " ".join(catalogue.phrase("vpl_jail_limit", lang, setting=f.setting, found=round(f.found_mb, 1),
+                                           needed=round(f.needed_mb, 1),
+                                           unit="" if f.setting == "MAXPROCESSES" else " MB")
+                          for f in shortfalls)
+        report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), submission.name, reason=reason)
+        return vpl_report.render(report, lang, with_grade=False)
     try:
         sandbox = open_sandbox(allow_unsafe)
     except SandboxUnavailable as e:

@@ -217,3 +217,42 @@ def test_run_action_builds_the_program_with_freeglut(bundles):
     reference = (PROJECT / "reference" / "keyframe_sample.cpp").read_bytes()
     run = run_like_vpl(bundles["report"], {"KeyFrame_Sample.cpp": reference}, action="run")
     assert run.execution == "", run.compilation
+
+
+JAIL_CASES = [("corpus", "slerp_long_path", "slerp.long_path"), ("hostile", "run_answer_then_hang", "slerp.timeout"),
+              ("hostile", "run_fork_bomb", "hermite.timeout"), ("corpus", "compile_error_missing_semicolon", "error:")]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("max_time", [60, 30])
+@pytest.mark.parametrize("kind, name, said", JAIL_CASES, ids=[c[1] for c in JAIL_CASES])
+def test_as_the_jail_runs_it_a_short_maxtime_still_grades(kind, name, said, max_time, bundles, grade_json):
+    """A new uid that is not root, the jail server's hard limits (64 MB files, 500 processes,
+    2000 MiB), a terminal, maxtime over both steps: the grade is `kfgrade grade`'s, and the
+    comments say why (broken copy tried: limits asked for without within_hard_limit, as
+    before, fail every evaluation here with "kfgrade failed (exit status 1)")."""
+    folder = HOSTILE_DIR if kind == "hostile" else None
+    entry = next(e for e in (corpus_entries(folder) if folder else CORPUS) if e.name == name)
+    source = entry.source({"PROJECT": str(PROJECT), "PORT": "9", "SECRETS": "/nonexistent"})
+    expected = grade_json(source)
+    run = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": source.encode()}, grade_max=100, max_time=max_time)
+    assert run.execution is not None, "the evaluation ran past maxtime: " + run.compilation[-500:]
+    assert float(run.grade) == expected["score"], run.execution
+    assert said in run.comments, run.comments
+    if said.endswith(".timeout"):
+        assert "crashed" not in run.comments and "SIGXCPU" not in run.comments
+
+
+@pytest.mark.slow
+def test_a_jail_whose_limits_are_too_small_is_told_with_the_setting_to_change(bundles):
+    """A jail server with MAXFILESIZE 100 KB: no grade, and the teacher's setting named, in the
+    student's language (broken copy tried: without the check, the linker dies of SIGXFSZ and
+    every student reads "collect2: fatal error: ld terminated with signal 25" as their
+    compile error)."""
+    reference = (PROJECT / "reference" / "keyframe_sample.cpp").read_bytes()
+    small = ("--fsize=102400", "--cpu=1800", "--nproc=500", f"--as={2000 << 20}")
+    for lang, words in (("en", "The jail server's limit MAXFILESIZE (0.1 MB) is too small"),
+                        ("ja_JP.UTF-8", "MAXFILESIZE（0.1 MB）")):
+        run = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": reference}, lang=lang, hard_limits=small)
+        assert run.grade == ""
+        assert any(words in t for t in run.titles), run.titles

@@ -1,5 +1,5 @@
-"""Running a VPL bundle the way Moodle VPL and its jail do, and reading the output
-the way Moodle does (mod_vpl's vpl_submission.class.php, re-implemented here).
+"""Running a VPL bundle the way Moodle VPL and its jail do (as FORMATS.md measured the
+real vpl-jail-system), and reading the output the way Moodle does (moodle_vpl_parser.py).
 
 The jail: one fresh folder with the submitted files, the activity's execution
 files and a vpl_environment.sh; the action's script runs; the execution files not
@@ -10,10 +10,14 @@ Moodle parses.
 from __future__ import annotations
 
 import os
+import random
+import select
 import shlex
 import shutil
+import signal
 import subprocess
 import tempfile
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -55,13 +59,80 @@ class VplRun:
         return self.reading().shown.preformatted
 
 
+# mod_vpl's locale loop, as vpl_submission_CE.class.php (da0f80a2) appends it to vpl_environment.sh
+SET_LANG = """for NEWLANG in $VPL_LANG en_US.UTF-8 C.utf8 POSIX C
+do
+    export LC_ALL=$NEWLANG 2> .vpl_set_locale_error
+    if [ -s .vpl_set_locale_error ]; then
+        rm .vpl_set_locale_error
+        continue
+    else
+        break
+    fi
+done
+"""
+# The jail server's own hard limits while the scripts run (vpl-jail-system's shipped
+# configuration, FORMATS.md "The real VPL jail"): set before the script starts.
+JAIL_HARD_LIMITS = ("--fsize=67108864", "--cpu=1800", "--nproc=500", f"--as={2000 << 20}")
+PRISONER_UIDS = range(63000, 64000)  # not the grader's own prisoner range (61000-61999)
+
+
+def _fresh_uid() -> int:
+    """A uid no process runs as and no file of /tmp belongs to: a new prisoner, as the jail takes."""
+    busy = set()
+    for entry in os.scandir("/proc"):
+        if entry.name.isdigit():
+            try:
+                busy.add(entry.stat().st_uid)
+            except OSError:
+                pass
+    while (uid := random.choice(PRISONER_UIDS)) in busy:
+        pass
+    return uid
+
+
+def _as_prisoner(uid: int, argv: list[str], limits: tuple[str, ...] = JAIL_HARD_LIMITS) -> list[str]:
+    """argv as the jail runs it: its hard limits, a uid that is not root, no capabilities, NoNewPrivs."""
+    return ["prlimit", *limits, "--", "setpriv", f"--reuid={uid}", f"--regid={uid}", "--clear-groups",
+            "--inh-caps=-all", "--no-new-privs", "--", *argv]
+
+
+def _on_a_terminal(argv: list[str], cwd: Path, env: dict[str, str], timeout_s: float) -> tuple[str, bool]:
+    """Run argv with a pseudo-terminal for its stdin, stdout and stderr, as the jail runs the
+    evaluate script; its output (with the terminal's \\r\\n), and whether it ran out of time."""
+    master, slave = os.openpty()
+    proc = subprocess.Popen(argv, cwd=cwd, env=env, stdin=slave, stdout=slave, stderr=slave, start_new_session=True)
+    os.close(slave)
+    out, deadline, late = bytearray(), time.monotonic() + timeout_s, False
+    while True:
+        ready, _, _ = select.select([master], [], [], max(0.0, deadline - time.monotonic()))
+        if not ready:
+            late = True
+            os.killpg(proc.pid, signal.SIGKILL)
+            break
+        try:
+            chunk = os.read(master, 65536)
+        except OSError:  # EIO: every writer closed the terminal
+            break
+        if not chunk:
+            break
+        out += chunk
+    proc.wait()
+    os.close(master)
+    return out.decode(errors="replace"), late
+
+
 def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "evaluate", grade_max: float = 10,
                  grade_min: float = 0, lang: str = "en", max_time: float = 240, keep: tuple[str, ...] = (),
-                 folder: Path | None = None) -> VplRun:
-    """One VPL action (evaluate, run) of ``submitted`` with the activity ``bundle``, in
-    ``folder`` if given (an empty folder, removed afterwards)."""
+                 folder: Path | None = None, hard_limits: tuple[str, ...] = JAIL_HARD_LIMITS) -> VplRun:
+    """One VPL action (evaluate, run) of ``submitted`` with the activity ``bundle``, as the
+    jail runs it: a new uid that is not root, HOME the task's folder (fresh; ``folder`` if
+    given, an empty folder removed afterwards), only the jail's variables and mod_vpl's
+    vpl_environment.sh, the server's hard limits set before the script, the script on a
+    pseudo-terminal, and ``max_time`` over the script and vpl_execution together. An
+    execution past max_time is None, as the monitor gives no result."""
     folder = folder or Path(tempfile.mkdtemp(prefix="vpl-jail-", dir="/tmp"))
-    os.chmod(folder, 0o755)
+    uid = _fresh_uid()
     try:
         execution_files = [p for p in bundle.iterdir() if p.name not in NOT_EXECUTION_FILES]
         for p in execution_files:
@@ -70,24 +141,38 @@ def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "ev
             (folder / name).write_bytes(data)
         names = "\n".join(submitted)
         env_lines = {"VPL_SUBFILES": names, "VPL_GRADEMIN": grade_min, "VPL_GRADEMAX": grade_max, "VPL_LANG": lang,
-                     "VPL_MAXTIME": max_time, "VPL_MAXMEMORY": 2 << 30, "VPL_COMPILATIONFAILED": "Compilation failed"}
+                     "VPL_MAXTIME": max_time, "VPL_MAXMEMORY": 2 << 30, "VPL_MAXFILESIZE": 64 << 20,
+                     "VPL_MAXPROCESSES": 200, "VPL_COMPILATIONFAILED": "Compilation failed"}
         for i, name in enumerate(submitted):
             env_lines[f"VPL_SUBFILE{i}"] = name
         (folder / "vpl_environment.sh").write_text(
-            "#!/bin/bash\n" + "".join(f"export {k}={shlex.quote(str(v))}\n" for k, v in env_lines.items()))
-        env = {"PATH": f"{PROJECT / '.venv' / 'bin'}:/usr/local/bin:/usr/bin:/bin", "HOME": str(folder),
-               "LANG": "C.UTF-8"}
-        script = f"vpl_{action}.sh"
-        compiled = subprocess.run(["bash", script], cwd=folder, env=env, capture_output=True, timeout=600)
+            "#!/bin/bash\n" + "".join(f"export {k}={shlex.quote(str(v))}\n" for k, v in env_lines.items()) + SET_LANG)
+        for path in [folder, *folder.iterdir()]:
+            os.chown(path, uid, uid)
+        os.chmod(folder, 0o700)
+        env = {"HOME": str(folder), "TMPDIR": "/tmp", "PATH": f"{PROJECT / '.venv' / 'bin'}:/usr/local/bin:/usr/bin:/bin",
+               "TERM": "dumb", "UID": str(uid), "USER": f"p{uid}", "USERNAME": f"p{uid}", "VPL_LANG": lang}
+        start = time.monotonic()
+        compiled, late = _on_a_terminal(_as_prisoner(uid, ["bash", f"vpl_{action}.sh"], hard_limits), folder, env,
+                                        max_time)
+        if late:
+            return VplRun(compiled, None)
         for p in execution_files:  # VPL removes the execution files not to keep before running
             if p.name not in keep:
                 (folder / p.name).unlink(missing_ok=True)
         program = folder / ("vpl_execution" if action == "evaluate" else "vpl_wexecution")
         if not program.exists():
-            return VplRun(compiled.stdout.decode(errors="replace"), None)
+            return VplRun(compiled, None)
         if action != "evaluate":
-            return VplRun(compiled.stdout.decode(errors="replace"), "")
-        executed = subprocess.run([str(program)], cwd=folder, env=env, capture_output=True, timeout=60)
-        return VplRun(compiled.stdout.decode(errors="replace"), executed.stdout.decode(errors="replace"))
+            return VplRun(compiled, "")
+        left = max_time - (time.monotonic() - start)
+        try:
+            executed = subprocess.run(_as_prisoner(uid, [str(program)], hard_limits), cwd=folder, env=env,
+                                      capture_output=True,
+                                      timeout=max(0.1, left))
+        except subprocess.TimeoutExpired:
+            return VplRun(compiled, None)
+        return VplRun(compiled, executed.stdout.decode(errors="replace"))
     finally:
+        subprocess.run(["pkill", "-KILL", "-U", str(uid)], capture_output=True)
         shutil.rmtree(folder, ignore_errors=True)

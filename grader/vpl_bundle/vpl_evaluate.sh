@@ -17,16 +17,28 @@ done
 args=(@KFGRADE_OPTIONS@)
 @SECRET_ARGS@
 
+# The sentences for when kfgrade cannot answer at all (the catalogue is kfgrade's own).
+case "${VPL_LANG:-}" in
+  ja*) failed_words='kfgrade の実行に失敗しました（終了ステータス %s）。先生に知らせてください。'
+       missing_words='この VPL 採点サーバーには kfgrade がインストールされていません。先生に知らせてください。' ;;
+  *)   failed_words='kfgrade failed (exit status %s); please tell your teacher.'
+       missing_words='kfgrade is not installed on this VPL jail server; please tell your teacher.' ;;
+esac
+
 result=$(mktemp)
+errors=$(mktemp)
 if command -v kfgrade >/dev/null 2>&1; then
-  kfgrade vpl-evaluate "${args[@]}" > "$result" 2> /dev/null
+  kfgrade vpl-evaluate "${args[@]}" > "$result" 2> "$errors"
   status=$?
   if [ $status -ne 0 ] && [ ! -s "$result" ]; then
-    printf '<|--\n-kfgrade failed (exit status %s); please tell your teacher.\n--|>\n' "$status" > "$result"
+    # The error's last line, for the teacher: printable characters only, quoted, short.
+    reason=$(tail -n 1 "$errors" | LC_ALL=C tr -cd '[:print:]' | cut -c1-300)
+    { printf '<|--\n-'; printf "$failed_words" "$status"; printf '\n>%s\n--|>\n' "$reason"; } > "$result"
   fi
 else
-  printf '<|--\n-kfgrade is not installed on this VPL jail server; please tell your teacher.\n--|>\n' > "$result"
+  { printf '<|--\n-%s\n--|>\n' "$missing_words"; } > "$result"
 fi
+rm -f "$errors"
 rm -f kfgrade_reference.cpp kfgrade_seed
 
 {
