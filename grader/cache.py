@@ -21,8 +21,10 @@ INSTALLED_CACHE = Path("/var/cache/kfgrade")
 
 
 def _only_root_can_write(path: Path) -> bool:
+    """Root owns it, nobody else may write it, and this user may read it (and pass a folder)."""
     st = os.lstat(path)
-    return st.st_uid == 0 and not st.st_mode & 0o022 and not os.path.islink(path)
+    readable = os.access(path, os.R_OK | (os.X_OK if os.path.isdir(path) else 0))
+    return st.st_uid == 0 and not st.st_mode & 0o022 and not os.path.islink(path) and readable
 
 
 def installed_entry(name: str, cache_dir: Path) -> Path | None:
@@ -32,7 +34,7 @@ def installed_entry(name: str, cache_dir: Path) -> Path | None:
         return None
     entry = INSTALLED_CACHE / name
     try:
-        if not entry.is_dir() or not all(_only_root_can_write(p) for p in [entry, *entry.parents]):
+        if not entry.is_dir() or not all(_only_root_can_write(p) for p in [entry, *entry.parents][::-1]):
             return None
         for root, dirs, files in os.walk(entry):
             if not all(_only_root_can_write(Path(root) / n) for n in dirs + files):

@@ -26,9 +26,10 @@ def processes_mentioning(folder: Path) -> list[str]:
 
 
 @contextmanager
-def own_folder(prefix: str):
-    """A temporary folder of a test's own, which prisoner uids can pass through."""
-    folder = Path(tempfile.mkdtemp(prefix=prefix))
+def own_folder(prefix: str, parent: str | None = None):
+    """A temporary folder of a test's own (in ``parent``, else the temporary folder), which
+    prisoner uids can pass through."""
+    folder = Path(tempfile.mkdtemp(prefix=prefix, dir=parent))
     folder.chmod(0o755)
     try:
         yield folder
