@@ -66,6 +66,7 @@ def built_once(cache_dir: Path, name: str, build: Callable[[Path], None]) -> Pat
     tmp = Path(tempfile.mkdtemp(prefix=f".{name}-", dir=cache_dir))
     try:
         build(tmp)
+        tmp.chmod(0o755)  # readable by prisoner uids, writable by its builder only
         os.rename(tmp, final)
     except OSError:
         if not final.is_dir():
