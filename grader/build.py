@@ -12,17 +12,17 @@ import os
 import re
 import shutil
 import subprocess
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 
 from .cache import INSTALLED_CACHE, built_once, default_cache_dir  # noqa: F401 (default_cache_dir re-exported)
 from .limits import COMPILE_LIMITS
+from .shipped import reference_dir, template_dir
 from .sandbox import Limits, Mount, Sandbox, run_limited
 from .timings import Timings
 
 PACKAGE_DIR = Path(__file__).parent
-PROJECT_DIR = PACKAGE_DIR.parent
 HARNESS_DIR = PACKAGE_DIR / "harness"
 CXX = "g++"
 CXXFLAGS = ["-std=c++17", "-O0", "-pipe", "-fno-diagnostics-color", "-fmax-errors=20"]
@@ -43,9 +43,9 @@ PRECOMPILED = '#include "keyframe.h"\n#include <GL/glut.h>\n'  # what keyframe.h
 class Sources:
     """Where the C++ the grader builds lives; an instructor may point reference elsewhere."""
 
-    template_dir: Path = PROJECT_DIR / "student_template"
-    reference_file: Path = PROJECT_DIR / "reference" / "keyframe_sample.cpp"
-    mutants_file: Path = PROJECT_DIR / "reference" / "mutants.cpp"
+    template_dir: Path = field(default_factory=template_dir)
+    reference_file: Path = field(default_factory=lambda: reference_dir() / "keyframe_sample.cpp")
+    mutants_file: Path = field(default_factory=lambda: reference_dir() / "mutants.cpp")
     harness_dir: Path = HARNESS_DIR
 
 

@@ -14,8 +14,9 @@ from .build import BuildError, Toolchain
 from .reference_runs import ReferenceRuns
 from .rubric import FUNCTION_PARTS, Assignment
 from .run import RunStatus, run_playbacks, trusted_runner
+from .shipped import reference_dir
 
-GOLDENS_FILE = Path(__file__).parent.parent / "reference" / "goldens.json"
+GOLDENS_FILE = reference_dir() / "goldens.json"
 DRIFT = 1e-6  # absolute: far above float noise between compilers, far below any real change
 
 

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import scenarios as sc
+from .shipped import template_dir
 
 POSITION_PARTS = ("linear", "hermite", "bezier", "bspline")
 ORIENTATION_PARTS = ("euler", "slerp")
@@ -15,7 +16,6 @@ PLAYBACK_PART = "playback"
 PART_ORDER = ("hermite", "bezier", "bspline", "slerp", "euler", "linear", "playback")
 ASSIGNMENTS_DIR = Path(__file__).parent / "assignments"
 DEFAULT_ASSIGNMENT = ASSIGNMENTS_DIR / "report.toml"
-TEMPLATE_DIR = Path(__file__).parent.parent / "student_template"
 
 
 @dataclass(frozen=True)
@@ -106,5 +106,5 @@ def load_assignment(path: Path | str = DEFAULT_ASSIGNMENT, seed: int | None = No
     missing = set(PART_ORDER) - {p.id for p in parts}
     parts += [PartRubric(part_id, 0.0, (), ()) for part_id in missing]  # every part is listed
     parts.sort(key=lambda p: PART_ORDER.index(p.id))
-    template = TEMPLATE_DIR / data.get("template", "keyframe_sample.cpp")
+    template = template_dir() / data.get("template", "keyframe_sample.cpp")
     return Assignment(data["id"], tuple(parts), Tolerance(**data["tolerance"]), int(seed), template, path)
