@@ -1,35 +1,24 @@
-"""Moodle VPL: grading inside VPL's jail (`kfgrade vpl-evaluate`) and the activity's
-files (`kfgrade vpl-bundle`).
-
-VPL runs an action's script (vpl_evaluate.sh) with the submitted files and the
-activity's execution files in one folder, then runs the vpl_execution it left and
-reads the grade and comments from that program's stdout. The bundle's evaluate
-script grades right away, while the execution files that are secret (an
-instructor's own model answer, the seed of the random scenarios) are still there,
-deletes them, and leaves a vpl_execution that only prints the finished result.
-"""
+"""Grading inside VPL's jail (`kfgrade vpl-evaluate`): read VPL's environment, refuse what
+cannot be trusted, fit the limits into the activity's time and the jail's hard limits,
+grade, and print VPL's protocol (the grade, scaled, last)."""
 
 from __future__ import annotations
 
-import shlex
-import shutil
-import stat
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
 
-from . import catalogue
-from .build import Sources, Toolchain
-from .ingest import read_source_file
-from .limits import GradingLimits, hard_limit_shortfalls
-from .pipeline import empty_parts, grade_submission
-from .reporters import vpl as vpl_report
-from .result import Report, Status
-from .rubric import ASSIGNMENTS_DIR, Assignment
-from .sandbox import SandboxUnavailable, open_sandbox
+from .. import catalogue
+from ..build import Sources, Toolchain
+from ..ingest import read_source_file
+from ..limits import GradingLimits, hard_limit_shortfalls
+from ..pipeline import empty_parts, grade_submission
+from ..reporters import vpl as vpl_report
+from ..result import Report, Status
+from ..rubric import Assignment
+from ..sandbox import SandboxUnavailable, open_sandbox
 
 SUBMISSION = "keyframe_sample.cpp"
-BUNDLE_DIR = Path(__file__).parent / "vpl_bundle"
 SECRET_FILES = ("kfgrade_reference.cpp", "kfgrade_seed")
 
 
@@ -116,45 +105,6 @@ def evaluate(env: VplEnvironment, folder: Path, *, assignment: Assignment, sourc
     return vpl_report.render(report, lang, grade_range)
 
 
-def _secret_args(reference: bool, seed: bool) -> str:
-    """The evaluate script's lines that pass this activity's secret execution files on."""
-    lines = ['args+=(--reference kfgrade_reference.cpp)'] if reference else []
-    lines += ['args+=(--seed "$(tr -dc 0-9 < kfgrade_seed)")'] if seed else []
-    return "\n".join(lines) or "# (none: the default model answer and seed)"
-
-
 def submitted_secrets(subfiles: tuple[str, ...]) -> list[str]:
     """Submitted files named as a secret execution file (whatever the case)."""
     return [f for f in subfiles if Path(f).name.lower() in SECRET_FILES]
-
-
-def write_bundle(out: Path, assignment: Assignment, *, reference: Path | None, seed: int | None,
-                 unsafe: bool) -> list[Path]:
-    """The activity's execution files, the file students start from, and the instructor guides."""
-    out.mkdir(parents=True, exist_ok=True)
-    # a built-in assignment by name; an instructor's own file by its path, which the jail must have too
-    named = assignment.path.parent == ASSIGNMENTS_DIR
-    options = [f"--assignment {assignment.id if named else shlex.quote(str(assignment.path.resolve()))}"]
-    options += ["--unsafe-rlimits-only"] if unsafe else []
-    written = []
-    for template in sorted(BUNDLE_DIR.iterdir()):
-        text = template.read_text(encoding="utf-8").replace("@KFGRADE_OPTIONS@", " ".join(options))
-        text = text.replace("@SECRET_ARGS@", _secret_args(reference is not None, seed is not None))
-        text = text.replace("@ASSIGNMENT@", assignment.id)
-        target = out / template.name
-        target.write_text(text, encoding="utf-8")
-        if target.suffix == ".sh":
-            target.chmod(target.stat().st_mode | stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH)
-        written.append(target)
-    template_dir = Sources().template_dir
-    for name in ("keyframe.h", "model_mesh.h", "keyframe_framework.cpp"):  # for vpl_run.sh's own build
-        written.append(Path(shutil.copy(template_dir / name, out / name)))
-    requested = out / "requested"
-    requested.mkdir(exist_ok=True)
-    written.append(Path(shutil.copy(assignment.template, requested / SUBMISSION)))
-    if reference is not None:
-        written.append(Path(shutil.copy(reference, out / "kfgrade_reference.cpp")))
-    if seed is not None:
-        (out / "kfgrade_seed").write_text(f"{seed}\n")
-        written.append(out / "kfgrade_seed")
-    return written
