@@ -18,7 +18,7 @@ TOGETHER_MARGIN_S = 1.0  # that process's own start, beyond its jobs' limits
 ALONE_RUNS = 11  # when it fails: after the probe, a process a function part, a playback scenario, the filmstrip
 MIN_RUN_WALL_S = 1.0  # below this a slow but honest submission would time out
 MIN_COMPILE_WALL_S = 6.0  # a compile with GLM takes about 0.5 s here, more on a loaded server
-SLACK_S = 5.0 + TOGETHER_MARGIN_S  # Python, the reference, reporting
+SLACK_S = 4.0 + TOGETHER_MARGIN_S  # the reference, comparing, reporting (Python's start: the caller's overhead)
 
 
 def _limited_s(compile_wall_s: float, run_wall_s: float, jobs: int) -> float:

@@ -9,11 +9,28 @@ import shutil
 import stat
 from pathlib import Path
 
+from ..limits import GradingLimits
 from ..rubric import ASSIGNMENTS_DIR, Assignment
-from ..shipped import template_dir
-from .evaluate import SUBMISSION
+from ..shipped import PROJECT_DIR, template_dir
+from .evaluate import JAIL_OVERHEAD_S, SUBMISSION
 
 BUNDLE_DIR = Path(__file__).parent / "bundle_files"
+
+
+def _source_dir() -> str:
+    """The source folder this kfgrade runs from, for the guide's install step."""
+    if (PROJECT_DIR / "ci" / "install-jail-server.sh").is_file():
+        return str(PROJECT_DIR)
+    return "<your copy of kfgrade's source folder>"
+
+
+def maxtime_table(lang: str) -> str:
+    """The shortest maximum execution time kfgrade grades within, by the jail server's CPUs
+    (GradingLimits.minimum_budget_s, plus the jail's own time around kfgrade)."""
+    limits = GradingLimits()
+    head = ("| CPUs | shortest maximum execution time |", "| CPU 数 | 最大実行時間の最小値 |")[lang == "ja"]
+    rows = [f"   | {cpus} | {limits.minimum_budget_s(cpus) + JAIL_OVERHEAD_S:g} s |" for cpus in (1, 2, 4, 8)]
+    return "\n".join(["   " + head, "   |---|---|", *rows])
 
 
 def _secret_args(reference: bool, seed: bool) -> str:
@@ -35,7 +52,9 @@ def write_bundle(out: Path, assignment: Assignment, *, reference: Path | None, s
     for template in sorted(BUNDLE_DIR.iterdir()):
         text = template.read_text(encoding="utf-8").replace("@KFGRADE_OPTIONS@", " ".join(options))
         text = text.replace("@SECRET_ARGS@", _secret_args(reference is not None, seed is not None))
-        text = text.replace("@ASSIGNMENT@", assignment.id)
+        text = text.replace("@ASSIGNMENT@", assignment.id).replace("@BUNDLE_DIR@", str(out.resolve()))
+        text = text.replace("@SOURCE_DIR@", _source_dir()).replace("@MAXTIME_TABLE@", maxtime_table("en"))
+        text = text.replace("@MAXTIME_TABLE_JA@", maxtime_table("ja"))
         target = out / template.name
         target.write_text(text, encoding="utf-8")
         if target.suffix == ".sh":

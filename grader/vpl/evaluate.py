@@ -20,6 +20,9 @@ from ..sandbox import SandboxUnavailable, open_sandbox
 
 SUBMISSION = "keyframe_sample.cpp"
 SECRET_FILES = ("kfgrade_reference.cpp", "kfgrade_seed")
+# What VPL's maxtime also covers besides kfgrade's grading: the shell and Python starting,
+# vpl_execution, the monitor (measured about 0.5 s on 2 cores, bench/vpl_cold.py).
+JAIL_OVERHEAD_S = 1.0
 
 
 @dataclass(frozen=True)
@@ -79,9 +82,9 @@ def evaluate(env: VplEnvironment, folder: Path, *, assignment: Assignment, sourc
         return vpl_report.render(report, lang, grade_range)
     limits = GradingLimits()
     if env.max_time_s is not None:
-        fitted = limits.fit(env.max_time_s, jobs)
+        fitted = limits.fit(env.max_time_s - JAIL_OVERHEAD_S, jobs)
         if fitted is None:
-            needed = limits.minimum_budget_s(jobs)
+            needed = limits.minimum_budget_s(jobs) + JAIL_OVERHEAD_S
             reason = catalogue.phrase("vpl_too_short", lang, maxtime=env.max_time_s, needed=needed)
             report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), submission.name, reason=reason)
             return vpl_report.render(report, lang, with_grade=False)

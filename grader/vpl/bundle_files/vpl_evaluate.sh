@@ -8,7 +8,7 @@
 # The submitted code itself runs only inside kfgrade's sandbox.
 . ./vpl_environment.sh
 
-for dir in /opt/kfgrade/.venv/bin /usr/local/bin; do
+for dir in /usr/local/bin /opt/kfgrade/venv/bin; do  # where ci/install-jail-server.sh puts it
   if ! command -v kfgrade >/dev/null 2>&1 && [ -x "$dir/kfgrade" ]; then PATH="$dir:$PATH"; fi
 done
 
