@@ -161,6 +161,10 @@ PHRASES: dict[str, tuple[str, str]] = {
                              "gave no grade.",
                              "採点用に先生が使うファイルと同じ名前のファイル（{files}）が提出されています。この名前は先生専用です。"
                              "ファイルを削除するか名前を変えて、もう一度提出してください。今回の評価では点数は付きません。"),
+    "vpl_no_sandbox": ("kfgrade cannot confine submitted programs on this jail server, so it does not run them "
+                       "({why}). Please tell your teacher; no grade was given.",
+                       "この採点サーバーでは提出プログラムを隔離して実行できないため、kfgrade は実行しません（{why}）。"
+                       "先生に知らせてください。今回の評価では点数は付きません。"),
     "vpl_jail_limit": ("The jail server's limit {setting} ({found:g}{unit}) is too small for kfgrade, which needs at "
                        "least {needed:g}{unit}. Please tell your teacher; no grade was given.",
                        "採点サーバーの制限 {setting}（{found:g}{unit}）が小さすぎます。kfgrade には少なくとも {needed:g}{unit} "

@@ -14,6 +14,7 @@ from conftest import PROJECT, kfgrade
 from corpus_entries import HOSTILE_DIR, corpus_entries
 from moodle_vpl_parser import (find_proposedcomment, find_proposedcomment_before_ccb4e484, find_proposedgrade,
                                read_like_moodle)
+from own_processes import own_folder
 from vpl_jail import run_like_vpl
 
 SELF_TESTS = sorted((Path(__file__).parent / "vpl").iterdir())
@@ -256,3 +257,19 @@ def test_a_jail_whose_limits_are_too_small_is_told_with_the_setting_to_change(bu
         run = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": reference}, lang=lang, hard_limits=small)
         assert run.grade == ""
         assert any(words in t for t in run.titles), run.titles
+
+
+@pytest.mark.slow
+def test_a_jail_where_bubblewrap_cannot_run_says_so_and_gives_no_grade(bundles):
+    """As in a jail that chroots (the kernel refuses user namespaces there): the sandbox cannot
+    be made, nothing is run, the student reads why in their language, and no grade is proposed."""
+    with own_folder("kfgrade-test-nobwrap-") as tools:
+        fake = tools / "bwrap"
+        fake.write_text("#!/bin/sh\necho 'bwrap: No permissions to create new namespace' >&2\nexit 1\n")
+        fake.chmod(0o755)
+        reference = (PROJECT / "reference" / "keyframe_sample.cpp").read_bytes()
+        run = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": reference}, lang="ja_JP.UTF-8",
+                           path_first=tools)
+    assert run.grade == ""
+    assert any("隔離して実行できない" in t and "No permissions to create new namespace" in t for t in run.titles), \
+        run.titles

@@ -99,7 +99,7 @@ def evaluate(env: VplEnvironment, folder: Path, *, assignment: Assignment, sourc
     try:
         sandbox = open_sandbox(allow_unsafe)
     except SandboxUnavailable as e:
-        reason = f"refusing to run submitted code without a sandbox ({e}); see the instructor guide"
+        reason = catalogue.phrase("vpl_no_sandbox", lang, why=e)
         report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), submission.name, reason=reason)
         return vpl_report.render(report, lang, with_grade=False)  # no grade: it would be wrong
     data, size = read_source_file(submission)
