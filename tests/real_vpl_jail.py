@@ -6,7 +6,14 @@ mod_vpl (da0f80a2) drives it: jail/jailserver_manager.class.php's JSON-RPC
 and the monitor's WebSocket, which must be opened or the task is killed.
 
 Building and starting it needs root (it overlays / on /jail and mounts /proc, /dev
-there); the project's set-up installs autoconf, automake and libssl-dev.
+there) and autoconf, automake and libssl-dev.
+
+Not run by the suite yet (issue 13): on the Firecracker VMs this project runs on, every
+task of the shipped configuration dies when the jail's pivot_root cannot unmount its old
+root (EBUSY, reproduced with unshare and pivot_root alone), and with USE_NAMESPACE=false
+the jail chroots, where the kernel refuses the user namespaces bubblewrap needs. Tried
+by hand there, it drives the jail as far as that: tasks run, as a prisoner with the
+jail's limits, and kfgrade says it cannot confine the submission.
 """
 
 from __future__ import annotations
@@ -28,20 +35,12 @@ from pathlib import Path
 import httpx
 import websockets
 
+from service_server import free_port
+from vpl_jail import SET_LANG
+
 VENDOR = Path(__file__).resolve().parent.parent.parent / "shared" / "vendor" / "vpl-jail-system-1731d967.tar.gz"
 PROGRAMS = Path("/usr/sbin/vpl")
 CONFIG = Path("/etc/vpl/vpl-jail-system.conf")
-SET_LANG = """for NEWLANG in $VPL_LANG en_US.UTF-8 C.utf8 POSIX C
-do
-    export LC_ALL=$NEWLANG 2> .vpl_set_locale_error
-    if [ -s .vpl_set_locale_error ]; then
-        rm .vpl_set_locale_error
-        continue
-    else
-        break
-    fi
-done
-"""
 
 
 def vendor_source() -> Path:
@@ -68,12 +67,6 @@ def build_and_install(work: Path) -> None:
     shutil.copy(src / "vpl-jail-system.initd", PROGRAMS / "vpl-jail-system")
     (PROGRAMS / "vpl-jail-system").chmod(0o755)
     CONFIG.parent.mkdir(parents=True, exist_ok=True)
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 @dataclass

@@ -60,6 +60,7 @@ class VplRun:
 
 
 # mod_vpl's locale loop, as vpl_submission_CE.class.php (da0f80a2) appends it to vpl_environment.sh
+# (real_vpl_jail.py sends the same)
 SET_LANG = """for NEWLANG in $VPL_LANG en_US.UTF-8 C.utf8 POSIX C
 do
     export LC_ALL=$NEWLANG 2> .vpl_set_locale_error
