@@ -84,7 +84,7 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=None,
                    help="seed of the random scenarios (default: $KFGRADE_SEED, else the assignment's)")
     p.add_argument("--reference", type=Path, default=None, help="an instructor's own model answer")
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 2,
+    p.add_argument("--jobs", type=int, default=len(os.sched_getaffinity(0)) or 2,  # the CPUs this process may use
                    help="parallel processes (for serve: workers, each grading one submission)")
 
 

@@ -70,8 +70,9 @@ class Shortfall:
     """A hard limit found below what a grading needs, and the jail server's setting for it."""
 
     setting: str
-    found_mb: float
-    needed_mb: float
+    found: float  # in ``unit``
+    needed: float
+    unit: str = " MB"  # "" for a count of processes
 
 
 def hard_limit_shortfalls() -> list[Shortfall]:
@@ -81,10 +82,10 @@ def hard_limit_shortfalls() -> list[Shortfall]:
                                   (resource.RLIMIT_AS, "MAXMEMORY", MIN_MEMORY_BYTES)):
         hard = resource.getrlimit(kind)[1]
         if hard != resource.RLIM_INFINITY and hard < needed:
-            found.append(Shortfall(setting, hard / 2**20, needed / 2**20))
+            found.append(Shortfall(setting, round(hard / 2**20, 1), round(needed / 2**20, 1)))
     hard = resource.getrlimit(resource.RLIMIT_NPROC)[1]
     if os.geteuid() != 0 and hard != resource.RLIM_INFINITY:
         needed = tasks_of(os.getuid()) + MIN_SPARE_PROCESSES
         if hard < needed:
-            found.append(Shortfall("MAXPROCESSES", hard, needed))
+            found.append(Shortfall("MAXPROCESSES", hard, needed, ""))
     return found

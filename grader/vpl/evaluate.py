@@ -90,10 +90,8 @@ def evaluate(env: VplEnvironment, folder: Path, *, assignment: Assignment, sourc
             return vpl_report.render(report, lang, with_grade=False)
         limits = fitted
     if shortfalls := hard_limit_shortfalls():
-        reason = " ".join(catalogue.phrase("vpl_jail_limit", lang, setting=f.setting, found=round(f.found_mb, 1),
-                                           needed=round(f.needed_mb, 1),
-                                           unit="" if f.setting == "MAXPROCESSES" else " MB")
-                          for f in shortfalls)
+        reason = " ".join(catalogue.phrase("vpl_jail_limit", lang, setting=f.setting, found=f.found, needed=f.needed,
+                                           unit=f.unit) for f in shortfalls)
         report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), submission.name, reason=reason)
         return vpl_report.render(report, lang, with_grade=False)
     try:
