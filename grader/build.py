@@ -112,14 +112,15 @@ class Toolchain:
     def _harness_inputs(self) -> list[Path]:
         t, h = self.sources.template_dir, self.sources.harness_dir
         return [t / "keyframe.h", t / "model_mesh.h", t / "keyframe_framework.cpp",
-                h / "harness.h", h / "harness_main.cpp", h / "offscreen_glut.cpp"]
+                h / "harness.h", h / "harness_main.cpp", h / "offscreen_glut.cpp", h / "simulated_clocks.cpp"]
 
-    HARNESS_UNITS = ("harness_main", "offscreen_glut", "keyframe_framework")
+    HARNESS_UNITS = ("harness_main", "offscreen_glut", "simulated_clocks", "keyframe_framework")
 
     def harness_objects(self) -> list[Path]:
         """The harness's own objects (main, offscreen GLUT, the framework), cached."""
         sources = {"harness_main": self.sources.harness_dir / "harness_main.cpp",
                    "offscreen_glut": self.sources.harness_dir / "offscreen_glut.cpp",
+                   "simulated_clocks": self.sources.harness_dir / "simulated_clocks.cpp",
                    "keyframe_framework": self.sources.template_dir / "keyframe_framework.cpp"}
 
         def build(tmp: Path) -> None:

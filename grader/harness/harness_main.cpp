@@ -355,11 +355,7 @@ extern "C" void kf_on_model_drawn() {
 // How each job ended is told in STATUS (one still running at WALL_S is killed); the
 // grader runs again, in a process of its own, what failed otherwise than by time.
 
-double Seconds() {
-    timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + t.tv_nsec * 1e-9;
-}
+double Seconds() { return RealSeconds(); }  // never the simulated clocks the program reads
 
 [[noreturn]] void RunJob(const std::vector<std::string>& job, int status_fd) {
     // The parent's watchdog is this job's time limit. Its CPU limit goes up to the hard

@@ -22,6 +22,7 @@ bool window_created = false;  // by the program (PrepareWindow's context does no
 
 GlutCallbacks& RegisteredCallbacks() { return callbacks; }
 void SetSimulatedClockMs(int ms) { clock_ms = ms; }
+int SimulatedClockMs() { return clock_ms; }
 // Draw into the whole buffer with pictures, else into its first pixel.
 static bool Bind() {
     return OSMesaMakeCurrent(context, framebuffer.data(), GL_UNSIGNED_BYTE, pictures ? kWidth : 1,
