@@ -39,8 +39,9 @@ def worst_per_scenario(part, rubric, got, expected) -> list[float]:
 def main() -> None:
     assignment, toolchain, sandbox = load_assignment(), Toolchain(), open_sandbox(allow_rlimits_only=False)
     correct = [e for e in corpus_entries() if e.name.startswith("correct_")]
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory(prefix="kfgrade-margins-") as tmp:
         work = Path(tmp)
+        work.chmod(0o711)  # as root, each compile and run is a prisoner uid, which must pass through
         reference = ReferenceRuns(toolchain, work / "ref")
         binary = toolchain.reference_binary()
         builds = {}

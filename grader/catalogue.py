@@ -41,7 +41,7 @@ CATALOGUE: dict[str, Entry] = {
     "timeout": E("This part's run did not finish in time ({detail}).", "この部分の実行が時間内に終わりませんでした（{detail}）。",
                  "Look for a loop that never ends.", "終わらないループがないか確認してください。"),
     "wrong": E("Wrong values.", "値が正しくありません。",
-               "Compare your formula with CONTRACT.md / the lecture slides term by term.",
+               "Compare your formula with the lecture slides term by term.",
                "講義資料の式と一項ずつ見比べてください。"),
     "not_rotation": E("The matrix returned is not a rotation (||M^T M - I|| = {orthonormality:.3g}).",
                       "返された行列が回転行列ではありません（||M^T M - I|| = {orthonormality:.3g}）。",

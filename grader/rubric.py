@@ -93,6 +93,9 @@ def load_assignment(path: Path | str = DEFAULT_ASSIGNMENT, seed: int | None = No
         if part_id not in FUNCTION_PARTS + (PLAYBACK_PART,):
             raise RubricError(f"{path}: unknown part {part_id!r}")
         functions, playbacks = [], []
+        if not spec.get("scenarios"):
+            # a part without scenarios would pass everything: a slip in the file must not give points away
+            raise RubricError(f"{path}: part {part_id!r} has no scenarios; name at least one (see scenarios.toml)")
         for name in spec["scenarios"]:
             if name in book.functions and part_id in FUNCTION_PARTS:
                 functions.append(book.functions[name])

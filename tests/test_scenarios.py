@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from grader import geometry
 from grader.rubric import load_assignment
@@ -58,3 +59,19 @@ def test_playback_scenarios_exercise_clamp_and_loop(assignment):
     # no frame lands within 2 ms of the loop point, where float rounding would decide
     for s in playback.values():
         assert all(min(t, end - t) > 0.002 or t < 0.002 for t in s.expected_times()[1:] if t > 0.01), s.name
+
+
+def test_a_part_without_scenarios_is_refused(tmp_path):
+    """A slip in a rubric (scenarios = []) once handed out the part's points for nothing."""
+    import shutil
+
+    from grader.rubric import ASSIGNMENTS_DIR, RubricError, load_assignment
+
+    shutil.copy(ASSIGNMENTS_DIR / "scenarios.toml", tmp_path / "scenarios.toml")
+    text = (ASSIGNMENTS_DIR / "report.toml").read_text(encoding="utf-8")
+    start = text.index('id = "hermite"')
+    end = text.index("\n", text.index("scenarios", start))
+    broken = text[:start] + text[start:end].split("scenarios")[0] + "scenarios = []" + text[end:]
+    (tmp_path / "report.toml").write_text(broken, encoding="utf-8")
+    with pytest.raises(RubricError, match="'hermite' has no scenarios"):
+        load_assignment(tmp_path / "report.toml")
