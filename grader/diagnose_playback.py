@@ -1,5 +1,8 @@
 """Scoring and diagnosing playback: the pose the program drew at each frame against
-the program's own linear/Euler pose at the animation time the contract gives.
+the program's own linear/Euler pose at the animation time the contract gives, or that
+time shifted by where a correct program may take its first clock reading (at start-up,
+or at the first idle call: PlaybackScenario.start_offsets). Playback is judged by how
+the animation time advances, not by where it started.
 
 Comparing with the program's own functions keeps a mistake in linear or Euler out
 of this part; what is left is timing (clock, clamp, loop) and drawing. The
@@ -60,8 +63,10 @@ class PlaybackPartGrader:
                 continue
             pos, ang = frame_errors(frames, sc.size)
             ok = (pos <= self.tol.position_relative) & (ang <= self.tol.orientation_rad)
-            verdicts.append(ScenarioVerdict(sc.name, bool(ok.all())))
-            if not ok.all():
+            passed = bool(ok.all()) or any(self.all_right(frames.started_at(k), sc)
+                                           for k in range(1, len(frames.alternates) + 1))
+            verdicts.append(ScenarioVerdict(sc.name, passed))
+            if not passed:
                 wrong.append((sc, frames, pos + ang))
         found = [Diagnosis(self.code("timeout" if failure[0] is RunStatus.TIMEOUT else "crashed"), scenarios=(sc.name,),
                            facts=(("detail", failure[1]),))
@@ -75,6 +80,11 @@ class PlaybackPartGrader:
         passed = sum(v.passed for v in verdicts)
         score = round(self.part.max_score * passed / len(verdicts), 2)
         return PartResult(self.part.id, score, self.part.max_score, merge_diagnoses(found), tuple(verdicts))
+
+    def all_right(self, frames: Frames, sc: PlaybackScenario) -> bool:
+        """Whether every frame is drawn at the program's own pose (within the tolerances)."""
+        pos, ang = frame_errors(frames, sc.size)
+        return bool(((pos <= self.tol.position_relative) & (ang <= self.tol.orientation_rad)).all())
 
     def explain(self, sc: PlaybackScenario, frames: Frames, error: np.ndarray, steady_per_frame: bool) -> Diagnosis:
         """The one most specific finding for a wrong scenario."""

@@ -58,7 +58,7 @@ def sample_bound(part: str, scenarios: tuple[FunctionScenario, ...], variants: i
 
 def frame_bound(scenario: PlaybackScenario) -> int:
     """The most a playback scenario's frame file can take."""
-    return len(scenario.clock_ms) * (32 + 27 * NUMBER_CHARS) + 8
+    return len(scenario.clock_ms) * (32 + (15 + 12 * len(scenario.start_offsets())) * NUMBER_CHARS) + 8
 
 
 def picture_bound(count: int) -> int:
@@ -92,6 +92,16 @@ class Frames:
     own_pos: np.ndarray  # (n, 3) the program's own linear/Euler at the expected time
     own_rot: np.ndarray  # (n, 3, 3)
     estimated_time: np.ndarray  # (n,) the animation time the drawn position tells
+    # the program's own pose at the expected time shifted by each other start offset
+    # (PlaybackScenario.start_offsets()[1:]): (offset, (n, 3), (n, 3, 3))
+    alternates: tuple[tuple[float, np.ndarray, np.ndarray], ...] = ()
+
+    def started_at(self, index: int) -> "Frames":
+        """These frames judged against the program's own pose at start offset ``index`` (0: the contract's)."""
+        if index == 0:
+            return self
+        _, pos, rot = self.alternates[index - 1]
+        return Frames(self.drawn, self.drawn_pos, self.drawn_rot, pos, rot, self.estimated_time)
 
 
 @dataclass(frozen=True)
@@ -139,6 +149,8 @@ def playback_input(sc: PlaybackScenario, snapshots: tuple[int, ...] = ()) -> str
              f"frames {len(sc.clock_ms)} {sc.start_ms}"]
     lines += [f"{ms} {t:.9g}" for ms, t in zip(sc.clock_ms, sc.expected_times())]
     lines.append(f"snapshots {len(snapshots)} " + " ".join(map(str, snapshots)))
+    offsets = sc.start_offsets()
+    lines.append(f"offsets {len(offsets)} " + " ".join(f"{o:.9g}" for o in offsets))
     return "\n".join(lines) + "\n"
 
 
@@ -181,19 +193,24 @@ def parse_function_samples(text: str, part: str, scenarios: tuple[FunctionScenar
     return variants
 
 
-def parse_frames(text: str, count: int) -> Frames:
-    """The playback sample file as Frames; raises SampleFileError on any deviation."""
+def parse_frames(text: str, count: int, offsets: tuple[float, ...] = (0.0,)) -> Frames:
+    """The playback sample file as Frames (with the program's own pose at each of the start
+    ``offsets``, the contract's first); raises SampleFileError on any deviation."""
     lines = text.split("\n")
     if len(lines) != count + 2 or lines[-2] != "end" or lines[-1] != "":
         raise SampleFileError("the frame file is incomplete")
-    rows = np.empty((count, 26))
+    width = 1 + 12 + 12 * len(offsets) + 1
+    rows = np.empty((count, width))
     for f, line in enumerate(lines[:count]):
         words = line.split()
-        if len(words) != 28 or words[:2] != ["frame", str(f)] or words[2] not in ("0", "1"):
+        if len(words) != 2 + width or words[:2] != ["frame", str(f)] or words[2] not in ("0", "1"):
             raise SampleFileError(f"frame row {f} is malformed")
         rows[f] = _floats(words[2:])
+    own = [(rows[:, 13 + 12 * k: 16 + 12 * k], _glm_stack(rows[:, 16 + 12 * k: 25 + 12 * k]))
+           for k in range(len(offsets))]
     return Frames(drawn=rows[:, 0] == 1, drawn_pos=rows[:, 1:4], drawn_rot=_glm_stack(rows[:, 4:13]),
-                  own_pos=rows[:, 13:16], own_rot=_glm_stack(rows[:, 16:25]), estimated_time=rows[:, 25])
+                  own_pos=own[0][0], own_rot=own[0][1], estimated_time=rows[:, -1],
+                  alternates=tuple((o, pos, rot) for o, (pos, rot) in zip(offsets[1:], own[1:])))
 
 
 def _glm_stack(values: np.ndarray) -> np.ndarray:
@@ -323,7 +340,8 @@ def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path, runner
         if not outcome.ok:
             return ScenarioRun(outcome, None, describe(outcome, limits, out), taken)
         try:
-            return ScenarioRun(outcome, parse_frames(read_channel(out), len(scenario.clock_ms)), "", taken)
+            return ScenarioRun(outcome, parse_frames(read_channel(out), len(scenario.clock_ms),
+                                                     scenario.start_offsets()), "", taken)
         except SampleFileError as e:
             return ScenarioRun(outcome, None, str(e), taken)
 

@@ -155,6 +155,7 @@ def _playback_result(outcome: RunOutcome, scenario: PlaybackScenario, out: Chann
     if out_of_time(outcome):
         return ScenarioRun(outcome, None, describe(outcome, limits))
     try:
-        return ScenarioRun(outcome, parse_frames(read_channel(out), len(scenario.clock_ms)))
+        return ScenarioRun(outcome, parse_frames(read_channel(out), len(scenario.clock_ms),
+                                                 scenario.start_offsets()))
     except SampleFileError:
         return None

@@ -83,6 +83,14 @@ class PlaybackScenario:
             times.append(t)
         return times
 
+    def start_offsets(self) -> tuple[float, ...]:
+        """The animation-time offsets a correct program may have, by where it took its first
+        clock reading: at start-up (none), or at the first idle call, when its first step is
+        0 and it runs that clamped step behind for ever. Playback is judged by how the time
+        advances, not by where it started."""
+        first = min(self.raw_steps()[0], PLAYBACK_MAX_STEP) if self.clock_ms else 0.0
+        return (0.0,) if first <= 0 else (0.0, -first)
+
     def raw_steps(self) -> list[float]:
         """The clock's step before each frame, in seconds, unclamped."""
         previous, steps = self.start_ms, []

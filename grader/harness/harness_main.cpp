@@ -22,6 +22,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -174,6 +175,7 @@ struct PlaybackScenario {
     std::vector<double> expected_time;  // the animation time the contract gives for it
     int start_ms = 0;                   // the clock while main runs
     std::vector<size_t> snapshots;      // frames whose picture is written to PICTURES
+    std::vector<double> offsets{0.0};   // start offsets: the program's own pose is written at each
 };
 
 PlaybackScenario playback;
@@ -208,6 +210,12 @@ PlaybackScenario ReadPlaybackScenario(const char* path) {
             size_t f;
             if (in >> f) sc.snapshots.push_back(f);
         }
+    }
+    int noffsets = 0;
+    if (in >> word >> noffsets && word == "offsets" && noffsets >= 1 && noffsets <= 8) {
+        sc.offsets.assign(noffsets, 0.0);
+        for (double& o : sc.offsets)
+            if (!(in >> o)) Fail("malformed_input");
     }
     return sc;
 }
@@ -307,25 +315,30 @@ extern "C" void kf_on_model_drawn() {
             if (snap == f) WriteSnapshot(f);
         const glm::vec3 drawn_position(drawn_pose[3]);
         const glm::mat3 drawn_rotation(drawn_pose);
-        // The program's own pose at the expected time. Its float clock may differ from
-        // ours by a few ulps, which matters only where its functions jump (at a key);
-        // so also try the times a hair before and after, and keep the closest.
-        glm::vec3 own_position;
-        glm::mat3 own_rotation;
-        double best = 1e30;
-        for (double dt : {0.0, -kTimeSlack, kTimeSlack}) {
-            int seg;
-            float s;
-            FindSegment(playback.keys, playback.expected_time[f] + dt, seg, s);
-            const glm::vec3 p = InterpolatePositionLinear(keyframes, seg, s);
-            const glm::mat3 r = InterpolateOrientationEuler(keyframes, seg, s);
-            double d = glm::length(p - drawn_position);
-            for (int c = 0; c < 3; ++c) d += glm::length(r[c] - drawn_rotation[c]);
-            if (!(d >= best)) best = d, own_position = p, own_rotation = r;
-        }
         std::fprintf(out, "frame %zu %d", f, model_drawn ? 1 : 0);
         WritePose(out, drawn_position, drawn_rotation);
-        WritePose(out, own_position, own_rotation);
+        // The program's own pose at the expected time, shifted by each start offset (the
+        // loop wraps it). Its float clock may differ from ours by a few ulps, which matters
+        // only where its functions jump (at a key); so also try the times a hair before and
+        // after, and keep the closest.
+        const double end = playback.keys.back().time;
+        for (double offset : playback.offsets) {
+            const double t = std::fmod(std::fmod(playback.expected_time[f] + offset, end) + end, end);
+            glm::vec3 own_position;
+            glm::mat3 own_rotation;
+            double best = 1e30;
+            for (double dt : {0.0, -kTimeSlack, kTimeSlack}) {
+                int seg;
+                float s;
+                FindSegment(playback.keys, (offset == 0.0 ? playback.expected_time[f] : t) + dt, seg, s);
+                const glm::vec3 p = InterpolatePositionLinear(keyframes, seg, s);
+                const glm::mat3 r = InterpolateOrientationEuler(keyframes, seg, s);
+                double d = glm::length(p - drawn_position);
+                for (int c = 0; c < 3; ++c) d += glm::length(r[c] - drawn_rotation[c]);
+                if (!(d >= best)) best = d, own_position = p, own_rotation = r;
+            }
+            WritePose(out, own_position, own_rotation);
+        }
         std::fprintf(out, " %.9g\n", model_drawn ? EstimateAnimationTime(drawn_position) : -1.0);
     }
     std::fputs("end\n", out);
