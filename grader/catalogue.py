@@ -228,6 +228,54 @@ def phrase(name: str, lang: str, **facts) -> str:
     return fill(_pick(PHRASES[name], lang), facts)
 
 
+# Why a run failed (run.failure_detail's kinds), and what a signal usually means.
+FAILURES: dict[str, tuple[str, str]] = {
+    "timeout": ("it did not finish within {seconds} s", "{seconds} 秒以内に終わりませんでした"),
+    "signal": ("it was killed by signal {number} {name}{meaning}", "シグナル {number}（{name}）で強制終了されました{meaning}"),
+    "ended_early": ("it ended before the grader could call your functions (exit() while starting up?)",
+                    "採点が関数を呼ぶ前にプログラムが終了しました（起動中に exit() を呼んでいませんか）"),
+    "exit": ("it exited with status {status}", "終了ステータス {status} で終了しました"),
+    "harness_no_window": ("the program started the main loop without creating a window",
+                          "ウィンドウを作らずにメインループを始めています"),
+    "harness_no_display": ("the program registered no display callback", "表示コールバックが登録されていません"),
+    "harness_no_main": ("the program has no main function", "main 関数がありません"),
+    "harness_main_returned": ("the program's main returned without starting glutMainLoop",
+                              "main が glutMainLoop を始めずに戻りました"),
+    "harness_own": ("the grader's harness could not run this part", "採点用のハーネスがこの部分を実行できませんでした"),
+    "sample_not_number": ("a value it returned could not be read back", "返された値を読み取れませんでした"),
+    "samples_incomplete": ("it ended before all its values were written", "すべての値を書き出す前に終了しました"),
+    "samples_malformed": ("its values came back out of order (row {row})", "返された値の並びが崩れていました（{row} 行目）"),
+    "samples_too_large": ("it wrote more values than were asked for", "求めた数より多くの値を書き出しました"),
+}
+SIGNAL_MEANINGS: dict[str, tuple[str, str]] = {
+    "SIGSEGV": ("a segmentation fault: an index out of range or a bad pointer",
+                "セグメンテーション違反（配列の範囲外か不正なポインター）"),
+    "SIGABRT": ("abort: an exception nobody caught, a failed assert, or out of memory",
+                "abort（捕捉されない例外、assert の失敗、またはメモリ不足）"),
+    "SIGFPE": ("an arithmetic error, such as an integer division by zero", "演算エラー（整数のゼロ除算など）"),
+    "SIGXFSZ": ("it wrote more than {file_mb} MB of output", "{file_mb} MB を超える出力を書きました"),
+    "SIGKILL": ("it was killed (memory or process limits)", "強制終了されました（メモリかプロセス数の制限）"),
+    "SIGBUS": ("a bus error: a bad memory access", "バスエラー（不正なメモリアクセス）"),
+    "SIGILL": ("an illegal instruction", "不正な命令"),
+}
+STARTING = ("while starting up, before main: ", "起動中（main より前）に")
+
+
+def failure_text(detail: str, lang: str) -> str:
+    """A run's failure detail (run.failure_detail) in words; a detail of an unknown kind (an
+    older stored result) is shown as it is."""
+    kind, *pairs = detail.split("|")
+    facts = dict(p.split("=", 1) for p in pairs if "=" in p)
+    if kind not in FAILURES:
+        return detail
+    if kind == "signal":
+        meaning = SIGNAL_MEANINGS.get(facts.get("name", ""))
+        facts["meaning"] = ((" ({})" if lang == "en" else "：{}").format(fill(_pick(meaning, lang), facts))
+                            if meaning else "")
+    text = fill(_pick(FAILURES[kind], lang), facts)
+    return (_pick(STARTING, lang) + text) if facts.get("starting") else text
+
+
 def part_title(part_id: str, lang: str) -> str:
     """A part's title."""
     return _pick(PART_TITLES.get(part_id, (part_id, part_id)), lang)

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from .build import BuildError, Toolchain
+from .catalogue import failure_text
 from .reference_runs import ReferenceRuns
 from .rubric import FUNCTION_PARTS, Assignment
 from .run import RunStatus, run_playbacks, trusted_runner
@@ -36,7 +37,7 @@ def collect(assignment: Assignment, toolchain: Toolchain) -> dict:
                 folder.mkdir()
                 run = run_playbacks(binary, part.playback_scenarios, folder, trusted_runner)
                 if run.status is not RunStatus.OK or any(f is None for f in run.frames):
-                    raise BuildError(f"the reference's playback failed: {run.detail}")
+                    raise BuildError(f"the reference's playback failed: {failure_text(run.detail, 'en')}")
                 out[part.id] = {sc.name: np.round(np.hstack([f.drawn_pos, f.drawn_rot.reshape(-1, 9)]), 7).tolist()
                                 for sc, f in zip(part.playback_scenarios, run.frames)}
     return out

@@ -11,6 +11,7 @@ import os
 from pathlib import Path
 
 from .build import BuildError, Toolchain
+from .catalogue import failure_text
 from .rubric import FUNCTION_PARTS, Assignment, PartRubric
 from .run import PartRun, RunStatus, function_input, parse_function_samples, run_functions, run_playbacks, trusted_runner
 
@@ -41,7 +42,7 @@ class ReferenceRuns:
         run = run_functions(binary, part.id, part.function_scenarios, self._folder(part.id), trusted_runner,
                             all_variants=True)
         if run.status is not RunStatus.OK:
-            raise BuildError(f"the reference failed on part {part.id}: {run.detail}")
+            raise BuildError(f"the reference failed on part {part.id}: {failure_text(run.detail, 'en')}")
         try:
             cached.parent.mkdir(exist_ok=True)
             tmp = cached.with_suffix(f".{os.getpid()}.tmp")

@@ -34,13 +34,15 @@ Runner = Callable[[list[str], Path, Limits, dict[str, str], list[Mount], tuple[i
 
 PICTURE_SIZE = (160, 120)  # the harness's framebuffer (offscreen_glut.cpp): every snapshot is this size
 NUMBER_CHARS = 17  # the most a " %.9g" takes
-HARNESS_FAILURES = {  # the harness's failure codes (harness_main.cpp's Fail), in the grader's words
-    "no_window": "the program started the main loop without creating a window",
-    "no_display": "the program registered no display callback",
-    "no_main": "the program has no main function",
-    "main_returned": "the program's main returned without starting glutMainLoop",
-}
-HARNESS_OWN_FAILURE = "the grader's harness could not run this part"
+# The harness's failure codes (harness_main.cpp's Fail) that the catalogue words
+# (failure_harness_CODE); any other is the harness's own failure.
+HARNESS_FAILURES = ("no_window", "no_display", "no_main", "main_returned")
+
+
+def failure_detail(kind: str, **facts: object) -> str:
+    """Why a run failed, as data: a kind and its facts (``kind|name=value|...``), worded in
+    each language by catalogue.failure_text; never text of the run's."""
+    return kind + "".join(f"|{name}={value}" for name, value in facts.items())
 
 
 def trusted_runner(argv: list[str], cwd: Path, limits: Limits, env: dict[str, str], mounts: list[Mount],
@@ -67,10 +69,11 @@ def picture_bound(count: int) -> int:
 
 
 def harness_failure(text: str) -> str | None:
-    """The grader's words for the harness's failure record ("fail CODE"), if that is what text is."""
+    """The failure detail of the harness's failure record ("fail CODE"), if that is what text is."""
     words = text.split("\n")
     if len(words) == 2 and words[1] == "" and words[0].startswith("fail "):
-        return HARNESS_FAILURES.get(words[0][5:], HARNESS_OWN_FAILURE)
+        code = words[0][5:]
+        return failure_detail(f"harness_{code}" if code in HARNESS_FAILURES else "harness_own")
     return None
 
 
@@ -162,7 +165,7 @@ def _floats(words: list[str]) -> list[float]:
     try:
         return [float(w) for w in words]
     except ValueError as e:
-        raise SampleFileError("a sample is not a number") from e  # never the run's text: it is data
+        raise SampleFileError(failure_detail("sample_not_number")) from e  # never the run's text: it is data
 
 
 def parse_function_samples(text: str, part: str, scenarios: tuple[FunctionScenario, ...]) -> dict[str, list[np.ndarray]]:
@@ -171,22 +174,22 @@ def parse_function_samples(text: str, part: str, scenarios: tuple[FunctionScenar
     expected = [(i, q) for i, sc in enumerate(scenarios) for q in range(len(sc.queries))]
     lines = text.split("\n")
     if len(lines) < 2 or lines[-1] != "" or lines[-2] != "end":
-        raise SampleFileError("the sample file is incomplete")
+        raise SampleFileError(failure_detail("samples_incomplete"))
     variants: dict[str, list[np.ndarray]] = {}
     pos = 0
     while lines[pos] != "end":
         head = lines[pos].split()
         if len(head) != 2 or head[0] != "variant" or head[1] in variants:
-            raise SampleFileError("a variant header is malformed")
+            raise SampleFileError(failure_detail("samples_malformed", row=pos))
         rows = lines[pos + 1: pos + 1 + len(expected)]
         values = np.empty((len(expected), width))
         for r, (line, (i, q)) in enumerate(zip(rows, expected)):
             words = line.split()
             if len(words) != 2 + width or words[:2] != [str(i), str(q)]:
-                raise SampleFileError(f"sample row {r} is malformed")
+                raise SampleFileError(failure_detail("samples_malformed", row=r))
             values[r] = _floats(words[2:])
         if len(rows) != len(expected):
-            raise SampleFileError("samples are missing")
+            raise SampleFileError(failure_detail("samples_incomplete"))
         bounds = np.cumsum([0] + [len(sc.queries) for sc in scenarios])
         variants[head[1]] = [values[a:b] for a, b in zip(bounds[:-1], bounds[1:])]
         pos += 1 + len(expected)
@@ -198,13 +201,13 @@ def parse_frames(text: str, count: int, offsets: tuple[float, ...] = (0.0,)) -> 
     ``offsets``, the contract's first); raises SampleFileError on any deviation."""
     lines = text.split("\n")
     if len(lines) != count + 2 or lines[-2] != "end" or lines[-1] != "":
-        raise SampleFileError("the frame file is incomplete")
+        raise SampleFileError(failure_detail("samples_incomplete"))
     width = 1 + 12 + 12 * len(offsets) + 1
     rows = np.empty((count, width))
     for f, line in enumerate(lines[:count]):
         words = line.split()
         if len(words) != 2 + width or words[:2] != ["frame", str(f)] or words[2] not in ("0", "1"):
-            raise SampleFileError(f"frame row {f} is malformed")
+            raise SampleFileError(failure_detail("samples_malformed", row=f))
         rows[f] = _floats(words[2:])
     own = [(rows[:, 13 + 12 * k: 16 + 12 * k], _glm_stack(rows[:, 16 + 12 * k: 25 + 12 * k]))
            for k in range(len(offsets))]
@@ -253,20 +256,12 @@ def failed_run(outcome: RunOutcome, detail: str) -> PartRun:
     return PartRun(status, detail=detail, stdout=outcome.stdout, stderr=outcome.stderr)
 
 
-SIGNAL_MEANINGS = {
-    signal.SIGSEGV: "a segmentation fault: an index out of range or a bad pointer",
-    signal.SIGABRT: "abort: an exception nobody caught, a failed assert, or out of memory",
-    signal.SIGFPE: "an arithmetic error, such as an integer division by zero",
-    signal.SIGXFSZ: "it wrote more than {file_mb} MB of output",
-    signal.SIGKILL: "it was killed (memory or process limits)",
-    signal.SIGBUS: "a bus error: a bad memory access",
-    signal.SIGILL: "an illegal instruction",
-}
-
-
-def describe(outcome: RunOutcome, limits: Limits = RUN_LIMITS, out: Channel | None = None) -> str:
-    """Why a run failed, in a few words a student can act on; ``out`` is its sample channel,
-    where the harness records its own failures."""
+def describe(outcome: RunOutcome, limits: Limits = RUN_LIMITS, out: Channel | None = None,
+             starting: bool = False) -> str:
+    """Why a run failed, as a failure detail a student can act on (worded by the catalogue);
+    ``out`` is its sample channel, where the harness records its own failures; ``starting``:
+    the program was only starting (the probe)."""
+    start = {"starting": 1} if starting else {}
     if out is not None and outcome.returncode == 3 and not outcome.timed_out:
         try:
             failure = harness_failure(out.text())
@@ -275,15 +270,14 @@ def describe(outcome: RunOutcome, limits: Limits = RUN_LIMITS, out: Channel | No
         if failure:
             return failure
     if out_of_time(outcome):
-        return f"it did not finish within {limits.wall_s:.0f} s"
+        return failure_detail("timeout", seconds=f"{limits.wall_s:.0f}", **start)
     sig = killed_by(outcome)
     if sig:
         name = signal.Signals(sig).name if sig in signal.Signals._value2member_map_ else ""
-        meaning = SIGNAL_MEANINGS.get(sig, "").format(file_mb=limits.file_bytes >> 20, cpu_s=limits.cpu_s)
-        return f"it was killed by signal {sig} {name}" + (f" ({meaning})" if meaning else "")
+        return failure_detail("signal", number=sig, name=name or "-", file_mb=limits.file_bytes >> 20, **start)
     if outcome.returncode == 0:
-        return "it ended before the grader could call your functions (exit() while starting up?)"
-    return f"it exited with status {outcome.returncode}"
+        return failure_detail("ended_early", **start)
+    return failure_detail("exit", status=outcome.returncode, **start)
 
 
 def read_channel(channel: Channel) -> str:
@@ -291,7 +285,7 @@ def read_channel(channel: Channel) -> str:
     try:
         return channel.text()
     except ChannelOverflow as e:
-        raise SampleFileError("the sample file is larger than the samples asked for") from e
+        raise SampleFileError(failure_detail("samples_too_large")) from e
 
 
 def run_probe(binary: Path, workdir: Path, runner: Runner, limits: Limits = RUN_LIMITS) -> PartRun | None:
@@ -303,7 +297,7 @@ def run_probe(binary: Path, workdir: Path, runner: Runner, limits: Limits = RUN_
                          [Mount(binary), Mount(workdir, writable=True)], channels.fds)
         if outcome.ok and out.head() == b"ok\n":
             return None
-    return failed_run(outcome, "while starting up, before main: " + describe(outcome, limits))
+    return failed_run(outcome, describe(outcome, limits, starting=True))
 
 
 def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ...], workdir: Path,

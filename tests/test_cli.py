@@ -143,3 +143,16 @@ def test_the_cli_offers_every_report_format_and_loads_no_numpy_before_the_compil
     probe = "import sys, grader.cli, grader.head_start; print('numpy' in sys.modules)"
     assert subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                           check=True).stdout.strip() == "False"
+
+
+def test_a_crash_is_told_wholly_in_japanese(tmp_path):
+    """The run's failure is data worded by the catalogue: the Japanese message once kept
+    "it was killed by signal 11 SIGSEGV" in English."""
+    from corpus_entries import CORPUS_DIR, CorpusEntry
+
+    path = tmp_path / "keyframe_sample.cpp"
+    path.write_text(CorpusEntry("bspline_crashed", CORPUS_DIR / "bspline_crashed.cpp").source(), encoding="utf-8")
+    result = kfgrade("grade", path, "--format", "json", "--lang", "ja").json()
+    message = next(d["message"] for p in result["parts"] for d in p["diagnoses"] if d["code"] == "bspline.crashed")
+    assert "シグナル" in message and "強制終了" in message
+    assert not [w for w in ("killed", "signal", "segmentation", "exited", "finish") if w in message], message

@@ -55,6 +55,8 @@ def value_lines(d: Diagnosis, lang: str) -> list[str]:
 
 def _facts(d: Diagnosis, lang: str) -> dict:
     facts = dict(d.facts)
+    if "detail" in facts:
+        facts["detail"] = catalogue.failure_text(str(facts["detail"]), lang)
     if "direction" in facts:
         facts["direction"] = catalogue.phrase(f"direction_{facts['direction']}", lang)
     return facts
