@@ -178,6 +178,10 @@ PHRASES: dict[str, tuple[str, str]] = {
     "program_output": ("Your program printed (first {size} bytes):", "プログラムの出力（先頭 {size} バイト）："),
     "all_correct": ("All correct.", "すべて正解です。"),
     "scenarios_passed": ("{passed} of {total} scenarios correct", "{total} シナリオ中 {passed} 正解"),
+    "partial_credit": ("A part's points are shared equally by its scenarios: each correct scenario earns its share "
+                       "(5 of 6 correct in a 25-point part: 20.83 points).",
+                       "各項目の点数はシナリオに等分されます。正しく動いたシナリオの分だけ点が付きます"
+                       "（25 点の項目で 6 シナリオ中 5 正解なら 20.83 点）。"),
     "service_too_large": ("The upload is larger than {limit_kib} KiB. Send only your keyframe_sample.cpp.",
                           "アップロードが {limit_kib} KiB を超えています。keyframe_sample.cpp だけを送ってください。"),
     "service_no_file": ("No file was sent. Choose your keyframe_sample.cpp (form field 'file').",

@@ -88,6 +88,7 @@ def render(report: Report, lang: str, student: str = "") -> str:
             f"<td>{sum(s.passed for s in p.scenarios)} / {len(p.scenarios)}</td></tr>" for p in report.parts)
         head = ("part", "points", "scenarios correct") if lang == "en" else ("項目", "点数", "正解シナリオ")
         body.append(f"<table><tr>{''.join(f'<th>{e(h)}</th>' for h in head)}</tr>{rows}</table>")
+        body.append(f"<p>{e(catalogue.phrase('partial_credit', lang))}</p>")
         for p in report.parts:
             for d in p.diagnoses:
                 body.append(f'<div class="d"><b>{e(d.code)}</b><br>{e(message(d, lang))}</div>')

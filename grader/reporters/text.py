@@ -41,6 +41,8 @@ def render(report: Report, lang: str) -> str:
         mark = "ok" if not p.diagnoses else "!!"
         lines.append(f"  {mark} {_pad(catalogue.part_title(p.id, lang), width)}  {_points(p.score):>5} / "
                      f"{_points(p.max_score):<3}  {counts}")
+    if any(p.diagnoses and p.max_score for p in report.parts):
+        lines += ["", *textwrap.wrap(catalogue.phrase("partial_credit", lang), 100 if lang == "en" else 50)]
     for p in report.parts:
         for d in p.diagnoses:
             lines += ["", f"[{d.code}]"]

@@ -56,6 +56,8 @@ def render(report: Report, lang: str, grade_range: tuple[float, float] | None = 
         if report.program_output:
             lines += [_title(catalogue.phrase("program_output", lang, size=len(report.program_output.encode()))),
                       *quoted(report.program_output)]
+    if report.status is Status.GRADED and any(p.diagnoses and p.max_score for p in report.parts):
+        lines.append(_own(catalogue.phrase("partial_credit", lang)))
     if grade_range is not None:
         lines.append(_own(catalogue.phrase("vpl_total", lang, score=report.score, max_score=report.max_score,
                                            grade=scaled(report, grade_range), grade_max=grade_range[1])))
