@@ -98,9 +98,16 @@ CATALOGUE: dict[str, Entry] = {
                                "一様3次Bスプラインはキーを通りません。Bスプラインの基底関数を使ってください。"),
     # ---- slerp
     "slerp.long_path": E("The interpolation turns the long way round: the keys' quaternions have a negative dot product and one was not negated.",
-                         "遠回りに回転しています。キーの四元数の内積が負なのに符号を反転していません（共役チェック）。",
+                         "遠回りに回転しています。キーの四元数の内積が負なのに、共役解（−q：同じ姿勢を表すもう一つの四元数）に取り替えていません。",
                          "q and -q are the same orientation: if dot(q0, q1) < 0, use -q1 so that slerp takes the short way.",
                          "q と -q は同じ姿勢です。dot(q0, q1) < 0 なら q1 を -q1 にしてから補間してください。"),
+    "slerp.conjugate_instead_of_negated": E(
+        "Where the keys' quaternions have a negative dot product, the code takes the quaternion conjugate "
+        "q* = (w, -x, -y, -z) instead of -q: q* is another rotation (its axis flipped), so the turn goes wrong.",
+        "キーの四元数の内積が負のとき、−q ではなく共役四元数 q* = (w, −x, −y, −z) を使っています。"
+        "q* は軸が反転した別の回転です。講義の「共役解」は −q（4 成分すべての符号を反転した、同じ姿勢を表す四元数）のことです。",
+        "Negate all four components (use -q, the same orientation), not only x, y and z.",
+        "x, y, z だけでなく、4 成分すべての符号を反転してください（−q は同じ姿勢です）。"),
     "slerp.nlerp": E("This is normalized linear interpolation (nlerp), not slerp: the speed is not constant, and on big turns it is off by degrees.",
                      "正規化線形補間（nlerp）になっています。角速度が一定でなく、大きな回転では数度ずれます。",
                      "Use sin((1-s)θ)/sin θ and sin(sθ)/sin θ as the weights (θ = acos(dot)); keep nlerp only for nearly equal quaternions.",

@@ -127,6 +127,17 @@ glm::vec3 BSplineReversed(const Keys& k, int seg, float s) { return InterpolateP
 glm::mat3 SlerpLongPath(const Keys& k, int seg, float s) {
     return glm::mat3_cast(glm::normalize(SlerpFormula(glm::quat_cast(k[seg].ori), glm::quat_cast(k[seg + 1].ori), s)));
 }
+// The quaternion conjugate q* = (w, -x, -y, -z) where the lecture's 共役解 is -q; then the
+// slerp formula as written, or a slerp that takes the short way itself (glm::slerp).
+glm::mat3 SlerpConjugateNotNegated(const Keys& k, int seg, float s, bool short_way) {
+    const glm::quat a = glm::quat_cast(k[seg].ori);
+    glm::quat b = glm::quat_cast(k[seg + 1].ori);
+    if (glm::dot(a, b) < 0) b = glm::conjugate(b);
+    if (short_way && glm::dot(a, b) < 0) b = -b;
+    return glm::mat3_cast(glm::normalize(SlerpFormula(a, b, s)));
+}
+glm::mat3 SlerpConjugateFormula(const Keys& k, int seg, float s) { return SlerpConjugateNotNegated(k, seg, s, false); }
+glm::mat3 SlerpConjugateShortWay(const Keys& k, int seg, float s) { return SlerpConjugateNotNegated(k, seg, s, true); }
 glm::mat3 SlerpNlerp(const Keys& k, int seg, float s) {
     const glm::quat a = glm::quat_cast(k[seg].ori);
     glm::quat b = glm::quat_cast(k[seg + 1].ori);
@@ -173,6 +184,8 @@ const RegisterVariant kVariants[] = {
     {"bspline", "reversed_s", BSplineReversed},
     {"slerp", "not_implemented", StubOrientation},
     {"slerp", "long_path", SlerpLongPath},
+    {"slerp", "conjugate_instead_of_negated~short_way", SlerpConjugateShortWay},
+    {"slerp", "conjugate_instead_of_negated~formula", SlerpConjugateFormula},
     {"slerp", "nlerp", SlerpNlerp},
     {"slerp", "transposed", SlerpTransposed},
     {"slerp", "matrix_lerp", MatrixLerp},
