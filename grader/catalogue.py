@@ -270,6 +270,28 @@ SIGNAL_MEANINGS: dict[str, tuple[str, str]] = {
     "SIGILL": ("an illegal instruction", "不正な命令"),
 }
 STARTING = ("while starting up, before main: ", "起動中（main より前）に")
+# Where the wrong values are, when that says what to look at (diagnose_functions.pattern).
+PATTERNS: dict[str, tuple[str, str]] = {
+    "unit_times": ("Scenarios whose segments all last 1 s pass and the others fail: look at how each segment's "
+                   "duration T enters (the tangents are multiplied by T, once).",
+                   "どの区間も 1 秒のシナリオは正しく、それ以外が誤りです。区間の長さ T の扱い（接線に T を"
+                   "1 回だけ掛けているか）を確認してください。"),
+    "uneven_times": ("Scenarios whose keys are evenly spaced in time pass and those with uneven times fail: look at "
+                     "how the key times enter the tangents (v = (p[i+1] - p[i-1]) / (t[i+1] - t[i-1])).",
+                     "キーの時刻が等間隔のシナリオは正しく、不等間隔のものが誤りです。接線への時刻の入り方"
+                     "（v = (p[i+1] − p[i−1]) / (t[i+1] − t[i−1])）を確認してください。"),
+    "last_segment": ("Only the last segment is wrong: look at what happens at the end (the last key's tangent, or "
+                     "an index past the last key that needs clamping).",
+                     "最後の区間だけが誤りです。終端の扱い（最後のキーの接線、最後のキーを越える添字のクランプ）を"
+                     "確認してください。"),
+    "first_segment": ("Only the first segment is wrong: look at what happens at the start (the first key's tangent, "
+                      "or the index -1 that needs clamping).",
+                      "最初の区間だけが誤りです。始端の扱い（最初のキーの接線、添字 -1 のクランプ）を確認してください。"),
+    "negative_dot": ("Only segments whose keys' quaternions have a negative dot product are wrong: look at what "
+                     "the code does there (the 共役解 -q, the same orientation).",
+                     "キーの四元数の内積が負の区間だけが誤りです。そこでの処理（共役解 −q：同じ姿勢を表す四元数）を"
+                     "確認してください。"),
+}
 
 
 def failure_text(detail: str, lang: str) -> str:

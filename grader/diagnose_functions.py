@@ -97,8 +97,48 @@ class FunctionPartGrader:
         if self.part.id not in POSITION_PARTS:
             explain("not_rotation", [i for i in remaining if compare.not_rotation(
                 compare.as_rotations(self.got[i]), self.tol).any()])
-        explain("wrong", list(remaining))
+        pattern = self.pattern(remaining)
+        explain("wrong", list(remaining), **({"pattern": pattern} if pattern else {}))
         return merge_diagnoses(found)
+
+    def pattern(self, failed: list[int]) -> str | None:
+        """Where the wrong values are, when that is a clue (catalogue.PATTERNS): the scenarios
+        whose segments all last 1 s pass and the others fail (a T missing or doubled); evenly
+        spaced key times pass and uneven ones fail (the tangents blind to the times); only
+        the last or the first segment of each scenario is wrong; only segments whose keys'
+        quaternions have a negative dot product."""
+        if not failed:
+            return None
+        passing = [i for i in range(len(self.scenarios)) if i not in failed]
+        durations = [{round(b.time - a.time, 6) for a, b in zip(sc.keys, sc.keys[1:])} for sc in self.scenarios]
+        if passing and all(durations[i] == {1.0} for i in passing) and not any(durations[i] == {1.0} for i in failed):
+            return "unit_times"
+        if passing and all(len(durations[i]) == 1 for i in passing) and not any(len(durations[i]) == 1 for i in failed):
+            return "uneven_times"
+        wrong_last = wrong_first = right_elsewhere = True
+        some_right_inner = False
+        negative = set()
+        for i in failed:
+            sc = self.scenarios[i]
+            right = compare.samples_pass(self.part.id, self.got[i], self.expected[i], sc.size, self.tol)
+            last = len(sc.keys) - 2
+            for q, (seg, _) in enumerate(sc.queries):
+                if right[q]:
+                    some_right_inner |= 0 < seg < last or (seg == 0) != (seg == last)
+                    continue
+                wrong_last &= seg == last
+                wrong_first &= seg == 0
+                if self.part.id in ("slerp", "euler"):
+                    qa, qb = (geometry.quat_cast(k.matrix) for k in (sc.keys[seg], sc.keys[seg + 1]))
+                    negative.add(bool(qa @ qb < 0))
+        right_elsewhere = some_right_inner or bool(passing)
+        if wrong_last and not wrong_first and right_elsewhere:
+            return "last_segment"
+        if wrong_first and not wrong_last and right_elsewhere:
+            return "first_segment"
+        if negative == {True}:
+            return "negative_dot"
+        return None
 
     def behaves_like(self, variant_samples: list[np.ndarray], i: int) -> bool:
         """Whether the submission agrees with a variant on scenario i."""

@@ -84,6 +84,9 @@ def message(d: Diagnosis, lang: str) -> str:
         parts.append(where(d.location, lang))
     if len(d.scenarios) > 1:
         parts.append(catalogue.phrase("scenarios", lang, scenarios=", ".join(d.scenarios)))
+    pattern = dict(d.facts).get("pattern")
+    if pattern in catalogue.PATTERNS:
+        parts.append(catalogue.PATTERNS[pattern][catalogue.LANGS.index(lang)])
     hint = catalogue.hint(d.code, lang)
     if hint:
         parts.append(catalogue.phrase("hint", lang, hint=hint))
