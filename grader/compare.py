@@ -63,4 +63,4 @@ def same_behaviour(part: str, a: np.ndarray, b: np.ndarray, size: float, tol: To
     if not both.any():
         return True
     errors = sample_errors(part, a[both], b[both], size)
-    return bool((errors <= 10 * tolerance_of(part, tol)).all())
+    return bool((errors <= tol.same_mistake_factor * tolerance_of(part, tol)).all())

@@ -1,10 +1,11 @@
 """Scoring and diagnosing a function part (hermite, bezier, bspline, linear, euler, slerp).
 
 A scenario is right when every sample is within tolerance of the reference. Wrong
-scenarios are explained, in this order, by: the template's stub, non-finite
-values, the long way round (slerp, by geometry), a known mistake (a mutant of the
-reference that behaves exactly like the submission there), a matrix that is no
-rotation; whatever is left is plainly wrong.
+scenarios are explained by the template's stub, else by the table EXPLANATIONS, in
+its order: non-finite values, the long way round (slerp, by geometry), a known
+mistake (a mutant of the reference that behaves like the submission there, within
+the rubric's same_mistake_factor times the tolerance), a matrix that is no rotation;
+whatever is left is plainly wrong.
 """
 
 from __future__ import annotations
@@ -75,31 +76,51 @@ class FunctionPartGrader:
     # ---- explanations, in order
 
     def diagnose(self, failed: list[int]) -> tuple[Diagnosis, ...]:
-        """Name what went wrong in the failed scenarios."""
+        """Name what went wrong in the failed scenarios: the template's stub if the submission
+        is the stub everywhere, else each explanation of EXPLANATIONS in turn, each naming the
+        scenarios it covers among those no earlier one named."""
         mutants = {n: s for n, s in self.reference.samples.items() if n != "student"}
         if STUB in mutants and all(self.behaves_like(mutants[STUB], i) for i in range(len(self.scenarios))):
             return (self.diagnosis(STUB, failed),)
         found: list[Diagnosis] = []
         remaining = list(failed)
+        for _, explanation in EXPLANATIONS:
+            for kind, which, facts in explanation(self, remaining, mutants):
+                which = [i for i in which if i in remaining]
+                if which:
+                    found.append(self.diagnosis(kind, which, **facts))
+                    remaining[:] = [i for i in remaining if i not in which]
+        return merge_diagnoses(found)
 
-        def explain(kind: str, which: list[int], **facts) -> None:
-            if which:
-                found.append(self.diagnosis(kind, which, **facts))
-                remaining[:] = [i for i in remaining if i not in which]
+    def explain_non_finite(self, remaining: list[int], _mutants) -> list[tuple[str, list[int], dict]]:
+        """NaN or infinity somewhere."""
+        return [("non_finite", [i for i in remaining if not np.isfinite(self.got[i]).all()], {})]
 
-        explain("non_finite", [i for i in remaining if not np.isfinite(self.got[i]).all()])
-        if self.part.id == "slerp":
-            explain("long_path", [i for i in remaining if self.long_path_samples(i).any()])
+    def explain_long_path(self, remaining: list[int], _mutants) -> list[tuple[str, list[int], dict]]:
+        """Slerp: samples on the long arc between the right ends (by geometry, any formula)."""
+        if self.part.id != "slerp":
+            return []
+        return [("long_path", [i for i in remaining if self.long_path_samples(i).any()], {})]
+
+    def explain_known_mistake(self, remaining: list[int], mutants) -> list[tuple[str, list[int], dict]]:
+        """A mutant of the reference that behaves like the submission there."""
+        found = []
         for variant, covered in self.mutant_cover(mutants, remaining):
             kind = kind_of_variant(variant)
-            facts = {"direction": self.yaw_direction(covered)} if kind == "yaw_wrap" else {}
-            explain(kind, covered, **facts)
-        if self.part.id not in POSITION_PARTS:
-            explain("not_rotation", [i for i in remaining if compare.not_rotation(
-                compare.as_rotations(self.got[i]), self.tol).any()])
+            found.append((kind, covered, {"direction": self.yaw_direction(covered)} if kind == "yaw_wrap" else {}))
+        return found
+
+    def explain_not_rotation(self, remaining: list[int], _mutants) -> list[tuple[str, list[int], dict]]:
+        """Orientation parts: a matrix that is no rotation."""
+        if self.part.id in POSITION_PARTS:
+            return []
+        return [("not_rotation", [i for i in remaining if compare.not_rotation(
+            compare.as_rotations(self.got[i]), self.tol).any()], {})]
+
+    def explain_wrong(self, remaining: list[int], _mutants) -> list[tuple[str, list[int], dict]]:
+        """Whatever is left: plainly wrong, with where the wrong values are when that is a clue."""
         pattern = self.pattern(remaining)
-        explain("wrong", list(remaining), **({"pattern": pattern} if pattern else {}))
-        return merge_diagnoses(found)
+        return [("wrong", list(remaining), {"pattern": pattern} if pattern else {})]
 
     def pattern(self, failed: list[int]) -> str | None:
         """Where the wrong values are, when that is a clue (catalogue.PATTERNS): the scenarios
@@ -207,6 +228,17 @@ class FunctionPartGrader:
                          model_error=model_error(self.part.id, got, expected))
         return Diagnosis(self.code(kind), where, tuple(self.scenarios[j].name for j in scenarios),
                          tuple(sorted(facts.items())))
+
+
+# The explanations of wrong scenarios, in the order they are tried: the first that covers
+# a scenario names it. (kind, the test that finds the scenarios it covers.)
+EXPLANATIONS = (
+    ("non_finite", FunctionPartGrader.explain_non_finite),
+    ("long_path", FunctionPartGrader.explain_long_path),
+    ("known mistake (a mutant)", FunctionPartGrader.explain_known_mistake),
+    ("not_rotation", FunctionPartGrader.explain_not_rotation),
+    ("wrong", FunctionPartGrader.explain_wrong),
+)
 
 
 def on_long_arc(a: np.ndarray, b: np.ndarray, got: np.ndarray, tol: float) -> bool:

@@ -26,6 +26,7 @@ class Tolerance:
     orientation_rad: float
     orthonormality: float
     playback_time_s: float
+    same_mistake_factor: float = 10.0  # "behaves like a known mistake": within this many tolerances
 
 
 @dataclass(frozen=True)

@@ -27,3 +27,25 @@ def test_no_clue_is_made_up(grade_json):
     source = CorpusEntry("bezier_no_third", CORPUS_DIR / "bezier_no_third.cpp").source()
     messages = [d["message"] for p in grade_json(source)["parts"] for d in p["diagnoses"]]
     assert messages and not any("segment is wrong" in m or "pass and" in m for m in messages)
+
+
+def test_the_known_mistake_factor_is_the_rubric_s(tmp_path, toolchain, sandbox):
+    """"Behaves like a mutant" is within the rubric's same_mistake_factor times the tolerance
+    (it was a 10 written in compare.py): at a factor far too small, the mutant no longer names
+    the scenarios where its floats differ from the submission's at all."""
+    import shutil
+
+    from grader.pipeline import grade_submission
+    from grader.rubric import ASSIGNMENTS_DIR, load_assignment
+
+    shutil.copy(ASSIGNMENTS_DIR / "scenarios.toml", tmp_path / "scenarios.toml")
+    text = (ASSIGNMENTS_DIR / "report.toml").read_text(encoding="utf-8")
+    (tmp_path / "report.toml").write_text(text.replace("same_mistake_factor = 10", "same_mistake_factor = 1e-30"),
+                                          encoding="utf-8")
+    source = CorpusEntry("bezier_no_third", CORPUS_DIR / "bezier_no_third.cpp").source().encode()
+    codes = {}
+    for rubric in (ASSIGNMENTS_DIR / "report.toml", tmp_path / "report.toml"):
+        report = grade_submission(source, assignment=load_assignment(rubric), toolchain=toolchain, sandbox=sandbox)
+        codes[rubric.parent.name] = [d.code for p in report.parts for d in p.diagnoses]
+    assert codes["assignments"] == ["bezier.no_third"]
+    assert "bezier.wrong" in codes[tmp_path.name], "where the floats differ at all, the mutant no longer explains"
