@@ -126,6 +126,13 @@ CATALOGUE: dict[str, Entry] = {
                             "アニメーションが経過時間ではなく、1フレームごとに一定量進んでいます。",
                             "Read the clock in the idle callback and advance by the time since the last call: then the speed is the same at any frame rate.",
                             "idle で時計を読み、前回からの経過時間だけ進めてください。フレームレートに依らず同じ速さになります。"),
+    "playback.whole_seconds": E(
+        "The animation moves in jumps, once a second: the clock the program reads counts whole seconds (as time() "
+        "does), so every frame in between sees no time pass.",
+        "アニメーションが 1 秒ごとにしか進みません。読んでいる時計が秒単位（time() など）なので、その間のフレームでは"
+        "時間が進まないように見えます。",
+        "Read a clock with milliseconds or finer: glutGet(GLUT_ELAPSED_TIME) / 1000.0, or std::chrono::steady_clock.",
+        "ミリ秒以下まで分かる時計を使ってください：glutGet(GLUT_ELAPSED_TIME) / 1000.0 や std::chrono::steady_clock。"),
     "playback.no_loop": E("Playback does not start over after the last key.", "最後のキーの後、再生が最初に戻りません。",
                           "When animation_time reaches the last key's time, wrap it: animation_time = fmod(animation_time, end_time).",
                           "animation_time が最後のキーの時刻に達したら fmod(animation_time, end_time) で戻してください。"),

@@ -21,7 +21,7 @@ from .rubric import PartRubric, Tolerance
 from .run import Frames, PartRun, RunStatus
 from .scenarios import PLAYBACK_MAX_STEP, PlaybackScenario
 
-TIMING_KINDS = ("not_clamped", "no_loop", "per_frame")
+TIMING_KINDS = ("not_clamped", "no_loop", "per_frame", "whole_seconds")
 
 
 def frame_errors(frames: Frames, size: float) -> tuple[np.ndarray, np.ndarray]:
@@ -114,6 +114,13 @@ class PlaybackPartGrader:
         wraps = np.flatnonzero(np.diff(expected) < 0) + 1
         if len(wraps) and (est[wraps[0]:] >= end - slack - PLAYBACK_MAX_STEP).mean() > 0.5:
             return "no_loop", {}, int(wraps[0])
+        seconds = np.array(sc.clock_ms) // 1000
+        new_second = np.diff(np.concatenate([[sc.start_ms // 1000], seconds])) != 0
+        still = np.abs(moved) < slack
+        if new_second.any() and still[~new_second].all() and (~still[new_second]).any() and (~new_second).sum() > 2:
+            # time() and its like: the clock counts whole seconds, so nothing moves in between
+            first = int(np.flatnonzero(~new_second)[0])
+            return "whole_seconds", {}, first
         if (raw.std() > 0.01 or steady_per_frame) and moved[1:].std() < self.tol.playback_time_s:
             worst = int(np.argmax(np.abs(moved - np.minimum(raw, PLAYBACK_MAX_STEP))))
             return "per_frame", {"step": float(np.median(moved[1:]))}, worst
