@@ -49,7 +49,7 @@ def default_cache_dir() -> Path:
     header there, and cannot pass /root), else ~/.cache/kfgrade."""
     if os.environ.get("KFGRADE_CACHE"):
         return Path(os.environ["KFGRADE_CACHE"])
-    return Path("/var/cache/kfgrade") if os.geteuid() == 0 else Path.home() / ".cache" / "kfgrade"
+    return INSTALLED_CACHE if os.geteuid() == 0 else Path.home() / ".cache" / "kfgrade"
 
 
 def built_once(cache_dir: Path, name: str, build: Callable[[Path], None]) -> Path:

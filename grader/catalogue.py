@@ -301,6 +301,11 @@ PATTERNS: dict[str, tuple[str, str]] = {
 }
 
 
+def pattern_text(pattern: str, lang: str) -> str:
+    """Where a part's wrong values are (diagnose_functions.pattern), in words."""
+    return _pick(PATTERNS[pattern], lang)
+
+
 def failure_text(detail: str, lang: str) -> str:
     """A run's failure detail (run.failure_detail) in words; a detail of an unknown kind (an
     older stored result) is shown as it is."""

@@ -136,7 +136,7 @@ class FunctionPartGrader:
             return "unit_times"
         if passing and all(len(durations[i]) == 1 for i in passing) and not any(len(durations[i]) == 1 for i in failed):
             return "uneven_times"
-        wrong_last = wrong_first = right_elsewhere = True
+        wrong_last = wrong_first = True
         some_right_inner = False
         negative = set()
         for i in failed:

@@ -61,13 +61,12 @@ class PlaybackPartGrader:
             if frames is None:
                 verdicts.append(ScenarioVerdict(sc.name, False))
                 continue
-            pos, ang = frame_errors(frames, sc.size)
-            ok = (pos <= self.tol.position_relative) & (ang <= self.tol.orientation_rad)
-            passed = bool(ok.all()) or any(self.all_right(frames.started_at(k), sc)
+            ok, error = self.judged(frames, sc)
+            passed = bool(ok.all()) or any(self.judged(frames.started_at(k), sc)[0].all()
                                            for k in range(1, len(frames.alternates) + 1))
             verdicts.append(ScenarioVerdict(sc.name, passed))
             if not passed:
-                wrong.append((sc, frames, pos + ang))
+                wrong.append((sc, frames, error))
         found = [Diagnosis(self.code("timeout" if failure[0] is RunStatus.TIMEOUT else "crashed"), scenarios=(sc.name,),
                            facts=(("detail", failure[1]),))
                  for sc, failure in zip(self.scenarios, self.student.failures) if failure is not None]
@@ -81,10 +80,11 @@ class PlaybackPartGrader:
         score = round(self.part.max_score * passed / len(verdicts), 2)
         return PartResult(self.part.id, score, self.part.max_score, merge_diagnoses(found), tuple(verdicts))
 
-    def all_right(self, frames: Frames, sc: PlaybackScenario) -> bool:
-        """Whether every frame is drawn at the program's own pose (within the tolerances)."""
+    def judged(self, frames: Frames, sc: PlaybackScenario) -> tuple[np.ndarray, np.ndarray]:
+        """Per frame: whether it is drawn at the program's own pose (within the tolerances), and
+        the error (position plus orientation)."""
         pos, ang = frame_errors(frames, sc.size)
-        return bool(((pos <= self.tol.position_relative) & (ang <= self.tol.orientation_rad)).all())
+        return (pos <= self.tol.position_relative) & (ang <= self.tol.orientation_rad), pos + ang
 
     def explain(self, sc: PlaybackScenario, frames: Frames, error: np.ndarray, steady_per_frame: bool) -> Diagnosis:
         """The one most specific finding for a wrong scenario."""

@@ -288,6 +288,18 @@ def read_channel(channel: Channel) -> str:
         raise SampleFileError(failure_detail("samples_too_large")) from e
 
 
+def read_function_samples(channel: Channel, part: str, scenarios: tuple[FunctionScenario, ...]
+                          ) -> tuple[str, dict[str, list[np.ndarray]]]:
+    """A function part's samples as they came back, and checked (SampleFileError if not)."""
+    text = read_channel(channel)
+    return text, parse_function_samples(text, part, scenarios)
+
+
+def read_frames(channel: Channel, scenario: PlaybackScenario) -> Frames:
+    """A playback scenario's frames as they came back, checked (SampleFileError if not)."""
+    return parse_frames(read_channel(channel), len(scenario.clock_ms), scenario.start_offsets())
+
+
 def run_probe(binary: Path, workdir: Path, runner: Runner, limits: Limits = RUN_LIMITS) -> PartRun | None:
     """Start the program once and stop before any part: None if that works, else the failure
     (a hang or crash in a global constructor, which would fail every part the same way)."""
@@ -313,8 +325,7 @@ def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ..
         if not outcome.ok:
             return failed_run(outcome, describe(outcome, limits, out))
         try:
-            text = read_channel(out)
-            samples = parse_function_samples(text, part, scenarios)
+            text, samples = read_function_samples(out, part, scenarios)
         except SampleFileError as e:
             return PartRun(RunStatus.CRASHED, detail=str(e), stdout=outcome.stdout, stderr=outcome.stderr)
     return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr, sample_text=text)
@@ -334,8 +345,7 @@ def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path, runner
         if not outcome.ok:
             return ScenarioRun(outcome, None, describe(outcome, limits, out), taken)
         try:
-            return ScenarioRun(outcome, parse_frames(read_channel(out), len(scenario.clock_ms),
-                                                     scenario.start_offsets()), "", taken)
+            return ScenarioRun(outcome, read_frames(out, scenario), "", taken)
         except SampleFileError as e:
             return ScenarioRun(outcome, None, str(e), taken)
 

@@ -19,8 +19,8 @@ from pathlib import Path
 from .channels import Channel, ChannelOverflow, Channels
 from .limits import TOGETHER_MARGIN_S, TOGETHER_RUNS
 from .run import (RUN_ENV, PartRun, RunStatus, Runner, SampleFileError, ScenarioRun, describe, failed_run,
-                  frame_bound, function_input, out_of_time, parse_frames, parse_function_samples, picture_bound,
-                  playback_input, read_channel, read_pictures, sample_bound)
+                  frame_bound, function_input, out_of_time, picture_bound, playback_input, read_frames,
+                  read_function_samples, read_pictures, sample_bound)
 from .sandbox import Limits, Mount, RunOutcome
 from .scenarios import FunctionScenario, PlaybackScenario
 
@@ -142,8 +142,7 @@ def _function_run(outcome: RunOutcome, part: str, scenarios: tuple[FunctionScena
     if out_of_time(outcome):
         return failed_run(outcome, describe(outcome, limits))
     try:
-        text = read_channel(out)
-        samples = parse_function_samples(text, part, scenarios)
+        text, samples = read_function_samples(out, part, scenarios)
     except SampleFileError:
         return None
     return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr, sample_text=text)
@@ -155,7 +154,6 @@ def _playback_result(outcome: RunOutcome, scenario: PlaybackScenario, out: Chann
     if out_of_time(outcome):
         return ScenarioRun(outcome, None, describe(outcome, limits))
     try:
-        return ScenarioRun(outcome, parse_frames(read_channel(out), len(scenario.clock_ms),
-                                                 scenario.start_offsets()))
+        return ScenarioRun(outcome, read_frames(out, scenario))
     except SampleFileError:
         return None

@@ -104,16 +104,25 @@ def _preexec(limits: Limits, uid: int | None, nproc: int | None):
     return apply
 
 
-def tasks_of(uid: int) -> int:
-    """How many tasks (processes and their threads) ``uid`` runs now: what RLIMIT_NPROC counts."""
-    count = 0
+def _pids_of(uid: int):
+    """The /proc entries (PIDs, as text) of the processes of ``uid``, zombies included."""
     for entry in os.scandir("/proc"):
         if entry.name.isdigit():
             try:
                 if entry.stat().st_uid == uid:
-                    count += len(os.listdir(f"/proc/{entry.name}/task"))
+                    yield entry.name
             except OSError:
                 continue
+
+
+def tasks_of(uid: int) -> int:
+    """How many tasks (processes and their threads) ``uid`` runs now: what RLIMIT_NPROC counts."""
+    count = 0
+    for pid in _pids_of(uid):
+        try:
+            count += len(os.listdir(f"/proc/{pid}/task"))
+        except OSError:
+            continue
     return count
 
 
@@ -262,17 +271,14 @@ def processes_of(uid: int) -> list[int]:
     """PIDs of the processes of ``uid`` that still run (zombies run nothing: whoever
     inherited them reaps them in its own time)."""
     pids = []
-    for entry in os.scandir("/proc"):
-        if entry.name.isdigit():
-            try:
-                if entry.stat().st_uid != uid:
-                    continue
-                with open(f"/proc/{entry.name}/stat", "rb") as f:
-                    state = f.read().rsplit(b")", 1)[1].split()[0]
-            except (OSError, IndexError):
-                continue
-            if state not in (b"Z", b"X"):
-                pids.append(int(entry.name))
+    for pid in _pids_of(uid):
+        try:
+            with open(f"/proc/{pid}/stat", "rb") as f:
+                state = f.read().rsplit(b")", 1)[1].split()[0]
+        except (OSError, IndexError):
+            continue
+        if state not in (b"Z", b"X"):
+            pids.append(int(pid))
     return pids
 
 

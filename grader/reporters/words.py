@@ -86,7 +86,7 @@ def message(d: Diagnosis, lang: str) -> str:
         parts.append(catalogue.phrase("scenarios", lang, scenarios=", ".join(d.scenarios)))
     pattern = dict(d.facts).get("pattern")
     if pattern in catalogue.PATTERNS:
-        parts.append(catalogue.PATTERNS[pattern][catalogue.LANGS.index(lang)])
+        parts.append(catalogue.pattern_text(pattern, lang))
     hint = catalogue.hint(d.code, lang)
     if hint:
         parts.append(catalogue.phrase("hint", lang, hint=hint))
