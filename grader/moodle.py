@@ -85,24 +85,26 @@ def _kept(name: str) -> bool:
     return name.lower().endswith(KEPT_SUFFIXES)
 
 
+def _add_member(members: dict[str, bytes], name: str, open_member, limit_of, budget: IntakeBudget) -> None:
+    """One member of a download: a kept one read through open_member() only as far as its
+    bound, any other by name (b""); skipped (and noted) past the download's bounds."""
+    data = b""
+    if _kept(name):
+        with open_member() as f:
+            data = f.read(limit_of(name))
+    if budget.take(name, len(data)):
+        members[name] = data
+
+
 def _read_zip(source, what: str, budget: IntakeBudget, limit_of=lambda name: MAX_MEMBER_BYTES) -> dict[str, bytes]:
     """The members of a zip (a path or bytes), streamed: each kept member read only as far
     as its bound, the others by name (b"")."""
     try:
         with zipfile.ZipFile(io.BytesIO(source) if isinstance(source, bytes) else source) as archive:
-            members = {}
+            members: dict[str, bytes] = {}
             for info in archive.infolist():
-                if info.is_dir():
-                    continue
-                name = _zip_name(info)
-                if not _kept(name):
-                    if budget.take(name, 0):
-                        members[name] = b""
-                    continue
-                with archive.open(info) as f:
-                    data = f.read(limit_of(name))
-                if budget.take(name, len(data)):
-                    members[name] = data
+                if not info.is_dir():
+                    _add_member(members, _zip_name(info), lambda info=info: archive.open(info), limit_of, budget)
             return members
     except (zipfile.BadZipFile, zipfile.LargeZipFile, EOFError, OSError, NotImplementedError, RuntimeError,
             ValueError) as e:
@@ -122,16 +124,10 @@ def read_input(path: Path) -> Download:
     what can matter, within the bounds above)."""
     budget = IntakeBudget()
     if path.is_dir():
-        files = {}
+        files: dict[str, bytes] = {}
         for p in sorted(path.rglob("*")):
             if p.is_file() and not p.is_symlink():
-                name = p.relative_to(path).as_posix()
-                data = b""
-                if _kept(name):
-                    with open(p, "rb") as f:
-                        data = f.read(_read_limit(name))
-                if budget.take(name, len(data)):
-                    files[name] = data
+                _add_member(files, p.relative_to(path).as_posix(), lambda p=p: open(p, "rb"), _read_limit, budget)
         return Download(files, budget)
     if not path.is_file():
         raise IntakeError(f"{path} does not exist")
