@@ -59,6 +59,16 @@ CATALOGUE: dict[str, Entry] = {
                      "行列を要素ごとに線形補間しています。途中の行列は回転行列になりません。",
                      "Convert to quaternions (or angles), interpolate those, and convert back.",
                      "四元数（または角度）に変換して補間し、行列に戻してください。"),
+    "reads_global_keyframes": E(
+        "The function reads the global keyframes instead of its argument keys. In your own program the two hold "
+        "the same keys, so there it looks right; the grader calls the function with other keys, and it answered "
+        "for the keys in keyframes.{with_keys}",
+        "関数が引数の keys ではなく、グローバル変数の keyframes を読んでいます。自分のプログラムでは両者が同じキーなので"
+        "正しく見えますが、採点では別のキーを渡して関数を呼ぶため、keyframes のキーについての値が返ってきました。{with_keys}",
+        "Inside the function use only keys (and keys.size()); a helper function it calls (a tangent, a velocity) "
+        "gets keys as an argument too.",
+        "関数の中では keys（と keys.size()）だけを使ってください。そこから呼ぶ補助関数（接線や速度の計算など）にも "
+        "keys を引数で渡します。"),
     # ---- Hermite and Bezier
     "unscaled_tangents": E("The tangents are not scaled by the segment's duration T.",
                            "接線が区間の長さ T でスケールされていません。",
@@ -96,6 +106,13 @@ CATALOGUE: dict[str, Entry] = {
                                "キーを通る補間スプラインになっています。一様Bスプラインではありません。",
                                "The uniform cubic B-spline approximates: it does not pass through the keys. Use the B-spline basis.",
                                "一様3次Bスプラインはキーを通りません。Bスプラインの基底関数を使ってください。"),
+    "bspline.past_last_key": E(
+        "On the last segment the B-spline reads past the last key: c_{i+2} is keys[n], which does not exist "
+        "(in your program it is whatever memory lies after the keys, so the end of the curve may even look fine).",
+        "最後の区間で、Bスプラインが最後のキーの先を読んでいます。c_{i+2} が存在しない keys[n] になっています"
+        "（自分のプログラムではキーの後ろにあるメモリの値になるため、曲線の終わりがたまたま正しく見えることもあります）。",
+        "Clamp every control point index to [0, n-1]: c_j = keys[clamp(j, 0, n - 1)].pos, at both ends.",
+        "制御点の添字はすべて [0, n-1] にクランプしてください：c_j = keys[clamp(j, 0, n - 1)].pos（両端とも）。"),
     # ---- slerp
     "slerp.long_path": E("The interpolation turns the long way round: the keys' quaternions have a negative dot product and one was not negated.",
                          "遠回りに回転しています。キーの四元数の内積が負なのに、共役解（−q：同じ姿勢を表すもう一つの四元数）に取り替えていません。",
@@ -160,6 +177,10 @@ PHRASES: dict[str, tuple[str, str]] = {
     "direction_up": (" (going up across +180: wrapped only one way)", "（+180° を越えて増える向き：片方向しか処理していません）"),
     "direction_down": (" (going down across -180: wrapped only one way)", "（-180° を越えて減る向き：片方向しか処理していません）"),
     "direction_both": ("", ""),
+    "with_keys_right": (" With the grader's keys in keyframes as well, it gives the right values: using keys is the whole fix.",
+                        "採点のキーを keyframes にも入れると正しい値になります。keys を使うように直せば正解です。"),
+    "with_keys_also_wrong": (" Even with the grader's keys in keyframes it is not right: there is another mistake as well.",
+                             "採点のキーを keyframes に入れても正しくならないので、ほかにも誤りがあります。"),
     "rotation": ("{angle:.2f}° about ({x:.3f}, {y:.3f}, {z:.3f})", "({x:.3f}, {y:.3f}, {z:.3f}) 軸まわり {angle:.2f}°"),
     "angle_off": ("{angle:.3g}° off", "{angle:.3g}° のずれ"),
     "compile_error": ("The file did not compile. The compiler said:", "コンパイルできませんでした。コンパイラの出力："),

@@ -2,7 +2,8 @@
 
 A scenario is right when every sample is within tolerance of the reference. Wrong
 scenarios are explained by the template's stub, else by the table EXPLANATIONS, in
-its order: non-finite values, the long way round (slerp, by geometry), a known
+its order: a function that reads the global `keyframes` instead of its argument
+(its values change with what the global holds), non-finite values, the long way round (slerp, by geometry), a known
 mistake (a mutant of the reference that behaves like the submission there, within
 the rubric's same_mistake_factor times the tolerance), a matrix that is no rotation;
 whatever is left is plainly wrong.
@@ -18,7 +19,7 @@ from . import compare, geometry
 from .model_mesh import pose, vertex_error
 from .result import Diagnosis, Location, merge_diagnoses, PartResult, Sample, ScenarioVerdict, ValueKind
 from .rubric import POSITION_PARTS, PartRubric, Tolerance
-from .run import PartRun, RunStatus
+from .run import KEYS_IN_GLOBAL, STUDENT, PartRun, RunStatus
 from .scenarios import FunctionScenario
 
 STUB = "not_implemented"
@@ -63,8 +64,8 @@ class FunctionPartGrader:
             kind = "timeout" if self.student.status is RunStatus.TIMEOUT else "crashed"
             return PartResult(self.part.id, 0.0, self.part.max_score,
                               (Diagnosis(self.code(kind), facts=(("detail", self.student.detail),)),), verdicts)
-        self.got = self.student.samples["student"]
-        self.expected = self.reference.samples["student"]
+        self.got = self.student.samples[STUDENT]
+        self.expected = self.reference.samples[STUDENT]
         passed = [bool(compare.samples_pass(self.part.id, g, e, sc.size, self.tol).all())
                   for g, e, sc in zip(self.got, self.expected, self.scenarios)]
         verdicts = tuple(ScenarioVerdict(sc.name, ok, sc.public) for sc, ok in zip(self.scenarios, passed))
@@ -79,7 +80,7 @@ class FunctionPartGrader:
         """Name what went wrong in the failed scenarios: the template's stub if the submission
         is the stub everywhere, else each explanation of EXPLANATIONS in turn, each naming the
         scenarios it covers among those no earlier one named."""
-        mutants = {n: s for n, s in self.reference.samples.items() if n != "student"}
+        mutants = {n: s for n, s in self.reference.samples.items() if n not in (STUDENT, KEYS_IN_GLOBAL)}
         if STUB in mutants and all(self.behaves_like(mutants[STUB], i) for i in range(len(self.scenarios))):
             return (self.diagnosis(STUB, failed),)
         found: list[Diagnosis] = []
@@ -90,7 +91,32 @@ class FunctionPartGrader:
                 if which:
                     found.append(self.diagnosis(kind, which, **facts))
                     remaining[:] = [i for i in remaining if i not in which]
+                if kind == "reads_global_keyframes" and facts.get("with_keys") == "also_wrong":
+                    found += self.with_keys_in_global().diagnose(which)
         return merge_diagnoses(found)
+
+    def with_keys_in_global(self) -> "FunctionPartGrader":
+        """This part judged on the submission's values with the scenario's keys in the global
+        too: what else is wrong besides reading the global."""
+        alternate = self.student.samples[KEYS_IN_GLOBAL]
+        inner = FunctionPartGrader(self.part, PartRun(RunStatus.OK, samples={STUDENT: alternate}), self.reference,
+                                   self.tol)
+        inner.got, inner.expected = alternate, self.expected
+        return inner
+
+    def explain_reads_global(self, remaining: list[int], _mutants) -> list[tuple[str, list[int], dict]]:
+        """The function reads the global `keyframes`, not its `keys`: its values with the harness's
+        decoy keys in the global differ from its values with the scenario's own keys there. Says
+        whether, with the right keys in the global, it would be right (then that is the whole fix)."""
+        alternate = self.student.samples.get(KEYS_IN_GLOBAL)
+        if alternate is None:
+            return []
+        # The same function on the same arguments: any difference at all is the global's (the
+        # values compared as they came, since a wrong matrix may be no rotation to compare as one).
+        which = [i for i in remaining if not np.allclose(self.got[i], alternate[i], rtol=0, atol=1e-6, equal_nan=True)]
+        right = all(compare.samples_pass(self.part.id, alternate[i], self.expected[i], self.scenarios[i].size,
+                                         self.tol).all() for i in which)
+        return [("reads_global_keyframes", which, {"with_keys": "right" if right else "also_wrong"})]
 
     def explain_non_finite(self, remaining: list[int], _mutants) -> list[tuple[str, list[int], dict]]:
         """NaN or infinity somewhere."""
@@ -233,6 +259,7 @@ class FunctionPartGrader:
 # The explanations of wrong scenarios, in the order they are tried: the first that covers
 # a scenario names it. (kind, the test that finds the scenarios it covers.)
 EXPLANATIONS = (
+    ("reads_global_keyframes", FunctionPartGrader.explain_reads_global),
     ("non_finite", FunctionPartGrader.explain_non_finite),
     ("long_path", FunctionPartGrader.explain_long_path),
     ("known mistake (a mutant)", FunctionPartGrader.explain_known_mistake),

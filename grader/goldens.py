@@ -14,7 +14,7 @@ from .build import BuildError, Toolchain
 from .catalogue import failure_text
 from .reference_runs import ReferenceRuns
 from .rubric import FUNCTION_PARTS, Assignment
-from .run import RunStatus, run_playbacks, trusted_runner
+from .run import STUDENT, RunStatus, run_playbacks, trusted_runner
 from .shipped import reference_dir
 
 GOLDENS_FILE = reference_dir() / "goldens.json"
@@ -31,7 +31,7 @@ def collect(assignment: Assignment, toolchain: Toolchain) -> dict:
             if part.id in FUNCTION_PARTS:
                 run = runs.run_part(binary, part)
                 out[part.id] = {sc.name: np.round(rows, 7).tolist()
-                                for sc, rows in zip(part.function_scenarios, run.samples["student"]) if sc.public}
+                                for sc, rows in zip(part.function_scenarios, run.samples[STUDENT]) if sc.public}
             elif part.playback_scenarios:
                 folder = Path(tmp) / "playback"
                 folder.mkdir()

@@ -17,7 +17,7 @@ from .limits import GradingLimits
 from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, Status, Trace
 from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
-from .run import PartRun, RunStatus, combine_playbacks, run_functions, run_playback, run_probe
+from .run import STUDENT, PartRun, RunStatus, combine_playbacks, run_functions, run_playback, run_probe
 from .run_together import Together, run_together
 from .sandbox import Limits, Sandbox
 from .scenarios import PlaybackScenario
@@ -99,7 +99,7 @@ def _traces(assignment: Assignment, student: dict[str, PartRun], reference: dict
         run = student[part.id]
         if part.id not in FUNCTION_PARTS or run.status is not RunStatus.OK:
             continue
-        for sc, got, expected in zip(part.function_scenarios, run.samples["student"], reference[part.id].samples["student"]):
+        for sc, got, expected in zip(part.function_scenarios, run.samples[STUDENT], reference[part.id].samples[STUDENT]):
             times = tuple(sc.keys[seg].time + s * (sc.keys[seg + 1].time - sc.keys[seg].time) for seg, s in sc.queries)
             if part.id not in POSITION_PARTS:
                 got, expected = compare.as_rotations(got), compare.as_rotations(expected)

@@ -37,6 +37,10 @@ NUMBER_CHARS = 17  # the most a " %.9g" takes
 # The harness's failure codes (harness_main.cpp's Fail) that the catalogue words
 # (failure_harness_CODE); any other is the harness's own failure.
 HARNESS_FAILURES = ("no_window", "no_display", "no_main", "main_returned")
+# The variants of a sample file that are the submission's own functions: sampled with the
+# harness's decoy keys in the global `keyframes` ("student"), and again with the scenario's
+# own keys there too (KEYS_IN_GLOBAL): where the two differ, the function reads the global.
+STUDENT, KEYS_IN_GLOBAL = "student", "keys_in_global"
 
 
 def failure_detail(kind: str, **facts: object) -> str:
@@ -51,11 +55,12 @@ def trusted_runner(argv: list[str], cwd: Path, limits: Limits, env: dict[str, st
     return run_limited(argv, cwd, limits, env, pass_fds=pass_fds)
 
 
-def sample_bound(part: str, scenarios: tuple[FunctionScenario, ...], variants: int = 1) -> int:
-    """The most a sample file of ``variants`` variants can take."""
+def sample_bound(part: str, scenarios: tuple[FunctionScenario, ...], mutants: int = 0) -> int:
+    """The most a sample file can take: the submission's two blocks (STUDENT, KEYS_IN_GLOBAL)
+    and ``mutants`` more."""
     width = 3 if part in rubric.POSITION_PARTS else 9
     rows = sum(len(sc.queries) for sc in scenarios)
-    return variants * (64 + rows * (24 + width * NUMBER_CHARS)) + 8
+    return (2 + mutants) * (64 + rows * (24 + width * NUMBER_CHARS)) + 8
 
 
 def frame_bound(scenario: PlaybackScenario) -> int:
@@ -319,7 +324,7 @@ def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ..
     inp = workdir / f"{part}.in"
     inp.write_text(function_input(scenarios))
     with Channels() as channels:
-        out = channels.open(sample_bound(part, scenarios, 64 if all_variants else 1))
+        out = channels.open(sample_bound(part, scenarios, 64 if all_variants else 0))
         argv = [str(binary), "functions", part, inp.name, str(out.fd)] + (["--all-variants"] if all_variants else [])
         outcome = runner(argv, workdir, limits, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)], channels.fds)
         if not outcome.ok:

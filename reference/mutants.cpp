@@ -90,6 +90,9 @@ glm::vec3 HermiteZeroEndTangents(const Keys& k, int seg, float s) {
     return HermiteForm(k[seg].pos, m0, k[seg + 1].pos, m1, s);
 }
 glm::vec3 HermiteReversed(const Keys& k, int seg, float s) { return InterpolatePositionHermite(k, seg, 1 - s); }
+// The global keyframes instead of the argument: in the student's program they are the same
+// keys; the harness puts other keys (of the same count) in the global while it samples.
+glm::vec3 HermiteGlobalKeys(const Keys&, int seg, float s) { return InterpolatePositionHermite(keyframes, seg, s); }
 
 // ---- Bezier ---------------------------------------------------------------------------
 
@@ -112,6 +115,7 @@ glm::vec3 BezierTimeBlind(const Keys& k, int seg, float s) {
     return BezierWithTangents(k, seg, s, CatmullRomTangent(k, seg), CatmullRomTangent(k, seg + 1), 1.0f / 3);
 }
 glm::vec3 BezierReversed(const Keys& k, int seg, float s) { return InterpolatePositionBezier(k, seg, 1 - s); }
+glm::vec3 BezierGlobalKeys(const Keys&, int seg, float s) { return InterpolatePositionBezier(keyframes, seg, s); }
 
 // ---- B-spline -------------------------------------------------------------------------
 
@@ -121,6 +125,14 @@ glm::vec3 BSplineNoSixth(const Keys& k, int seg, float s) { return BSplineWindow
 glm::vec3 BSplineInterpolating(const Keys& k, int seg, float s) { return InterpolatePositionHermite(k, seg, s); }
 glm::vec3 BSplineCatmullRom(const Keys& k, int seg, float s) { return HermiteTimeBlind(k, seg, s); }
 glm::vec3 BSplineReversed(const Keys& k, int seg, float s) { return InterpolatePositionBSpline(k, seg, 1 - s); }
+// The first control point clamped, the last not: on the last segment c_{i+2} is keys[n],
+// past the end; the harness's vectors hold zero keys there (harness_main.cpp), the same for
+// the submission and for this mutant.
+glm::vec3 BSplinePastLastKey(const Keys& k, int seg, float s) {
+    const glm::vec3 c0 = k[seg > 0 ? seg - 1 : 0].pos, c1 = k[seg].pos, c2 = k[seg + 1].pos, c3 = k[seg + 2].pos;
+    const float u = 1 - s, s2 = s * s, s3 = s2 * s;
+    return (u * u * u * c0 + (3 * s3 - 6 * s2 + 4) * c1 + (-3 * s3 + 3 * s2 + 3 * s + 1) * c2 + s3 * c3) / 6.0f;
+}
 
 // ---- slerp ----------------------------------------------------------------------------
 
@@ -169,12 +181,14 @@ const RegisterVariant kVariants[] = {
     {"hermite", "swapped_basis", HermiteSwappedBasis},
     {"hermite", "zero_end_tangents", HermiteZeroEndTangents},
     {"hermite", "reversed_s", HermiteReversed},
+    {"hermite", "reads_global_keyframes", HermiteGlobalKeys},
     {"bezier", "not_implemented", StubPosition},
     {"bezier", "no_third", BezierNoThird},
     {"bezier", "wrong_sign", BezierWrongSign},
     {"bezier", "unscaled_tangents", BezierUnscaled},
     {"bezier", "time_blind_tangents", BezierTimeBlind},
     {"bezier", "reversed_s", BezierReversed},
+    {"bezier", "reads_global_keyframes", BezierGlobalKeys},
     {"bspline", "not_implemented", StubPosition},
     {"bspline", "window_shifted~ahead", BSplineShiftedAhead},
     {"bspline", "window_shifted~behind", BSplineShiftedBehind},
@@ -182,6 +196,7 @@ const RegisterVariant kVariants[] = {
     {"bspline", "interpolating~hermite", BSplineInterpolating},
     {"bspline", "interpolating~catmull_rom", BSplineCatmullRom},
     {"bspline", "reversed_s", BSplineReversed},
+    {"bspline", "past_last_key", BSplinePastLastKey},
     {"slerp", "not_implemented", StubOrientation},
     {"slerp", "long_path", SlerpLongPath},
     {"slerp", "conjugate_instead_of_negated~short_way", SlerpConjugateShortWay},

@@ -49,3 +49,21 @@ def test_the_known_mistake_factor_is_the_rubric_s(tmp_path, toolchain, sandbox):
         codes[rubric.parent.name] = [d.code for p in report.parts for d in p.diagnoses]
     assert codes["assignments"] == ["bezier.no_third"]
     assert "bezier.wrong" in codes[tmp_path.name], "where the floats differ at all, the mutant no longer explains"
+
+
+def test_reading_the_global_keyframes_is_said_with_what_else_is_wrong(grade_json):
+    """A Hermite whose tangent helper reads the global keyframes: named, and told that with the
+    right keys it would be right; with a second mistake (the end tangent halved) as well, told
+    that something else is wrong too, and that mistake is diagnosed on the values the function
+    gives with the right keys (broken copy tried: without with_keys_in_global the second
+    diagnosis is missing)."""
+    source = CorpusEntry("hermite_reads_global_keyframes", CORPUS_DIR / "hermite_reads_global_keyframes.cpp").source()
+    only = grade_json(source)
+    [hermite] = [p for p in only["parts"] if p["id"] == "hermite"]
+    assert [d["code"] for d in hermite["diagnoses"]] == ["hermite.reads_global_keyframes"]
+    assert "using keys is the whole fix" in hermite["diagnoses"][0]["message"]
+    both = grade_json(source.replace("Tangent(seg + 1) * T;", "Tangent(seg + 1) * T * 0.5f;"), "ja")
+    [hermite] = [p for p in both["parts"] if p["id"] == "hermite"]
+    codes = [d["code"] for d in hermite["diagnoses"]]
+    assert codes[0] == "hermite.reads_global_keyframes" and len(codes) == 2, codes
+    assert "ほかにも誤りがあります" in hermite["diagnoses"][0]["message"]

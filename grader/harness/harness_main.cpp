@@ -22,6 +22,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -30,6 +31,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "harness.h"
@@ -139,26 +141,76 @@ void WriteMatrix(FILE* out, const glm::mat3& m) {
         for (int r = 0; r < 3; ++r) std::fprintf(out, " %.9g", m[c][r]);
 }
 
+// Keys as a function gets them: the scenario's, with kKeysPastTheEnd zero keys in the
+// vector's storage after its last key (Keyframe is trivially destructible, so shrinking
+// the vector leaves them there). A read past the last key (keys[n], a B-spline that does
+// not clamp c_{i+2}) then reads zeros, the same in every run, instead of whatever the heap
+// held: a mistake a mutant can name (mutants.cpp reads them the same way).
+const size_t kKeysPastTheEnd = 2;
+static_assert(std::is_trivially_destructible<Keyframe>::value, "the keys past the end must survive resize");
+
+std::vector<Keyframe> WithZeroKeysPastTheEnd(const std::vector<Keyframe>& keys) {
+    Keyframe zero;
+    zero.time = 0.0f;
+    zero.pos = glm::vec3(0.0f);
+    zero.ori = glm::mat3(0.0f);
+    std::vector<Keyframe> v(keys.size() + kKeysPastTheEnd, zero);
+    std::copy(keys.begin(), keys.end(), v.begin());
+    v.resize(keys.size());
+    return v;
+}
+
+// What the global `keyframes` holds while a function is sampled: other keys of the same
+// count (times stretched, positions moved and turned, orientations turned). A function
+// that reads the global instead of its `keys` argument answers for these keys; run again
+// with the scenario's keys in the global as well (KEYS_IN_GLOBAL below), it shows it.
+std::vector<Keyframe> DecoyKeys(const std::vector<Keyframe>& keys) {
+    const glm::mat3 turn = glm::mat3_cast(glm::angleAxis(1.0f, glm::normalize(glm::vec3(1.0f, 2.0f, 3.0f))));
+    std::vector<Keyframe> decoy = keys;
+    for (Keyframe& k : decoy) {
+        k.time *= 1.25f;
+        k.pos = turn * k.pos * 1.5f + glm::vec3(2.0f, -1.0f, 3.0f);
+        k.ori = turn * k.ori;
+    }
+    return decoy;
+}
+
+void WriteSample(FILE* out, const Variant& v, const std::vector<Keyframe>& keys, int seg, float s) {
+    if (v.position)
+        WriteVector(out, v.position(keys, seg, s));
+    else
+        WriteMatrix(out, v.orientation(keys, seg, s));
+}
+
+// OUT: a block "variant NAME" a variant, a line "SCENARIO QUERY VALUES..." a sample, then
+// "end". The submission's own functions come first ("student", with the decoy keys in the
+// global), then the same with the scenario's keys in the global ("keys_in_global"), then,
+// with --all-variants, the mutants.
 void RunFunctions(const std::string& part, const char* in_path, int out_fd, bool all_variants) {
     std::vector<Variant> variants;
     for (const Variant& v : kStudentVariants)
-        if (v.part == part) variants.push_back(v);
+        if (v.part == part) {
+            variants.push_back(v);
+            variants.push_back(v);
+            variants.back().name = "keys_in_global";
+        }
     if (variants.empty()) Fail("unknown_part");
     if (all_variants)
         for (const Variant& v : VariantRegistry())
             if (v.part == part) variants.push_back(v);
     const std::vector<FunctionScenario> scenarios = ReadFunctionScenarios(in_path);
+    std::vector<std::vector<Keyframe>> decoys;
+    for (const FunctionScenario& sc : scenarios) decoys.push_back(DecoyKeys(sc.keys));
     FILE* out = OutputStream(out_fd);
     for (const Variant& v : variants) {
         std::fprintf(out, "variant %s\n", v.name.c_str());
         for (size_t i = 0; i < scenarios.size(); ++i) {
             const FunctionScenario& sc = scenarios[i];
+            keyframes = v.name == "keys_in_global" ? sc.keys : decoys[i];
+            const std::vector<Keyframe> keys = WithZeroKeysPastTheEnd(sc.keys);
             for (size_t q = 0; q < sc.queries.size(); ++q) {
                 std::fprintf(out, "%zu %zu", i, q);
-                if (v.position)
-                    WriteVector(out, v.position(sc.keys, sc.queries[q].first, sc.queries[q].second));
-                else
-                    WriteMatrix(out, v.orientation(sc.keys, sc.queries[q].first, sc.queries[q].second));
+                WriteSample(out, v, keys, sc.queries[q].first, sc.queries[q].second);
                 std::fputc('\n', out);
             }
         }

@@ -59,6 +59,8 @@ def _facts(d: Diagnosis, lang: str) -> dict:
         facts["detail"] = catalogue.failure_text(str(facts["detail"]), lang)
     if "direction" in facts:
         facts["direction"] = catalogue.phrase(f"direction_{facts['direction']}", lang)
+    if "with_keys" in facts:
+        facts["with_keys"] = catalogue.phrase(f"with_keys_{facts['with_keys']}", lang)
     return facts
 
 
