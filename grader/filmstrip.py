@@ -44,7 +44,7 @@ def filmstrip(binary: Path, scenario: PlaybackScenario, workdir: Path, sandbox: 
               limits: Limits = RUN_LIMITS, taken: dict[int, bytes] | None = None
               ) -> list[tuple[float, bytes | None, bytes | None]]:
     """(animation time, the submission's picture, the reference's) at each snapshot frame;
-    the submission's from ``taken`` if its snapshots were taken already (run_together)."""
+    the submission's from ``taken`` if its snapshots were taken already (shared_start.py)."""
     frames = snapshot_frames(scenario)
     mine = taken
     if mine is None:

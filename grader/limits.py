@@ -13,19 +13,19 @@ from .sandbox import Limits, tasks_of
 
 COMPILE_LIMITS = Limits(wall_s=20.0, cpu_s=20, memory_bytes=2 << 30, file_bytes=64 << 20, output_bytes=32 << 10)
 RUN_LIMITS = Limits(wall_s=3.0, cpu_s=3, memory_bytes=1 << 30)  # a part takes milliseconds
-TOGETHER_RUNS = 6  # the run limits the one start of every part may take (run_together.py); then it is killed
-TOGETHER_MARGIN_S = 1.0  # that process's own start, beyond its jobs' limits
+SHARED_START_RUNS = 6  # the run limits the one start of every part may take (shared_start.py); then it is killed
+SHARED_START_MARGIN_S = 1.0  # that process's own start, beyond its jobs' limits
 ALONE_RUNS = 11  # when it fails: after the probe, a process a function part, a playback scenario, the filmstrip
 MIN_RUN_WALL_S = 1.0  # below this a slow but honest submission would time out
 MIN_COMPILE_WALL_S = 6.0  # a compile with GLM takes about 0.5 s here, more on a loaded server
-SLACK_S = 4.0 + TOGETHER_MARGIN_S  # the reference, comparing, reporting (Python's start: the caller's overhead)
+SLACK_S = 4.0 + SHARED_START_MARGIN_S  # the reference, comparing, reporting (Python's start: the caller's overhead)
 
 
 def _limited_s(compile_wall_s: float, run_wall_s: float, jobs: int) -> float:
     """The most a grading's steps can take under these limits: compile and link, then as
     many run limits one after another as the runs fill on ``jobs`` workers at worst."""
     jobs = max(1, jobs)
-    rounds = math.ceil(TOGETHER_RUNS / jobs) + 1 + math.ceil(ALONE_RUNS / jobs)
+    rounds = math.ceil(SHARED_START_RUNS / jobs) + 1 + math.ceil(ALONE_RUNS / jobs)
     return 2 * compile_wall_s + rounds * run_wall_s
 
 

@@ -18,7 +18,7 @@ from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, Status, Trace
 from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
 from .run import STUDENT, PartRun, RunStatus, combine_playbacks, run_functions, run_playback, run_probe
-from .run_together import Together, run_together
+from .shared_start import SharedStartRun, run_shared_start
 from .sandbox import Limits, Sandbox
 from .scenarios import PlaybackScenario
 from .timings import Timings
@@ -126,7 +126,7 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
                pictures: tuple[PlaybackScenario, tuple[int, ...]] | None) -> StudentRuns:
     """Every part's run, by an explicit plan:
 
-    1. every part from one start of the program (run_together.py): what it settles is kept;
+    1. every part from one start of the program (shared_start.py): what it settles is kept;
     2. if that process failed as a whole, a probe tells whether the program fails at
        start-up: then every part fails the same way (said once a part), and that is all;
     3. whatever the one start did not settle runs again in a process of its own, each in a
@@ -135,30 +135,30 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
     function_parts = [(p.id, p.function_scenarios) for p in assignment.parts if p.id in FUNCTION_PARTS]
     playback_parts = [p for p in assignment.parts if p.id not in FUNCTION_PARTS]
     scenarios = tuple(sc for p in playback_parts for sc in p.playback_scenarios)
-    with timings.span("run together"):
-        together = run_together(binary, function_parts, scenarios, _folder(runs, "together"), sandbox.run, limits,
-                                parallel=jobs, pictures=pictures)
-    if together is None:
+    with timings.span("shared start"):
+        shared = run_shared_start(binary, function_parts, scenarios, _folder(runs, "shared-start"), sandbox.run, limits,
+                               parallel=jobs, pictures=pictures)
+    if shared is None:
         with timings.span("probe"):
             failed_start = run_probe(binary, _folder(runs, "probe"), sandbox.run, limits)
         if failed_start is not None:
             return StudentRuns({p.id: failed_start for p in assignment.parts}, failed_start)
-        together = Together({}, {})
-    for job, seconds in together.job_seconds.items():
+        shared = SharedStartRun({}, {})
+    for job, seconds in shared.job_seconds.items():
         timings.add(job, seconds)
     alone_functions = {part: pool.submit(_timed, timings, f"run {part}", run_functions, binary, part, part_scenarios,
                                          _folder(runs, part), sandbox.run, limits=limits)
-                       for part, part_scenarios in function_parts if part not in together.functions}
+                       for part, part_scenarios in function_parts if part not in shared.functions}
     alone_playbacks = {sc.name: pool.submit(_timed, timings, f"run {sc.name}", run_playback, binary, sc,
                                             _folder(runs, f"playback-{sc.name}"), sandbox.run, limits)
-                       for sc in scenarios if sc.name not in together.playbacks}
+                       for sc in scenarios if sc.name not in shared.playbacks}
     parts: dict[str, PartRun] = {}
     for part, _ in function_parts:
-        parts[part] = alone_functions[part].result() if part in alone_functions else together.functions[part]
+        parts[part] = alone_functions[part].result() if part in alone_functions else shared.functions[part]
     for p in playback_parts:
         parts[p.id] = combine_playbacks([alone_playbacks[sc.name].result() if sc.name in alone_playbacks
-                                         else together.playbacks[sc.name] for sc in p.playback_scenarios])
-    return StudentRuns(parts, None, together.pictures)
+                                         else shared.playbacks[sc.name] for sc in p.playback_scenarios])
+    return StudentRuns(parts, None, shared.pictures)
 
 
 def _folder(runs: Path, name: str) -> Path:

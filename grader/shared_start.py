@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from .channels import Channel, ChannelOverflow, Channels
-from .limits import TOGETHER_MARGIN_S, TOGETHER_RUNS
+from .limits import SHARED_START_MARGIN_S, SHARED_START_RUNS
 from .run import (RUN_ENV, PartRun, RunStatus, Runner, SampleFileError, ScenarioRun, describe, failed_run,
                   frame_bound, function_input, out_of_time, picture_bound, playback_input, read_frames,
                   read_function_samples, read_pictures, sample_bound)
@@ -30,7 +30,7 @@ STATUS_JOB = re.compile(r"job (\d+) (?:unstarted|exit (-?\d+) signal (\d+) timeo
 
 
 @dataclass(frozen=True)
-class Together:
+class SharedStartRun:
     """What the one process settled: the function parts' runs and the playback scenarios'
     (by name) whose job worked or ran out of time; the others are to run alone."""
 
@@ -78,12 +78,12 @@ class _Job:
     pictures: Channel | None = None
 
 
-def run_together(binary: Path, functions: list[tuple[str, tuple[FunctionScenario, ...]]],
+def run_shared_start(binary: Path, functions: list[tuple[str, tuple[FunctionScenario, ...]]],
                  playbacks: tuple[PlaybackScenario, ...], workdir: Path, runner: Runner, limits: Limits,
-                 parallel: int, pictures: tuple[PlaybackScenario, tuple[int, ...]] | None = None) -> Together | None:
+                 parallel: int, pictures: tuple[PlaybackScenario, tuple[int, ...]] | None = None) -> SharedStartRun | None:
     """Run every job from one start, ``parallel`` children at a time, each within
     ``limits``; None if the process itself failed (at start-up, or killed: it may take
-    TOGETHER_RUNS run limits). With ``pictures`` (a scenario and frames), one more job
+    SHARED_START_RUNS run limits). With ``pictures`` (a scenario and frames), one more job
     takes the filmstrip's snapshots. ``workdir`` is a folder the grader has just made."""
     with Channels() as channels:
         jobs, spec = [], []
@@ -108,7 +108,7 @@ def run_together(binary: Path, functions: list[tuple[str, tuple[FunctionScenario
         (workdir / "jobs").write_text("\n".join(spec) + "\n")
         status = channels.open(64 + 96 * len(jobs))
         parallel = max(1, parallel)
-        whole = replace(limits, wall_s=math.ceil(TOGETHER_RUNS / parallel) * limits.wall_s + TOGETHER_MARGIN_S,
+        whole = replace(limits, wall_s=math.ceil(SHARED_START_RUNS / parallel) * limits.wall_s + SHARED_START_MARGIN_S,
                         open_files=limits.open_files + len(channels.fds))
         argv = [str(binary), "all", "jobs", str(status.fd), str(parallel), f"{limits.wall_s:g}"]
         outcome = runner(argv, workdir, whole, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)], channels.fds)
@@ -132,7 +132,7 @@ def run_together(binary: Path, functions: list[tuple[str, tuple[FunctionScenario
         taken = None
         if pictures and len(jobs) - 1 in ended:
             taken = read_pictures(jobs[-1].pictures, pictures[1])
-        return Together(settled_functions, settled_playbacks,
+        return SharedStartRun(settled_functions, settled_playbacks,
                         {f"  job: {jobs[i].name}": o.wall_s for i, o in every.items()}, taken)
 
 

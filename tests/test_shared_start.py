@@ -6,7 +6,7 @@ from corpus_entries import CORPUS_DIR, HOSTILE_DIR, CorpusEntry
 from grader.pipeline import grade_submission
 import pytest
 
-from grader.run_together import StatusRecordError, parse_status
+from grader.shared_start import StatusRecordError, parse_status
 from grader.timings import Timings
 
 ALONE = ("probe", "run hermite", "run bezier", "run bspline", "run slerp", "run euler", "run linear")
@@ -22,7 +22,7 @@ def graded(name, folder, assignment, toolchain, sandbox):
 def test_a_working_program_is_run_once_for_every_part(assignment, toolchain, sandbox):
     report, spans = graded("correct_glm_slerp", CORPUS_DIR, assignment, toolchain, sandbox)
     assert report.score == report.max_score
-    assert "run together" in spans
+    assert "shared start" in spans
     assert not spans & set(ALONE) and not any(s.startswith("run steady") for s in spans), spans
 
 
@@ -32,14 +32,14 @@ def test_the_filmstrip_is_taken_on_the_way(assignment, toolchain, sandbox):
     report = grade_submission(source, assignment=assignment, toolchain=toolchain, sandbox=sandbox, timings=timings,
                               pictures=True)
     assert "  job: filmstrip" in timings.seconds
-    assert not any(s.startswith("run ") and s != "run together" for s in timings.seconds), timings.seconds
+    assert not any(s.startswith("run ") and s != "shared start" for s in timings.seconds), timings.seconds
     assert report.filmstrip and all(mine and mine.startswith(b"\x89PNG") for _, mine, _ in report.filmstrip)
     assert all(mine == theirs for _, mine, theirs in report.filmstrip), "the model answer draws as the reference"
 
 
 def test_a_crashing_part_is_run_again_alone_and_told_as_before(assignment, toolchain, sandbox):
     report, spans = graded("bspline_crashed", CORPUS_DIR, assignment, toolchain, sandbox)
-    assert {"run together", "run bspline"} <= spans and "probe" not in spans
+    assert {"shared start", "run bspline"} <= spans and "probe" not in spans
     assert "run hermite" not in spans, "the other parts worked the fast way"
     assert not any(s.startswith("run steady") for s in spans), "the playback jobs worked the fast way"
     bspline = next(p for p in report.parts if p.id == "bspline")
@@ -49,7 +49,7 @@ def test_a_crashing_part_is_run_again_alone_and_told_as_before(assignment, toolc
 
 def test_a_part_that_runs_out_of_time_is_told_so_and_not_run_again(assignment, toolchain, sandbox):
     report, spans = graded("bezier_timeout", CORPUS_DIR, assignment, toolchain, sandbox)
-    assert "run together" in spans and not spans & set(ALONE), spans
+    assert "shared start" in spans and not spans & set(ALONE), spans
     bezier = next(p for p in report.parts if p.id == "bezier")
     assert bezier.score == 0 and any(d.code == "bezier.timeout" for d in bezier.diagnoses), bezier.diagnoses
     assert all(p.score == p.max_score for p in report.parts if p.id != "bezier")
@@ -57,7 +57,7 @@ def test_a_part_that_runs_out_of_time_is_told_so_and_not_run_again(assignment, t
 
 def test_a_program_that_kills_the_grader_s_process_is_graded_the_slow_way(assignment, toolchain, sandbox):
     report, spans = graded("run_kill_parent", HOSTILE_DIR, assignment, toolchain, sandbox)
-    assert {"run together", "probe"} <= spans
+    assert {"shared start", "probe"} <= spans
 
 
 def test_the_status_record_is_read_strictly():
