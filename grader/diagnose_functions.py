@@ -2,11 +2,11 @@
 
 A scenario is right when every sample is within tolerance of the reference. Wrong
 scenarios are explained by the template's stub, else by the table EXPLANATIONS, in
-its order: a function that reads the global `keyframes` instead of its argument
-(its values change with what the global holds), non-finite values, the long way round (slerp, by geometry), a known
-mistake (a mutant of the reference that behaves like the submission there, within
-the rubric's same_mistake_factor times the tolerance), a matrix that is no rotation;
-whatever is left is plainly wrong.
+its order: a function that reads the global `keyframes` instead of its argument (its
+values change with what the global holds), non-finite values, the long way round
+(slerp, by geometry), a known mistake (a mutant of the reference that behaves like the
+submission there, within the rubric's same_mistake_factor times the tolerance), a
+matrix that is no rotation; whatever is left is plainly wrong.
 """
 
 from __future__ import annotations
