@@ -26,7 +26,7 @@ fi
 
 [ -x "$prefix/venv/bin/python" ] || /usr/bin/python3 -m venv "$prefix/venv"
 "$prefix/venv/bin/pip" install -q --upgrade pip
-"$prefix/venv/bin/pip" install -q --upgrade "$src"
+"$prefix/venv/bin/pip" install -q --upgrade -c "$src/ci/constraints.txt" "$src"
 chmod -R a+rX "$prefix"
 ln -sf "$prefix/venv/bin/kfgrade" "$bin_dir/kfgrade"
 "$bin_dir/kfgrade" cache --build

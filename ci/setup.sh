@@ -23,7 +23,7 @@ fi
 python=${PYTHON:-/usr/bin/python3}
 [ -x .venv/bin/python ] || "$python" -m venv .venv
 .venv/bin/pip install -q --upgrade pip
-.venv/bin/pip install -q -e ".[test]"
+.venv/bin/pip install -q -c ci/constraints.txt -e ".[test]"
 # What every grading shares, built now (as a jail server's install does): as root into
 # /var/cache/kfgrade, which other users read but cannot change.
 .venv/bin/kfgrade cache --build > /dev/null

@@ -153,10 +153,10 @@ CATALOGUE: dict[str, Entry] = {
     "playback.no_loop": E("Playback does not start over after the last key.", "最後のキーの後、再生が最初に戻りません。",
                           "When animation_time reaches the last key's time, wrap it: animation_time = fmod(animation_time, end_time).",
                           "animation_time が最後のキーの時刻に達したら fmod(animation_time, end_time) で戻してください。"),
-    "playback.not_drawn": E("The model was not drawn in {count} frame(s).", "{count} フレームで模型が描画されませんでした。",
+    "playback.not_drawn": E("The model was not drawn in {count} frame(s).", "{count} フレームでモデルが描画されませんでした。",
                             "Call DrawModel() in the display callback every frame.", "ディスプレイ関数で毎フレーム DrawModel() を呼んでください。"),
     "playback.transposed": E("The model is drawn with the transposed rotation (glMultMatrixf got a row-major matrix).",
-                             "模型が転置された回転で描画されています（glMultMatrixf に行優先の行列を渡しています）。",
+                             "モデルが転置された回転で描画されています（glMultMatrixf に行優先の行列を渡しています）。",
                              "OpenGL and GLM are both column-major: pass glm::value_ptr of the mat4 as it is.",
                              "OpenGL も GLM も列優先です。mat4 の glm::value_ptr をそのまま渡してください。"),
     "playback.wrong": E("The drawn pose is not the pose of the animation time the clock gives.",
@@ -165,15 +165,62 @@ CATALOGUE: dict[str, Entry] = {
                         "経過時間（クランプ済み）で animation_time を進め、それを含む区間と s = (t - t_i) / T を求めてください。"),
 }
 
+# A short title of each diagnosis, shown as its heading (the code is a small identifier
+# beside it): keyed like CATALOGUE, by the full code or by the kind every part shares.
+TITLES: dict[str, tuple[str, str]] = {
+    "not_implemented": ("Not implemented yet", "未実装"),
+    "non_finite": ("NaN or infinity", "NaN・無限大"),
+    "crashed": ("The run crashed", "実行がクラッシュ"),
+    "timeout": ("Did not finish in time", "時間内に終わらない"),
+    "wrong": ("Wrong values", "値の誤り"),
+    "not_rotation": ("Not a rotation matrix", "回転行列になっていない"),
+    "reversed_s": ("Runs backwards (s reversed)", "補間の向きが逆（s が逆）"),
+    "transposed": ("Transposed rotation", "回転行列が転置"),
+    "matrix_lerp": ("Matrices blended element by element", "行列を要素ごとに補間"),
+    "reads_global_keyframes": ("Reads the global keyframes, not keys", "引数 keys でなくグローバルの keyframes を参照"),
+    "unscaled_tangents": ("Tangents not multiplied by T", "接線に T を掛けていない"),
+    "time_blind_tangents": ("Tangents ignore the key times", "接線がキーの時刻を使っていない"),
+    "hermite.swapped_basis": ("Basis functions swapped", "基底関数の入れ替わり"),
+    "hermite.zero_end_tangents": ("Zero tangents at the ends", "両端の接線がゼロ"),
+    "bezier.no_third": ("Control points lack the 1/3", "制御点に 1/3 がない"),
+    "bezier.wrong_sign": ("Control points on the wrong side", "制御点の符号が逆"),
+    "bspline.window_shifted": ("Wrong four control points", "使う4つの制御点のずれ"),
+    "bspline.missing_sixth": ("Basis missing the 1/6", "基底関数に 1/6 がない"),
+    "bspline.interpolating": ("Passes through the keys (not a B-spline)", "キーを通る曲線（Bスプラインではない）"),
+    "bspline.past_last_key": ("Reads past the last key", "最後のキーの先を参照"),
+    "slerp.long_path": ("Turns the long way round", "遠回りの回転"),
+    "slerp.conjugate_instead_of_negated": ("Conjugate q* instead of −q", "−q ではなく共役四元数 q* を使用"),
+    "slerp.nlerp": ("nlerp instead of slerp", "slerp ではなく nlerp"),
+    "euler.yaw_wrap": ("Yaw goes the long way across ±180°", "ヨー角が ±180° で遠回り"),
+    "playback.not_clamped": ("Time step not clamped to 0.1 s", "時間の刻みを 0.1 秒にクランプしていない"),
+    "playback.per_frame": ("Fixed step per frame, not the clock", "時計でなくフレームごとに一定量"),
+    "playback.whole_seconds": ("Clock counts whole seconds", "秒単位の時計"),
+    "playback.no_loop": ("Does not loop", "ループしない"),
+    "playback.not_drawn": ("Model not drawn", "モデルが描画されない"),
+    "playback.transposed": ("Drawn with the transposed rotation", "転置した回転で描画"),
+    "playback.wrong": ("Wrong pose for the clock's time", "時刻に対する姿勢の誤り"),
+}
+
+# How a grading ended, in words (result.Status values, and the service's queued/running).
+STATUS_TITLES: dict[str, tuple[str, str]] = {
+    "graded": ("graded", "採点済み"),
+    "compile_error": ("compile error", "コンパイルエラー"),
+    "rejected": ("not graded", "採点できません"),
+    "internal_error": ("grader error", "採点システムのエラー"),
+    "queued": ("waiting", "順番待ち"),
+    "running": ("grading", "採点中"),
+}
+
 PHRASES: dict[str, tuple[str, str]] = {
     "where": ("In scenario '{scenario}', segment {seg}, s = {s:g}: expected {expected}, got {got}.",
               "シナリオ「{scenario}」の区間 {seg}、s = {s:g} で、期待値 {expected} に対して {got} でした。"),
     "where_frame": ("In playback scenario '{scenario}', frame {frame} (clock {clock_ms} ms): expected {expected}, got {got}.",
                     "再生シナリオ「{scenario}」のフレーム {frame}（時計 {clock_ms} ms）で、期待値 {expected} に対して {got} でした。"),
     "model_error": ("The model's vertices land up to {model_error:.3g} model units from where the reference puts them.",
-                    "模型の頂点が、参照解の位置から最大 {model_error:.3g}（模型の単位）ずれています。"),
+                    "モデルの頂点が、参照解の位置から最大 {model_error:.3g}（モデルの単位）ずれています。"),
     "scenarios": ("Scenarios affected: {scenarios}.", "該当するシナリオ：{scenarios}。"),
     "hint": ("Hint: {hint}", "ヒント：{hint}"),
+    "diagnosis_heading": ("{part}: {title}", "{part}：{title}"),
     "direction_up": (" (going up across +180: wrapped only one way)", "（+180° を越えて増える向き：片方向しか処理していません）"),
     "direction_down": (" (going down across -180: wrapped only one way)", "（-180° を越えて減る向き：片方向しか処理していません）"),
     "direction_both": ("", ""),
@@ -212,11 +259,11 @@ PHRASES: dict[str, tuple[str, str]] = {
                        "警告：提出コードは bubblewrap なし、rlimit だけで実行されました（安全ではありません）。"),
     "program_output": ("Your program printed (first {size} bytes):", "プログラムの出力（先頭 {size} バイト）："),
     "all_correct": ("All correct.", "すべて正解です。"),
-    "scenarios_passed": ("{passed} of {total} scenarios correct", "{total} シナリオ中 {passed} 正解"),
+    "scenarios_passed": ("{passed} of {total} scenarios correct", "{total} 件中 {passed} 件正解"),
     "partial_credit": ("A part's points are shared equally by its scenarios: each correct scenario earns its share "
                        "(5 of 6 correct in a 25-point part: 20.83 points).",
                        "各項目の点数はシナリオに等分されます。正しく動いたシナリオの分だけ点が付きます"
-                       "（25 点の項目で 6 シナリオ中 5 正解なら 20.83 点）。"),
+                       "（25 点の項目で 6 件中 5 件正解なら 20.83 点）。"),
     "service_too_large": ("The upload is larger than {limit_kib} KiB. Send only your keyframe_sample.cpp.",
                           "アップロードが {limit_kib} KiB を超えています。keyframe_sample.cpp だけを送ってください。"),
     "service_no_file": ("No file was sent. Choose your keyframe_sample.cpp (form field 'file').",
@@ -345,6 +392,17 @@ def failure_text(detail: str, lang: str) -> str:
 def part_title(part_id: str, lang: str) -> str:
     """A part's title."""
     return _pick(PART_TITLES.get(part_id, (part_id, part_id)), lang)
+
+
+def title(code: str, lang: str) -> str:
+    """A diagnosis's short title: its own, or its kind's."""
+    pair = TITLES.get(code) or TITLES[code.split(".", 1)[1]]
+    return _pick(pair, lang)
+
+
+def status_title(status: str, lang: str) -> str:
+    """How a grading ended, in words."""
+    return _pick(STATUS_TITLES.get(status, (status, status)), lang)
 
 
 def what(code: str, lang: str, **facts) -> str:

@@ -33,7 +33,7 @@ double GetElapsedSeconds();
 // 投影とカメラを設定します（ディスプレイ関数の最初に呼ぶ）。
 void ApplyCamera(int window_width, int window_height);
 
-// Draws the model at the current modelview matrix. 現在の変換で模型を描画します。
+// Draws the model at the current modelview matrix. 現在の変換でモデルを描画します。
 void DrawModel();
 
 // Draws a small marker at each key position. 各キーの位置に印を描きます。

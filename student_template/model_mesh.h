@@ -1,5 +1,5 @@
 // model_mesh.h: the animated model, a paper plane (model units).
-// 模型データ（紙飛行機）。編集不要です。 Do not edit.
+// モデルデータ（紙飛行機）。編集不要です。 Do not edit.
 // The nose points along +z, the fin along +y. kfgrade reads this file too,
 // to tell a student how far the model's vertices land from the reference's.
 #pragma once

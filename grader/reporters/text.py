@@ -1,55 +1,72 @@
-"""A report for a terminal: a score table, then each diagnosis in full."""
+"""A report for a terminal: a score table, then each diagnosis in full, every line within
+the terminal's width by display width (wrapping.py), 80 columns when it cannot be told."""
 
 from __future__ import annotations
 
-import textwrap
-import unicodedata
-
 from .. import catalogue
 from ..result import Report, Status
-from .words import compiler_errors, message, notices, one_line, printable, quoted
+from .words import compiler_errors, message_parts, notices, one_line, printable, quoted
+from .wrapping import terminal_width, width, wrap
+
+TABLE_HEAD = {"en": ("Part", "Points", "Passed"), "ja": ("項目", "得点", "正解")}
 
 
 def _points(x: float) -> str:
     return f"{x:g}"
 
 
-def _width(text: str) -> int:
-    """Columns on a terminal: East Asian wide characters take two."""
-    return sum(2 if unicodedata.east_asian_width(c) in "WF" else 1 for c in text)
+def _pad(text: str, columns: int) -> str:
+    return text + " " * (columns - width(text))
 
 
-def _pad(text: str, width: int) -> str:
-    return text + " " * (width - _width(text))
+def _table(report: Report, lang: str) -> list[str]:
+    """The parts, a row each: a mark (ok, or !! where something is wrong), title, points, scenarios."""
+    titles = [catalogue.part_title(p.id, lang) for p in report.parts]
+    head_part, head_points, head_scenarios = TABLE_HEAD[lang]
+    title_columns = max(width(t) for t in [*titles, head_part])
+    points = [f"{_points(p.score)} / {_points(p.max_score)}" for p in report.parts]
+    points_columns = max(width(x) for x in [*points, head_points])
+    rows = [f"      {_pad(head_part, title_columns)}  {head_points:>{points_columns}}  {head_scenarios}"]
+    for p, title, score in zip(report.parts, titles, points):
+        passed = sum(s.passed for s in p.scenarios)
+        mark = "ok" if not p.diagnoses and p.score == p.max_score else "!!"
+        counts = f"{passed} / {len(p.scenarios)}" if p.scenarios else ""
+        rows.append(f"  {mark}  {_pad(title, title_columns)}  {score:>{points_columns}}  {counts}".rstrip())
+    return rows
 
 
-def render(report: Report, lang: str) -> str:
-    """The text report."""
-    lines = [f"kfgrade: {one_line(report.file)}  {report.status.value}  {_points(report.score)} / {_points(report.max_score)}",
-             *notices(report, lang), ""]
+def render(report: Report, lang: str, columns: int | None = None) -> str:
+    """The text report, wrapped to ``columns`` (default: the terminal's)."""
+    columns = columns or terminal_width()
+    status = catalogue.status_title(report.status.value, lang)
+    lines = wrap(f"kfgrade: {one_line(report.file)}  {status}  {_points(report.score)} / {_points(report.max_score)}",
+                 columns, subsequent_indent="  ")
+    for notice in notices(report, lang):
+        lines += wrap(notice, columns)
+    lines.append("")
     if report.status is Status.COMPILE_ERROR:
-        lines += [catalogue.phrase("compile_error", lang), ""]
-        lines += ["    " + line for line in compiler_errors(printable(report.compiler_output))]
+        lines += [*wrap(catalogue.phrase("compile_error", lang), columns), ""]
+        for line in compiler_errors(printable(report.compiler_output)):
+            lines += wrap(line, columns, "    ", "      ")
         return "\n".join(lines) + "\n"
     if report.status is not Status.GRADED:
         key = "rejected" if report.status is Status.REJECTED else "internal_error"
-        return "\n".join(lines + [printable(catalogue.phrase(key, lang, reason=report.reason))]) + "\n"
-    width = max(_width(catalogue.part_title(p.id, lang)) for p in report.parts)
-    for p in report.parts:
-        passed = sum(s.passed for s in p.scenarios)
-        counts = catalogue.phrase("scenarios_passed", lang, passed=passed, total=len(p.scenarios)) if p.scenarios else ""
-        mark = "ok" if not p.diagnoses else "!!"
-        lines.append(f"  {mark} {_pad(catalogue.part_title(p.id, lang), width)}  {_points(p.score):>5} / "
-                     f"{_points(p.max_score):<3}  {counts}")
+        return "\n".join(lines + wrap(printable(catalogue.phrase(key, lang, reason=report.reason)), columns)) + "\n"
+    lines += _table(report, lang)
     if any(p.diagnoses and p.max_score for p in report.parts):
-        lines += ["", *textwrap.wrap(catalogue.phrase("partial_credit", lang), 100 if lang == "en" else 50)]
+        lines += ["", *wrap(catalogue.phrase("partial_credit", lang), columns)]
     for p in report.parts:
         for d in p.diagnoses:
-            lines += ["", f"[{d.code}]"]
-            lines += textwrap.wrap(message(d, lang), 100, initial_indent="  ", subsequent_indent="  ")
+            heading = catalogue.phrase("diagnosis_heading", lang, part=catalogue.part_title(p.id, lang),
+                                       title=catalogue.title(d.code, lang))
+            heading = f"* {heading}  [{d.code}]"
+            lines += ["", *wrap(heading, columns, "", "  ")]
+            for part in message_parts(d, lang):
+                lines += wrap(part, columns, "  ")
     if all(not p.diagnoses for p in report.parts):
         lines += ["", catalogue.phrase("all_correct", lang)]
     if report.program_output:
-        lines += ["", catalogue.phrase("program_output", lang, size=len(report.program_output.encode())),
-                  *("  " + line for line in quoted(report.program_output)[:40])]
+        lines += ["", *wrap(catalogue.phrase("program_output", lang, size=len(report.program_output.encode())), columns)]
+        for line in quoted(report.program_output)[:40]:
+            lines += wrap(line, columns, "  ", "  >")
     return "\n".join(lines) + "\n"

@@ -41,7 +41,7 @@ def where(location: Location, lang: str) -> str:
         text = catalogue.phrase("where", lang, scenario=location.scenario, seg=location.seg, s=location.s,
                                 expected=expected, got=got)
     if location.model_error is not None and location.model_error > 0:
-        text += " " + catalogue.phrase("model_error", lang, model_error=location.model_error)
+        text += ("" if lang == "ja" else " ") + catalogue.phrase("model_error", lang, model_error=location.model_error)
     return text
 
 
@@ -79,8 +79,9 @@ def compiler_errors(output: str, limit: int = 40) -> list[str]:
     return lines[:limit] + (["..."] if len(lines) > limit else [])
 
 
-def message(d: Diagnosis, lang: str) -> str:
-    """The whole message of a diagnosis: what, where, which scenarios, hint."""
+def message_parts(d: Diagnosis, lang: str) -> list[str]:
+    """The sentences of a diagnosis, a group each: what, where, which scenarios, where the
+    wrong values are (when that is a clue), the hint."""
     parts = [catalogue.what(d.code, lang, **_facts(d, lang))]
     if d.location is not None:
         parts.append(where(d.location, lang))
@@ -92,7 +93,12 @@ def message(d: Diagnosis, lang: str) -> str:
     hint = catalogue.hint(d.code, lang)
     if hint:
         parts.append(catalogue.phrase("hint", lang, hint=hint))
-    return ("" if lang == "ja" else " ").join(parts)
+    return parts
+
+
+def message(d: Diagnosis, lang: str) -> str:
+    """The whole message of a diagnosis, in one paragraph."""
+    return ("" if lang == "ja" else " ").join(message_parts(d, lang))
 
 
 def notices(report: Report, lang: str) -> list[str]:
