@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Everything kfgrade needs on a fresh Debian 12 machine: the C++ toolchain, GLM,
-# OSMesa, freeglut, Xvfb, bubblewrap, chromium (the browser test), and a .venv with the package and its tests.
+# OSMesa, freeglut, Xvfb, bubblewrap, chromium and a Japanese font (the browser test and
+# its screenshots), and a .venv with the package and its tests.
 # Safe to run again. The Dockerfile runs this same script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ make cmake binutils libglm-dev libosmesa6-dev libglu1-mesa-dev freeglut3-dev
-          xvfb x11-apps bubblewrap libseccomp-dev python3 python3-venv chromium)
+          xvfb x11-apps bubblewrap libseccomp-dev python3 python3-venv chromium fonts-ipafont-gothic)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

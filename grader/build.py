@@ -56,6 +56,20 @@ class CompileResult:
     ok: bool
     diagnostics: str
     output: Path | None = None
+    missing: tuple[str, ...] = ()  # the assignment's functions the link did not find (ASSIGNMENT_FUNCTIONS)
+
+
+# The functions of the contract the harness calls, by name: a link that cannot find one of
+# them is of a file that is not the assignment's program (or changed its parameters).
+ASSIGNMENT_FUNCTIONS = ("InterpolatePositionLinear", "InterpolatePositionHermite", "InterpolatePositionBezier",
+                        "InterpolatePositionBSpline", "InterpolateOrientationEuler", "InterpolateOrientationSlerp")
+UNDEFINED = re.compile(r"undefined reference to [`'](\w+)\(")
+
+
+def missing_functions(link_output: str) -> tuple[str, ...]:
+    """The assignment's functions a link's words say are undefined, in the contract's order."""
+    undefined = set(UNDEFINED.findall(link_output))
+    return tuple(name for name in ASSIGNMENT_FUNCTIONS if name in undefined)
 
 
 def readable_by_all(path: Path) -> bool:
@@ -207,7 +221,8 @@ class Toolchain:
         link_argv = [CXX, *LINK_FLAGS, str(compiled.output), *map(str, objects), *LINK_LIBS, "-o", str(build / "harness")]
         with timings.span("link"):
             linked = _result(sandbox.run(link_argv, build, limits, COMPILE_ENV, mounts), build / "harness")
-        return CompileResult(linked.ok, self.clean(compiled.diagnostics + linked.diagnostics, build), linked.output)
+        return CompileResult(linked.ok, self.clean(compiled.diagnostics + linked.diagnostics, build), linked.output,
+                             () if linked.ok else missing_functions(linked.diagnostics))
 
     def clean(self, text: str, build: Path) -> str:
         """Compiler output without the grader's paths, the way a student reads it."""

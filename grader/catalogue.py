@@ -231,7 +231,26 @@ PHRASES: dict[str, tuple[str, str]] = {
     "rotation": ("{angle:.2f}° about ({x:.3f}, {y:.3f}, {z:.3f})", "({x:.3f}, {y:.3f}, {z:.3f}) 軸まわり {angle:.2f}°"),
     "angle_off": ("{angle:.3g}° off", "{angle:.3g}° のずれ"),
     "compile_error": ("The file did not compile. The compiler said:", "コンパイルできませんでした。コンパイラの出力："),
+    "compile_error_first": ("The file did not compile. {where}{message}", "コンパイルできませんでした。{where}{message}"),
+    "compile_error_line": ("Line {line}: ", "{line} 行目："),
+    "compile_error_at": ("The file did not compile (line {line}).", "コンパイルできませんでした（{line} 行目）。"),
+    "compile_error_rest": ("All the compiler's messages", "コンパイラのすべてのメッセージ"),
+    "graded_lost": ("Points were lost in: {parts}. Each diagnosis below says what went wrong and what to try.",
+                    "点が引かれた項目：{parts}。下の診断に、何が誤りで何を試すとよいかが書いてあります。"),
+    "graded_notes": ("No points were lost; there are notes on: {parts}.",
+                     "減点はありませんが、{parts} に指摘があります。"),
+    "banner": ("{state}: {score:g} / {max_score:g}", "{state}：{score:g} / {max_score:g} 点"),
     "rejected": ("The file was not graded: {reason}", "採点できませんでした：{reason}"),
+    "not_the_assignment": ("This file is not the assignment's keyframe_sample.cpp: it does not define {functions}. "
+                           "Submit the template's keyframe_sample.cpp with the four tasks done, keeping every "
+                           "function's name and parameters.",
+                           "このファイルは課題の keyframe_sample.cpp ではありません。{functions} が定義されていません。"
+                           "テンプレートの keyframe_sample.cpp に4つの課題を実装したものを、関数の名前と引数を変えずに"
+                           "提出してください。"),
+    "other_parameters": ("{functions}: the name is there, but not with the template's parameters. Keep them as "
+                         "given: (const std::vector<Keyframe>& keys, int seg, float s).",
+                         "{functions} は、名前はありますが引数がテンプレートと違います。テンプレートのまま"
+                         "（const std::vector<Keyframe>& keys, int seg, float s）にしてください。"),
     "internal_error": ("The grader failed on its own (not your fault): {reason}", "採点システム側のエラーです（あなたの誤りではありません）：{reason}"),
     "total": ("Total", "合計"),
     "vpl_total": ("Total: {score:g} / {max_score:g} points, which is {grade:g} / {grade_max:g} in this activity.",
@@ -276,6 +295,41 @@ PHRASES: dict[str, tuple[str, str]] = {
     "service_not_done": ("This submission has not been graded yet.", "この提出はまだ採点されていません。"),
     "service_token": ("The instructor token is missing or wrong.", "教員用トークンがないか、正しくありません。"),
 }
+
+# The student's web page (grader/service/pages/student.html), served with these words in it.
+PAGE_WORDS: dict[str, tuple[str, str]] = {
+    "title": ("kfgrade: check your keyframe animation", "kfgrade：キーフレームアニメーションの自己チェック"),
+    "intro": ("Upload your keyframe_sample.cpp. It is compiled and run against the reference, and you see your "
+              "score, what went wrong and pictures of it. Nothing here counts as your submission in Moodle.",
+              "keyframe_sample.cpp をアップロードしてください。参照解と比べてコンパイル・実行し、点数、誤りの内容、"
+              "その図を表示します。ここでの提出は Moodle への提出にはなりません。"),
+    "file": ("keyframe_sample.cpp:", "keyframe_sample.cpp："),
+    "student": ("Student number (optional):", "学籍番号（任意）："),
+    "send": ("Check", "チェックする"),
+    "part": ("Part", "項目"),
+    "points": ("Points", "得点"),
+    "scenarios": ("Passed", "正解"),
+    "pictures": ("Pictures", "図"),
+    "compiler": ("All the compiler's messages", "コンパイラのすべてのメッセージ"),
+    "sending": ("Sending…", "送信中…"),
+    "queued": ("Waiting in the queue ({n} ahead)…", "順番待ち（前に {n} 件）…"),
+    "running": ("Compiling and running your program…", "コンパイルして実行しています…"),
+    "failed": ("Could not send: ", "送信できませんでした："),
+    "lost": ("Lost contact with the grader; retrying…", "採点サーバーと通信できません。再試行しています…"),
+    "unverified": ("The student number is not checked: your teacher sees it marked as unverified, and a check "
+                   "here is never a grade.",
+                   "学籍番号は本人確認されません。先生には「未確認」として表示され、ここでのチェックが成績になることは"
+                   "ありません。"),
+}
+
+
+def page_words() -> dict[str, dict[str, str]]:
+    """The student page's words, by language (with the status titles, as 'status_<status>')."""
+    words = {lang: {key: _pick(pair, lang) for key, pair in PAGE_WORDS.items()} for lang in LANGS}
+    for lang in LANGS:
+        words[lang].update({f"status_{key}": _pick(pair, lang) for key, pair in STATUS_TITLES.items()})
+    return words
+
 
 PART_TITLES: dict[str, tuple[str, str]] = {
     "hermite": ("Hermite position interpolation", "エルミート補間（位置）"),

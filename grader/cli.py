@@ -17,7 +17,7 @@ from .ingest import read_source_file
 from .sandbox import Sandbox, SandboxMode, SandboxUnavailable, filter_or_none, open_sandbox, probe_bubblewrap
 
 UNSAFE_ENV = "KFGRADE_UNSAFE_RLIMITS_ONLY"
-REPORT_FORMATS = ("json", "text", "vpl")  # reporters.RENDERERS' keys, without importing them
+REPORT_FORMATS = ("json", "text", "vpl", "html")  # reporters.RENDERERS' keys, without importing them
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -199,7 +199,8 @@ def _grade(args) -> int:
         from .reporters import RENDERERS
         from .result import Status
         report = grade_submission(data, assignment=assignment, toolchain=toolchain, sandbox=sandbox,
-                                  file_name=args.file.name, lang=args.lang, jobs=args.jobs, head_start=started)
+                                  file_name=args.file.name, lang=args.lang, jobs=args.jobs, head_start=started,
+                                  pictures=args.format == "html")
     finally:
         started.close()
     sys.stdout.write(RENDERERS[args.format](report, args.lang))

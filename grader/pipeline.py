@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import dataclasses
+import re
 from dataclasses import dataclass
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from . import compare
+from . import catalogue, compare
 from .build import BuildError, Toolchain
 from .diagnose_functions import FunctionPartGrader
 from .diagnose_playback import PlaybackPartGrader
@@ -48,14 +49,27 @@ def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchai
             return Report(Status.REJECTED, empty_parts(assignment), file_name, reason=reason,
                           sandbox=sandbox.mode.value)
         try:
-            report = _grade_source(started, assignment, toolchain, sandbox, file_name, jobs, limits, pictures)
+            report = _grade_source(started, assignment, toolchain, sandbox, file_name, jobs, limits, pictures, lang)
         except BuildError as e:
             report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), file_name, reason=str(e))
     return dataclasses.replace(report, sandbox=sandbox.mode.value)
 
 
+def not_the_assignment(missing: tuple[str, ...], source: str, lang: str) -> str:
+    """Why a file whose link lacks the assignment's functions is not graded: which are missing,
+    and which of them the file has under that name with other parameters."""
+    other = [name for name in missing if re.search(rf"\b{name}\s*\(", source)]
+    absent = [name for name in missing if name not in other]
+    sentences = []
+    if absent:
+        sentences.append(catalogue.phrase("not_the_assignment", lang, functions=", ".join(absent)))
+    if other:
+        sentences.append(catalogue.phrase("other_parameters", lang, functions=", ".join(other)))
+    return ("" if lang == "ja" else " ").join(sentences)
+
+
 def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
-                  file_name: str, jobs: int, limits: GradingLimits, pictures: bool) -> Report:
+                  file_name: str, jobs: int, limits: GradingLimits, pictures: bool, lang: str) -> Report:
     workdir, timings = started.workdir, started.timings
     references = ReferenceRuns(toolchain, workdir / "reference")
     # jobs processes at most at once (--jobs 1: one at a time). trimesh (half a second to
@@ -65,6 +79,9 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
         built = started.built()
         if not built.ok:
             reference_future.cancel()
+            if built.missing:
+                return Report(Status.REJECTED, empty_parts(assignment), file_name,
+                              reason=not_the_assignment(built.missing, started.decoded.text, lang))
             return Report(Status.COMPILE_ERROR, empty_parts(assignment), file_name, compiler_output=built.diagnostics)
         runs = workdir / "runs"
         runs.mkdir(mode=0o711)

@@ -143,3 +143,22 @@ def read_like_moodle(execution: str, older: bool = False) -> MoodleReading:
     before ccb4e484)."""
     comments = (find_proposedcomment_before_ccb4e484 if older else find_proposedcomment)(execution)
     return MoodleReading(find_proposedgrade(execution), comments, result_to_html(comments))
+
+
+# ---- amd/src/vplutil.js (da0f80a2): processResult's genFileLinks, the FILE:LINE links -----
+
+def vpl_file_reg(filename: str) -> re.Pattern:
+    """vplutil.js: escReg(t) escapes the first special character only (JavaScript's replace
+    without /g), then "(^| |/)" + name + "( on line | line |:|\\()(\\d+)(:|,)?(\\d+)?(\\))?", /m."""
+    escaped = re.sub(r"[-\[\]{}()*+?.,\\^$|#\s]", lambda m: "\\" + m[0], filename, count=1)
+    return re.compile(r"(^| |/)" + escaped + r"( on line | line |:|\()(\d+)(:|,)?(\d+)?(\))?", re.M)
+
+
+def file_links(comment_lines: list[str], filenames: list[str]) -> list[tuple[str, int]]:
+    """Each (file, line) genFileLinks would link (and annotate in the editor) in the lines of a
+    comment: the text after a case's '>' or a comment line, as processResult hands them over."""
+    links = []
+    for line in comment_lines:
+        for name in filenames:
+            links += [(name, int(m[3])) for m in vpl_file_reg(name).finditer(line)]
+    return links

@@ -156,3 +156,35 @@ def test_a_crash_is_told_wholly_in_japanese(tmp_path):
     message = next(d["message"] for p in result["parts"] for d in p["diagnoses"] if d["code"] == "bspline.crashed")
     assert "シグナル" in message and "強制終了" in message
     assert not [w for w in ("killed", "signal", "segmentation", "exited", "finish") if w in message], message
+
+
+@pytest.mark.parametrize("lang", ["en", "ja"])
+def test_a_file_that_is_not_the_assignment_is_told_what_it_lacks(lang, tmp_path):
+    """A hello world, and the template with Hermite renamed or its parameters changed: rejected
+    with the missing functions named, never the linker's view of the harness (broken copy
+    tried: without build.missing_functions these are compile errors that quote
+    'undefined reference' and harness_main.o)."""
+    hello = tmp_path / "hello" / "main.cpp"
+    hello.parent.mkdir()
+    hello.write_text('#include <cstdio>\nint main() { puts("hello"); }\n', encoding="utf-8")
+    template = (PROJECT / "student_template" / "keyframe_sample.cpp").read_text(encoding="utf-8")
+    renamed = tmp_path / "renamed" / "keyframe_sample.cpp"
+    renamed.parent.mkdir()
+    renamed.write_text(template.replace("InterpolatePositionHermite(const", "InterpolatePositionHermite2(const"),
+                       encoding="utf-8")
+    other = tmp_path / "other" / "keyframe_sample.cpp"
+    other.parent.mkdir()
+    other.write_text(template.replace("InterpolatePositionHermite(const std::vector<Keyframe>& keys, int seg,",
+                                      "InterpolatePositionHermite(const std::vector<Keyframe>& keys, long seg,"),
+                     encoding="utf-8")
+    for path, says in ((hello, "InterpolateOrientationSlerp"), (renamed, "InterpolatePositionHermite"),
+                       (other, "InterpolatePositionHermite")):
+        outputs = [kfgrade("grade", path, "--lang", lang, "--format", f).stdout for f in ("text", "json", "vpl")]
+        result = json.loads(outputs[1])
+        assert result["status"] == "rejected" and says in result["message"], result["message"]
+        for out in outputs:
+            assert not any(w in out for w in ("undefined reference", "harness_main", "_GLOBAL__sub_I")), out
+    assert ("引数がテンプレートと違います" if lang == "ja" else "not with the template's parameters") in json.loads(
+        kfgrade("grade", other, "--lang", lang, "--format", "json").stdout)["message"]
+    assert "InterpolatePositionBezier" not in json.loads(
+        kfgrade("grade", renamed, "--lang", lang, "--format", "json").stdout)["message"]

@@ -8,6 +8,8 @@ import httpx
 import pytest
 
 from service_server import TOKEN, Server
+from corpus_entries import CORPUS_DIR, REFERENCE
+from cpp_source import replace_functions
 from test_service_api import corpus_source
 
 pytestmark = pytest.mark.needs_browser
@@ -33,38 +35,89 @@ def server(tmp_path_factory):
         yield s
 
 
-def test_a_student_uploads_on_the_page_and_sees_the_score_and_the_diagnosis(browser, server, tmp_path):
+def upload(browser, server, tmp_path, source: bytes, locale: str, width: int = 1280):
+    """The page after a student uploads ``source`` and its grading is shown."""
     submission = tmp_path / "keyframe_sample.cpp"
-    submission.write_bytes(corpus_source("slerp_long_path"))
-    page = browser.new_page(locale="en-US")
+    submission.write_bytes(source)
+    page = browser.new_page(locale=locale, viewport={"width": width, "height": 900})
     page.goto(server.url + "/")
-    page.click("#lang-en")
     page.set_input_files("#file", str(submission))
     page.fill("#student", "s0001")
     page.click("#send")
     page.wait_for_selector("#outcome:not([hidden])", timeout=120_000)
+    return page
+
+
+def fifty_points() -> bytes:
+    """The Bézier without its thirds and the B-spline without its sixth: 50 / 100."""
+    patch = "\n".join((CORPUS_DIR / f"{name}.cpp").read_text(encoding="utf-8")
+                      for name in ("bezier_no_third", "bspline_missing_sixth"))
+    return replace_functions(REFERENCE.read_text(encoding="utf-8"), patch).encode("utf-8")
+
+
+def test_a_student_uploads_on_the_page_and_sees_the_score_and_the_diagnosis(browser, server, tmp_path):
+    page = upload(browser, server, tmp_path, corpus_source("slerp_long_path"), "en-US")
     job_id = page.evaluate("location.hash.slice(1)")
     result = httpx.get(f"{server.url}/api/submissions/{job_id}").json()["result"]
     assert result["score"] < 100
-    assert page.inner_text("#score") == f"Score: {result['score']:g} / 100"
+    assert page.inner_text("#score") == f"graded: {result['score']:g} / 100"
     diagnosis = page.locator('#diagnoses [data-code="slerp.long_path"]')
-    assert "long way" in diagnosis.inner_text()
-    assert page.inner_text("#state") == "Done."
+    assert "long way" in diagnosis.inner_text() and "Turns the long way round" in diagnosis.locator("h3").inner_text()
+    assert page.inner_text("#state") == "graded"
+    classes = page.eval_on_selector_all("#parts tbody tr", "rows => rows.map(r => r.className)")
+    assert classes[:4] == ["full", "full", "full", "partial"], "slerp lost some of its points: " + str(classes)
     frame = page.frame_locator("#report")
     assert frame.locator("svg").count() > 0, "the report shows pictures"
+    assert frame.locator(".summary").is_hidden(), "the page shows the table and the diagnoses once"
+    page.close()
+
+
+@pytest.mark.parametrize("locale", ["en-US", "ja-JP"])
+def test_each_state_looks_like_what_it_is(browser, server, tmp_path, locale):
+    """A compile error, a rejected file and a 50 / 100 file, each with its own banner and
+    sentence, and rows coloured by their points (broken copies tried: rows coloured by
+    whether there is a diagnosis make slerp's 12.5 / 25 'none' and fail the test above; the
+    banner without its status class fails here)."""
+    ja = locale == "ja-JP"
+    compile_error = replace_functions(REFERENCE.read_text(encoding="utf-8"),
+                                      (CORPUS_DIR / "compile_error_missing_semicolon.cpp").read_text(encoding="utf-8"))
+    page = upload(browser, server, tmp_path, compile_error.encode("utf-8"), locale)
+    assert "compile_error" in page.get_attribute("#banner", "class")
+    assert page.inner_text("#state") == ("コンパイルエラー" if ja else "compile error")
+    assert ("52 行目" if ja else "Line 52") in page.inner_text("#message")
+    assert "return keys[seg].pos" in page.inner_text("#first-error")
+    assert page.locator("#parts").is_hidden() and page.locator("#report").is_hidden()
+    assert page.locator("#compiler").is_hidden(), "the compiler's whole output is folded"
+    page.close()
+
+    page = upload(browser, server, tmp_path, b'#include <cstdio>\nint main() { puts("hello"); }\n', locale)
+    assert "rejected" in page.get_attribute("#banner", "class")
+    message = page.inner_text("#message")
+    assert "InterpolatePositionHermite" in message and ("定義されていません" if ja else "does not define") in message
+    assert not any(word in page.inner_text("body") for word in ("undefined reference", "harness_main", "_GLOBAL__sub_I"))
+    page.close()
+
+    page = upload(browser, server, tmp_path, fifty_points(), locale)
+    assert page.inner_text("#score") == ("採点済み：50 / 100 点" if ja else "graded: 50 / 100")
+    classes = page.eval_on_selector_all("#parts tbody tr", "rows => rows.map(r => r.className)")
+    assert classes[:4] == ["full", "none", "none", "full"], classes
+    titles = page.inner_text("#diagnoses")
+    assert ("制御点に 1/3 がない" if ja else "Control points lack the 1/3") in titles
+    page.close()
+
+
+def test_nothing_is_cut_off_on_a_phone(browser, server, tmp_path):
+    page = upload(browser, server, tmp_path, fifty_points(), "ja-JP", width=390)
+    assert page.evaluate("document.documentElement.scrollWidth") <= 390
+    frame = page.frame_locator("#report")
+    assert frame.locator("body").evaluate("b => b.scrollWidth") <= 390
     page.close()
 
 
 def test_the_page_speaks_japanese(browser, server, tmp_path):
-    submission = tmp_path / "keyframe_sample.cpp"
-    submission.write_bytes(corpus_source("euler_no_yaw_wrap"))
-    page = browser.new_page(locale="ja-JP")
-    page.goto(server.url + "/")
+    page = upload(browser, server, tmp_path, corpus_source("euler_no_yaw_wrap"), "ja-JP")
     assert page.inner_text("#send") == "チェックする"
-    page.set_input_files("#file", str(submission))
-    page.click("#send")
-    page.wait_for_selector("#outcome:not([hidden])", timeout=120_000)
-    assert page.inner_text("#score").startswith("点数: ")
+    assert page.inner_text("#score").startswith("採点済み：")
     assert "ヨー角" in page.inner_text("#diagnoses")
     page.close()
 

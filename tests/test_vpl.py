@@ -12,8 +12,8 @@ import pytest
 
 from conftest import PROJECT, kfgrade
 from corpus_entries import HOSTILE_DIR, corpus_entries
-from moodle_vpl_parser import (find_proposedcomment, find_proposedcomment_before_ccb4e484, find_proposedgrade,
-                               read_like_moodle)
+from moodle_vpl_parser import (file_links, find_proposedcomment, find_proposedcomment_before_ccb4e484,
+                               find_proposedgrade, read_like_moodle)
 from own_processes import own_folder
 from vpl_jail import run_like_vpl
 
@@ -64,6 +64,31 @@ def test_vpl_grade_is_the_json_score_scaled(entry, bundles, grade_json, tmp_path
     run = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": source.encode()}, grade_max=10)
     assert float(run.grade) == pytest.approx(round(expected["score"] / expected["max_score"] * 10, 2), abs=0.006)
     assert len(re.findall(r"^Grade :=>>", run.execution, re.M)) == 1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["keyframe_sample.cpp", "KeyFrame_Sample.cpp"])
+def test_a_compile_error_links_to_its_line_in_vpls_editor(name, bundles):
+    """The first error's FILE:LINE, under the name the file was submitted as, is what VPL's
+    own genFileLinks (vplutil.js, ported) links to the editor; a title says the line (broken
+    copy tried: without as_submitted, the upper-case name's compiler messages get no link).""" 
+    source = next(e for e in CORPUS if e.name == "compile_error_missing_semicolon").source()
+    run = run_like_vpl(bundles["report"], {name: source.encode()}, grade_max=100)
+    assert "The file did not compile (line 52)." in run.titles
+    comment = find_proposedcomment(run.execution)
+    lines = [line[1:] if line.startswith(">") else line for line in comment.split("\n")]
+    # the first error as the title's case, and again where g++ said it among all its messages
+    assert file_links(lines, [name]).count((name, 52)) == 2, file_links(lines, [name])
+
+
+@pytest.mark.slow
+def test_a_program_that_is_not_the_assignment_is_told_what_is_missing(bundles):
+    """A hello world: no linker's words about the harness, but the functions it lacks."""
+    run = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": b'#include <cstdio>\nint main() { puts("hi"); }\n'},
+                       grade_max=100)
+    said = " ".join(run.titles + [run.comments])
+    assert "does not define InterpolatePositionLinear, InterpolatePositionHermite" in said
+    assert not any(w in run.execution for w in ("undefined reference", "harness_main", "_GLOBAL__sub_I"))
 
 
 @pytest.mark.slow

@@ -14,12 +14,26 @@ from .. import catalogue, geometry
 from ..result import Report, Status, Trace
 from ..rubric import POSITION_PARTS
 from .charts import line_chart
-from .words import compiler_errors, message, notices
+from .words import compiler_errors, first_error, message_parts, notices, printable, status_message
 
-STYLE = """body{font-family:sans-serif;max-width:60em;margin:2em auto;color:#222}
-table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.3em .6em}
-.bad{color:#b00}.ok{color:#070}.d{margin:.6em 0;padding:.5em;border-left:4px solid #b00;background:#fafafa}
-pre{background:#f4f4f4;padding:.6em;overflow-x:auto}.pics svg{margin:.3em;border:1px solid #eee}"""
+STYLE = """body{font-family:sans-serif;margin:1em;color:#222;line-height:1.5}
+main{max-width:60em;margin:0 auto}h1{font-size:1.4em;overflow-wrap:anywhere}p,div{overflow-wrap:anywhere}
+table{border-collapse:collapse;max-width:100%}td,th{border:1px solid #ccc;padding:.3em .6em;text-align:left}
+td.n{text-align:right;white-space:nowrap}
+tr.full td:first-child{border-left:6px solid #2e7d32}tr.partial td:first-child{border-left:6px solid #e69b00}
+tr.none td:first-child{border-left:6px solid #c62828}tr.note td:first-child{border-left:6px solid #7b8794}
+.banner{padding:.8em 1em;border-radius:6px;margin:.8em 0;font-size:1.05em}
+.banner b{display:block;font-size:1.2em}
+.banner.graded.full{background:#e8f5e9;border:1px solid #2e7d32}.banner.graded{background:#fff8e1;border:1px solid #e69b00}
+.banner.compile_error{background:#ffebee;border:1px solid #c62828}.banner.rejected{background:#f3e5f5;border:1px solid #6a1b9a}
+.banner.internal_error{background:#eceff1;border:1px solid #455a64}
+.bad{color:#b00}.ok{color:#2e7d32}
+.d{margin:.6em 0;padding:.5em .8em;border-left:4px solid #c62828;background:#fafafa}
+.d h3{margin:0 0 .3em;font-size:1em}.d code.id{font-size:.8em;color:#666;font-weight:normal;margin-left:.5em}
+.d p{margin:.2em 0}
+pre{background:#f4f4f4;padding:.6em;overflow-x:auto;max-width:100%}
+.pics svg,.film img{max-width:100%;height:auto}.pics svg{margin:.3em;border:1px solid #eee}
+.film{overflow-x:auto;display:block}"""
 STUDENT, REFERENCE = "#c0392b", "#2c7bb6"
 
 
@@ -69,37 +83,70 @@ def filmstrip(report: Report, lang: str) -> str:
             f"<tr><th>{ref}</th>{row_ref}</tr></table>")
 
 
+def row_class(score: float, max_score: float, noted: bool) -> str:
+    """A part's row by its points: all of them, some, none; a part of no points with a note."""
+    if max_score <= 0:
+        return "note" if noted else "full"
+    return "full" if score >= max_score else ("partial" if score > 0 else "none")
+
+
+def banner(report: Report, lang: str) -> str:
+    """The state of the grading, in its own colour, with the sentence every surface shows."""
+    e = html.escape
+    full = report.status is Status.GRADED and report.score >= report.max_score
+    state = catalogue.status_title(report.status.value, lang)
+    return (f'<div class="banner {report.status.value}{" full" if full else ""}" role="status">'
+            f"<b>{e(catalogue.phrase('banner', lang, state=state, score=report.score, max_score=report.max_score))}</b>"
+            f"{e(status_message(report, lang))}</div>")
+
+
+def compile_error(report: Report, lang: str) -> str:
+    """The first error with its line of code, then all the compiler's messages, folded."""
+    e = html.escape
+    output = printable(report.compiler_output)
+    first = first_error(output)
+    code = f"<pre>{first.line:>5} | {e(first.code)}</pre>" if first and first.code else ""
+    rest = e("\n".join(compiler_errors(output)))
+    return f"{code}<details><summary>{e(catalogue.phrase('compile_error_rest', lang))}</summary><pre>{rest}</pre></details>"
+
+
+def diagnosis(part: str, d, lang: str) -> str:
+    """A diagnosis: its title as the heading (the code a small identifier beside it), its sentences."""
+    e = html.escape
+    heading = catalogue.phrase("diagnosis_heading", lang, part=catalogue.part_title(part, lang),
+                               title=catalogue.title(d.code, lang))
+    sentences = "".join(f"<p>{e(s)}</p>" for s in message_parts(d, lang))
+    return f'<div class="d" data-code="{e(d.code)}"><h3>{e(heading)}<code class="id">{e(d.code)}</code></h3>{sentences}</div>'
+
+
 def render(report: Report, lang: str, student: str = "") -> str:
-    """The whole page."""
+    """The whole page: the banner, then (in a section the service's page hides, as it shows
+    them itself) the score table and the diagnoses, then the pictures."""
     e = html.escape
     title = f"kfgrade — {student or report.file}"
-    body = [f"<h1>{e(title)}</h1>", *(f'<p class="bad"><b>{e(n)}</b></p>' for n in notices(report, lang)),
-            f"<p><b>{report.score:g} / {report.max_score:g}</b> ({e(report.status.value)})</p>"]
+    body = [f"<h1>{e(title)}</h1>", *(f'<p class="bad"><b>{e(n)}</b></p>' for n in notices(report, lang))]
+    summary = [banner(report, lang)]
     if report.status is Status.COMPILE_ERROR:
-        body += [f"<p>{e(catalogue.phrase('compile_error', lang))}</p>",
-                 f"<pre>{e(chr(10).join(compiler_errors(report.compiler_output)))}</pre>"]
-    elif report.status is not Status.GRADED:
-        key = "rejected" if report.status is Status.REJECTED else "internal_error"
-        body.append(f"<p>{e(catalogue.phrase(key, lang, reason=report.reason))}</p>")
-    else:
+        summary.append(compile_error(report, lang))
+    elif report.status is Status.GRADED:
+        head = ("Part", "Points", "Passed") if lang == "en" else ("項目", "得点", "正解")
         rows = "".join(
-            f'<tr><td class="{"ok" if not p.diagnoses else "bad"}">{e(catalogue.part_title(p.id, lang))}</td>'
-            f"<td>{p.score:g} / {p.max_score:g}</td>"
-            f"<td>{sum(s.passed for s in p.scenarios)} / {len(p.scenarios)}</td></tr>" for p in report.parts)
-        head = ("part", "points", "scenarios correct") if lang == "en" else ("項目", "点数", "正解シナリオ")
-        body.append(f"<table><tr>{''.join(f'<th>{e(h)}</th>' for h in head)}</tr>{rows}</table>")
-        body.append(f"<p>{e(catalogue.phrase('partial_credit', lang))}</p>")
-        for p in report.parts:
-            for d in p.diagnoses:
-                body.append(f'<div class="d"><b>{e(d.code)}</b><br>{e(message(d, lang))}</div>')
+            f'<tr class="{row_class(p.score, p.max_score, bool(p.diagnoses))}"><td>{e(catalogue.part_title(p.id, lang))}</td>'
+            f'<td class="n">{p.score:g} / {p.max_score:g}</td>'
+            f'<td class="n">{sum(s.passed for s in p.scenarios)} / {len(p.scenarios)}</td></tr>' for p in report.parts)
+        summary.append(f"<table><tr>{''.join(f'<th>{e(h)}</th>' for h in head)}</tr>{rows}</table>")
+        if any(p.diagnoses and p.max_score for p in report.parts):
+            summary.append(f"<p>{e(catalogue.phrase('partial_credit', lang))}</p>")
+        summary += [diagnosis(p.id, d, lang) for p in report.parts for d in p.diagnoses]
+    body.append(f'<section class="summary">{"".join(summary)}</section>')
+    if report.status is Status.GRADED:
         body.append(filmstrip(report, lang))
         pics = pictures(report, lang)
         if pics:
             body.append(f'<div class="pics">{"".join(pics)}</div>')
-        if not any(p.diagnoses for p in report.parts):
-            body.append(f'<p class="ok">{e(catalogue.phrase("all_correct", lang))}</p>')
         if report.program_output:
             body += [f"<p>{e(catalogue.phrase('program_output', lang, size=len(report.program_output.encode())))}</p>",
-                     f"<pre>{e(report.program_output)}</pre>"]
-    return (f'<!DOCTYPE html><html lang="{lang}"><head><meta charset="utf-8"><title>{e(title)}</title>'
-            f"<style>{STYLE}</style></head><body>{''.join(body)}</body></html>\n")
+                     f"<pre>{e(printable(report.program_output))}</pre>"]
+    return (f'<!DOCTYPE html><html lang="{lang}"><head><meta charset="utf-8">'
+            f'<meta name="viewport" content="width=device-width, initial-scale=1"><title>{e(title)}</title>'
+            f"<style>{STYLE}</style></head><body><main>{''.join(body)}</main></body></html>\n")

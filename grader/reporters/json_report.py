@@ -6,7 +6,7 @@ import json
 
 from .. import catalogue
 from ..result import Report
-from .words import message
+from .words import message, status_message
 
 
 def to_dict(report: Report, lang: str) -> dict:
@@ -22,8 +22,8 @@ def to_dict(report: Report, lang: str) -> dict:
                 "title": catalogue.part_title(p.id, lang),
                 "score": p.score,
                 "max_score": p.max_score,
-                "diagnoses": [{"code": d.code, "message": message(d, lang), "scenarios": list(d.scenarios)}
-                              for d in p.diagnoses],
+                "diagnoses": [{"code": d.code, "title": catalogue.title(d.code, lang), "message": message(d, lang),
+                               "scenarios": list(d.scenarios)} for d in p.diagnoses],
                 "scenarios": [{"name": s.name, "passed": s.passed, "public": s.public} for s in p.scenarios],
             }
             for p in report.parts
@@ -32,8 +32,10 @@ def to_dict(report: Report, lang: str) -> dict:
         "lang": lang,
         "sandbox": report.sandbox,
     }
+    out["status_title"] = catalogue.status_title(report.status.value, lang)
+    out["message"] = status_message(report, lang)
     if report.reason:
-        out["message"] = report.reason
+        out["reason"] = report.reason
     if report.compiler_output:
         out["compiler_output"] = report.compiler_output
     if report.program_output:

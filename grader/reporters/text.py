@@ -3,9 +3,12 @@ the terminal's width by display width (wrapping.py), 80 columns when it cannot b
 
 from __future__ import annotations
 
+import re
+
 from .. import catalogue
 from ..result import Report, Status
-from .words import compiler_errors, message_parts, notices, one_line, printable, quoted
+from .words import (compile_error_summary, compiler_errors, first_error, message_parts, notices, one_line,
+                    printable, quoted)
 from .wrapping import terminal_width, width, wrap
 
 TABLE_HEAD = {"en": ("Part", "Points", "Passed"), "ja": ("項目", "得点", "正解")}
@@ -17,6 +20,24 @@ def _points(x: float) -> str:
 
 def _pad(text: str, columns: int) -> str:
     return text + " " * (columns - width(text))
+
+
+CODE_LINE = re.compile(r"^\s*\d* \|")  # g++'s quoted source line and the caret line under it
+
+
+def _code_lines(lines: list[str], columns: int, indent: str = "") -> list[str]:
+    """Compiler lines: a quoted line of code (and its carets) is cut at the width, so that the
+    carets stay under what they point at; the compiler's sentences are wrapped."""
+    out = []
+    for line in lines:
+        if CODE_LINE.match(line):
+            line = indent + line
+            while width(line) > columns:
+                line = line[:-1]
+            out.append(line)
+        else:
+            out += wrap(line, columns, indent, indent + "  ")
+    return out
 
 
 def _table(report: Report, lang: str) -> list[str]:
@@ -45,9 +66,13 @@ def render(report: Report, lang: str, columns: int | None = None) -> str:
         lines += wrap(notice, columns)
     lines.append("")
     if report.status is Status.COMPILE_ERROR:
-        lines += [*wrap(catalogue.phrase("compile_error", lang), columns), ""]
-        for line in compiler_errors(printable(report.compiler_output)):
-            lines += wrap(line, columns, "    ", "      ")
+        output = printable(report.compiler_output)
+        lines += wrap(compile_error_summary(output, lang), columns)
+        first = first_error(output)
+        if first and first.code:
+            lines += _code_lines([f"{first.line:>5} | {first.code}"], columns)
+        lines += ["", *wrap(catalogue.phrase("compile_error_rest", lang) + ("：" if lang == "ja" else ":"), columns)]
+        lines += _code_lines(compiler_errors(output), columns, "    ")
         return "\n".join(lines) + "\n"
     if report.status is not Status.GRADED:
         key = "rejected" if report.status is Status.REJECTED else "internal_error"

@@ -13,15 +13,26 @@ import re
 
 from .. import catalogue
 from ..result import Report, Status
-from .words import compiler_errors, message, notices, one_line, quoted, value_lines
+from .words import (compiler_errors, first_error, message, notices, one_line, quoted,
+                    value_lines)
 
 MARKER = re.compile(r"^[ \t]*(-|>|<\|--|--\|>|Comment :=>>|Grade :=>>)")
+SIMPLE_NAME = re.compile(r"[\w.-]{1,100}\.(cpp|cc|cxx|C)")
 
 
 def _own(text: str) -> str:
     """A plain comment line of the grader's words: one line, and never a marker."""
     line = one_line(text)
     return ">" + line if MARKER.match(line) else line
+
+
+def as_submitted(compiler_output: str, file_name: str) -> str:
+    """The compiler's words with the file under the name it was submitted as (the build calls it
+    keyframe_sample.cpp), so that VPL, which links only the names of the submitted files, links
+    each FILE:LINE to the line in its editor."""
+    if not SIMPLE_NAME.fullmatch(file_name):
+        return compiler_output
+    return re.sub(r"(?m)^keyframe_sample\.cpp([:(])", lambda m: file_name + m[1], compiler_output)
 
 
 def _title(text: str) -> str:
@@ -41,8 +52,15 @@ def render(report: Report, lang: str, grade_range: tuple[float, float] | None = 
     where it would be wrong (the grader could not grade)."""
     lines = ["<|--", *(_title(n) for n in notices(report, lang))]
     if report.status is Status.COMPILE_ERROR:
-        lines += [_title(catalogue.phrase("compile_error", lang)),
-                  *quoted("\n".join(compiler_errors(report.compiler_output)))]
+        # A title is the grader's words only: the compiler's echo of the student's code is quoted.
+        output = as_submitted(report.compiler_output, report.file)
+        first = first_error(output)
+        if first and first.line:  # FILE:LINE as VPL links it to its editor (vplutil.js genFileLinks)
+            lines.append(_title(catalogue.phrase("compile_error_at", lang, line=first.line)))
+            lines += quoted(f"{report.file}:{first.line}: {first.message}\n{first.line:>5} | {first.code}")
+        else:
+            lines.append(_title(catalogue.phrase("compile_error", lang)))
+        lines += [_title(catalogue.phrase("compile_error_rest", lang)), *quoted("\n".join(compiler_errors(output)))]
     elif report.status is Status.REJECTED:
         lines.append(_title(catalogue.phrase("rejected", lang, reason=report.reason)))
     elif report.status is Status.INTERNAL_ERROR:

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import catalogue
-from ..result import Diagnosis, Location, Report, Sample, ValueKind
+from ..result import Diagnosis, Location, Report, Sample, Status, ValueKind
 from ..sandbox import SandboxMode
 
 
@@ -77,6 +78,62 @@ def compiler_errors(output: str, limit: int = 40) -> list[str]:
             lines.append(line)
     lines = lines or output.rstrip().splitlines()
     return lines[:limit] + (["..."] if len(lines) > limit else [])
+
+
+GCC_ERROR = re.compile(r"^(?P<file>[^:\n]+):(?P<line>\d+):(?:\d+:)? (?:fatal )?error: (?P<message>.*)$", re.M)
+LINKER_ERROR = re.compile(r"^.*undefined reference to .*$", re.M)
+
+
+@dataclass(frozen=True)
+class FirstError:
+    """The compiler's first error, as a student reads it first: where, what, and the line of code."""
+
+    line: int | None  # None: a linker's error, which has no line
+    message: str
+    code: str  # the source line as the compiler quoted it, or ""
+
+
+def first_error(output: str) -> FirstError | None:
+    """The first error in the compiler's output (g++'s 'FILE:LINE:COL: error: ...', or the
+    linker's 'undefined reference'), with the line of code g++ quotes after it."""
+    match = GCC_ERROR.search(output)
+    if match:
+        line = int(match["line"])
+        quoted_code = re.compile(rf"^\s*{line} \| (.*)$", re.M).search(output, match.end())
+        return FirstError(line, match["message"].strip(), quoted_code[1].rstrip() if quoted_code else "")
+    match = LINKER_ERROR.search(output)
+    if match:
+        return FirstError(None, match[0].split(": ", 1)[-1].strip() if ": " in match[0] else match[0].strip(), "")
+    return None
+
+
+def compile_error_summary(output: str, lang: str) -> str:
+    """One sentence of the first error: 'Line 52: expected ...' (or the compiler's words as they are)."""
+    first = first_error(output)
+    if first is None:
+        return catalogue.phrase("compile_error", lang)
+    where = catalogue.phrase("compile_error_line", lang, line=first.line) if first.line else ""
+    return catalogue.phrase("compile_error_first", lang, where=where, message=first.message)
+
+
+def status_message(report: Report, lang: str) -> str:
+    """What the grading came to, in one or two sentences, the same on every surface (the JSON
+    result's ``message``, the page's banner, beside the score): the parts that lost points, the
+    compiler's first error, or why the file was not graded."""
+    if report.status is Status.COMPILE_ERROR:
+        return compile_error_summary(printable(report.compiler_output), lang)
+    if report.status is Status.REJECTED:
+        return catalogue.phrase("rejected", lang, reason=report.reason)
+    if report.status is Status.INTERNAL_ERROR:
+        return catalogue.phrase("internal_error", lang, reason=report.reason)
+    separator = "、" if lang == "ja" else ", "
+    lost = [catalogue.part_title(p.id, lang) for p in report.parts if p.score < p.max_score]
+    noted = [catalogue.part_title(p.id, lang) for p in report.parts if p.diagnoses]
+    if lost:
+        return catalogue.phrase("graded_lost", lang, parts=separator.join(lost))
+    if noted:
+        return catalogue.phrase("graded_notes", lang, parts=separator.join(noted))
+    return catalogue.phrase("all_correct", lang)
 
 
 def message_parts(d: Diagnosis, lang: str) -> list[str]:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import hmac
+import json
 import re
 from dataclasses import dataclass
 from importlib import resources
@@ -87,7 +88,9 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
 
     @app.get("/", response_class=HTMLResponse)
     def student_page():
-        return _page("student.html")
+        # The page's words come from the catalogue, as JSON in a script of the page's own.
+        words = json.dumps(catalogue.page_words(), ensure_ascii=False).replace("<", "\\u003c")
+        return _page("student.html").replace("/*CATALOGUE_WORDS*/{}", words)
 
     @app.get("/instructor", response_class=HTMLResponse)
     def instructor_page():
@@ -124,14 +127,17 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
         return job_view(job)
 
     @app.get(SUBMISSIONS + "/{job_id}/report", response_class=HTMLResponse)
-    def report(job_id: str, accept_language: str | None = Header(None)):
+    def report(job_id: str, embedded: bool = False, accept_language: str | None = Header(None)):
         job = store.get(job_id)
         lang = _lang(None, accept_language)
         if job is None:
             return _refusal(404, "not_found", lang)
         if job.state is not JobState.DONE:
             return _refusal(409, "not_done", lang)
-        return HTMLResponse(store.report_html(job_id), headers={"Content-Security-Policy": REPORT_POLICY})
+        html = store.report_html(job_id)
+        if embedded:  # inside the student page, which shows the banner, the table and the diagnoses itself
+            html = html.replace("</style>", ".summary,h1{display:none}</style>", 1)
+        return HTMLResponse(html, headers={"Content-Security-Policy": REPORT_POLICY})
 
     def authorised(authorization: str | None) -> bool:
         given = (authorization or "").removeprefix("Bearer ").strip()
