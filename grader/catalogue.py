@@ -213,9 +213,9 @@ STATUS_TITLES: dict[str, tuple[str, str]] = {
 
 PHRASES: dict[str, tuple[str, str]] = {
     "where": ("In scenario '{scenario}', segment {seg}, s = {s:g}: expected {expected}, got {got}.",
-              "シナリオ「{scenario}」の区間 {seg}、s = {s:g} で、期待値 {expected} に対して {got} でした。"),
+              "シナリオ「{scenario}」の区間 {seg}、s = {s:g} で、期待値は {expected}、実際は {got} でした。"),
     "where_frame": ("In playback scenario '{scenario}', frame {frame} (clock {clock_ms} ms): expected {expected}, got {got}.",
-                    "再生シナリオ「{scenario}」のフレーム {frame}（時計 {clock_ms} ms）で、期待値 {expected} に対して {got} でした。"),
+                    "再生シナリオ「{scenario}」のフレーム {frame}（時計 {clock_ms} ms）で、期待値は {expected}、実際は {got} でした。"),
     "model_error": ("The model's vertices land up to {model_error:.3g} model units from where the reference puts them.",
                     "モデルの頂点が、参照解の位置から最大 {model_error:.3g}（モデルの単位）ずれています。"),
     "scenarios": ("Scenarios affected: {scenarios}.", "該当するシナリオ：{scenarios}。"),
@@ -228,8 +228,14 @@ PHRASES: dict[str, tuple[str, str]] = {
                         "採点のキーを keyframes にも入れると正しい値になります。keys を使うように直せば正解です。"),
     "with_keys_also_wrong": (" Even with the grader's keys in keyframes it is not right: there is another mistake as well.",
                              "採点のキーを keyframes に入れても正しくならないので、ほかにも誤りがあります。"),
-    "rotation": ("{angle:.2f}° about ({x:.3f}, {y:.3f}, {z:.3f})", "({x:.3f}, {y:.3f}, {z:.3f}) 軸まわり {angle:.2f}°"),
-    "angle_off": ("{angle:.3g}° off", "{angle:.3g}° のずれ"),
+    "rotation": ("(yaw {yaw:.1f}°, pitch {pitch:.1f}°, roll {roll:.1f}°)",
+                 "ヨー {yaw:.1f}°・ピッチ {pitch:.1f}°・ロール {roll:.1f}°"),
+    "angle_off": ("The two orientations are {angle:.3g}° apart.", "二つの姿勢のずれは {angle:.3g}° です。"),
+    "reproduce": ("To see the same numbers in your own program, paste this at the start of main (and "
+                  "#include <cstdio> at the top of the file):",
+                  "自分のプログラムで同じ値を確かめるには、次を main の最初に貼り付けてください（ファイルの先頭に "
+                  "#include <cstdio> も）："),
+    "reproduce_expected": ("expected", "期待値"),
     "compile_error": ("The file did not compile. The compiler said:", "コンパイルできませんでした。コンパイラの出力："),
     "compile_error_first": ("The file did not compile. {where}{message}", "コンパイルできませんでした。{where}{message}"),
     "compile_error_line": ("Line {line}: ", "{line} 行目："),
@@ -324,10 +330,12 @@ PAGE_WORDS: dict[str, tuple[str, str]] = {
 
 
 def page_words() -> dict[str, dict[str, str]]:
-    """The student page's words, by language (with the status titles, as 'status_<status>')."""
+    """The student page's words, by language (with the status titles, as 'status_<status>', and
+    the sentence before a diagnosis's C++)."""
     words = {lang: {key: _pick(pair, lang) for key, pair in PAGE_WORDS.items()} for lang in LANGS}
     for lang in LANGS:
         words[lang].update({f"status_{key}": _pick(pair, lang) for key, pair in STATUS_TITLES.items()})
+        words[lang]["reproduce"] = _pick(PHRASES["reproduce"], lang)
     return words
 
 

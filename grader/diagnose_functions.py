@@ -251,7 +251,7 @@ class FunctionPartGrader:
             facts["orthonormality"] = float(geometry.orthonormality_error(compare.as_rotations(got)[0]))
         seg, s = sc.queries[q]
         where = Location(sc.name, sample_value(self.part.id, expected), sample_value(self.part.id, got), seg=seg, s=s,
-                         model_error=model_error(self.part.id, got, expected))
+                         model_error=model_error(self.part.id, got, expected), keys=tuple(sc.keys))
         return Diagnosis(self.code(kind), where, tuple(self.scenarios[j].name for j in scenarios),
                          tuple(sorted(facts.items())))
 

@@ -43,6 +43,7 @@ class Location:
     frame: int | None = None
     clock_ms: int | None = None
     model_error: float | None = None  # model units, from the mesh
+    keys: tuple = ()  # a function sample's scenario keys (scenarios.Key), to reproduce it with
 
 
 @dataclass(frozen=True)

@@ -103,6 +103,9 @@ def test_each_state_looks_like_what_it_is(browser, server, tmp_path, locale):
     assert classes[:4] == ["full", "none", "none", "full"], classes
     titles = page.inner_text("#diagnoses")
     assert ("制御点に 1/3 がない" if ja else "Control points lack the 1/3") in titles
+    box = page.locator('#diagnoses [data-code="bezier.no_third"]')
+    box.locator("summary").click()
+    assert "InterpolatePositionBezier(keys," in box.locator("pre").inner_text()
     page.close()
 
 

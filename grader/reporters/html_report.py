@@ -14,7 +14,7 @@ from .. import catalogue, geometry
 from ..result import Report, Status, Trace
 from ..rubric import POSITION_PARTS
 from .charts import line_chart
-from .words import compiler_errors, first_error, message_parts, notices, printable, status_message
+from .words import compiler_errors, first_error, message_parts, notices, printable, reproduction, status_message
 
 STYLE = """body{font-family:sans-serif;margin:1em;color:#222;line-height:1.5}
 main{max-width:60em;margin:0 auto}h1{font-size:1.4em;overflow-wrap:anywhere}p,div{overflow-wrap:anywhere}
@@ -116,6 +116,10 @@ def diagnosis(part: str, d, lang: str) -> str:
     heading = catalogue.phrase("diagnosis_heading", lang, part=catalogue.part_title(part, lang),
                                title=catalogue.title(d.code, lang))
     sentences = "".join(f"<p>{e(s)}</p>" for s in message_parts(d, lang))
+    code = reproduction(part, d.location, lang) if d.location else []
+    if code:
+        sentences += (f"<details><summary>{e(catalogue.phrase('reproduce', lang))}</summary>"
+                      f"<pre>{e(chr(10).join(code))}</pre></details>")
     return f'<div class="d" data-code="{e(d.code)}"><h3>{e(heading)}<code class="id">{e(d.code)}</code></h3>{sentences}</div>'
 
 

@@ -5,8 +5,19 @@ from __future__ import annotations
 import json
 
 from .. import catalogue
-from ..result import Report
-from .words import message, status_message
+from ..result import Diagnosis, Report
+from .words import message, reproduction, status_message
+
+
+def diagnosis(part: str, d: Diagnosis, lang: str) -> dict:
+    """A diagnosis: the contract's code and message, its title, its scenarios, and, where it
+    was seen in a function's sample, the C++ that shows the same numbers (``reproduce``)."""
+    out = {"code": d.code, "title": catalogue.title(d.code, lang), "message": message(d, lang),
+           "scenarios": list(d.scenarios)}
+    code = reproduction(part, d.location, lang) if d.location else []
+    if code:
+        out["reproduce"] = "\n".join(code)
+    return out
 
 
 def to_dict(report: Report, lang: str) -> dict:
@@ -22,8 +33,7 @@ def to_dict(report: Report, lang: str) -> dict:
                 "title": catalogue.part_title(p.id, lang),
                 "score": p.score,
                 "max_score": p.max_score,
-                "diagnoses": [{"code": d.code, "title": catalogue.title(d.code, lang), "message": message(d, lang),
-                               "scenarios": list(d.scenarios)} for d in p.diagnoses],
+                "diagnoses": [diagnosis(p.id, d, lang) for d in p.diagnoses],
                 "scenarios": [{"name": s.name, "passed": s.passed, "public": s.public} for s in p.scenarios],
             }
             for p in report.parts

@@ -8,7 +8,7 @@ import re
 from .. import catalogue
 from ..result import Report, Status
 from .words import (compile_error_summary, compiler_errors, first_error, message_parts, notices, one_line,
-                    printable, quoted)
+                    printable, quoted, reproduction)
 from .wrapping import terminal_width, width, wrap
 
 TABLE_HEAD = {"en": ("Part", "Points", "Passed"), "ja": ("項目", "得点", "正解")}
@@ -88,6 +88,9 @@ def render(report: Report, lang: str, columns: int | None = None) -> str:
             lines += ["", *wrap(heading, columns, "", "  ")]
             for part in message_parts(d, lang):
                 lines += wrap(part, columns, "  ")
+            code = reproduction(p.id, d.location, lang) if d.location else []
+            if code:
+                lines += ["", *wrap(catalogue.phrase("reproduce", lang), columns, "  "), *("    " + c for c in code)]
     if all(not p.diagnoses for p in report.parts):
         lines += ["", catalogue.phrase("all_correct", lang)]
     if report.program_output:

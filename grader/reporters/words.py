@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import catalogue
+from .. import catalogue, geometry
 from ..result import Diagnosis, Location, Report, Sample, Status, ValueKind
 from ..sandbox import SandboxMode
 
@@ -22,14 +22,18 @@ def show_value(sample: Sample, lang: str) -> str:
         return f"({v[0]:.4f}, {v[1]:.4f}, {v[2]:.4f})"
     if sample.kind is ValueKind.TIME:
         return f"t = {v[0]:.3f} s"
-    m = np.array(v).reshape(3, 3)
-    angle = math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(m) - 1) / 2))))
-    axis = np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
-    if np.linalg.norm(axis) < 1e-9:
-        w, vecs = np.linalg.eigh((m + m.T) / 2)  # 0 or 180 degrees: the axis is the eigenvector of 1
-        axis = vecs[:, int(np.argmax(w))]
-    axis = axis / (np.linalg.norm(axis) or 1.0)
-    return catalogue.phrase("rotation", lang, angle=angle, x=axis[0], y=axis[1], z=axis[2])
+    yaw, pitch, roll = (math.degrees(a) for a in geometry.matrix_to_euler(np.array(v).reshape(3, 3)))
+    return catalogue.phrase("rotation", lang, yaw=yaw, pitch=pitch, roll=roll)
+
+
+def angle_apart(location: Location) -> float | None:
+    """Degrees between the expected and the got rotation (None for positions, or a matrix
+    that is no number)."""
+    if location.expected.kind is not ValueKind.ROTATION or not all(
+            math.isfinite(x) for x in (*location.expected.values, *location.got.values)):
+        return None
+    a, b = (np.array(s.values).reshape(3, 3) for s in (location.expected, location.got))
+    return float(np.degrees(geometry.rotation_angle_between(a[None], b[None])[0]))
 
 
 def where(location: Location, lang: str) -> str:
@@ -41,6 +45,9 @@ def where(location: Location, lang: str) -> str:
     else:
         text = catalogue.phrase("where", lang, scenario=location.scenario, seg=location.seg, s=location.s,
                                 expected=expected, got=got)
+    apart = angle_apart(location)
+    if apart is not None:
+        text += ("" if lang == "ja" else " ") + catalogue.phrase("angle_off", lang, angle=apart)
     if location.model_error is not None and location.model_error > 0:
         text += ("" if lang == "ja" else " ") + catalogue.phrase("model_error", lang, model_error=location.model_error)
     return text
@@ -183,3 +190,50 @@ def one_line(text: str) -> str:
 def quoted(text: str) -> list[str]:
     """Student-controlled text, each line behind '>' and without NULs or other control characters."""
     return [">" + line for line in printable(text).rstrip().split("\n")] if text.strip() else []
+
+
+POSITION_FUNCTIONS = {"linear": "InterpolatePositionLinear", "hermite": "InterpolatePositionHermite",
+                      "bezier": "InterpolatePositionBezier", "bspline": "InterpolatePositionBSpline"}
+ORIENTATION_FUNCTIONS = {"euler": "InterpolateOrientationEuler", "slerp": "InterpolateOrientationSlerp"}
+
+
+def _number(x: float) -> str:
+    text = f"{x + 0.0:.6g}"  # + 0.0: no "-0"
+    return text if any(c in text for c in ".e") else text + ".0"
+
+
+def reproduction(part: str, location: Location, lang: str) -> list[str]:
+    """Lines of C++ a student pastes into their own main to see the same numbers: the scenario's
+    keys (orientations as yaw, pitch, roll in degrees), the call at (seg, s), and a printf with
+    the expected values beside it. Empty where there is nothing to call (playback)."""
+    function = POSITION_FUNCTIONS.get(part) or ORIENTATION_FUNCTIONS.get(part)
+    if not function or not location.keys or location.seg is None:
+        return []
+    lines = ["auto key = [](float t, float x, float y, float z, float yaw, float pitch,",
+             "              float roll) {",
+             "    glm::mat3 m = ConvEulerToMat(glm::radians(yaw), glm::radians(pitch),",
+             "                                 glm::radians(roll));",
+             "    return Keyframe{t, glm::vec3(x, y, z), m};",
+             "};",
+             f"std::vector<Keyframe> keys = {{  // {location.scenario}"]
+    for k in location.keys:
+        angles = (math.degrees(a) for a in geometry.matrix_to_euler(k.matrix))
+        lines.append("    key(" + ", ".join(_number(x) for x in (k.time, *k.pos, *angles)) + "),")
+    lines.append("};")
+    expected = catalogue.phrase("reproduce_expected", lang)
+    colon = "：" if lang == "ja" else ": "
+    s = _number(location.s) + "f"
+    if part in POSITION_FUNCTIONS:
+        e = location.expected.values
+        lines += [f"glm::vec3 p = {function}(keys, {location.seg}, {s});",
+                  'printf("%f %f %f\\n", p.x, p.y, p.z);',
+                  f"// {expected}{colon}{e[0]:.6f} {e[1]:.6f} {e[2]:.6f}"]
+    else:
+        yaw, pitch, roll = (math.degrees(a) for a in geometry.matrix_to_euler(np.array(location.expected.values).reshape(3, 3)))
+        lines += [f"glm::mat3 m = {function}(keys, {location.seg}, {s});",
+                  "float yaw, pitch, roll;",
+                  "ConvMatToEuler(m, yaw, pitch, roll);",
+                  'printf("%f %f %f\\n", glm::degrees(yaw), glm::degrees(pitch),',
+                  "       glm::degrees(roll));",
+                  f"// {expected}{colon}{yaw:.6f} {pitch:.6f} {roll:.6f}"]
+    return lines
