@@ -236,6 +236,10 @@ PHRASES: dict[str, tuple[str, str]] = {
                   "自分のプログラムで同じ値を確かめるには、次を main の最初に貼り付けてください（ファイルの先頭に "
                   "#include <cstdio> も）："),
     "reproduce_expected": ("expected", "期待値"),
+    "method_compared": ("{method}: the model where your function puts it (red) over the reference's (blue), "
+                        "at the moments where they differ most.",
+                        "{method}：あなたの関数が置いたモデル（赤）と参照解のモデル（青）を、ずれが最も大きい時刻で"
+                        "重ねて表示しています。"),
     "compile_error": ("The file did not compile. The compiler said:", "コンパイルできませんでした。コンパイラの出力："),
     "compile_error_first": ("The file did not compile. {where}{message}", "コンパイルできませんでした。{where}{message}"),
     "compile_error_line": ("Line {line}: ", "{line} 行目："),

@@ -15,6 +15,7 @@ from .diagnose_playback import PlaybackPartGrader
 from .filmstrip import filmstrip, snapshot_frames
 from .head_start import HeadStart
 from .limits import GradingLimits
+from .motion import motion_traces
 from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, Status, Trace
 from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
@@ -91,10 +92,13 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
         student_runs = student.parts
         with timings.span("waiting for the reference"):
             reference = reference_future.result()
-    strip = ()
+    strip, motion = (), ()
     if wanted and student.failed_start is None:
         with timings.span("pictures"):
             strip = tuple(filmstrip(built.output, playbacks[0], runs, sandbox, toolchain, limits.run, student.pictures))
+            with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+                motion = motion_traces(pool, built.output, assignment, playbacks[0].keys, references, runs, sandbox,
+                                       limits.run)
     parts = []
     with timings.span("compare and diagnose"):
         for part in assignment.parts:
@@ -106,7 +110,7 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
     output = b"".join(run.stdout + run.stderr for run in {id(r): r for r in student_runs.values()}.values())
     return Report(Status.GRADED, tuple(parts), file_name,
                   program_output=output[:PROGRAM_OUTPUT_BYTES].decode("utf-8", "replace"),
-                  traces=_traces(assignment, student_runs, reference), filmstrip=strip)
+                  traces=_traces(assignment, student_runs, reference), filmstrip=strip, motion=motion)
 
 
 def _traces(assignment: Assignment, student: dict[str, PartRun], reference: dict[str, PartRun]) -> tuple[Trace, ...]:

@@ -14,6 +14,7 @@ from .. import catalogue, geometry
 from ..result import Report, Status, Trace
 from ..rubric import POSITION_PARTS
 from .charts import line_chart
+from .method_strip import method_strips
 from .words import compiler_errors, first_error, message_parts, notices, printable, reproduction, status_message
 
 STYLE = """body{font-family:sans-serif;margin:1em;color:#222;line-height:1.5}
@@ -33,7 +34,8 @@ tr.none td:first-child{border-left:6px solid #c62828}tr.note td:first-child{bord
 .d p{margin:.2em 0}
 pre{background:#f4f4f4;padding:.6em;overflow-x:auto;max-width:100%}
 .pics svg,.film img{max-width:100%;height:auto}.pics svg{margin:.3em;border:1px solid #eee}
-.film{overflow-x:auto;display:block}"""
+.film{overflow-x:auto;display:block}
+.methods figure{margin:.6em 0}.methods img{max-width:100%;height:auto;border:1px solid #eee}"""
 STUDENT, REFERENCE = "#c0392b", "#2c7bb6"
 
 
@@ -81,6 +83,21 @@ def filmstrip(report: Report, lang: str) -> str:
     row_ref = "".join(f"<td>{img(b)}</td>" for _, _, b in report.filmstrip)
     return (f"<table class='film'><tr><th></th>{cells}</tr><tr><th>{mine}</th>{row_mine}</tr>"
             f"<tr><th>{ref}</th>{row_ref}</tr></table>")
+
+
+def methods(report: Report, lang: str) -> str:
+    """The graded methods that lost points, as the submission's functions move the model, over
+    the reference's, at the moments they differ most."""
+    if not report.motion:
+        return ""
+    lost = {p.id for p in report.parts if p.score < p.max_score}
+    figures = []
+    for part, png in method_strips(report.motion, lost, lang):
+        caption = catalogue.phrase("method_compared", lang, method=catalogue.part_title(part, lang))
+        figures.append(f'<figure data-part="{part}">'
+                       f'<img alt="{html.escape(caption)}" src="data:image/png;base64,{base64.b64encode(png).decode()}">'
+                       f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+    return f'<div class="methods">{"".join(figures)}</div>'
 
 
 def row_class(score: float, max_score: float, noted: bool) -> str:
@@ -144,6 +161,7 @@ def render(report: Report, lang: str, student: str = "") -> str:
         summary += [diagnosis(p.id, d, lang) for p in report.parts for d in p.diagnoses]
     body.append(f'<section class="summary">{"".join(summary)}</section>')
     if report.status is Status.GRADED:
+        body.append(methods(report, lang))
         body.append(filmstrip(report, lang))
         pics = pictures(report, lang)
         if pics:

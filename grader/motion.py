@@ -1,0 +1,57 @@
+"""The graded methods in motion, for the report's pictures: each function part called
+densely (MOTION_SAMPLES a segment) on the keys the program plays, the submission's and
+the reference's, so that the pictures show the student's own Hermite, Bézier, B-spline
+and slerp, not the program's default linear/Euler playback."""
+
+from __future__ import annotations
+
+import dataclasses
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+from .reference_runs import ReferenceRuns
+from .result import Trace
+from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
+from .run import STUDENT, RunStatus, run_functions
+from .sandbox import Limits, Sandbox
+from .scenarios import FunctionScenario, Key
+from . import compare
+
+MOTION_SAMPLES = 32  # a segment
+
+
+def motion_scenario(keys: tuple[Key, ...]) -> FunctionScenario:
+    """The keys, sampled MOTION_SAMPLES times a segment (and the last key)."""
+    last = len(keys) - 2
+    queries = tuple((seg, i / MOTION_SAMPLES) for seg in range(last + 1)
+                    for i in range(MOTION_SAMPLES + (1 if seg == last else 0)))
+    return FunctionScenario("motion", "the program's keys, sampled densely for the pictures", keys, queries,
+                            public=False)
+
+
+def motion_traces(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, keys: tuple[Key, ...],
+                  references: ReferenceRuns, workdir: Path, sandbox: Sandbox, limits: Limits) -> tuple[Trace, ...]:
+    """Every function part's dense samples on ``keys``, the submission's beside the reference's
+    (a part whose run failed has none: its pictures are its diagnosis)."""
+    scenario = motion_scenario(keys)
+    parts = [dataclasses.replace(p, function_scenarios=(scenario,)) for p in assignment.parts if p.id in FUNCTION_PARTS]
+    folder = workdir / "motion"
+    folder.mkdir()
+
+    def student(part_id: str):
+        (folder / part_id).mkdir()
+        return run_functions(binary, part_id, (scenario,), folder / part_id, sandbox.run, limits=limits)
+
+    runs = {p.id: pool.submit(student, p.id) for p in parts}
+    reference_binary = references.toolchain.reference_binary()
+    times = tuple(keys[seg].time + s * (keys[seg + 1].time - keys[seg].time) for seg, s in scenario.queries)
+    traces = []
+    for part in parts:
+        run = runs[part.id].result()
+        if run.status is not RunStatus.OK:
+            continue
+        got, expected = run.samples[STUDENT][0], references.run_part(reference_binary, part).samples[STUDENT][0]
+        if part.id not in POSITION_PARTS:
+            got, expected = compare.as_rotations(got), compare.as_rotations(expected)
+        traces.append(Trace(part.id, scenario.name, times, got, expected))
+    return tuple(traces)

@@ -1,0 +1,64 @@
+"""The report's pictures show the graded methods: for a Bézier mistake and for the conjugate
+mistake, a strip of the model where the student's own function puts it, over the
+reference's, titled with the method; none for a correct file; another mistake of the same
+method, another picture. (Broken copies tried: motion_traces sampling the reference for the
+submission gives both mistakes the same picture; method_strips ignoring `lost` gives the
+correct file strips too.)"""
+
+from __future__ import annotations
+
+import base64
+import re
+import struct
+
+import pytest
+
+from corpus_entries import CORPUS_DIR, REFERENCE, CorpusEntry
+from grader.pipeline import grade_submission
+from grader.reporters import html_report
+
+FIGURE = re.compile(r'<figure data-part="(\w+)"><img alt="([^"]*)" src="data:image/png;base64,([^"]+)">')
+
+
+def strips(source: bytes, assignment, toolchain, sandbox, lang: str = "en") -> dict[str, tuple[str, bytes]]:
+    report = grade_submission(source, assignment=assignment, toolchain=toolchain, sandbox=sandbox, pictures=True,
+                              lang=lang)
+    return {part: (alt, base64.b64decode(png)) for part, alt, png in FIGURE.findall(html_report.render(report, lang))}
+
+
+def corpus(name: str) -> bytes:
+    return CorpusEntry(name, CORPUS_DIR / f"{name}.cpp").source().encode("utf-8")
+
+
+@pytest.fixture(scope="module")
+def pictures(assignment, toolchain, sandbox):
+    return {name: strips(corpus(name), assignment, toolchain, sandbox)
+            for name in ("bezier_no_third", "bezier_wrong_sign", "slerp_conjugate_instead_of_negated")}
+
+
+def png_size(png: bytes) -> tuple[int, int]:
+    assert png.startswith(b"\x89PNG\r\n\x1a\n")
+    return struct.unpack(">II", png[16:24])
+
+
+@pytest.mark.parametrize("name, part, method", [("bezier_no_third", "bezier", "Bézier"),
+                                                ("slerp_conjugate_instead_of_negated", "slerp", "slerp")])
+def test_a_mistake_shows_its_own_method(pictures, name, part, method):
+    assert list(pictures[name]) == [part], "only the part that lost points"
+    alt, png = pictures[name][part]
+    assert method in alt
+    width, height = png_size(png)
+    assert width >= 640 and height >= 480, "four views of at least 320 x 240"
+
+
+def test_the_pictures_are_the_students_function(pictures):
+    assert pictures["bezier_no_third"]["bezier"][1] != pictures["bezier_wrong_sign"]["bezier"][1]
+
+
+def test_a_correct_file_has_no_method_strips(assignment, toolchain, sandbox):
+    assert strips(REFERENCE.read_bytes(), assignment, toolchain, sandbox) == {}
+
+
+def test_the_strip_speaks_japanese(assignment, toolchain, sandbox):
+    [(alt, _)] = strips(corpus("bezier_no_third"), assignment, toolchain, sandbox, "ja").values()
+    assert "ベジェ曲線補間" in alt and "赤" in alt
