@@ -53,5 +53,5 @@ def motion_traces(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment
         got, expected = run.samples[STUDENT][0], references.run_part(reference_binary, part).samples[STUDENT][0]
         if part.id not in POSITION_PARTS:
             got, expected = compare.as_rotations(got), compare.as_rotations(expected)
-        traces.append(Trace(part.id, scenario.name, times, got, expected))
+        traces.append(Trace(part.id, scenario.name, times, got, expected, keys))
     return tuple(traces)

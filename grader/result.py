@@ -96,6 +96,7 @@ class Trace:
     times: tuple[float, ...]
     got: object  # numpy array
     expected: object  # numpy array
+    keys: tuple = ()  # the scenario's keys (scenarios.Key), to mark them
 
 
 @dataclass(frozen=True)

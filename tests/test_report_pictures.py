@@ -62,3 +62,20 @@ def test_a_correct_file_has_no_method_strips(assignment, toolchain, sandbox):
 def test_the_strip_speaks_japanese(assignment, toolchain, sandbox):
     [(alt, _)] = strips(corpus("bezier_no_third"), assignment, toolchain, sandbox, "ja").values()
     assert "ベジェ曲線補間" in alt and "赤" in alt
+
+
+def test_a_lost_task_has_a_chart_with_axes_keys_and_a_legend(assignment, toolchain, sandbox):
+    """The Bézier mistake's chart: three projections of 32 samples a segment, the keys numbered,
+    a legend, its text in the student's language (matplotlib keeps it as SVG text)."""
+    report = grade_submission(corpus("bezier_no_third"), assignment=assignment, toolchain=toolchain, sandbox=sandbox,
+                              pictures=True, lang="ja")
+    page = html_report.render(report, "ja")
+    [chart] = re.findall(r'<figure class="chart" data-part="bezier">(.*?)</figure>', page, re.S)
+    for words in ("ベジェ曲線補間（位置）", "上から（x, z）", "正面から（x, y）", "横から（z, y）", "参照解", "あなたの関数", "キー"):
+        assert words in chart, words
+    keys = len(assignment.part("playback").playback_scenarios[0].keys)
+    assert all(f">{i}<" in chart for i in range(keys)), "every key numbered"
+    [motion] = [t for t in report.motion if t.part == "bezier"]
+    assert len(motion.times) >= 32 * (keys - 1)
+    assert "<figure" not in html_report.render(grade_submission(REFERENCE.read_bytes(), assignment=assignment,
+                                                                toolchain=toolchain, sandbox=sandbox, pictures=True), "en")

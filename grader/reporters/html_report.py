@@ -1,20 +1,18 @@
-"""The per-student HTML report: self-contained (inline CSS and SVG pictures), the
-score table, each diagnosis with its hint, and pictures of what went wrong: the
-trajectory against the reference for each position method, and the orientation
-error over time."""
+"""The per-student HTML report: self-contained (inline CSS, SVG charts and PNG pictures),
+a banner with what the grading came to, the score table, each diagnosis with its hint and
+its C++, and pictures of what went wrong: for each task that lost points, the model where
+the student's function puts it (method_strip.py) and a chart (plots.py); then the
+program's own drawing (the OSMesa filmstrip)."""
 
 from __future__ import annotations
 
 import base64
 import html
 
-import numpy as np
-
-from .. import catalogue, geometry
-from ..result import Report, Status, Trace
-from ..rubric import POSITION_PARTS
-from .charts import line_chart
+from .. import catalogue
+from ..result import Report, Status
 from .method_strip import method_strips
+from .plots import charts
 from .words import compiler_errors, first_error, message_parts, notices, printable, reproduction, status_message
 
 STYLE = """body{font-family:sans-serif;margin:1em;color:#222;line-height:1.5}
@@ -35,39 +33,14 @@ tr.none td:first-child{border-left:6px solid #c62828}tr.note td:first-child{bord
 pre{background:#f4f4f4;padding:.6em;overflow-x:auto;max-width:100%}
 .pics svg,.film img{max-width:100%;height:auto}.pics svg{margin:.3em;border:1px solid #eee}
 .film{overflow-x:auto;display:block}
-.methods figure{margin:.6em 0}.methods img{max-width:100%;height:auto;border:1px solid #eee}"""
-STUDENT, REFERENCE = "#c0392b", "#2c7bb6"
-
-
-def position_picture(trace: Trace, lang: str) -> str:
-    """The trajectory seen from above (x, z), the submission's against the reference's."""
-    got, expected = np.asarray(trace.got), np.asarray(trace.expected)
-    mine = "yours" if lang == "en" else "あなた"
-    ref = "reference" if lang == "en" else "参照解"
-    return line_chart(f"{catalogue.part_title(trace.part, lang)}: {trace.scenario}", "x", "z",
-                      [(ref, REFERENCE, list(expected[:, 0]), list(expected[:, 2])),
-                       (mine, STUDENT, list(got[:, 0]), list(got[:, 2]))], dashed=(ref,))
-
-
-def orientation_picture(trace: Trace, lang: str) -> str:
-    """The angle between the submission's rotation and the reference's, over animation time."""
-    got, expected = np.asarray(trace.got), np.asarray(trace.expected)
-    finite = np.isfinite(got).all(axis=(1, 2))
-    angles = np.full(len(got), np.nan)
-    angles[finite] = np.degrees(geometry.rotation_angle_between(got[finite], expected[finite]))
-    label = "error (deg)" if lang == "en" else "誤差（度）"
-    return line_chart(f"{catalogue.part_title(trace.part, lang)}: {trace.scenario}", "t (s)", label,
-                      [(label, STUDENT, list(trace.times), list(angles))])
+.methods figure{margin:.6em 0}.methods img{max-width:100%;height:auto;border:1px solid #eee}
+figure.chart{margin:.6em 0}figure.chart svg{max-width:100%;height:auto}"""
 
 
 def pictures(report: Report, lang: str) -> list[str]:
-    """A picture for each scenario named by a diagnosis."""
-    named = {(d.part, s) for p in report.parts for d in p.diagnoses for s in d.scenarios}
-    out = []
-    for trace in report.traces:
-        if (trace.part, trace.scenario) in named:
-            out.append(position_picture(trace, lang) if trace.part in POSITION_PARTS else orientation_picture(trace, lang))
-    return out
+    """A chart for each task that lost points (plots.py)."""
+    lost = {p.id for p in report.parts if p.score < p.max_score}
+    return [f'<figure class="chart" data-part="{part}">{svg}</figure>' for part, svg in charts(report.motion, lost, lang)]
 
 
 def filmstrip(report: Report, lang: str) -> str:

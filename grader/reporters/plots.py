@@ -1,0 +1,99 @@
+"""The report's charts, drawn with matplotlib as SVG (its text kept as text): for a position
+task that lost points, the trajectory in the three projections, the student's against the
+reference's, the keys marked and numbered; for an orientation task, the angle between the
+student's rotation and the reference's over the animation time, the key times marked. From
+the dense samples of motion.py (32 a segment)."""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+
+from .. import catalogue, geometry
+from ..result import Trace
+from ..rubric import POSITION_PARTS
+from .method_strip import FONTS, REFERENCE_COLOUR, STUDENT_COLOUR
+
+# (horizontal, vertical) axes of each view, by coordinate index, and the view's name
+PROJECTIONS = (((0, 2), ("top (x, z)", "上から（x, z）")), ((0, 1), ("front (x, y)", "正面から（x, y）")),
+               ((2, 1), ("side (z, y)", "横から（z, y）")))
+
+
+def _svg(fig) -> str:
+    out = io.StringIO()
+    fig.savefig(out, format="svg")
+    text = out.getvalue()
+    return text[text.index("<svg"):]
+
+
+def _words(lang: str) -> tuple[str, str]:
+    return ("yours", "reference") if lang == "en" else ("あなたの関数", "参照解")
+
+
+def trajectory_svg(trace: Trace, lang: str) -> str:
+    """The three projections of a position task's trajectory, with the keys numbered."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    got, expected = np.asarray(trace.got), np.asarray(trace.expected)
+    mine, reference = _words(lang)
+    keys = np.array([k.pos for k in trace.keys]) if trace.keys else np.zeros((0, 3))
+    with matplotlib.rc_context({"font.family": FONTS, "font.size": 9, "svg.fonttype": "none"}):
+        fig, axes = plt.subplots(1, 3, figsize=(10, 3.6))
+        for ax, ((h, v), names) in zip(axes, PROJECTIONS):
+            ax.plot(expected[:, h], expected[:, v], "--", color=REFERENCE_COLOUR, label=reference, linewidth=1.5)
+            ax.plot(got[:, h], got[:, v], "-", color=STUDENT_COLOUR, label=mine, linewidth=1.5)
+            ax.plot(keys[:, h], keys[:, v], "o", color="#333", markersize=4, label="keys" if lang == "en" else "キー")
+            for i, key in enumerate(keys):
+                ax.annotate(str(i), (key[h], key[v]), textcoords="offset points", xytext=(4, 4), fontsize=8)
+            ax.set_title(names[0] if lang == "en" else names[1])
+            ax.set_xlabel("xyz"[h])
+            ax.set_ylabel("xyz"[v])
+            ax.grid(True, alpha=0.4)
+            ax.set_aspect("equal", adjustable="datalim")
+        fig.suptitle(catalogue.part_title(trace.part, lang))
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="center right")
+        fig.tight_layout(rect=(0, 0, 0.87, 1))
+        svg = _svg(fig)
+        plt.close(fig)
+    return svg
+
+
+def orientation_error_svg(trace: Trace, lang: str) -> str:
+    """The angle between the student's and the reference's rotation over time, keys marked."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    got, expected = np.asarray(trace.got), np.asarray(trace.expected)
+    finite = np.isfinite(got).all(axis=(1, 2))
+    angles = np.full(len(got), np.nan)
+    angles[finite] = np.degrees(geometry.rotation_angle_between(got[finite], expected[finite]))
+    label = "angle off (°)" if lang == "en" else "ずれの角度（°）"
+    with matplotlib.rc_context({"font.family": FONTS, "font.size": 9, "svg.fonttype": "none"}):
+        fig, ax = plt.subplots(figsize=(8, 3.2))
+        ax.plot(trace.times, angles, color=STUDENT_COLOUR, label=label)
+        for i, key in enumerate(trace.keys):
+            ax.axvline(key.time, color="#999", linewidth=0.8, linestyle=":")
+            ax.annotate(f"{'key' if lang == 'en' else 'キー'} {i}", (key.time, 1), xycoords=("data", "axes fraction"),
+                        xytext=(2, -10), textcoords="offset points", fontsize=8)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel(label)
+        ax.set_ylim(bottom=0)
+        ax.grid(True, alpha=0.4)
+        ax.set_title(catalogue.part_title(trace.part, lang))
+        fig.tight_layout()
+        svg = _svg(fig)
+        plt.close(fig)
+    return svg
+
+
+def charts(motion: tuple[Trace, ...], lost: set[str], lang: str) -> list[tuple[str, str]]:
+    """(part, SVG) for each task that lost points and has samples."""
+    return [(t.part, trajectory_svg(t, lang) if t.part in POSITION_PARTS else orientation_error_svg(t, lang))
+            for t in motion if t.part in lost]
