@@ -11,6 +11,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/gtx/euler_angles.hpp>
 #include <cmath>
+#include <string>
 #include <vector>
 
 // One key pose. キーフレーム（時刻・位置・姿勢）。
@@ -36,8 +37,14 @@ void ApplyCamera(int window_width, int window_height);
 // Draws the model at the current modelview matrix. 現在の変換でモデルを描画します。
 void DrawModel();
 
-// Draws a small marker at each key position. 各キーの位置に印を描きます。
+// Draws a marker and its number at each key position. 各キーの位置に印と番号を描きます。
 void DrawKeyMarkers(const std::vector<Keyframe>& keys);
+
+// Draws a line through the points (the path of the current method). 点を結ぶ線（軌跡）を描きます。
+void DrawPath(const std::vector<glm::vec3>& points);
+
+// Draws lines of text at the window's top left (ASCII only). ウィンドウ左上に文字を描きます（半角のみ）。
+void DrawHud(const std::vector<std::string>& lines, int window_width, int window_height);
 
 // ---- The functions of keyframe_sample.cpp / keyframe_sample.cpp の関数 ----------
 

@@ -36,9 +36,42 @@ void DrawModel() {
 }
 
 void DrawKeyMarkers(const std::vector<Keyframe>& keys) {
-    glPointSize(6.0f);
+    glPointSize(10.0f);
     glColor3f(1.0f, 1.0f, 1.0f);
     glBegin(GL_POINTS);
     for (const Keyframe& key : keys) glVertex3fv(glm::value_ptr(key.pos));
     glEnd();
+    for (size_t i = 0; i < keys.size(); ++i) {
+        glRasterPos3f(keys[i].pos.x + 0.15f, keys[i].pos.y + 0.15f, keys[i].pos.z);
+        for (char c : std::to_string(i)) glutBitmapCharacter(GLUT_BITMAP_HELVETICA_18, c);
+    }
+}
+
+void DrawPath(const std::vector<glm::vec3>& points) {
+    glLineWidth(2.0f);
+    glColor3f(1.0f, 0.8f, 0.2f);
+    glBegin(GL_LINE_STRIP);
+    for (const glm::vec3& p : points) glVertex3fv(glm::value_ptr(p));
+    glEnd();
+}
+
+void DrawHud(const std::vector<std::string>& lines, int window_width, int window_height) {
+    glMatrixMode(GL_PROJECTION);
+    glPushMatrix();
+    glLoadIdentity();
+    glOrtho(0, window_width, 0, window_height, -1, 1);
+    glMatrixMode(GL_MODELVIEW);
+    glPushMatrix();
+    glLoadIdentity();
+    glDisable(GL_DEPTH_TEST);
+    glColor3f(1.0f, 1.0f, 1.0f);
+    for (size_t i = 0; i < lines.size(); ++i) {
+        glRasterPos2i(10, window_height - 24 - 22 * int(i));
+        for (char c : lines[i]) glutBitmapCharacter(GLUT_BITMAP_HELVETICA_18, c);
+    }
+    glEnable(GL_DEPTH_TEST);
+    glPopMatrix();
+    glMatrixMode(GL_PROJECTION);
+    glPopMatrix();
+    glMatrixMode(GL_MODELVIEW);
 }

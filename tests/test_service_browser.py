@@ -84,7 +84,8 @@ def test_each_state_looks_like_what_it_is(browser, server, tmp_path, locale):
     page = upload(browser, server, tmp_path, compile_error.encode("utf-8"), locale)
     assert "compile_error" in page.get_attribute("#banner", "class")
     assert page.inner_text("#state") == ("コンパイルエラー" if ja else "compile error")
-    assert ("52 行目" if ja else "Line 52") in page.inner_text("#message")
+    line = next(i for i, text in enumerate(compile_error.splitlines(), 1) if "return keys[seg].pos + s * T;" in text)
+    assert (f"{line} 行目" if ja else f"Line {line}") in page.inner_text("#message")
     assert "return keys[seg].pos" in page.inner_text("#first-error")
     assert page.locator("#parts").is_hidden() and page.locator("#report").is_hidden()
     assert page.locator("#compiler").is_hidden(), "the compiler's whole output is folded"

@@ -98,6 +98,11 @@ def test_template_builds_with_freeglut_and_draws_the_model(tmp_path):
     assert (saturation > 80).sum() > 50, "no model pixels on the screen"
     background = np.array([0.1, 0.1, 0.15]) * 255
     assert (np.abs(image - background).max(axis=2) < 8).sum() > 1000, "the program's window is not on the screen"
+    # The window says what it shows: the path of the current method (DrawPath's colour) and
+    # the lines of text at its top left (white on the background).
+    path = np.array([1.0, 0.8, 0.2]) * 255
+    assert (np.abs(image - path).max(axis=2) < 30).sum() > 200, "no path drawn"
+    assert (image[:100, :300].min(axis=2) > 200).sum() > 300, "no text at the top left"
 
 
 @pytest.mark.parametrize("drill, function", [("yaw_wrap", "InterpolateOrientationEuler"),

@@ -73,12 +73,13 @@ def test_a_compile_error_links_to_its_line_in_vpls_editor(name, bundles):
     own genFileLinks (vplutil.js, ported) links to the editor; a title says the line (broken
     copy tried: without as_submitted, the upper-case name's compiler messages get no link).""" 
     source = next(e for e in CORPUS if e.name == "compile_error_missing_semicolon").source()
+    line = next(i for i, text in enumerate(source.splitlines(), 1) if "return keys[seg].pos + s * T;" in text)
     run = run_like_vpl(bundles["report"], {name: source.encode()}, grade_max=100)
-    assert "The file did not compile (line 52)." in run.titles
+    assert f"The file did not compile (line {line})." in run.titles
     comment = find_proposedcomment(run.execution)
     lines = [line[1:] if line.startswith(">") else line for line in comment.split("\n")]
     # the first error as the title's case, and again where g++ said it among all its messages
-    assert file_links(lines, [name]).count((name, 52)) == 2, file_links(lines, [name])
+    assert file_links(lines, [name]).count((name, line)) == 2, file_links(lines, [name])
 
 
 @pytest.mark.slow

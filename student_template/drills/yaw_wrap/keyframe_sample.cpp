@@ -5,11 +5,16 @@
 // InterpolateOrientationEuler の TODO を埋めて、このファイルを提出してください。
 //
 // Keys 1-4 choose the position interpolation (linear, Hermite, Bezier, B-spline),
-// E and Q the orientation interpolation (Euler angles, quaternion slerp).
-// 1〜4キーで位置の補間法、E・Qキーで姿勢の補間法を切り替えます。
+// E and Q the orientation interpolation (Euler angles, quaternion slerp); Space pauses,
+// N steps one frame, R restarts.
+// 1〜4キーで位置の補間法、E・Qキーで姿勢の補間法を切り替えます。スペースで一時停止、
+// N で1フレーム進め、R で最初から再生します。
 #include "keyframe.h"
 
 #include <GL/glut.h>
+
+#include <cstdio>
+#include <string>
 
 // ---- Keyframes / キーフレーム ------------------------------------------------------
 
@@ -33,6 +38,7 @@ static OrientationMode orientation_mode = kOrientationEuler;
 static float animation_time = 0.0f;  // seconds into the animation / アニメーション時刻
 static double previous_time = 0.0;   // the clock at the last idle call / 前回の時刻
 static int window_width = 640, window_height = 480;
+static bool paused = false;  // Space pauses and resumes / スペースキーで一時停止・再開
 
 // ---- Position interpolation / 位置の補間 ----------------------------------------------
 
@@ -144,10 +150,20 @@ void Idle() {
     double dt = now - previous_time;
     previous_time = now;
     if (dt > 0.1) dt = 0.1;
-    animation_time += float(dt);
+    if (!paused) animation_time += float(dt);
     const float end_time = keyframes.back().time;
     if (animation_time >= end_time) animation_time = std::fmod(animation_time, end_time);
     glutPostRedisplay();
+}
+
+// The position of the current method at (seg, s). 現在の補間法による位置。
+static glm::vec3 CurrentPosition(int seg, float s) {
+    switch (position_mode) {
+        case kPositionHermite: return InterpolatePositionHermite(keyframes, seg, s);
+        case kPositionBezier: return InterpolatePositionBezier(keyframes, seg, s);
+        case kPositionBSpline: return InterpolatePositionBSpline(keyframes, seg, s);
+        default: return InterpolatePositionLinear(keyframes, seg, s);
+    }
 }
 
 void Display() {
@@ -157,16 +173,16 @@ void Display() {
     ApplyCamera(window_width, window_height);
     DrawKeyMarkers(keyframes);
 
+    // The path of the current position method, 32 points a segment. 現在の補間法の軌跡。
+    std::vector<glm::vec3> path;
+    for (int seg = 0; seg + 1 < int(keyframes.size()); ++seg)
+        for (int i = 0; i <= 32; ++i) path.push_back(CurrentPosition(seg, i / 32.0f));
+    DrawPath(path);
+
     int seg;
     float s;
     FindSegment(animation_time, seg, s);
-    glm::vec3 pos;
-    switch (position_mode) {
-        case kPositionHermite: pos = InterpolatePositionHermite(keyframes, seg, s); break;
-        case kPositionBezier: pos = InterpolatePositionBezier(keyframes, seg, s); break;
-        case kPositionBSpline: pos = InterpolatePositionBSpline(keyframes, seg, s); break;
-        default: pos = InterpolatePositionLinear(keyframes, seg, s); break;
-    }
+    const glm::vec3 pos = CurrentPosition(seg, s);
     const glm::mat3 ori = orientation_mode == kOrientationSlerp ? InterpolateOrientationSlerp(keyframes, seg, s)
                                                                 : InterpolateOrientationEuler(keyframes, seg, s);
 
@@ -176,6 +192,16 @@ void Display() {
     glMultMatrixf(glm::value_ptr(model));
     DrawModel();
     glPopMatrix();
+
+    static const char* const kPositionNames[] = {"linear", "Hermite", "Bezier", "B-spline"};
+    static const char* const kOrientationNames[] = {"Euler angles", "quaternion slerp"};
+    char time_line[64];
+    std::snprintf(time_line, sizeof time_line, "t = %.2f / %.2f s%s", animation_time, keyframes.back().time,
+                  paused ? "  (paused)" : "");
+    DrawHud({std::string("position: ") + kPositionNames[position_mode] + "  [1-4]",
+             std::string("orientation: ") + kOrientationNames[orientation_mode] + "  [E, Q]", time_line,
+             "Space: pause   N: step   R: restart   Esc: quit"},
+            window_width, window_height);
     glutSwapBuffers();
 }
 
@@ -192,6 +218,12 @@ void Keyboard(unsigned char key, int, int) {
         case '4': position_mode = kPositionBSpline; break;
         case 'e': case 'E': orientation_mode = kOrientationEuler; break;
         case 'q': case 'Q': orientation_mode = kOrientationSlerp; break;
+        case ' ': paused = !paused; break;
+        case 'n': case 'N':  // one frame (1/30 s) on, while paused / 一時停止中に 1/30 秒進める
+            paused = true;
+            animation_time = std::fmod(animation_time + 1.0f / 30.0f, keyframes.back().time);
+            break;
+        case 'r': case 'R': animation_time = 0.0f; break;
         case 27: exit(0);
     }
 }
