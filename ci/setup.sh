@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Everything kfgrade needs on a fresh Debian 12 machine: the C++ toolchain, GLM,
 # OSMesa, freeglut, Xvfb, bubblewrap, chromium and a Japanese font (the browser test and
-# its screenshots), and a .venv with the package and its tests.
+# its screenshots), npm (the report's 3D view), and a .venv with the package and its tests.
 # Safe to run again. The Dockerfile runs this same script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,6 +18,14 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get update -q
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
+
+# npm, for the report's 3D view (three.js and esbuild, at the versions of viewer/package-lock.json,
+# into viewer/node_modules, never into the repository): Debian's, where none is installed.
+if ! command -v npm > /dev/null; then
+  $([ "$(id -u)" -eq 0 ] || echo sudo) apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $([ "$(id -u)" -eq 0 ] || echo sudo) apt-get install -y -q --no-install-recommends nodejs npm
+fi
+(cd viewer && npm ci --no-audit --no-fund --loglevel=error && npm run --silent build > /dev/null)
 
 # /usr/bin/python3, not a python3 on PATH that may live under /root: the venv must run
 # for every user (VPL runs kfgrade as an unprivileged prisoner, tests as nobody too).

@@ -17,6 +17,8 @@ COPY ci ./ci
 COPY grader ./grader
 COPY reference ./reference
 COPY student_template ./student_template
+COPY viewer/package.json viewer/package-lock.json ./viewer/
+COPY viewer/src ./viewer/src
 RUN ci/setup.sh \
  && rm -rf /var/lib/apt/lists/* /root/.cache \
  && mkdir -p /var/lib/kfgrade \

@@ -148,7 +148,7 @@ def grade_student(student: StudentSubmission, assignment: Assignment, toolchain:
     else:
         report = grade_submission(student.source, assignment=assignment, toolchain=toolchain, sandbox=sandbox,
                                   file_name=Path(student.chosen).name, lang=lang, jobs=1, pictures=True)
-    return to_dict(report, lang), html_report.render(report, lang, student.name)
+    return to_dict(report, lang), html_report.render(report, lang, student.name, with_viewer=False)
 
 
 def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignment: Assignment, toolchain: Toolchain,

@@ -236,6 +236,14 @@ PHRASES: dict[str, tuple[str, str]] = {
                   "自分のプログラムで同じ値を確かめるには、次を main の最初に貼り付けてください（ファイルの先頭に "
                   "#include <cstdio> も）："),
     "reproduce_expected": ("expected", "期待値"),
+    "viewer_title": ("Your functions in motion", "あなたの関数で動くモデル"),
+    "viewer_play": ("Play", "再生"),
+    "viewer_pause": ("Pause", "一時停止"),
+    "viewer_time": ("Animation time", "アニメーション時刻"),
+    "viewer_method": ("Method", "補間法"),
+    "viewer_legend": ("Red: your function. Blue, dashed: the reference.", "赤：あなたの関数。青（破線）：参照解。"),
+    "viewer_no_webgl": ("This browser cannot show the 3D view (it has no WebGL); the pictures below show the same.",
+                        "このブラウザーでは 3D 表示ができません（WebGL がありません）。下の図で同じ内容を確認できます。"),
     "method_compared": ("{method}: the model where your function puts it (red) over the reference's (blue), "
                         "at the moments where they differ most.",
                         "{method}：あなたの関数が置いたモデル（赤）と参照解のモデル（青）を、ずれが最も大きい時刻で"

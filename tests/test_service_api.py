@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import httpx
 import pytest
@@ -50,13 +51,18 @@ def test_a_waiting_job_says_queued_or_running_and_no_result(server):
     assert wait_done(server.url, job_id)["result"]["score"] == 100.0
 
 
-def test_the_report_page_holds_the_score_and_may_run_no_script(server):
+def test_the_report_page_holds_the_score_and_may_run_only_the_graders_script(server):
+    """The report's header policy allows one script, by its hash: the 3D view's, the only
+    executable script in the page (its data is a JSON block, which no browser runs)."""
     job_id = submit(server.url, corpus_source("slerp_long_path")).json()["id"]
     wait_done(server.url, job_id)
     page = httpx.get(f"{server.url}/api/submissions/{job_id}/report")
     assert page.status_code == 200 and "text/html" in page.headers["content-type"]
-    assert "default-src 'none'" in page.headers["content-security-policy"]
-    assert "slerp.long_path" in page.text and "<script" not in page.text
+    policy = page.headers["content-security-policy"]
+    assert "default-src 'none'" in policy and re.search(r"script-src 'sha256-[A-Za-z0-9+/=]+'$", policy)
+    assert "slerp.long_path" in page.text
+    executable = [tag for tag in re.findall(r"<script[^>]*>", page.text) if tag != '<script type="application/json" id="kf-motion">']
+    assert executable == ["<script>"]
 
 
 def test_an_unknown_id_is_404_in_the_students_language(server):

@@ -69,6 +69,7 @@ def test_a_student_uploads_on_the_page_and_sees_the_score_and_the_diagnosis(brow
     frame = page.frame_locator("#report")
     assert frame.locator("svg").count() > 0, "the report shows pictures"
     assert frame.locator(".summary").is_hidden(), "the page shows the table and the diagnoses once"
+    frame.locator('[data-kf-viewer][data-state="running"]').wait_for(timeout=20_000)  # the 3D view, in the page too
     page.close()
 
 

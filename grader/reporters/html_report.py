@@ -13,8 +13,12 @@ from .. import catalogue
 from ..result import Report, Status
 from .method_strip import method_strips
 from .plots import charts
+from .viewer import script_hash, viewer_html
 from .words import compiler_errors, first_error, message_parts, notices, printable, reproduction, status_message
 
+# The report holds the student's own compiler and program output: no script but the 3D view's
+# own (allowed by its hash), nothing fetched, so whatever the submission printed stays text.
+POLICY = "default-src 'none'; style-src 'unsafe-inline'; img-src data:"
 STYLE = """body{font-family:sans-serif;margin:1em;color:#222;line-height:1.5}
 main{max-width:60em;margin:0 auto}h1{font-size:1.4em;overflow-wrap:anywhere}p,div{overflow-wrap:anywhere}
 table{border-collapse:collapse;max-width:100%}td,th{border:1px solid #ccc;padding:.3em .6em;text-align:left}
@@ -34,7 +38,9 @@ pre{background:#f4f4f4;padding:.6em;overflow-x:auto;max-width:100%}
 .pics svg,.film img{max-width:100%;height:auto}.pics svg{margin:.3em;border:1px solid #eee}
 .film{overflow-x:auto;display:block}
 .methods figure{margin:.6em 0}.methods img{max-width:100%;height:auto;border:1px solid #eee}
-figure.chart{margin:.6em 0}figure.chart svg{max-width:100%;height:auto}"""
+figure.chart{margin:.6em 0}figure.chart svg{max-width:100%;height:auto}
+.kf-viewer{margin:.6em 0}.kf-controls{display:flex;flex-wrap:wrap;gap:.5em;align-items:center}
+.kf-controls input[type=range]{flex:1;min-width:8em}"""
 
 
 def pictures(report: Report, lang: str) -> list[str]:
@@ -113,9 +119,11 @@ def diagnosis(part: str, d, lang: str) -> str:
     return f'<div class="d" data-code="{e(d.code)}"><h3>{e(heading)}<code class="id">{e(d.code)}</code></h3>{sentences}</div>'
 
 
-def render(report: Report, lang: str, student: str = "") -> str:
+def render(report: Report, lang: str, student: str = "", with_viewer: bool = True) -> str:
     """The whole page: the banner, then (in a section the service's page hides, as it shows
-    them itself) the score table and the diagnoses, then the pictures."""
+    them itself) the score table and the diagnoses, then the pictures; the 3D view unless
+    ``with_viewer`` is false (a class's feedback files, which would each carry its half a
+    megabyte of script)."""
     e = html.escape
     title = f"kfgrade — {student or report.file}"
     body = [f"<h1>{e(title)}</h1>", *(f'<p class="bad"><b>{e(n)}</b></p>' for n in notices(report, lang))]
@@ -134,6 +142,7 @@ def render(report: Report, lang: str, student: str = "") -> str:
         summary += [diagnosis(p.id, d, lang) for p in report.parts for d in p.diagnoses]
     body.append(f'<section class="summary">{"".join(summary)}</section>')
     if report.status is Status.GRADED:
+        body.append(viewer_html(report, lang) if with_viewer else "")
         body.append(methods(report, lang))
         body.append(filmstrip(report, lang))
         pics = pictures(report, lang)
@@ -142,6 +151,8 @@ def render(report: Report, lang: str, student: str = "") -> str:
         if report.program_output:
             body += [f"<p>{e(catalogue.phrase('program_output', lang, size=len(report.program_output.encode())))}</p>",
                      f"<pre>{e(printable(report.program_output))}</pre>"]
+    policy = f"{POLICY}; script-src {script_hash()}" if with_viewer and script_hash() and report.motion else POLICY
     return (f'<!DOCTYPE html><html lang="{lang}"><head><meta charset="utf-8">'
+            f'<meta http-equiv="Content-Security-Policy" content="{policy}">'
             f'<meta name="viewport" content="width=device-width, initial-scale=1"><title>{e(title)}</title>'
             f"<style>{STYLE}</style></head><body><main>{''.join(body)}</main></body></html>\n")

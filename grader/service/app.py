@@ -15,15 +15,16 @@ from fastapi import FastAPI, File, Form, Header, Request, UploadFile
 from fastapi.responses import HTMLResponse, JSONResponse
 
 from .. import catalogue
+from ..reporters import html_report, viewer
 from .guards import BodyLimit, RateLimiter, retry_after
 from .instructor import class_summary, recent_rows
 from .jobs import Job, JobState, JobStore, NewJob, QueueFull
 from .workers import WorkerPool
 
 SUBMISSIONS = "/api/submissions"
-# The report holds the student's own compiler and program output: no script, nothing
-# fetched, so whatever the submission printed stays text.
-REPORT_POLICY = "default-src 'none'; style-src 'unsafe-inline'; img-src data:"
+# The report's own policy (html_report.POLICY, with the 3D view's script by its hash), sent
+# as a header too.
+REPORT_POLICY = html_report.POLICY + (f"; script-src {viewer.script_hash()}" if viewer.script_hash() else "")
 
 
 @dataclass(frozen=True)
