@@ -62,3 +62,13 @@ def test_titles_not_codes_and_no_english_status_in_japanese(monkeypatch):
 def test_a_wider_terminal_is_used():
     lines = wrap("word " * 60, 120)
     assert max(width(line) for line in lines) > 100
+
+
+def test_html_headings_break_only_between_phrases():
+    from grader.reporters.wrapping import phrases_html
+
+    text = "ベジェ曲線補間（位置）：制御点に 1/3 がない <b>"
+    marked = phrases_html(text)
+    assert "<wbr>" in marked and "&lt;b&gt;" in marked
+    assert marked.replace("<wbr>", "") == text.replace("<b>", "&lt;b&gt;")
+    assert "補<wbr>間" not in marked and "制御<wbr>点" not in marked

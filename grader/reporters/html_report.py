@@ -15,6 +15,7 @@ from .method_strip import method_strips
 from .plots import charts
 from .viewer import script_hash, viewer_html
 from .words import compiler_errors, first_error, message_parts, notices, printable, reproduction, status_message
+from .wrapping import phrases_html
 
 # The report holds the student's own compiler and program output: no script but the 3D view's
 # own (allowed by its hash), nothing fetched, so whatever the submission printed stays text.
@@ -32,7 +33,7 @@ tr.none td:first-child{border-left:6px solid #c62828}tr.note td:first-child{bord
 .banner.internal_error{background:#eceff1;border:1px solid #455a64}
 .bad{color:#b00}.ok{color:#2e7d32}
 .d{margin:.6em 0;padding:.5em .8em;border-left:4px solid #c62828;background:#fafafa}
-.d h3{margin:0 0 .3em;font-size:1em}.d code.id{font-size:.8em;color:#666;font-weight:normal;margin-left:.5em}
+.d h3{margin:0 0 .3em;font-size:1em}h1,h2,h3,.banner b{word-break:keep-all;overflow-wrap:anywhere}.d code.id{font-size:.8em;color:#666;font-weight:normal;margin-left:.5em}
 .d p{margin:.2em 0}
 pre{background:#f4f4f4;padding:.6em;overflow-x:auto;max-width:100%}
 .pics svg,.film img{max-width:100%;height:auto}.pics svg{margin:.3em;border:1px solid #eee}
@@ -90,9 +91,9 @@ def banner(report: Report, lang: str) -> str:
     """The state of the grading, in its own colour, with the sentence every surface shows."""
     e = html.escape
     full = report.status is Status.GRADED and report.score >= report.max_score
-    state = catalogue.status_title(report.status.value, lang)
+    state, max_score = catalogue.status_title(report.status.value, lang), report.max_score
     return (f'<div class="banner {report.status.value}{" full" if full else ""}" role="status">'
-            f"<b>{e(catalogue.phrase('banner', lang, state=state, score=report.score, max_score=report.max_score))}</b>"
+            f"<b>{phrases_html(catalogue.phrase('banner', lang, state=state, score=report.score, max_score=max_score))}</b>"
             f"{e(status_message(report, lang))}</div>")
 
 
@@ -116,7 +117,8 @@ def diagnosis(part: str, d, lang: str) -> str:
     if code:
         sentences += (f"<details><summary>{e(catalogue.phrase('reproduce', lang))}</summary>"
                       f"<pre>{e(chr(10).join(code))}</pre></details>")
-    return f'<div class="d" data-code="{e(d.code)}"><h3>{e(heading)}<code class="id">{e(d.code)}</code></h3>{sentences}</div>'
+    return (f'<div class="d" data-code="{e(d.code)}"><h3>{phrases_html(heading)}<code class="id">{e(d.code)}</code></h3>'
+            f"{sentences}</div>")
 
 
 def render(report: Report, lang: str, student: str = "", with_viewer: bool = True) -> str:

@@ -62,3 +62,11 @@ def wrap(text: str, columns: int, indent: str = "", subsequent_indent: str | Non
     if line or not lines:
         lines.append(prefix + line)
     return lines
+
+
+def phrases_html(text: str) -> str:
+    """``text`` as HTML (escaped) where a line may break only between Japanese phrases and
+    between words: each break point a <wbr>, for a heading styled word-break: keep-all."""
+    import html
+
+    return "<wbr>".join(html.escape(piece) for piece in _pieces(text))
