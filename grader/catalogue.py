@@ -221,6 +221,7 @@ PHRASES: dict[str, tuple[str, str]] = {
     "scenarios": ("Scenarios affected: {scenarios}.", "該当するシナリオ：{scenarios}。"),
     "hint": ("Hint: {hint}", "ヒント：{hint}"),
     "diagnosis_heading": ("{part}: {title}", "{part}：{title}"),
+    "vpl_diagnosis": ("{title} [{code}]: {message}", "{title} [{code}]：{message}"),
     "direction_up": (" (going up across +180: wrapped only one way)", "（+180° を越えて増える向き：片方向しか処理していません）"),
     "direction_down": (" (going down across -180: wrapped only one way)", "（-180° を越えて減る向き：片方向しか処理していません）"),
     "direction_both": ("", ""),

@@ -69,7 +69,9 @@ def render(report: Report, lang: str, grade_range: tuple[float, float] | None = 
         for p in report.parts:
             lines.append(_title(f"{catalogue.part_title(p.id, lang)} ({p.score:g} / {p.max_score:g})"))
             for d in p.diagnoses:
-                lines.append(_own(f"{d.code}: {message(d, lang)}"))
+                # the title first, the code a small identifier beside it
+                lines.append(_own(catalogue.phrase("vpl_diagnosis", lang, title=catalogue.title(d.code, lang),
+                                                   code=d.code, message=message(d, lang))))
                 lines += quoted("\n".join(value_lines(d, lang)))
         if report.program_output:
             lines += [_title(catalogue.phrase("program_output", lang, size=len(report.program_output.encode()))),

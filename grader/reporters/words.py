@@ -57,8 +57,8 @@ def value_lines(d: Diagnosis, lang: str) -> list[str]:
     """Expected and got, one a line, for a preformatted block."""
     if d.location is None:
         return []
-    labels = ("expected", "got     ") if lang == "en" else ("期待値", "実際   ")
-    return [f"{labels[0]}: {show_value(d.location.expected, lang)}", f"{labels[1]}: {show_value(d.location.got, lang)}"]
+    labels = ("expected: ", "got:      ") if lang == "en" else ("期待値：", "実際　：")
+    return [labels[0] + show_value(d.location.expected, lang), labels[1] + show_value(d.location.got, lang)]
 
 
 def _facts(d: Diagnosis, lang: str) -> dict:
