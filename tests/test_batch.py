@@ -103,6 +103,7 @@ def test_feedback_zip_follows_moodles_naming(class_of_200):
             assert page.startswith("<!DOCTYPE html>") and "<script" not in page
         assert any(n.startswith("山田 花子_") for n in names)
         pages = {n.split("/")[0].split("_")[1]: z.read(n).decode("utf-8") for n in names}
+    charted = mistaken = 0
     for pid, page in pages.items():
         result = json.loads((folder / "out" / "results" / f"{pid}.json").read_text())
         graded = result["status"] == "graded"
@@ -110,9 +111,14 @@ def test_feedback_zip_follows_moodles_naming(class_of_200):
         assert ("data:image/png;base64,iVBORw0KGgo" in page) == graded, pid
         pictured = [d for p in result["parts"] if p["id"] != "playback" for d in p["diagnoses"]
                     if not d["code"].endswith((".crashed", ".timeout", ".non_finite"))]
-        # a trajectory or error curve wherever a function part went wrong with values to draw
-        # (NaN everywhere, a crash or a hang leave none)
-        assert ("<polyline" in page) == (graded and bool(pictured)), pid
+        # a trajectory or error curve only where a function part went wrong with values to draw
+        # (NaN everywhere, a crash or a hang leave none; nor does a mistake that does not show
+        # on the program's own keys)
+        mistaken += graded and bool(pictured)
+        if '<figure class="chart"' in page:
+            assert graded and pictured, pid
+            charted += 1
+    assert charted >= mistaken / 2 > 0, "most mistakes show on the program's keys"
 
 
 @pytest.mark.slow

@@ -2,7 +2,7 @@
 mistake, a strip of the model where the student's own function puts it, over the
 reference's, titled with the method; none for a correct file; another mistake of the same
 method, another picture. (Broken copies tried: motion_traces sampling the reference for the
-submission gives both mistakes the same picture; method_strips ignoring `lost` gives the
+submission gives both mistakes the same picture; method_strips ignoring `wrong` gives the
 correct file strips too.)"""
 
 from __future__ import annotations

@@ -91,7 +91,7 @@ def test_the_views_data_is_numbers_and_the_catalogues_words(report_html):
     data = json.loads(text)
     allowed = {catalogue.part_title(p, "ja") for p in catalogue.PART_TITLES}
     allowed |= {catalogue.phrase(k, "ja") for k in catalogue.PHRASES if k.startswith("viewer_")}
-    allowed |= {"hermite", "bezier", "bspline", "slerp"}
+    allowed |= set(catalogue.PART_TITLES)
 
     def strings(value):
         if isinstance(value, str):

@@ -1,6 +1,6 @@
 """The per-student HTML report: self-contained (inline CSS, SVG charts and PNG pictures),
 a banner with what the grading came to, the score table, each diagnosis with its hint and
-its C++, and pictures of what went wrong: for each task that lost points, the model where
+its C++, and pictures of what went wrong: for each part that went wrong, the model where
 the student's function puts it (method_strip.py) and a chart (plots.py); then the
 program's own drawing (the OSMesa filmstrip)."""
 
@@ -45,9 +45,8 @@ figure.chart{margin:.6em 0}figure.chart svg{max-width:100%;height:auto}
 
 
 def pictures(report: Report, lang: str) -> list[str]:
-    """A chart for each task that lost points (plots.py)."""
-    lost = {p.id for p in report.parts if p.score < p.max_score}
-    return [f'<figure class="chart" data-part="{part}">{svg}</figure>' for part, svg in charts(report.motion, lost, lang)]
+    """A chart for each part that went wrong (plots.py)."""
+    return [f'<figure class="chart" data-part="{part}">{svg}</figure>' for part, svg in charts(report.motion, wrong(report), lang)]
 
 
 def filmstrip(report: Report, lang: str) -> str:
@@ -65,14 +64,18 @@ def filmstrip(report: Report, lang: str) -> str:
             f"<tr><th>{ref}</th>{row_ref}</tr></table>")
 
 
+def wrong(report: Report) -> set[str]:
+    """The parts that lost points or were diagnosed (the given linear and Euler parts have none to lose)."""
+    return {p.id for p in report.parts if p.score < p.max_score or p.diagnoses}
+
+
 def methods(report: Report, lang: str) -> str:
-    """The graded methods that lost points, as the submission's functions move the model, over
-    the reference's, at the moments they differ most."""
+    """The methods that went wrong, as the submission's functions move the model, over the
+    reference's, at the moments they differ most."""
     if not report.motion:
         return ""
-    lost = {p.id for p in report.parts if p.score < p.max_score}
     figures = []
-    for part, png in method_strips(report.motion, lost, lang):
+    for part, png in method_strips(report.motion, wrong(report), lang):
         caption = catalogue.phrase("method_compared", lang, method=catalogue.part_title(part, lang))
         figures.append(f'<figure data-part="{part}">'
                        f'<img alt="{html.escape(caption)}" src="data:image/png;base64,{base64.b64encode(png).decode()}">'

@@ -1,4 +1,4 @@
-"""Pictures of the graded methods: for each part that lost points, the paper plane where the
+"""Pictures of the graded methods: for each part that went wrong, the paper plane where the
 submission's function puts it, over the reference's (ghosted), at the moments where the two
 differ most. Drawn with matplotlib (Agg) from the dense samples of motion.py, as PNG, with
 the scene's up (y) up: a view's axes are x, -z and y, which keeps the plane unmirrored."""
@@ -14,7 +14,7 @@ from ..model_mesh import load_model
 from ..result import Trace
 from ..rubric import POSITION_PARTS
 
-PARTS_SHOWN = ("hermite", "bezier", "bspline", "slerp")
+PARTS_SHOWN = ("hermite", "bezier", "bspline", "slerp", "euler", "linear")  # the four tasks first
 MOMENTS = 4
 STUDENT_COLOUR, REFERENCE_COLOUR = "#c0392b", "#2c7bb6"
 FONTS = ["IPAPGothic", "IPAGothic", "DejaVu Sans"]  # the Japanese font ci/setup.sh installs, then matplotlib's
@@ -107,7 +107,19 @@ def strip_png(trace: Trace, by_part: dict[str, Trace], lang: str, compare_with_r
     return out.getvalue()
 
 
-def method_strips(motion: tuple[Trace, ...], lost: set[str], lang: str) -> list[tuple[str, bytes]]:
-    """(part, PNG) for each graded method that lost points and has samples."""
+def drawable(trace: Trace) -> bool:
+    """Whether there is something wrong to draw on these keys: a finite value of the
+    submission's that is not the reference's (a mistake that shows only in other scenarios,
+    or only as NaN, has no picture here; its diagnosis says where it is)."""
+    got, expected = np.asarray(trace.got, dtype=float), np.asarray(trace.expected, dtype=float)
+    rows = tuple(range(1, got.ndim))
+    finite = np.isfinite(got).all(axis=rows)
+    return bool(finite.any() and (np.abs(got - expected).max(axis=rows)[finite] > 1e-4).any())
+
+
+def method_strips(motion: tuple[Trace, ...], wrong: set[str], lang: str) -> list[tuple[str, bytes]]:
+    """(part, PNG) for each method in ``wrong`` (that lost points or was diagnosed) that has
+    samples with values to draw."""
     by_part = {t.part: t for t in motion}
-    return [(part, strip_png(by_part[part], by_part, lang)) for part in PARTS_SHOWN if part in by_part and part in lost]
+    return [(part, strip_png(by_part[part], by_part, lang)) for part in PARTS_SHOWN
+            if part in by_part and part in wrong and drawable(by_part[part])]

@@ -1,6 +1,6 @@
 """The report's charts, drawn with matplotlib as SVG (its text kept as text): for a position
-task that lost points, the trajectory in the three projections, the student's against the
-reference's, the keys marked and numbered; for an orientation task, the angle between the
+part that went wrong, the trajectory in the three projections, the student's against the
+reference's, the keys marked and numbered; for an orientation part, the angle between the
 student's rotation and the reference's over the animation time, the key times marked. From
 the dense samples of motion.py (32 a segment)."""
 
@@ -13,7 +13,7 @@ import numpy as np
 from .. import catalogue, geometry
 from ..result import Trace
 from ..rubric import POSITION_PARTS
-from .method_strip import FONTS, REFERENCE_COLOUR, STUDENT_COLOUR
+from .method_strip import FONTS, REFERENCE_COLOUR, STUDENT_COLOUR, drawable
 
 # (horizontal, vertical) axes of each view, by coordinate index, and the view's name
 PROJECTIONS = (((0, 2), ("top (x, z)", "上から（x, z）")), ((0, 1), ("front (x, y)", "正面から（x, y）")),
@@ -93,7 +93,7 @@ def orientation_error_svg(trace: Trace, lang: str) -> str:
     return svg
 
 
-def charts(motion: tuple[Trace, ...], lost: set[str], lang: str) -> list[tuple[str, str]]:
-    """(part, SVG) for each task that lost points and has samples."""
+def charts(motion: tuple[Trace, ...], wrong: set[str], lang: str) -> list[tuple[str, str]]:
+    """(part, SVG) for each part in ``wrong`` whose samples have values to draw."""
     return [(t.part, trajectory_svg(t, lang) if t.part in POSITION_PARTS else orientation_error_svg(t, lang))
-            for t in motion if t.part in lost]
+            for t in motion if t.part in wrong and drawable(t)]
