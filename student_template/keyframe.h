@@ -11,7 +11,6 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/gtx/euler_angles.hpp>
 #include <cmath>
-#include <string>
 #include <vector>
 
 // One key pose. キーフレーム（時刻・位置・姿勢）。
@@ -44,7 +43,7 @@ void DrawKeyMarkers(const std::vector<Keyframe>& keys);
 void DrawPath(const std::vector<glm::vec3>& points);
 
 // Draws lines of text at the window's top left (ASCII only). ウィンドウ左上に文字を描きます（半角のみ）。
-void DrawHud(const std::vector<std::string>& lines, int window_width, int window_height);
+void DrawHud(const char* const lines[], int count, int window_width, int window_height);
 
 // ---- The functions of keyframe_sample.cpp / keyframe_sample.cpp の関数 ----------
 

@@ -5,6 +5,8 @@
 
 #include <GL/glut.h>
 
+#include <cstdio>
+
 std::vector<Keyframe> keyframes;
 
 // Hooks that kfgrade's offscreen harness defines to see what is drawn; in the
@@ -43,7 +45,9 @@ void DrawKeyMarkers(const std::vector<Keyframe>& keys) {
     glEnd();
     for (size_t i = 0; i < keys.size(); ++i) {
         glRasterPos3f(keys[i].pos.x + 0.15f, keys[i].pos.y + 0.15f, keys[i].pos.z);
-        for (char c : std::to_string(i)) glutBitmapCharacter(GLUT_BITMAP_HELVETICA_18, c);
+        char number[16];
+        std::snprintf(number, sizeof number, "%zu", i);
+        for (const char* c = number; *c; ++c) glutBitmapCharacter(GLUT_BITMAP_HELVETICA_18, *c);
     }
 }
 
@@ -55,7 +59,7 @@ void DrawPath(const std::vector<glm::vec3>& points) {
     glEnd();
 }
 
-void DrawHud(const std::vector<std::string>& lines, int window_width, int window_height) {
+void DrawHud(const char* const lines[], int count, int window_width, int window_height) {
     glMatrixMode(GL_PROJECTION);
     glPushMatrix();
     glLoadIdentity();
@@ -65,9 +69,9 @@ void DrawHud(const std::vector<std::string>& lines, int window_width, int window
     glLoadIdentity();
     glDisable(GL_DEPTH_TEST);
     glColor3f(1.0f, 1.0f, 1.0f);
-    for (size_t i = 0; i < lines.size(); ++i) {
-        glRasterPos2i(10, window_height - 24 - 22 * int(i));
-        for (char c : lines[i]) glutBitmapCharacter(GLUT_BITMAP_HELVETICA_18, c);
+    for (int i = 0; i < count; ++i) {
+        glRasterPos2i(10, window_height - 24 - 22 * i);
+        for (const char* c = lines[i]; *c; ++c) glutBitmapCharacter(GLUT_BITMAP_HELVETICA_18, *c);
     }
     glEnable(GL_DEPTH_TEST);
     glPopMatrix();

@@ -14,7 +14,6 @@
 #include <GL/glut.h>
 
 #include <cstdio>
-#include <string>
 
 // ---- Keyframes / キーフレーム ------------------------------------------------------
 
@@ -174,13 +173,13 @@ void Display() {
 
     static const char* const kPositionNames[] = {"linear", "Hermite", "Bezier", "B-spline"};
     static const char* const kOrientationNames[] = {"Euler angles", "quaternion slerp"};
-    char time_line[64];
-    std::snprintf(time_line, sizeof time_line, "t = %.2f / %.2f s%s", animation_time, keyframes.back().time,
+    char lines[3][80];
+    std::snprintf(lines[0], sizeof lines[0], "position: %s  [1-4]", kPositionNames[position_mode]);
+    std::snprintf(lines[1], sizeof lines[1], "orientation: %s  [E, Q]", kOrientationNames[orientation_mode]);
+    std::snprintf(lines[2], sizeof lines[2], "t = %.2f / %.2f s%s", animation_time, keyframes.back().time,
                   paused ? "  (paused)" : "");
-    DrawHud({std::string("position: ") + kPositionNames[position_mode] + "  [1-4]",
-             std::string("orientation: ") + kOrientationNames[orientation_mode] + "  [E, Q]", time_line,
-             "Space: pause   N: step   R: restart   Esc: quit"},
-            window_width, window_height);
+    const char* const hud[] = {lines[0], lines[1], lines[2], "Space: pause   N: step   R: restart   Esc: quit"};
+    DrawHud(hud, 4, window_width, window_height);
     glutSwapBuffers();
 }
 
