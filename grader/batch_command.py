@@ -68,4 +68,21 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
     print(summary.text(), end="")
     print(f"kfgrade: wrote {args.out}/grades.csv, feedback.zip, summary.html, results/"
           + (", worksheet.csv" if args.worksheet else ""))
+    print(upload_steps(args.out, bool(args.worksheet)), end="")
     return 0
+
+
+def upload_steps(out, with_worksheet: bool) -> str:
+    """How to take the outputs into Moodle, in the order that works: the worksheet first (the
+    feedback zip creates grade records dated now, which would make every worksheet row
+    stale), then the feedback files; and what to do if it was done the other way round."""
+    steps = []
+    if with_worksheet:
+        steps.append(f"In the assignment, View all submissions > Grading action > Upload grading worksheet: "
+                     f"{out}/worksheet.csv (encoding UTF-8, the separator said above).")
+    steps.append(f"Then Grading action > Upload multiple feedback files in a zip: {out}/feedback.zip.")
+    lines = ["To put these into Moodle, in this order:"] + [f"  {i}. {s}" for i, s in enumerate(steps, 1)]
+    if with_worksheet:
+        lines.append("  If the feedback zip went first, upload the worksheet again and tick 'Allow updating "
+                     "records that have been modified more recently in Moodle than in the spreadsheet'.")
+    return "\n".join(lines) + "\n"

@@ -8,6 +8,7 @@ import csv
 import io
 import json
 import zipfile
+from dataclasses import dataclass
 from pathlib import Path
 
 from .batch import StoredResult
@@ -66,34 +67,90 @@ def feedback_comment(r: StoredResult) -> str:
     return text + f". See {REPORT_NAME}."
 
 
+WORKSHEET_SEPARATORS = (",", ";", "\t", ":")  # those Moodle's upload form offers (csv_import_reader)
+WORKSHEET_NEEDED = {"Identifier", "Grade", "Maximum Grade", "Last modified (grade)"}
+
+
+@dataclass(frozen=True)
+class Worksheet:
+    """A grading worksheet as a person saved it: its rows, and how it was written."""
+
+    rows: list[list[str]]
+    encoding: str  # what it was read as: utf-8, utf-16 or cp932
+    separator: str
+    newline: str
+
+
+def _decoded(raw: bytes) -> tuple[str, str] | None:
+    """(text, encoding): UTF-8 (with or without BOM), UTF-16 (with BOM), else CP932 (Excel on
+    Japanese Windows); None if it is none of them."""
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        try:
+            return raw.decode("utf-16"), "utf-16"
+        except UnicodeDecodeError:
+            return None
+    for encoding in ("utf-8-sig", "cp932"):
+        try:
+            return raw.decode(encoding), encoding.replace("-sig", "")
+        except UnicodeDecodeError:
+            continue
+    return None
+
+
+def read_worksheet(raw: bytes) -> Worksheet | str:
+    """The worksheet, or why it cannot be one (a sentence for the summary): any encoding and
+    separator Moodle's upload form offers, CRLF or LF; its separator is the one whose header
+    has Moodle's columns."""
+    decoded = _decoded(raw)
+    if decoded is None:
+        return "neither UTF-8, UTF-16 nor CP932 text"
+    text, encoding = decoded
+    newline = "\r\n" if "\r\n" in text else "\n"
+    first = text.split("\n", 1)[0]
+    for separator in WORKSHEET_SEPARATORS:
+        header = next(csv.reader([first], delimiter=separator), [])
+        if WORKSHEET_NEEDED <= {h.strip() for h in header}:
+            rows = [[cell for cell in row] for row in csv.reader(io.StringIO(text), delimiter=separator)]
+            rows[0] = [h.strip() for h in rows[0]]
+            return Worksheet(rows, encoding, separator, newline)
+    if not text.strip():
+        return "empty"
+    return "not a Moodle grading worksheet (its first line lacks " + ", ".join(sorted(WORKSHEET_NEEDED)) + ")"
+
+
+SEPARATOR_NAMES = {",": "comma", ";": "semicolon", "\t": "tab", ":": "colon"}
+
+
 def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> list[str]:
     """A copy of Moodle's grading worksheet with Grade and Feedback comments filled.
 
-    Everything else is kept as downloaded (headers, order, encoding, line ends),
-    notably `Last modified (grade)`: Moodle skips a row whose grade was changed in
-    Moodle after that time (+60 s), which protects a later manual grade. The grade
-    is scaled to the row's `Maximum Grade`. Returns the lines for the summary.
+    Read as it was saved (read_worksheet: any encoding and separator, never a crash: what
+    cannot be read is said), written as Moodle reads it best: UTF-8 with a BOM, the same
+    columns in the same order and the same separator (the summary says which to choose at
+    upload). Everything else is kept, notably `Last modified (grade)`: Moodle skips a row
+    whose grade was changed in Moodle after that time (+60 s), which protects a later manual
+    grade. The grade is scaled to the row's `Maximum Grade`. Rows that match no submission
+    are listed. Returns the lines for the summary.
     """
-    raw = source.read_bytes()
-    bom = raw.startswith(b"\xef\xbb\xbf")
-    text = raw.decode("utf-8-sig")
-    newline = "\r\n" if "\r\n" in text else "\n"
-    rows = list(csv.reader(io.StringIO(text)))
-    if not rows:
-        return [f"{source.name}: empty worksheet, not filled"]
-    header = rows[0]
-    needed = {"Identifier", "Grade", "Maximum Grade", "Last modified (grade)"}
-    if not needed <= set(header):
-        return [f"{source.name}: not a Moodle grading worksheet (missing {', '.join(sorted(needed - set(header)))})"]
+    sheet = read_worksheet(source.read_bytes())
+    if isinstance(sheet, str):
+        return [f"{source.name}: {sheet}; not filled"]
+    rows, header = sheet.rows, sheet.rows[0]
     col = {name: header.index(name) for name in header}
     by_id = {r.participant_id: r for r in results}
-    notes, filled = [], 0
-    for row in rows[1:]:
-        if len(row) < len(header):
+    notes, filled, unmatched = [], 0, []
+    for number, row in enumerate(rows[1:], 2):
+        if not any(cell.strip() for cell in row):
             continue
-        pid = row[col["Identifier"]].replace("Participant", "").strip()
+        if len(row) < len(header):
+            notes.append(f"{source.name} line {number}: {len(row)} columns where the header has {len(header)}, "
+                         "left as it was")
+            continue
+        identifier = row[col["Identifier"]]
+        pid = identifier.replace("Participant", "").strip()
         r = by_id.get(pid)
         if r is None or (r.status == "rejected" and r.file is None):
+            unmatched.append(identifier.strip() or f"line {number}")
             continue  # nothing was submitted to grade: the row stays as it was, for the marker
         try:
             maximum = float(row[col["Maximum Grade"]].replace(",", "."))
@@ -108,10 +165,14 @@ def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> l
             notes.append(f"{pid}: the worksheet says the grade cannot be changed (locked or overridden)")
         filled += 1
     out = io.StringIO()
-    csv.writer(out, lineterminator=newline).writerows(rows)
-    target.write_bytes((b"\xef\xbb\xbf" if bom else b"") + out.getvalue().encode("utf-8"))
-    missing = len(rows) - 1 - filled
-    return notes + ([f"{missing} worksheet row(s) without a graded submission were left as they were"] if missing else [])
+    csv.writer(out, delimiter=sheet.separator, lineterminator=sheet.newline).writerows(rows)
+    target.write_bytes(b"\xef\xbb\xbf" + out.getvalue().encode("utf-8"))
+    notes.append(f"{target.name}: read as {sheet.encoding.upper()}, written as UTF-8; upload it with encoding UTF-8 "
+                 f"and separator {SEPARATOR_NAMES[sheet.separator]}")
+    if unmatched:
+        notes.append(f"{len(unmatched)} worksheet row(s) without a graded submission were left as they were: "
+                     + ", ".join(unmatched[:20]) + (", ..." if len(unmatched) > 20 else ""))
+    return notes
 
 
 def gradescope_results(result: dict) -> dict:

@@ -56,6 +56,10 @@ def test_a_class_of_200_grades_end_to_end(class_of_200):
         else:
             assert (row["status"], float(row["score"])) == (EXPECTED[entry]["status"], EXPECTED[entry]["score"]), entry
     assert "200 participants" in result.stdout and "not graded:" in result.stdout
+    # the upload steps, numbered, in the order Moodle needs: the worksheet, then the feedback zip
+    steps = result.stdout[result.stdout.index("To put these into Moodle, in this order:"):]
+    assert steps.index("1. ") < steps.index("worksheet.csv") < steps.index("2. ") < steps.index("feedback.zip")
+    assert "separator comma" in result.stdout
     one = json.loads((folder / "out" / "results" / "12000.json").read_text())
     assert one["schema_version"] == 1
     gradescope = json.loads((folder / "out" / "results" / "12000.gradescope.json").read_text())
