@@ -176,21 +176,34 @@ def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> l
 
 
 def gradescope_results(result: dict) -> dict:
-    """Gradescope's results.json for one result."""
+    """Gradescope's results.json for one result (gradescope-utils' JSON runner's rules): a
+    test that lost any points, or of a file that was not graded, is `failed`; a part of no
+    points is `failed` only where it was diagnosed. A compile error's output carries the
+    compiler's words."""
+    graded = result["status"] == "graded"
+
+    def status(p: dict) -> str:
+        return "passed" if graded and p["score"] >= p["max_score"] and not p["diagnoses"] else "failed"
+
     tests = [{"name": p["title"], "number": str(i + 1), "score": p["score"], "max_score": p["max_score"],
-              "status": "passed" if not p["diagnoses"] else "failed", "visibility": "visible",
+              "status": status(p), "visibility": "visible",
               "output": "\n".join(d["message"] for d in p["diagnoses"]), "tags": [p["id"]]}
              for i, p in enumerate(result["parts"])]
-    return {"score": result["score"], "output": result.get("message", result["status"]), "output_format": "text",
-            "visibility": "visible", "tests": tests}
+    output = result.get("message", result["status"])
+    if result.get("compiler_output"):
+        output += "\n\n" + result["compiler_output"]
+    return {"score": result["score"], "output": output, "output_format": "text", "visibility": "visible",
+            "tests": tests}
 
 
 def prairielearn_results(result: dict) -> dict:
-    """PrairieLearn's external grader result for one result (score in 0..1)."""
+    """PrairieLearn's external grader result for one result (score in 0..1): a file that could
+    not be graded (a compile error, a rejected file, the grader's own failure) is
+    `gradable: false`, which uses none of the student's attempts."""
     tests = [{"name": p["title"], "description": p["id"], "points": p["score"], "max_points": p["max_score"],
               "message": "\n".join(d["message"] for d in p["diagnoses"]), "output": ""} for p in result["parts"]]
     score = result["score"] / result["max_score"] if result["max_score"] else 0.0
-    return {"gradable": result["status"] in ("graded", "compile_error"), "score": round(score, 4),
+    return {"gradable": result["status"] == "graded", "score": round(score, 4),
             "message": result.get("message", ""), "output": result.get("compiler_output", ""), "tests": tests}
 
 
