@@ -56,15 +56,25 @@ def write_feedback_zip(results: list[StoredResult], path: Path) -> None:
 
 
 def feedback_comment(r: StoredResult) -> str:
-    """The short feedback text for the worksheet's comments column."""
-    parts = [f"{p['id']} {p['score']:g}/{p['max_score']:g}" for p in r.result["parts"] if p["max_score"]]
-    codes = sorted({d["code"] for p in r.result["parts"] for d in p["diagnoses"]})
-    text = f"kfgrade {r.score:g}/{r.max_score:g} ({', '.join(parts)})"
-    if r.status != "graded":
-        text += f"; {r.status}"
-    if codes:
-        text += "; " + ", ".join(codes)
-    return text + f". See {REPORT_NAME}."
+    """The short feedback text for the worksheet's comments column, in the result's language:
+    the score, each part's, and what went wrong by its titles (never the codes)."""
+    from . import catalogue
+
+    result = r.result
+    lang = result.get("lang", "en") if result.get("lang") in catalogue.LANGS else "en"
+    parts = [f"{p['title']} {p['score']:g}/{p['max_score']:g}" for p in result["parts"] if p["max_score"]]
+    found = []
+    for p in result["parts"]:
+        for d in p["diagnoses"]:
+            title = catalogue.phrase("diagnosis_heading", lang, part=p["title"], title=d.get("title", d["code"]))
+            if title not in found:
+                found.append(title)
+    return catalogue.phrase("feedback_comment", lang, score=r.score, max_score=r.max_score,
+                            parts=("、" if lang == "ja" else ", ").join(parts),
+                            status="" if r.status == "graded" else catalogue.phrase(
+                                "feedback_status", lang, status=catalogue.status_title(r.status, lang)),
+                            found="".join(catalogue.phrase("feedback_found", lang, title=f) for f in found),
+                            report=REPORT_NAME)
 
 
 WORKSHEET_SEPARATORS = (",", ";", "\t", ":")  # those Moodle's upload form offers (csv_import_reader)

@@ -66,3 +66,19 @@ def test_what_is_no_worksheet_is_said_not_a_crash(tmp_path):
         source.write_bytes(data)
         notes = fill_worksheet(source, [result("101", 80.0)], tmp_path / "out.csv")
         assert len(notes) == 1 and says in notes[0] and "not filled" in notes[0], notes
+
+
+def test_the_feedback_comment_speaks_the_results_language_by_titles(grade_json):
+    """What students read in Moodle: the parts and the mistakes by their titles, in the batch's
+    language, never 'bezier.no_third' (broken copy tried: the old comment with codes fails)."""
+    from corpus_entries import CORPUS_DIR, CorpusEntry
+    from grader.batch_outputs import feedback_comment
+
+    source = CorpusEntry("bezier_no_third", CORPUS_DIR / "bezier_no_third.cpp").source()
+    for lang, words in (("ja", ["ベジェ曲線補間（位置）：制御点に 1/3 がない", "点（", "kfgrade_report.html を見て"]),
+                        ("en", ["Bézier position interpolation: Control points lack the 1/3", "kfgrade 75/100"])):
+        r = grade_json(source, lang)
+        comment = feedback_comment(StoredResult("101", "x", "x_101_assignsubmission_file", "keyframe_sample.cpp",
+                                                r["status"], r["score"], r["max_score"], (), r, ""))
+        assert all(w in comment for w in words), comment
+        assert "bezier.no_third" not in comment and "graded" not in comment
