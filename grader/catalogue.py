@@ -241,6 +241,11 @@ PHRASES: dict[str, tuple[str, str]] = {
                   "自分のプログラムで同じ値を確かめるには、次を main の最初に貼り付けてください（ファイルの先頭に "
                   "#include <cstdio> も）："),
     "reproduce_expected": ("expected", "期待値"),
+    "picture_yours": ("yours", "あなたの関数"),
+    "picture_reference": ("reference", "参照解"),
+    "table_part": ("Part", "項目"),
+    "table_points": ("Points", "得点"),
+    "table_passed": ("Passed", "正解"),
     "viewer_title": ("Your functions in motion", "あなたの関数で動くモデル"),
     "viewer_play": ("Play", "再生"),
     "viewer_pause": ("Pause", "一時停止"),
@@ -329,9 +334,6 @@ PAGE_WORDS: dict[str, tuple[str, str]] = {
     "file": ("keyframe_sample.cpp:", "keyframe_sample.cpp："),
     "student": ("Student number (optional):", "学籍番号（任意）："),
     "send": ("Check", "チェックする"),
-    "part": ("Part", "項目"),
-    "points": ("Points", "得点"),
-    "scenarios": ("Passed", "正解"),
     "pictures": ("Pictures", "図"),
     "compiler": ("All the compiler's messages", "コンパイラのすべてのメッセージ"),
     "sending": ("Sending…", "送信中…"),
@@ -347,12 +349,14 @@ PAGE_WORDS: dict[str, tuple[str, str]] = {
 
 
 def page_words() -> dict[str, dict[str, str]]:
-    """The student page's words, by language (with the status titles, as 'status_<status>', and
-    the sentence before a diagnosis's C++)."""
+    """The student page's words, by language (with the status titles, as 'status_<status>', the
+    sentence before a diagnosis's C++, and the score table's heads)."""
     words = {lang: {key: _pick(pair, lang) for key, pair in PAGE_WORDS.items()} for lang in LANGS}
     for lang in LANGS:
         words[lang].update({f"status_{key}": _pick(pair, lang) for key, pair in STATUS_TITLES.items()})
         words[lang]["reproduce"] = _pick(PHRASES["reproduce"], lang)
+        words[lang].update(part=_pick(PHRASES["table_part"], lang), points=_pick(PHRASES["table_points"], lang),
+                           scenarios=_pick(PHRASES["table_passed"], lang))
     return words
 
 

@@ -14,7 +14,8 @@ from ..result import Report, Status
 from .method_strip import method_strips
 from .plots import charts
 from .viewer import script_hash, viewer_html
-from .words import compiler_errors, first_error, message_parts, notices, printable, reproduction, status_message
+from .words import (compiler_errors, diagnosis_heading, first_error, message_parts, notices, printable, reproduction,
+                    status_message, table_heads)
 from .wrapping import phrases_html
 
 # The report holds the student's own compiler and program output: no script but the 3D view's
@@ -113,8 +114,7 @@ def compile_error(report: Report, lang: str) -> str:
 def diagnosis(part: str, d, lang: str) -> str:
     """A diagnosis: its title as the heading (the code a small identifier beside it), its sentences."""
     e = html.escape
-    heading = catalogue.phrase("diagnosis_heading", lang, part=catalogue.part_title(part, lang),
-                               title=catalogue.title(d.code, lang))
+    heading = diagnosis_heading(part, d.code, lang)
     sentences = "".join(f"<p>{e(s)}</p>" for s in message_parts(d, lang))
     code = reproduction(part, d.location, lang) if d.location else []
     if code:
@@ -136,7 +136,7 @@ def render(report: Report, lang: str, student: str = "", with_viewer: bool = Tru
     if report.status is Status.COMPILE_ERROR:
         summary.append(compile_error(report, lang))
     elif report.status is Status.GRADED:
-        head = ("Part", "Points", "Passed") if lang == "en" else ("項目", "得点", "正解")
+        head = table_heads(lang)
         rows = "".join(
             f'<tr class="{row_class(p.score, p.max_score, bool(p.diagnoses))}"><td>{e(catalogue.part_title(p.id, lang))}</td>'
             f'<td class="n">{p.score:g} / {p.max_score:g}</td>'

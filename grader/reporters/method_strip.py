@@ -53,8 +53,9 @@ def moments(errors: np.ndarray, times: np.ndarray, count: int = MOMENTS) -> list
     return sorted(chosen)
 
 
-def strip_png(trace: Trace, by_part: dict[str, Trace], lang: str, compare_with_reference: bool = True) -> bytes:
-    """The part's strip: MOMENTS views (each about 330 x 260 px), titled with the method and the time."""
+def strip_png(trace: Trace, by_part: dict[str, Trace], lang: str) -> bytes:
+    """The part's strip: MOMENTS views (each about 330 x 280 px) where the submission and the
+    reference differ most, titled with the method and the time."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -68,23 +69,19 @@ def strip_png(trace: Trace, by_part: dict[str, Trace], lang: str, compare_with_r
     p_got, r_got, p_ref, r_ref = poses(trace, by_part)
     times = np.asarray(trace.times)
     finite = np.isfinite(p_got).all(axis=1) & np.isfinite(r_got).all(axis=(1, 2))
-    if compare_with_reference:
-        errors = np.array([np.linalg.norm(placed(vertices, r_got[i], p_got[i]) - placed(vertices, r_ref[i], p_ref[i]),
-                                          axis=1).max() if finite[i] else np.inf for i in range(len(times))])
-        chosen = moments(errors, times)
-    else:
-        chosen = [int(i) for i in np.linspace(0, len(times) - 1, MOMENTS + 2)[1:-1].round()]
+    errors = np.array([np.linalg.norm(placed(vertices, r_got[i], p_got[i]) - placed(vertices, r_ref[i], p_ref[i]),
+                                      axis=1).max() if finite[i] else np.inf for i in range(len(times))])
+    chosen = moments(errors, times)
     method = catalogue.part_title(trace.part, lang)
-    mine, reference = ("yours", "reference") if lang == "en" else ("あなたの関数", "参照解")
+    mine, reference = catalogue.phrase("picture_yours", lang), catalogue.phrase("picture_reference", lang)
     with matplotlib.rc_context({"font.family": FONTS, "font.size": 9}):
         fig = plt.figure(figsize=(6.6, 5.6), dpi=100)
         for cell, i in enumerate(chosen):
             ax = fig.add_subplot(2, 2, cell + 1, projection="3d")
             centre = shown(p_ref[i] if not finite[i] else (p_got[i] + p_ref[i]) / 2)
             half = max(1.1 * radius, (np.linalg.norm(p_got[i] - p_ref[i]) / 2 + 1.1 * radius) if finite[i] else 0)
-            if compare_with_reference:
-                ax.add_collection3d(Poly3DCollection(shown(placed(vertices, r_ref[i], p_ref[i]))[faces],
-                                                     facecolor=REFERENCE_COLOUR, alpha=0.3, edgecolor="#1f4e79"))
+            ax.add_collection3d(Poly3DCollection(shown(placed(vertices, r_ref[i], p_ref[i]))[faces],
+                                                 facecolor=REFERENCE_COLOUR, alpha=0.3, edgecolor="#1f4e79"))
             if finite[i]:
                 ax.add_collection3d(Poly3DCollection(shown(placed(vertices, r_got[i], p_got[i]))[faces],
                                                      facecolor=STUDENT_COLOUR, alpha=0.85, edgecolor="#7b241c"))
@@ -95,9 +92,7 @@ def strip_png(trace: Trace, by_part: dict[str, Trace], lang: str, compare_with_r
             ax.view_init(elev=25, azim=-60)
             ax.tick_params(labelsize=7)
             ax.set_title(f"t = {times[i]:.2f} s")
-        handles = [Patch(color=STUDENT_COLOUR, label=mine)]
-        if compare_with_reference:
-            handles.append(Patch(color=REFERENCE_COLOUR, alpha=0.3, label=reference))
+        handles = [Patch(color=STUDENT_COLOUR, label=mine), Patch(color=REFERENCE_COLOUR, alpha=0.3, label=reference)]
         fig.suptitle(method, fontsize=11)
         fig.legend(handles=handles, loc="upper right", fontsize=9)
         fig.tight_layout(rect=(0, 0, 1, 0.94))

@@ -27,10 +27,6 @@ def _svg(fig) -> str:
     return text[text.index("<svg"):]
 
 
-def _words(lang: str) -> tuple[str, str]:
-    return ("yours", "reference") if lang == "en" else ("あなたの関数", "参照解")
-
-
 def trajectory_svg(trace: Trace, lang: str) -> str:
     """The three projections of a position task's trajectory, with the keys numbered."""
     import matplotlib
@@ -39,7 +35,7 @@ def trajectory_svg(trace: Trace, lang: str) -> str:
     from matplotlib import pyplot as plt
 
     got, expected = np.asarray(trace.got), np.asarray(trace.expected)
-    mine, reference = _words(lang)
+    mine, reference = catalogue.phrase("picture_yours", lang), catalogue.phrase("picture_reference", lang)
     keys = np.array([k.pos for k in trace.keys]) if trace.keys else np.zeros((0, 3))
     with matplotlib.rc_context({"font.family": FONTS, "font.size": 9, "svg.fonttype": "none"}):
         fig, axes = plt.subplots(1, 3, figsize=(10, 3.6))

@@ -7,11 +7,9 @@ import re
 
 from .. import catalogue
 from ..result import Report, Status
-from .words import (compile_error_summary, compiler_errors, first_error, message_parts, notices, one_line,
-                    printable, quoted, reproduction)
+from .words import (compile_error_summary, compiler_errors, diagnosis_heading, first_error, message_parts, notices,
+                    one_line, printable, quoted, reproduction, table_heads)
 from .wrapping import terminal_width, width, wrap
-
-TABLE_HEAD = {"en": ("Part", "Points", "Passed"), "ja": ("項目", "得点", "正解")}
 
 
 def _points(x: float) -> str:
@@ -43,7 +41,7 @@ def _code_lines(lines: list[str], columns: int, indent: str = "") -> list[str]:
 def _table(report: Report, lang: str) -> list[str]:
     """The parts, a row each: a mark (ok, or !! where something is wrong), title, points, scenarios."""
     titles = [catalogue.part_title(p.id, lang) for p in report.parts]
-    head_part, head_points, head_scenarios = TABLE_HEAD[lang]
+    head_part, head_points, head_scenarios = table_heads(lang)
     title_columns = max(width(t) for t in [*titles, head_part])
     points = [f"{_points(p.score)} / {_points(p.max_score)}" for p in report.parts]
     points_columns = max(width(x) for x in [*points, head_points])
@@ -82,9 +80,7 @@ def render(report: Report, lang: str, columns: int | None = None) -> str:
         lines += ["", *wrap(catalogue.phrase("partial_credit", lang), columns)]
     for p in report.parts:
         for d in p.diagnoses:
-            heading = catalogue.phrase("diagnosis_heading", lang, part=catalogue.part_title(p.id, lang),
-                                       title=catalogue.title(d.code, lang))
-            heading = f"* {heading}  [{d.code}]"
+            heading = f"* {diagnosis_heading(p.id, d.code, lang)}  [{d.code}]"
             lines += ["", *wrap(heading, columns, "", "  ")]
             for part in message_parts(d, lang):
                 lines += wrap(part, columns, "  ")

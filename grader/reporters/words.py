@@ -143,6 +143,17 @@ def status_message(report: Report, lang: str) -> str:
     return catalogue.phrase("all_correct", lang)
 
 
+def table_heads(lang: str) -> tuple[str, str, str]:
+    """The score table's column heads: part, points, scenarios passed."""
+    return tuple(catalogue.phrase(f"table_{name}", lang) for name in ("part", "points", "passed"))
+
+
+def diagnosis_heading(part: str, code: str, lang: str) -> str:
+    """A diagnosis's heading: the part's title and the diagnosis's ('Bézier ...: Control points ...')."""
+    return catalogue.phrase("diagnosis_heading", lang, part=catalogue.part_title(part, lang),
+                            title=catalogue.title(code, lang))
+
+
 def message_parts(d: Diagnosis, lang: str) -> list[str]:
     """The sentences of a diagnosis, a group each: what, where, which scenarios, where the
     wrong values are (when that is a clue), the hint."""
