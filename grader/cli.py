@@ -122,7 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "vpl-bundle":
         return _vpl_bundle(args, assignment)
     if args.command == "batch":
-        from . import batch_command
+        from .batch import command as batch_command
         return batch_command.run(args, assignment, _toolchain(args), _allow_unsafe(args))
     if args.command == "cache":
         from .cache_command import build_cache

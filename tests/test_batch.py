@@ -20,8 +20,8 @@ from concurrent.futures import ProcessPoolExecutor
 import pytest
 
 from conftest import PROJECT, kfgrade
-from grader.batch import _pin_worker
-from grader.class_summary import NEAR_IDENTICAL, near_identical, similar_pairs
+from grader.batch.grading import _pin_worker
+from grader.batch.similarity import NEAR_IDENTICAL, near_identical, similar_pairs
 from corpus_entries import corpus_entries
 from moodle_class import make_class, make_worksheet
 

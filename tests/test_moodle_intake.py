@@ -9,7 +9,7 @@ import zipfile
 import pytest
 
 from conftest import kfgrade
-from grader.moodle import IntakeError, group_submissions, read_input
+from grader.batch.intake import IntakeError, group_submissions, read_input
 from moodle_class import _member
 
 SOURCE = b"// keyframe_sample.cpp\nglm::mat3 InterpolateOrientationSlerp();\n"
@@ -127,7 +127,7 @@ def test_a_zip_bomb_inside_a_submission_costs_little(suffix, tmp_path):
 
 
 def test_past_the_download_s_bounds_members_are_skipped_and_said(tmp_path, monkeypatch):
-    import grader.moodle as moodle
+    import grader.batch.intake as moodle
     monkeypatch.setattr(moodle, "MAX_MEMBERS", 3)
     path = tmp_path / "download.zip"
     with zipfile.ZipFile(path, "w") as z:

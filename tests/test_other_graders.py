@@ -9,7 +9,7 @@ from __future__ import annotations
 import pytest
 
 from corpus_entries import CORPUS_DIR, REFERENCE, CorpusEntry
-from grader.batch_outputs import gradescope_results, prairielearn_results
+from grader.batch.outputs import gradescope_results, prairielearn_results
 
 
 def corpus(name: str) -> str:

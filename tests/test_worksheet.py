@@ -13,8 +13,8 @@ import io
 
 import pytest
 
-from grader.batch import StoredResult
-from grader.batch_outputs import fill_worksheet
+from grader.batch.store import StoredResult
+from grader.batch.worksheet import fill_worksheet
 
 HEADER = ["Identifier", "Full name", "Email address", "Status", "Grade", "Maximum Grade", "Grade can be changed",
           "Last modified (submission)", "Last modified (grade)", "Feedback comments"]
@@ -72,7 +72,7 @@ def test_the_feedback_comment_speaks_the_results_language_by_titles(grade_json):
     """What students read in Moodle: the parts and the mistakes by their titles, in the batch's
     language, never 'bezier.no_third' (broken copy tried: the old comment with codes fails)."""
     from corpus_entries import CORPUS_DIR, CorpusEntry
-    from grader.batch_outputs import feedback_comment
+    from grader.batch.worksheet import feedback_comment
 
     source = CorpusEntry("bezier_no_third", CORPUS_DIR / "bezier_no_third.cpp").source()
     for lang, words in (("ja", ["ベジェ曲線補間（位置）：制御点に 1/3 がない", "点（", "kfgrade_report.html を見て"]),

@@ -9,7 +9,7 @@ a verified record (none can exist yet) is never replaced by a typed one."""
 from __future__ import annotations
 
 from ..batch import StoredResult
-from ..class_summary import summarise
+from ..batch.summary import summarise
 from .jobs import Job, JobStore
 
 SUMMARY_LIMIT = 500  # the newest students' submissions the summary compares

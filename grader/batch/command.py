@@ -5,13 +5,15 @@ from __future__ import annotations
 import hashlib
 import sys
 
-from .batch import ResultStore, current_results, run_batch
-from .batch_outputs import (fill_worksheet, write_feedback_zip, write_formats, write_grades_csv, write_results_json)
-from .build import Toolchain
-from .class_summary import summarise
-from .moodle import IntakeError, group_submissions, read_input
-from .rubric import Assignment
-from .sandbox import SandboxUnavailable, open_sandbox
+from ..build import Toolchain
+from ..rubric import Assignment
+from ..sandbox import SandboxUnavailable, open_sandbox
+from .grading import current_results, run_batch
+from .intake import IntakeError, group_submissions, read_input
+from .outputs import write_feedback_zip, write_formats, write_grades_csv, write_results_json
+from .store import ResultStore
+from .summary import summarise
+from .worksheet import fill_worksheet
 
 FORMATS = ("gradescope", "prairielearn")
 

@@ -6,111 +6,22 @@ changed, or with regrade)."""
 from __future__ import annotations
 
 import dataclasses
-import hashlib
-import json
 import multiprocessing
 import os
-import sqlite3
 import sys
-import threading
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
 from pathlib import Path
 
-from .build import Toolchain
-from .moodle import StudentSubmission
-from .pipeline import empty_parts, grade_submission
-from .reporters import html_report
-from .reporters.json_report import to_dict
-from .result import Report, Status
-from .rubric import Assignment
-from .sandbox import Sandbox
-
-SCHEMA = """
-CREATE TABLE IF NOT EXISTS results (
-    participant_id TEXT PRIMARY KEY,
-    name TEXT NOT NULL,
-    folder TEXT NOT NULL,
-    file TEXT,
-    content_hash TEXT NOT NULL,
-    config TEXT NOT NULL,
-    status TEXT NOT NULL,
-    score REAL NOT NULL,
-    max_score REAL NOT NULL,
-    notes TEXT NOT NULL,
-    result_json TEXT NOT NULL,
-    report_html TEXT NOT NULL,
-    graded_at REAL NOT NULL
-);
-"""
-
-
-@dataclass(frozen=True)
-class StoredResult:
-    """One participant's stored result."""
-
-    participant_id: str
-    name: str
-    folder: str
-    file: str | None
-    status: str
-    score: float
-    max_score: float
-    notes: tuple[str, ...]
-    result: dict  # the contract's JSON
-    html: str  # the student's report page
-
-
-class ResultStore:
-    """The SQLite file in the output folder; safe to use from several threads."""
-
-    def __init__(self, path: Path):
-        self.path = path
-        self._lock = threading.Lock()
-        self._db = sqlite3.connect(path, check_same_thread=False, isolation_level=None)
-        self._db.execute("PRAGMA journal_mode=WAL")
-        self._db.execute("PRAGMA synchronous=NORMAL")
-        self._db.executescript(SCHEMA)
-
-    def is_done(self, participant_id: str, content_hash: str, config: str) -> bool:
-        """Whether this exact content was graded under this configuration."""
-        with self._lock:
-            row = self._db.execute("SELECT content_hash, config FROM results WHERE participant_id = ?",
-                                   (participant_id,)).fetchone()
-        return row == (content_hash, config)
-
-    def save(self, student: StudentSubmission, content_hash: str, config: str, result: dict, html: str) -> None:
-        """Store a result at once (one transaction a row: a crash loses at most the one in flight)."""
-        with self._lock:
-            self._db.execute(
-                "INSERT OR REPLACE INTO results VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                (student.participant_id, student.name, student.folder, student.chosen, content_hash, config,
-                 result["status"], result["score"], result["max_score"], json.dumps(list(student.notes)),
-                 json.dumps(result, ensure_ascii=False, sort_keys=True), html, time.time()))
-
-    def results(self, participant_ids: list[str] | None = None) -> list[StoredResult]:
-        """Stored results, by participant id (numerically), optionally only these participants
-        (``current_results`` gives them with the names of the current download)."""
-        with self._lock:
-            rows = self._db.execute("SELECT participant_id, name, folder, file, status, score, max_score, notes, "
-                                    "result_json, report_html FROM results").fetchall()
-        wanted = set(participant_ids) if participant_ids is not None else None
-        out = [StoredResult(r[0], r[1], r[2], r[3], r[4], r[5], r[6], tuple(json.loads(r[7])), json.loads(r[8]), r[9])
-               for r in rows if wanted is None or r[0] in wanted]
-        return sorted(out, key=lambda r: int(r.participant_id) if r.participant_id.isdigit() else 0)
-
-    def close(self) -> None:
-        """Close the database."""
-        self._db.close()
-
-
-def content_hash(student: StudentSubmission) -> str:
-    """What identifies a submission's content: its file names, and the chosen file's bytes."""
-    h = hashlib.sha256("\0".join([student.chosen or "", *sorted(student.files)]).encode())
-    h.update(student.source or b"")
-    return h.hexdigest()
-
+from ..build import Toolchain
+from ..pipeline import empty_parts, grade_submission
+from ..reporters import html_report
+from ..reporters.json_report import to_dict
+from ..result import Report, Status
+from ..rubric import Assignment
+from ..sandbox import Sandbox
+from .intake import StudentSubmission
+from .store import ResultStore, StoredResult, content_hash
 
 def missing_report(student: StudentSubmission, assignment: Assignment) -> Report:
     """The result of a participant with nothing to grade."""

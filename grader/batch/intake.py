@@ -15,7 +15,7 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
-from .ingest import MAX_SOURCE_BYTES
+from ..ingest import MAX_SOURCE_BYTES
 
 SUBMISSION = "keyframe_sample.cpp"
 ENTRY = re.compile(r"^(?P<name>[^_]*)_(?P<id>\d+)_(?P<plugin>assign(?:submission|feedback)_[a-z]+)(?:_(?P<rest>.*))?$")

@@ -1,0 +1,60 @@
+"""Near-identical submissions: each participant's own code (the template's left out),
+as shingles of normalised tokens, and every pair at least NEAR_IDENTICAL alike."""
+
+from __future__ import annotations
+
+import math
+import re
+from collections import Counter, defaultdict
+
+TOKEN = re.compile(r"[A-Za-z_]\w*|\d+(?:\.\d*)?(?:[eE][-+]?\d+)?f?|\S")
+KEYWORDS = set("""auto bool break case char const continue default do double else enum extern float for if int long
+return short signed sizeof static struct switch typedef unsigned void volatile while class namespace new delete
+template typename using std glm vec3 mat3 mat4 quat""".split())
+SHINGLE = 10
+NEAR_IDENTICAL = 0.9
+
+
+def normalised_tokens(source: str) -> list[str]:
+    """Tokens without comments and whitespace, every identifier but keywords and GLM's names as 'ID'."""
+    source = re.sub(r"//[^\n]*|/\*.*?\*/", " ", source, flags=re.S)
+    return [t if not (t[0].isalpha() or t[0] == "_") or t in KEYWORDS else "ID" for t in TOKEN.findall(source)]
+
+
+def shingles(tokens: list[str]) -> set[int]:
+    """Hashes of every run of SHINGLE tokens."""
+    return {hash(tuple(tokens[i:i + SHINGLE])) for i in range(max(0, len(tokens) - SHINGLE + 1))}
+
+
+def near_identical(sources: dict[str, str], template: str) -> list[tuple[str, str, float]]:
+    """Pairs of participants whose own code (what is not the template's) is near-identical:
+    Jaccard similarity of their shingles at least NEAR_IDENTICAL, most similar first."""
+    given = shingles(normalised_tokens(template))
+    own = {pid: shingles(normalised_tokens(text)) - given for pid, text in sources.items()}
+    return similar_pairs({pid: s for pid, s in own.items() if len(s) >= 20})  # less is too little to compare
+
+
+def similar_pairs(sets: dict[str, set[int]], threshold: float = NEAR_IDENTICAL) -> list[tuple[str, str, float]]:
+    """Every pair of sets with a Jaccard similarity of at least threshold, without comparing
+    every pair (a class of n would take n^2/2): prefix filtering (Bayardo et al., "Scaling
+    up all pairs similarity search", 2007). Two such sets share at least threshold x the
+    larger's size, so, with every set's elements ordered rarest first, the first
+    n - ceil(threshold x n) + 1 elements of each must meet; and a set is compared only with
+    sets of at least threshold x its size. Exact: the same pairs as comparing all of them."""
+    frequency = Counter(e for s in sets.values() for e in s)
+    seen: dict[int, list[str]] = defaultdict(list)  # element -> the sets (so far) with it in their prefix
+    pairs = []
+    for pid in sorted(sets, key=lambda p: (len(sets[p]), p)):  # the smaller first: each meets only those before
+        mine = sets[pid]
+        size = len(mine)
+        least = threshold * size - 1e-9  # the least size, and shared count, of a match (rounding in its favour)
+        candidates = set()
+        for element in sorted(mine, key=lambda e: (frequency[e], e))[:size - math.ceil(least) + 1]:
+            candidates.update(other for other in seen[element] if len(sets[other]) >= least)
+            seen[element].append(pid)
+        for other in candidates:
+            shared = len(mine & sets[other])
+            similarity = shared / (size + len(sets[other]) - shared)
+            if similarity >= threshold:
+                pairs.append((*sorted((pid, other)), round(similarity, 3)))
+    return sorted(pairs, key=lambda p: (-p[2], p[0], p[1]))
