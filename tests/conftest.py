@@ -77,3 +77,18 @@ def kfgrade(*args: str) -> CliResult:
     with redirect_stdout(out), redirect_stderr(err):
         status = main([str(a) for a in args])
     return CliResult(out.getvalue(), err.getvalue(), status)
+
+
+@pytest.fixture(scope="session")
+def class_of_200(tmp_path_factory):
+    """A made-up class of 200 (moodle_class.make_class) and its worksheet, batch-graded once:
+    (folder, participant id -> corpus entry, the batch's CliResult)."""
+    from moodle_class import make_class, make_worksheet
+
+    folder = tmp_path_factory.mktemp("class200")
+    given = make_class(folder / "download.zip", 200)
+    make_worksheet(folder / "worksheet.csv", list(given))
+    result = kfgrade("batch", folder / "download.zip", "--out", folder / "out", "--worksheet",
+                     folder / "worksheet.csv", "--formats", "gradescope,prairielearn", "--jobs", "2")
+    assert result.status == 0, result.stderr
+    return folder, given, result

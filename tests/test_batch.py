@@ -21,9 +21,9 @@ import pytest
 
 from conftest import PROJECT, kfgrade
 from grader.batch.grading import _pin_worker
-from grader.batch.similarity import NEAR_IDENTICAL, near_identical, similar_pairs
+from grader.batch.similarity import NEAR_IDENTICAL, near_identical, normalised_tokens, shingles, similar_pairs
 from corpus_entries import corpus_entries
-from moodle_class import make_class, make_worksheet
+from moodle_class import make_class
 
 EXPECTED = {e.name: e.expected() for e in corpus_entries()}
 KFGRADE = str(PROJECT / ".venv" / "bin" / "kfgrade")
@@ -31,17 +31,6 @@ KFGRADE = str(PROJECT / ".venv" / "bin" / "kfgrade")
 
 def read_csv(path) -> list[dict]:
     return list(csv.DictReader(io.StringIO(path.read_bytes().decode("utf-8-sig"))))
-
-
-@pytest.fixture(scope="module")
-def class_of_200(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("class200")
-    given = make_class(folder / "download.zip", 200)
-    make_worksheet(folder / "worksheet.csv", list(given))
-    result = kfgrade("batch", folder / "download.zip", "--out", folder / "out", "--worksheet",
-                     folder / "worksheet.csv", "--formats", "gradescope,prairielearn", "--jobs", "2")
-    assert result.status == 0, result.stderr
-    return folder, given, result
 
 
 @pytest.mark.slow
@@ -182,6 +171,31 @@ def test_a_copied_submission_is_paired_and_others_are_not():
     assert [p[:2] for p in near_identical(sources, template)] == [("1", "2")]
 
 
+OWN_HERMITE = """
+glm::vec3 MyTangent(const std::vector<KeyFrame>& keys, int i) {
+    if (i == 0) return (keys[1].position - keys[0].position) / (keys[1].time - keys[0].time);
+    return (keys[i + 1].position - keys[i - 1].position) / (keys[i + 1].time - keys[i - 1].time);
+}
+"""
+OTHER_HERMITE = """
+static float h00(float s) { return 2 * s * s * s - 3 * s * s + 1; }
+static float h10(float s) { return s * s * s - 2 * s * s + s; }
+static float h01(float s) { return -2 * s * s * s + 3 * s * s; }
+"""
+
+
+def test_what_two_files_share_only_through_the_template_makes_no_pair():
+    """Two students who each added their own code to the template share thousands of the
+    template's tokens: paired if the template is not left out (the check that this test
+    can fail), not paired when it is."""
+    template = (PROJECT / "student_template" / "keyframe_sample.cpp").read_text(encoding="utf-8")
+    sources = {"1": template + OWN_HERMITE, "2": template + OTHER_HERMITE}
+    assert [p[:2] for p in near_identical(sources, "")] == [("1", "2")]
+    given = shingles(normalised_tokens(template))
+    assert all(len(shingles(normalised_tokens(s)) - given) >= 20 for s in sources.values())  # enough to compare
+    assert near_identical(sources, template) == []
+
+
 def _affinity_after_a_while() -> tuple[int, ...]:
     time.sleep(0.3)  # long enough for every worker to have taken one
     return tuple(sorted(os.sched_getaffinity(0)))
@@ -216,3 +230,56 @@ def test_names_and_file_names_never_reach_grades_csv_as_formulas(tmp_path):
     names = {row[0]: row[1] for row in rows[1:]}
     assert names["12345"].startswith("'=HYPERLINK(") and names["12346"] == "'@SUM(1+1)cmd"
     assert [row[2] for row in rows[1:] if row[0] == "12346"] == ["'=cmd|' /C calc'!A0.cpp"]
+
+
+def _graded_at(out) -> dict[str, float]:
+    with sqlite3.connect(out / "results.sqlite") as db:
+        return dict(db.execute("SELECT participant_id, graded_at FROM results").fetchall())
+
+
+@pytest.mark.slow
+def test_resume_regrades_exactly_what_changed(tmp_path):
+    """A resumed batch serves no stale result: a changed submission regrades that one; an
+    edited scenarios.toml, another language or --regrade regrade all; an unchanged rerun
+    none. Broken copies tried: with the key of report.toml, seed and reference only, the
+    edited scenarios and the other language regrade nothing."""
+    from grader.rubric import ASSIGNMENTS_DIR
+
+    make_class(tmp_path / "download.zip", 4, awkward=False)
+    folder = tmp_path / "assignment"
+    folder.mkdir()
+    for name in ("report.toml", "scenarios.toml"):
+        (folder / name).write_bytes((ASSIGNMENTS_DIR / name).read_bytes())
+    out = tmp_path / "out"
+
+    def batch(*extra, download="download.zip"):
+        result = kfgrade("batch", tmp_path / download, "--out", out, "--assignment", folder / "report.toml", *extra)
+        assert result.status == 0, result.stderr
+        return result
+
+    def regraded(*extra, download="download.zip") -> set[str]:
+        before = _graded_at(out)
+        batch(*extra, download=download)
+        after = _graded_at(out)
+        return {pid for pid in after if after[pid] != before.get(pid)}
+
+    batch()
+    everyone = set(_graded_at(out))
+    assert len(everyone) == 4
+    assert regraded() == set()
+    # one submission changed: only that one
+    with zipfile.ZipFile(tmp_path / "download.zip") as z, zipfile.ZipFile(tmp_path / "changed.zip", "w") as w:
+        for info in z.infolist():
+            data = z.read(info)
+            w.writestr(info, data + b"\n// changed\n" if info.filename.startswith("Taro Yamada_12000_") else data)
+    assert regraded(download="changed.zip") == {"12000"}
+    # a keyframe of a public scenario moved: all of them
+    scenarios = (folder / "scenarios.toml").read_text(encoding="utf-8")
+    (folder / "scenarios.toml").write_text(scenarios.replace("pos = [-4.0, 0.0, 0.0]", "pos = [-4.5, 0.0, 0.0]", 1),
+                                           encoding="utf-8")
+    assert regraded(download="changed.zip") == everyone
+    assert regraded(download="changed.zip") == set()
+    # the feedback in another language: all of them, and the stored results say Japanese
+    assert regraded("--lang", "ja", download="changed.zip") == everyone
+    assert json.loads((out / "results" / "12001.json").read_text())["lang"] == "ja"
+    assert regraded("--regrade", "--lang", "ja", download="changed.zip") == everyone

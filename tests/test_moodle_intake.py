@@ -25,6 +25,24 @@ def students_of(members: dict[str, bytes], tmp_path, cp932: tuple[str, ...] = ()
     return {s.participant_id: s for s in students}, stray
 
 
+def test_team_folders_are_read_as_groups(tmp_path):
+    """mod_assign names a team's folder by its group (get_student_prefix): `Group_<group id>_`,
+    and `Default group_` with no id for the students in no group. Broken copy tried: without
+    the optional id in ENTRY, the default team is a stray path."""
+    students, stray = students_of({
+        "Team Red_57_assignsubmission_file/keyframe_sample.cpp": SOURCE,
+        "Default group_assignsubmission_file/keyframe_sample.cpp": SOURCE,
+        "Default group_assignsubmission_file_keyframe_sample.cpp": SOURCE,  # flat mode
+    }, tmp_path)
+    assert stray == [] and sorted(students) == ["0", "57"]
+    assert all(s.team for s in students.values())
+    assert (students["0"].name, students["0"].folder) == ("Default group", "Default group_assignsubmission_file")
+    assert students["57"].folder == "Team Red_57_assignsubmission_file"
+    assert not students["0"].feedback_importable and students["57"].feedback_importable
+    individual, _ = students_of({"Taro Yamada_12345_assignsubmission_file/keyframe_sample.cpp": SOURCE}, tmp_path)
+    assert not individual["12345"].team
+
+
 @pytest.mark.parametrize("member, name", [
     ("Taro Yamada_12345_assignsubmission_file/keyframe_sample.cpp", "Taro Yamada"),   # Moodle 4.1+
     ("Taro Yamada_12345_assignsubmission_file_/keyframe_sample.cpp", "Taro Yamada"),  # before 4.1
@@ -97,7 +115,7 @@ def _bomb(members: int, member_bytes: int, suffix: str) -> bytes:
     return buffer.getvalue()
 
 
-@pytest.mark.parametrize("suffix", [".cpp", ".bin"])
+@pytest.mark.parametrize("suffix", [".cpp", ".bin", ".pdf"])
 def test_a_zip_bomb_inside_a_submission_costs_little(suffix, tmp_path):
     """48 members of 16 MiB of zeros in a zip inside a submission, itself inside another zip
     (under 1 MB packed) once took a batch to 2.3 GB. Now what is kept is bounded, a nested
@@ -122,7 +140,7 @@ def test_a_zip_bomb_inside_a_submission_costs_little(suffix, tmp_path):
     assert taro.chosen == "keyframe_sample.cpp" and taro.source == SOURCE
     assert any("a zip inside it was not opened" in n for n in taro.notes), taro.notes
     kept = sum(len(v) for v in hanako.files.values())
-    assert kept <= 48 * ((1 << 20) + 1)
+    assert kept <= max(48 * ((1 << 20) + 1), (16 << 20) + 1)  # sources to 1 MiB each; of PDFs, one
     assert hanako.source is None or len(hanako.source) == (1 << 20) + 1  # read as far as ingest needs to refuse it
 
 

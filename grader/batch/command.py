@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import sys
+from pathlib import Path
 
 from ..build import Toolchain
 from ..rubric import Assignment
@@ -13,17 +14,35 @@ from .intake import IntakeError, group_submissions, read_input
 from .outputs import write_feedback_zip, write_formats, write_grades_csv, write_results_json
 from .store import ResultStore
 from .summary import summarise
-from .worksheet import fill_worksheet
+from .worksheet import fill_worksheet, worksheet_has_teams
 
 FORMATS = ("gradescope", "prairielearn")
 
 
-def configuration(assignment: Assignment, toolchain: Toolchain) -> str:
-    """What a stored result depends on besides the submission: regrade when it changes."""
-    h = hashlib.sha256(assignment.path.read_bytes())
-    h.update(str(assignment.seed).encode())
-    h.update(toolchain.sources.reference_file.read_bytes())
+def configuration(assignment: Assignment, toolchain: Toolchain, lang: str) -> str:
+    """What a stored result depends on besides the submission, so that a resumed batch never
+    serves a stale one: the assignment as loaded (its parts, weights, tolerances, seed and
+    every scenario's keyframes, so an edited scenarios.toml counts), the template, the
+    reference and its mutants, the language the feedback is written in, and the grader's own
+    code (the harness, the diagnoses, the reporters): any change regrades."""
+    h = hashlib.sha256()
+    h.update(repr((assignment.id, assignment.parts, assignment.tolerance, assignment.seed)).encode())
+    for path in (assignment.template, toolchain.sources.reference_file, toolchain.sources.mutants_file):
+        h.update(path.read_bytes())
+    h.update(lang.encode())
+    h.update(grader_code_hash().encode())
     return h.hexdigest()[:16]
+
+
+def grader_code_hash() -> str:
+    """A hash of every file of the grader package (Python, the harness's C++, the assignment
+    files): the version of the grader that made a result."""
+    root = Path(__file__).resolve().parent.parent
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*")):
+        if path.is_file() and path.suffix in (".py", ".cpp", ".h", ".c", ".toml", ".html", ".js", ".css"):
+            h.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes())
+    return h.hexdigest()
 
 
 def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) -> int:
@@ -38,7 +57,8 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
         print(f"kfgrade: cannot read the submissions: {e}", file=sys.stderr)
         return 2
     skipped = list(download.budget.skipped)  # the download's own; a submission's zips are in its notes
-    students, stray = group_submissions(download.files, download.budget)
+    teams = bool(args.worksheet) and args.worksheet.is_file() and worksheet_has_teams(args.worksheet)
+    students, stray = group_submissions(download.files, download.budget, teams=teams)
     if not students:
         print(f"kfgrade: {args.input} holds no Moodle submission folders or files "
               "(named 'Full Name_12345_assignsubmission_file...')", file=sys.stderr)
@@ -52,15 +72,18 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
     store = ResultStore(args.out / "results.sqlite")
     try:
         run_batch(students, store, assignment=assignment, toolchain=toolchain, sandbox=sandbox, jobs=args.jobs,
-                  lang=args.lang, regrade=args.regrade, config=configuration(assignment, toolchain))
+                  lang=args.lang, regrade=args.regrade, config=configuration(assignment, toolchain, args.lang))
         results = current_results(store, students)
     finally:
         store.close()
     write_grades_csv(results, args.out / "grades.csv")
     write_results_json(results, args.out / "results")
     write_formats(results, args.out / "results", formats)
-    write_feedback_zip(results, args.out / "feedback.zip")
-    notes = [f"not a Moodle submission, ignored: {p}" for p in stray[:50]]
+    notes = write_feedback_zip(results, args.out / "feedback.zip")
+    if students[0].team:
+        notes.append(f"team submissions: {len(students)} groups, each graded once; every member's worksheet row "
+                     "takes the group's grade")
+    notes += [f"not a Moodle submission, ignored: {p}" for p in stray[:50]]
     notes += skipped[:50]
     if args.worksheet:
         notes += fill_worksheet(args.worksheet, results, args.out / "worksheet.csv")

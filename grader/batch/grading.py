@@ -104,5 +104,6 @@ def current_results(store: ResultStore, students: list[StudentSubmission]) -> li
     folder and notes (a resumed batch may have stored them from an earlier download)."""
     by_id = {s.participant_id: s for s in students}
     return [dataclasses.replace(r, name=by_id[r.participant_id].name, folder=by_id[r.participant_id].folder,
-                                file=by_id[r.participant_id].chosen, notes=by_id[r.participant_id].notes)
+                                file=by_id[r.participant_id].chosen, notes=by_id[r.participant_id].notes,
+                                team=by_id[r.participant_id].team)
             for r in store.results(list(by_id))]

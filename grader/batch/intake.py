@@ -5,6 +5,13 @@ Naming (FORMATS.md): folder mode `Full Name_12345_assignsubmission_file/FILE`
 (before Moodle 4.1 the folder ends in `_`), flat mode
 `Full Name_12345_assignsubmission_file_FILE`, blind marking `Participant_12345_...`.
 Underscores in names become spaces, so splitting on `_` is safe.
+
+Team submissions (mod_assign's download, `get_student_prefix`: one folder a group, named
+by the group) are `Group name_<group id>_assignsubmission_file...`, and
+`Default group_assignsubmission_file...` (no id) for the students in no group. Such a
+download is read as teams when a folder has no id, or when the caller knows it is one
+(the grading worksheet has a Group column): each team is one StudentSubmission whose
+participant_id is the group id ("0" for the default group, as Moodle numbers it).
 """
 
 from __future__ import annotations
@@ -18,17 +25,22 @@ from pathlib import Path, PurePosixPath
 from ..ingest import MAX_SOURCE_BYTES
 
 SUBMISSION = "keyframe_sample.cpp"
-ENTRY = re.compile(r"^(?P<name>[^_]*)_(?P<id>\d+)_(?P<plugin>assign(?:submission|feedback)_[a-z]+)(?:_(?P<rest>.*))?$")
+ENTRY = re.compile(r"^(?P<name>[^_]*)(?:_(?P<id>\d+))?_(?P<plugin>assign(?:submission|feedback)_[a-z]+)"
+                   r"(?:_(?P<rest>.*))?$")
+DEFAULT_TEAM_ID = "0"  # the group id of Moodle's default team (students in no group)
 NUMBERED_COPY = re.compile(r"^keyframe[ _-]?sample[ _-]*(\(\d+\)|-\d+|_\d+|\s\d+)?\.cpp$", re.I)
 # The bounds of one download, so that an archive made to explode (a zip bomb, nested
 # zips, a million members) costs little. Only the content that can matter is kept: a
 # .cpp (read as far as ingest needs to judge it) and a zip inside a submission (opened
-# once: a zip inside that is listed, not opened); of the rest, the names.
+# once: a zip inside that is listed, not opened) and the report PDF (as far as its check
+# reads); of the rest, the names.
 MAX_MEMBER_BYTES = MAX_SOURCE_BYTES + 1  # ingest refuses a bigger file; this much tells it so
-KEPT_SUFFIXES = (".cpp", ".zip")
-MAX_NESTED_ZIP_BYTES = 4 << 20  # a zip inside a submission, as packed (its directory is parsed whole)
+KEPT_SUFFIXES = (".cpp", ".zip", ".pdf")
+MAX_NESTED_ZIP_BYTES = 16 << 20  # a zip inside a submission, as packed (its directory is parsed whole)
+MAX_PDF_BYTES = 16 << 20  # the report PDF (report_pdf.MAX_PDF_BYTES): one byte more says it is bigger
 MAX_MEMBERS = 50_000  # of the whole download, nested zips included
-MAX_KEPT_BYTES = 256 << 20  # all content kept from one download
+MAX_PDFS_READ = 2  # a participant's PDFs whose content is kept (the largest is taken for the report)
+MAX_KEPT_BYTES = 512 << 20  # all content kept from one download (200 reports of a few MiB fit)
 
 
 class IntakeError(ValueError):
@@ -45,6 +57,13 @@ class StudentSubmission:
     files: dict[str, bytes] = field(default_factory=dict)  # path inside the folder -> content
     chosen: str | None = None  # which of files is graded
     notes: tuple[str, ...] = ()  # what was awkward, for the summary
+    team: bool = False  # a group's submission: participant_id is the group id, name the group's
+
+    @property
+    def feedback_importable(self) -> bool:
+        """Whether Moodle's feedback zip importer can reach this submission's students: the
+        default team's folder has no id, and the importer skips students in no group."""
+        return not (self.team and self.participant_id == DEFAULT_TEAM_ID)
 
     @property
     def source(self) -> bytes | None:
@@ -96,9 +115,10 @@ def _add_member(members: dict[str, bytes], name: str, open_member, limit_of, bud
         members[name] = data
 
 
-def _read_zip(source, what: str, budget: IntakeBudget, limit_of=lambda name: MAX_MEMBER_BYTES) -> dict[str, bytes]:
+def _read_zip(source, what: str, budget: IntakeBudget, limit_of=None) -> dict[str, bytes]:
     """The members of a zip (a path or bytes), streamed: each kept member read only as far
     as its bound, the others by name (b"")."""
+    limit_of = limit_of or ReadLimits(pdfs=1, by_folder=False)
     try:
         with zipfile.ZipFile(io.BytesIO(source) if isinstance(source, bytes) else source) as archive:
             members: dict[str, bytes] = {}
@@ -123,27 +143,44 @@ def read_input(path: Path) -> Download:
     """Every file of a Moodle download, zip or folder, by its path inside it (content only for
     what can matter, within the bounds above)."""
     budget = IntakeBudget()
+    limits = ReadLimits()
     if path.is_dir():
         files: dict[str, bytes] = {}
         for p in sorted(path.rglob("*")):
             if p.is_file() and not p.is_symlink():
-                _add_member(files, p.relative_to(path).as_posix(), lambda p=p: open(p, "rb"), _read_limit, budget)
+                _add_member(files, p.relative_to(path).as_posix(), lambda p=p: open(p, "rb"), limits, budget)
         return Download(files, budget)
     if not path.is_file():
         raise IntakeError(f"{path} does not exist")
-    return Download(_read_zip(path, str(path), budget, _read_limit), budget)
+    return Download(_read_zip(path, str(path), budget, limits), budget)
 
 
-def _read_limit(name: str) -> int:
-    """How far a kept member of the download is read: a source as far as ingest needs, a zip
-    one byte past the size that is opened (so that a bigger one is seen to be bigger)."""
-    return MAX_NESTED_ZIP_BYTES + 1 if name.lower().endswith(".zip") else MAX_MEMBER_BYTES
+class ReadLimits:
+    """How far each kept member is read: a source as far as ingest needs, a zip or a PDF one
+    byte past the size that is opened (so that a bigger one is seen to be bigger); and of
+    PDFs only the first MAX_PDFS_READ of each participant's folder (``pdfs`` of a zip inside
+    a submission), so that a folder of many large PDFs costs no more than two."""
+
+    def __init__(self, pdfs: int = MAX_PDFS_READ, by_folder: bool = True):
+        self.pdfs, self.by_folder = pdfs, by_folder
+        self.read: dict[str, int] = {}
+
+    def __call__(self, name: str) -> int:
+        lower = name.lower()
+        if lower.endswith(".zip"):
+            return MAX_NESTED_ZIP_BYTES + 1
+        if lower.endswith(".pdf"):
+            folder = name.split("/", 1)[0] if self.by_folder else ""
+            self.read[folder] = self.read.get(folder, 0) + 1
+            return MAX_PDF_BYTES + 1 if self.read[folder] <= self.pdfs else 0
+        return MAX_MEMBER_BYTES
 
 
-def group_submissions(files: dict[str, bytes], budget: IntakeBudget | None = None
+def group_submissions(files: dict[str, bytes], budget: IntakeBudget | None = None, teams: bool = False
                       ) -> tuple[list[StudentSubmission], list[str]]:
-    """Participants and their files; and the paths that fit no participant (for the summary).
-    ``budget`` is what the download may still cost (the zips inside submissions draw on it)."""
+    """Participants (or teams) and their files; and the paths that fit none (for the summary).
+    ``budget`` is what the download may still cost (the zips inside submissions draw on it);
+    ``teams`` says the download is of team submissions (else it is so if a folder has no id)."""
     by_id: dict[str, dict] = {}
     stray = []
     for path, data in sorted(files.items()):
@@ -159,9 +196,12 @@ def group_submissions(files: dict[str, bytes], budget: IntakeBudget | None = Non
             inner = m.group("rest") or ""
         if m.group("plugin") != "assignsubmission_file" or not inner:
             continue  # online text and other plugins: nothing to grade
-        entry = by_id.setdefault(m.group("id"), {"name": m.group("name"), "folder": parts[index], "files": {}})
+        pid = m.group("id") or DEFAULT_TEAM_ID
+        entry = by_id.setdefault(pid, {"name": m.group("name"), "folder": parts[index], "files": {}})
         entry["files"][inner] = data
-    students = [choose_file(StudentSubmission(pid, e["name"], _folder_name(e["folder"]), e["files"]), budget)
+    teams = teams or DEFAULT_TEAM_ID in by_id
+    students = [choose_file(StudentSubmission(pid, e["name"], _folder_name(e["folder"]), e["files"], team=teams),
+                            budget)
                 for pid, e in sorted(by_id.items(), key=lambda kv: int(kv[0]))]
     return students, stray
 
@@ -169,7 +209,8 @@ def group_submissions(files: dict[str, bytes], budget: IntakeBudget | None = Non
 def _folder_name(first: str) -> str:
     """The 4.1-style folder for a participant's feedback, whatever the download's mode."""
     m = ENTRY.match(first)
-    return f"{m.group('name')}_{m.group('id')}_{m.group('plugin')}"
+    number = f"_{m.group('id')}" if m.group("id") else ""
+    return f"{m.group('name')}{number}_{m.group('plugin')}"
 
 
 def choose_file(student: StudentSubmission, budget: IntakeBudget | None = None) -> StudentSubmission:
@@ -219,4 +260,5 @@ def choose_file(student: StudentSubmission, budget: IntakeBudget | None = None) 
         notes.append("no .cpp file in the submission (" + (", ".join(sorted(files)) or "empty") + ")")
     if chosen and len(cpp) > 1 and not any("several" in n for n in notes):
         notes.append(f"also submitted: {', '.join(sorted(set(cpp) - {chosen}))}")
-    return StudentSubmission(student.participant_id, student.name, student.folder, files, chosen, tuple(notes))
+    return StudentSubmission(student.participant_id, student.name, student.folder, files, chosen, tuple(notes),
+                             student.team)

@@ -9,6 +9,7 @@ import json
 import zipfile
 from pathlib import Path
 
+from .intake import DEFAULT_TEAM_ID
 from .store import StoredResult
 
 GRADES_COLUMNS = ("participant_id", "name", "file", "status", "score", "max_score", "notes")
@@ -42,15 +43,24 @@ def write_results_json(results: list[StoredResult], folder: Path) -> None:
                                                        encoding="utf-8")
 
 
-def write_feedback_zip(results: list[StoredResult], path: Path) -> None:
+def write_feedback_zip(results: list[StoredResult], path: Path) -> list[str]:
     """`Full Name_12345_assignsubmission_file/kfgrade_report.html` for each participant: the
-    first part of each path, split on '_', gives Moodle the participant id and the plugin."""
+    first part of each path, split on '_', gives Moodle the participant id (a team's: the
+    group id, and every member gets the file) and the plugin. The default team is left out:
+    its folder has no id, and Moodle's importer skips students in no group. Returns the
+    lines for the summary."""
+    left_out = []
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
         for r in results:
+            if r.team and r.participant_id == DEFAULT_TEAM_ID:
+                left_out.append(r.name)
+                continue
             info = zipfile.ZipInfo(f"{r.folder}/{REPORT_NAME}", date_time=(2026, 1, 1, 0, 0, 0))
             info.flag_bits |= 0x800  # UTF-8 names (Japanese names stay readable)
             info.compress_type = zipfile.ZIP_DEFLATED
             z.writestr(info, r.html.encode("utf-8"))
+    return [f"feedback.zip: no report for '{name}' (students in no group): Moodle's feedback zip cannot reach "
+            "them, so give it to them by hand; the worksheet's comment does reach them" for name in left_out]
 
 
 def gradescope_results(result: dict) -> dict:

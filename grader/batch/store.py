@@ -46,6 +46,7 @@ class StoredResult:
     notes: tuple[str, ...]
     result: dict  # the contract's JSON
     html: str  # the student's report page
+    team: bool = False  # a group's submission: participant_id is the group id (intake.StudentSubmission)
 
 
 class ResultStore:

@@ -6,10 +6,12 @@ from __future__ import annotations
 
 import csv
 import io
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
 from .. import catalogue
+from .intake import DEFAULT_TEAM_ID
 from .outputs import REPORT_NAME
 from .store import StoredResult
 
@@ -86,6 +88,38 @@ def read_worksheet(raw: bytes) -> Worksheet | str:
 
 
 SEPARATOR_NAMES = {",": "comma", ";": "semicolon", "\t": "tab", ":": "colon"}
+# A team assignment's worksheet has the member's group in a column of its own (gradingtable.php,
+# col_team), headed by the site's 'submissionteam' string; a member in no group reads
+# 'defaultteam'. Both in the languages the course's Moodle is likely in.
+GROUP_COLUMNS = ("Group", "グループ")
+DEFAULT_TEAM_NAMES = ("Default group", "デフォルトグループ")
+FILE_NAME_UNSAFE = re.compile(r"[\x00-\x1f\x7f&<>\"`|':\\/]")  # clean_param(PARAM_FILE), moodlelib.php
+
+
+def group_folder_name(group: str) -> str:
+    """A group's name as its download folder spells it (mod_assign's get_student_prefix:
+    underscores become spaces, then clean_filename)."""
+    return FILE_NAME_UNSAFE.sub("", group.replace("_", " "))
+
+
+def group_column(header: list[str]) -> str | None:
+    """The header of the worksheet's Group column, if it is a team assignment's worksheet."""
+    return next((h for h in GROUP_COLUMNS if h in header), None)
+
+
+def worksheet_has_teams(source: Path) -> bool:
+    """Whether the worksheet is a team assignment's (so the download's folders are groups)."""
+    sheet = read_worksheet(source.read_bytes())
+    return not isinstance(sheet, str) and group_column(sheet.rows[0]) is not None
+
+
+def _team_results(results: list[StoredResult]) -> dict[str, StoredResult | None]:
+    """A team's result by its folder's group name (None where two groups share a name)."""
+    by_name: dict[str, StoredResult | None] = {}
+    for r in results:
+        if r.team:
+            by_name[r.name] = None if r.name in by_name else r
+    return by_name
 
 
 def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> list[str]:
@@ -104,7 +138,13 @@ def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> l
         return [f"{source.name}: {sheet}; not filled"]
     rows, header = sheet.rows, sheet.rows[0]
     col = {name: header.index(name) for name in header}
-    by_id = {r.participant_id: r for r in results}
+    by_id = {r.participant_id: r for r in results if not r.team}
+    teams, team_column = _team_results(results), group_column(header)
+    default_team = next((r for r in results if r.team and r.participant_id == DEFAULT_TEAM_ID), None)
+    if teams and team_column is None:
+        notes = [f"{source.name}: the download holds team submissions but the worksheet has no Group column "
+                 "(download the worksheet of the same assignment); not filled"]
+        return notes
     notes, filled, unmatched = [], 0, []
     for number, row in enumerate(rows[1:], 2):
         if not any(cell.strip() for cell in row):
@@ -115,7 +155,14 @@ def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> l
             continue
         identifier = row[col["Identifier"]]
         pid = identifier.replace("Participant", "").strip()
-        r = by_id.get(pid)
+        if teams:  # each member's row takes the group's result
+            group = row[col[team_column]].strip()
+            r = default_team if group in DEFAULT_TEAM_NAMES else teams.get(group_folder_name(group))
+            if r is None and group_folder_name(group) in teams:
+                notes.append(f"{identifier.strip()}: two groups are named '{group}'; left as it was")
+                continue
+        else:
+            r = by_id.get(pid)
         if r is None or (r.status == "rejected" and r.file is None):
             unmatched.append(identifier.strip() or f"line {number}")
             continue  # nothing was submitted to grade: the row stays as it was, for the marker

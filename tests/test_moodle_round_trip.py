@@ -1,0 +1,157 @@
+"""The batch's worksheet and feedback zip uploaded through Moodle's own importers
+(tests/moodle_importers.py, ported from Moodle's PHP with the files and commits named
+there), in the order the batch prints: every graded row is imported, every feedback file
+reaches its student; and team submissions, graded once a group, reach every member."""
+
+from __future__ import annotations
+
+import csv
+import io
+import re
+import zipfile
+
+import pytest
+
+from conftest import PROJECT, kfgrade
+from corpus_entries import corpus_entries
+from moodle_importers import Assignment, ImportError_, User, import_feedback_zip, import_worksheet, load_csv_content
+
+SEPARATOR_WORDS = {"comma": "comma", "semicolon": "semicolon", "tab": "tab", "colon": "colon"}
+
+
+def printed_steps(stdout: str) -> list[str]:
+    """The numbered upload steps the batch printed, in their order."""
+    block = stdout[stdout.index("To put these into Moodle, in this order:"):]
+    return re.findall(r"^\s+\d+\. (.*)$", block, flags=re.M)
+
+
+def upload(assignment: Assignment, out, stdout: str, steps: list[str], ignoremodified: bool = False):
+    """Do the printed steps (or others given) through Moodle's importers, as the page's form
+    would be set from what the batch printed (encoding UTF-8, its separator)."""
+    separator = re.search(r"separator (\w+)", stdout).group(1)
+    done = {}
+    for step in steps:
+        assignment.now += 30  # a person at a browser
+        if "worksheet.csv" in step:
+            assert "encoding UTF-8" in step
+            done["worksheet"] = import_worksheet(assignment, (out / "worksheet.csv").read_bytes(), "utf-8",
+                                                 SEPARATOR_WORDS[separator], ignoremodified)
+        elif "feedback.zip" in step:
+            done["zip"] = import_feedback_zip(assignment, (out / "feedback.zip").read_bytes())
+    return done
+
+
+def worksheet_rows(out) -> list[dict]:
+    return list(csv.DictReader(io.StringIO((out / "worksheet.csv").read_bytes().decode("utf-8-sig"))))
+
+
+@pytest.mark.slow
+def test_the_printed_order_imports_every_graded_row_and_every_report(class_of_200):
+    """Broken copies tried: with the steps printed the other way round, 0 of the graded
+    rows import (each is stale); with a header renamed, the import is refused."""
+    folder, given, result = class_of_200
+    out = folder / "out"
+    steps = printed_steps(result.stdout)
+    assert [("worksheet.csv" in s, "feedback.zip" in s) for s in steps] == [(True, False), (False, True)]
+    users = [User(id=1000 + i, unique_id=int(pid)) for i, pid in enumerate(given)]
+    moodle = Assignment(users, max_grade=10.0)
+    done = upload(moodle, out, result.stdout, steps)
+
+    rows = worksheet_rows(out)
+    graded = [r for r in rows if r["Grade"]]
+    assert len(graded) == sum(1 for e in given.values() if e != "missing") > 150
+    by_unique = {u.unique_id: u.id for u in users}
+    # every graded row imported, in the worksheet's order, with its grade and its comment
+    assert done["worksheet"].imported == [by_unique[int(r["Identifier"].split()[1])] for r in graded]
+    for r in graded:
+        record = moodle.grades[by_unique[int(r["Identifier"].split()[1])]]
+        assert record.grade == pytest.approx(float(r["Grade"])) and record.comment == r["Feedback comments"]
+    # and every participant's report reached that participant
+    assert sorted(done["zip"]) == sorted(u.id for u in users)
+    # (the importer's filename keeps the folder's empty tail: "/kfgrade_report.html")
+    assert all([f.rsplit("/", 1)[-1] for f in files] == ["kfgrade_report.html"] for files in done["zip"].values())
+    assert all(moodle.grades[u.id].files["kfgrade_report.html"].startswith(b"<!DOCTYPE html>") for u in users)
+
+    # the other way round is what the steps warn against: every row is stale, and "ignore
+    # modified" (the printed remedy) imports them all
+    reversed_moodle = Assignment([User(u.id, u.unique_id) for u in users], max_grade=10.0)
+    wrong = upload(reversed_moodle, out, result.stdout, steps[::-1])
+    assert wrong["worksheet"].imported == [] and len(wrong["worksheet"].stale) == len(graded)
+    again = upload(reversed_moodle, out, result.stdout, steps[:1], ignoremodified=True)
+    assert len(again["worksheet"].imported) == len(graded)
+    assert "tick 'Allow updating records that have been modified more recently" in result.stdout
+
+
+def test_the_ported_reader_refuses_what_moodle_refuses():
+    """The port is Moodle's and not a copy of kfgrade's reader: a ragged row rejects the file,
+    a header in another language is not a worksheet."""
+    good = "\ufeffIdentifier,Grade,Last modified (grade),Feedback comments\nParticipant 5,7.00,-,ok\n"
+    assert load_csv_content(good.encode(), "utf-8", "comma")[1] == ["Participant 5", "7.00", "-", "ok"]
+    with pytest.raises(ImportError_, match="csvweirdcolumns"):
+        load_csv_content((good + "Participant 6,1.00\n").encode(), "utf-8", "comma")
+    moodle = Assignment([User(1, 5)], max_grade=10.0)
+    with pytest.raises(ImportError_, match="invalidgradeimport"):
+        import_worksheet(moodle, good.replace("Grade,", "評点,").encode(), "utf-8", "comma")
+    assert import_worksheet(moodle, good.encode()).imported == [1]
+
+
+def _team_download(path, sources: dict[str, bytes]) -> None:
+    with zipfile.ZipFile(path, "w") as z:
+        for folder, source in sources.items():
+            info = zipfile.ZipInfo(f"{folder}/keyframe_sample.cpp", date_time=(2026, 12, 1, 12, 0, 0))
+            info.flag_bits |= 0x800
+            z.writestr(info, source)
+
+
+TEAM_MEMBERS = [  # unique id, name, the Group column as Moodle writes it (the group's own name)
+    (3001, "Taro Yamada", "Team_Red"), (3002, "Ken Sato", "Team_Red"), (3003, "山田 花子", "班 B"),
+    (3004, "Yuki Tanaka", "Default group"), (3005, "Aiko Suzuki", "Default group"), (3006, "Hiro Ito", "Team Empty"),
+]
+GROUP_IDS = {"Team_Red": 57, "班 B": 58, "Team Empty": 59}
+
+
+def _team_worksheet(path) -> None:
+    out = io.StringIO()
+    w = csv.writer(out, lineterminator="\n")
+    w.writerow(["Identifier", "Full name", "Email address", "Status", "Group", "Grade", "Maximum Grade",
+                "Grade can be changed", "Last modified (submission)", "Last modified (grade)", "Feedback comments"])
+    for unique, name, group in TEAM_MEMBERS:
+        w.writerow([f"Participant {unique}", name, f"s{unique}@example.ac.jp", "Submitted for grading", group, "",
+                    "100.00", "Yes", "Monday, 30 November 2026, 10:00 AM", "-", ""])
+    path.write_bytes(b"\xef\xbb\xbf" + out.getvalue().encode("utf-8"))
+
+
+@pytest.mark.slow
+def test_a_team_download_is_graded_once_a_group_and_reaches_every_member(tmp_path):
+    """Broken copy tried: with the worksheet's Group column ignored (every row matched by its
+    own participant id), no member's row is filled and the import gives no one a grade."""
+    entries = {e.name: e for e in corpus_entries()}
+    model = (PROJECT / "reference" / "keyframe_sample.cpp").read_bytes()
+    _team_download(tmp_path / "download.zip", {
+        "Team Red_57_assignsubmission_file": model,  # Moodle's folder: '_' in the name became ' '
+        "班 B_58_assignsubmission_file": entries["hermite_reversed_s"].source().encode(),
+        "Default group_assignsubmission_file": entries["slerp_conjugate_instead_of_negated"].source().encode(),
+    })
+    _team_worksheet(tmp_path / "worksheet.csv")
+    result = kfgrade("batch", tmp_path / "download.zip", "--out", tmp_path / "out", "--worksheet",
+                     tmp_path / "worksheet.csv")
+    assert result.status == 0, result.stderr
+    grades = {r["participant_id"]: r for r in csv.DictReader(io.StringIO(
+        (tmp_path / "out" / "grades.csv").read_text(encoding="utf-8")))}
+    assert sorted(grades) == ["0", "57", "58"]  # each group graded once
+    assert float(grades["57"]["score"]) == 100 and float(grades["58"]["score"]) < 100
+    assert float(grades["0"]["score"]) < 100
+    rows = {r["Identifier"]: r for r in worksheet_rows(tmp_path / "out")}
+    assert rows["Participant 3001"]["Grade"] == rows["Participant 3002"]["Grade"] == "100.00"
+    assert float(rows["Participant 3003"]["Grade"]) == pytest.approx(float(grades["58"]["score"]), abs=0.006)
+    assert rows["Participant 3004"]["Grade"] == rows["Participant 3005"]["Grade"] != ""
+    assert rows["Participant 3006"]["Grade"] == ""  # a group that submitted nothing: left, and said
+    assert "Participant 3006" in result.stdout and "3 groups" in result.stdout
+    assert "students in no group" in result.stdout  # the default team's report cannot go by the zip
+
+    users = [User(id=u, unique_id=u, group_id=GROUP_IDS.get(group)) for u, _, group in TEAM_MEMBERS]
+    moodle = Assignment(users, max_grade=100.0, teamsubmission=True)
+    done = upload(moodle, tmp_path / "out", result.stdout, printed_steps(result.stdout))
+    assert done["worksheet"].imported == [3001, 3002, 3003, 3004, 3005]
+    assert sorted(done["zip"]) == [3001, 3002, 3003]  # a group's report reaches each of its members
+    assert moodle.grades[3001].files["kfgrade_report.html"] == moodle.grades[3002].files["kfgrade_report.html"]
