@@ -14,12 +14,14 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from ..build import Toolchain
+from ..ingest import Submission, decode_source
 from ..pipeline import empty_parts, grade_submission
 from ..reporters import html_report
 from ..reporters.json_report import to_dict
 from ..result import Report, Status
 from ..rubric import Assignment
 from ..sandbox import Sandbox
+from . import report_pdf
 from .intake import StudentSubmission
 from .store import ResultStore, StoredResult, content_hash
 
@@ -53,13 +55,18 @@ class Progress:
 
 def grade_student(student: StudentSubmission, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
                   lang: str) -> tuple[dict, str]:
-    """One participant's result: the contract's JSON and the HTML report (run in a worker process)."""
+    """One participant's result: the contract's JSON, with the report PDF's check added as
+    `report_pdf`, and the HTML report (run in a worker process)."""
     if student.source is None:
         report = missing_report(student, assignment)
     else:
         report = grade_submission(student.source, assignment=assignment, toolchain=toolchain, sandbox=sandbox,
                                   file_name=Path(student.chosen).name, lang=lang, jobs=1, pictures=True)
-    return to_dict(report, lang), html_report.render(report, lang, student.name, with_viewer=False)
+    result = to_dict(report, lang)
+    decoded = decode_source(student.source) if student.source is not None else None
+    source = decoded.text if isinstance(decoded, Submission) else None
+    result["report_pdf"] = report_pdf.check(student.files, source, assignment.template.read_text(encoding="utf-8"))
+    return result, html_report.render(report, lang, student.name, with_viewer=False)
 
 
 def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignment: Assignment, toolchain: Toolchain,

@@ -4,9 +4,10 @@ it quote the code of the functions the student changed, as submitted?
 The PDF's text is read by pypdf in a child process with its own limits (a PDF is
 untrusted data: a decompression bomb or a parse that never ends costs that child only).
 The text is normalised (Unicode compatibility forms, the look-alike characters typesetting
-makes of ASCII, listing line numbers) and tokenised like the source; each changed
-definition is then looked for in it, a function by its name, its parameter list and its
-braced body, compared token by token.
+makes of ASCII, listing line numbers), and both it and the code are compared without
+comments and whitespace (extraction drops and adds spaces); each changed definition is
+looked for whole, and a function also by its name, its parameters and its braced body,
+compared character by character (SAME_CODE).
 
 `status` is one of:
 - `missing`: no PDF in the submission;
@@ -26,9 +27,8 @@ import resource
 import subprocess
 import sys
 import unicodedata
-from pathlib import PurePosixPath
 
-from ..changes import Definition, changed_definitions, tokens
+from ..changes import Definition, changed_definitions, without_comments
 
 MAX_PDF_BYTES = 16 << 20  # a report of a few pages is far less; intake reads no more
 MAX_TEXT_CHARS = 2_000_000
@@ -88,50 +88,53 @@ def normalised_text(text: str) -> str:
     return LINE_NUMBER.sub("", text)
 
 
-def _quoted_bodies(pdf: tuple[str, ...], name: str) -> list[tuple[str, ...]]:
-    """Each place the PDF's tokens define a function of this name: its braced body."""
+def compact(code: str) -> str:
+    """Code without its comments and without any whitespace: what survives a PDF's text
+    extraction, which may drop or add spaces between words but keeps the characters."""
+    return re.sub(r"\s+", "", without_comments(code))
+
+
+def _braced(text: str, start: int) -> int:
+    """The index just past the brace closing the one at start (the end if none does)."""
+    depth = 0
+    for i in range(start, len(text)):
+        depth += {"{": 1, "}": -1}.get(text[i], 0)
+        if depth == 0:
+            return i + 1
+    return len(text)
+
+
+def _quoted_bodies(pdf: str, name: str) -> list[str]:
+    """Each place the PDF's compact text defines a function of this name: its braced body
+    (a call or a prototype has a ';' or nothing braced after its parameters)."""
     bodies = []
-    for i, token in enumerate(pdf):
-        if token != name or i + 1 >= len(pdf) or pdf[i + 1] != "(":
-            continue
-        depth, j = 0, i + 1
-        while j < len(pdf) and j < i + 200:  # the parameter list
+    for m in re.finditer(re.escape(name) + r"\(", pdf):
+        depth, j = 0, m.end() - 1
+        while j < len(pdf) and j < m.end() + 600:  # the parameter list
             depth += {"(": 1, ")": -1}.get(pdf[j], 0)
             j += 1
             if depth == 0:
                 break
-        while j < len(pdf) and pdf[j] not in ("{", ";", "}") and j < i + 220:  # const, noexcept, ...
-            j += 1
-        if j >= len(pdf) or pdf[j] != "{":
-            continue  # a call or a prototype, not a definition
-        depth, k = 0, j
-        while k < len(pdf):
-            depth += {"{": 1, "}": -1}.get(pdf[k], 0)
-            k += 1
-            if depth == 0:
-                break
-        bodies.append(pdf[j:k])
+        brace = pdf.find("{", j, j + 40)  # const, noexcept, ...
+        if brace < 0 or ";" in pdf[j:brace]:
+            continue
+        bodies.append(pdf[brace:_braced(pdf, brace)])
     return bodies
-
-
-def _contains(haystack: tuple[str, ...], needle: tuple[str, ...]) -> bool:
-    if not needle:
-        return False
-    first = needle[0]
-    return any(haystack[i:i + len(needle)] == needle for i, t in enumerate(haystack) if t == first)
 
 
 def compare(definitions: list[Definition], text: str) -> dict:
     """Which changed definitions the PDF's text quotes as submitted, which it quotes with
     other code, and which it does not quote."""
-    pdf = tokens(normalised_text(text))
+    pdf = compact(normalised_text(text))
     found, differing, missing = [], [], []
     for d in definitions:
-        if _contains(pdf, d.tokens):
+        mine = compact(d.text)
+        if mine and mine in pdf:
             found.append(d.name)
             continue
+        body = mine[mine.find("{"):] if "{" in mine else mine
         bodies = _quoted_bodies(pdf, d.name) if d.kind == "function" else []
-        best = max((difflib.SequenceMatcher(None, d.body, b, autojunk=False).ratio() for b in bodies), default=None)
+        best = max((difflib.SequenceMatcher(None, body, b, autojunk=False).ratio() for b in bodies), default=None)
         if best is not None and best >= SAME_CODE:
             found.append(d.name)
         elif best is not None:
@@ -168,11 +171,6 @@ def check(files: dict[str, bytes], source: str | None, template: str) -> dict:
     else:
         status = "matches"
     return {**base, "status": status, **result}
-
-
-def shown_name(name: str) -> str:
-    """The PDF's file name, without the folders of a zip."""
-    return PurePosixPath(name).name
 
 
 if __name__ == "__main__":

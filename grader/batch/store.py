@@ -93,7 +93,9 @@ class ResultStore:
 
 
 def content_hash(student: StudentSubmission) -> str:
-    """What identifies a submission's content: its file names, and the chosen file's bytes."""
+    """What identifies a submission's content: its file names, the chosen one, and the
+    content of every file kept (the graded source and the report PDF)."""
     h = hashlib.sha256("\0".join([student.chosen or "", *sorted(student.files)]).encode())
-    h.update(student.source or b"")
+    for name in sorted(student.files):
+        h.update(hashlib.sha256(student.files[name]).digest())
     return h.hexdigest()
