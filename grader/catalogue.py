@@ -348,6 +348,58 @@ PAGE_WORDS: dict[str, tuple[str, str]] = {
 }
 
 
+# The class summary's words (summary.html and the summary a batch prints): the instructor's.
+SUMMARY_WORDS: dict[str, tuple[str, str]] = {
+    "title": ("kfgrade class summary", "kfgrade クラスのまとめ"),
+    "heading": ("Class summary: {count} participants", "クラスのまとめ：{count} 名"),
+    "participants": ("{count} participants", "{count} 名"),
+    "scores": ("Scores of the graded files", "採点できたファイルの得点"),
+    "not_graded_bar": ("not graded", "未採点"),
+    "scores_line": ("scores: {bins}; not graded: {not_graded}", "得点：{bins}；未採点：{not_graded}"),
+    "per_part": ("Per part", "課題ごと"),
+    "per_part_line": ("per part: {parts}", "課題ごと：{parts}"),
+    "average": ("average {average:.1f} / {max_score:g}", "平均 {average:.1f} / {max_score:g}"),
+    "checks": ("{passed} of {count} pass the check (no points)", "{count} 名中 {passed} 名が確認に合格（配点なし）"),
+    "students": ("Students", "学生"),
+    "sort_hint": ("Click a column's head to sort by it.", "列の見出しをクリックすると並べ替えます。"),
+    "col_name": ("Name", "氏名"),
+    "col_id": ("ID", "番号"),
+    "col_status": ("Status", "状態"),
+    "col_score": ("Score", "得点"),
+    "col_found": ("What went wrong", "見つかった誤り"),
+    "col_pdf": ("Report PDF", "レポート PDF"),
+    "col_report": ("Report", "レポート"),
+    "open_report": ("open", "開く"),
+    "check_ok": ("✓", "✓"),
+    "check_bad": ("✗", "✗"),
+    "diagnoses": ("What went wrong, and who", "見つかった誤りと該当者"),
+    "diagnosis_count": ("{count} students", "{count} 名"),
+    "most_common": ("most common: {found}", "多かった誤り：{found}"),
+    "scenarios": ("Scenarios failed (which keys are hard)", "不合格の多いシナリオ（難しいキー）"),
+    "scenario_failed": ("failed by {failed} of {count}", "{count} 名中 {failed} 名が不合格"),
+    "not_graded": ("Not graded", "採点できなかった提出"),
+    "not_graded_line": ("not graded: {id} {name}: {why}", "未採点：{id} {name}：{why}"),
+    "notes": ("Notes", "注意"),
+    "note_line": ("note: {note}", "注意：{note}"),
+    "pairs": ("Near-identical submissions", "ほぼ同一の提出"),
+    "pairs_none": ("none", "なし"),
+    "pair": ("{a} and {b}: {similarity:.0%} of their own code", "{a} と {b}：自分で書いた部分の {similarity:.0%} が同じ"),
+    "pair_line": ("near-identical: {a} and {b} ({similarity:.0%} of their own code)",
+                  "ほぼ同一：{a} と {b}（自分で書いた部分の {similarity:.0%}）"),
+    "pairs_more": ("near-identical: {count} more pairs in summary.html", "ほぼ同一：ほかに {count} 組（summary.html）"),
+    "pair_shared": ("Lines both wrote (the template's left out) are marked.",
+                    "二人とも書いた行（テンプレートの行を除く）に印を付けています。"),
+    "pairs_unshown": ("{count} more pairs, without their files side by side:", "ほかに {count} 組（ファイルの比較は省略）："),
+    "none": ("none", "なし"),
+    "pdf_missing": ("no PDF", "PDF なし"),
+    "pdf_unreadable": ("unreadable (a scan?)", "読み取れない（スキャン？）"),
+    "pdf_matches": ("quotes the submitted code", "提出したコードと一致"),
+    "pdf_differs": ("quotes other code", "提出と異なるコード"),
+    "pdf_incomplete": ("quotes part of the changes", "変更の一部のみ"),
+    "pdf_not_compared": ("no program to compare", "比べるプログラムなし"),
+}
+
+
 def page_words() -> dict[str, dict[str, str]]:
     """The student page's words, by language (with the status titles, as 'status_<status>', the
     sentence before a diagnosis's C++, and the score table's heads)."""
@@ -395,6 +447,11 @@ def entry(code: str) -> Entry:
 def phrase(name: str, lang: str, **facts) -> str:
     """A fixed phrase, filled in."""
     return fill(_pick(PHRASES[name], lang), facts)
+
+
+def summary_word(key: str, lang: str, **facts) -> str:
+    """A word of the class summary, filled in."""
+    return fill(_pick(SUMMARY_WORDS[key], lang), facts)
 
 
 # Why a run failed (run.failure_detail's kinds), and what a signal usually means.

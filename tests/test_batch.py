@@ -56,7 +56,11 @@ def test_a_class_of_200_grades_end_to_end(class_of_200):
     prairie = json.loads((folder / "out" / "results" / "12000.prairielearn.json").read_text())
     assert 0 <= prairie["score"] <= 1 and prairie["gradable"] is True
     summary = (folder / "out" / "summary.html").read_text()
-    assert "<svg" in summary and "Near-identical" in summary
+    assert "<svg" in summary and (folder / "out" / "reports" / "12000.html").read_text().startswith("<!DOCTYPE html>")
+    assert "<a href='reports/12000.html'>" in summary
+    # the same corpus entry given twice is a near-identical pair, named by both
+    twin = next(pid for pid, e in given.items() if e == given["12000"] and pid != "12000")
+    assert any(line.startswith("near-identical: 12000 Taro Yamada and " + twin) for line in result.stdout.splitlines())
 
 
 @pytest.mark.slow

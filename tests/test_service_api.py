@@ -115,7 +115,7 @@ def test_the_instructor_api_needs_the_token(server):
     row = next(r for r in recent["submissions"] if r["id"] == job_id)
     assert row["student"] == "s1234567" and row["score"] == 100.0 and row["state"] == "done"
     summary = httpx.get(server.url + "/api/instructor/summary", headers=auth).json()
-    assert summary["count"] >= 1 and "<html>" in summary["html"]
+    assert summary["count"] >= 1 and "id='students-table'" in summary["html"]
     assert any(p["part"] == "slerp" for p in summary["part_averages"])
 
 

@@ -11,7 +11,7 @@ from ..rubric import Assignment
 from ..sandbox import SandboxUnavailable, open_sandbox
 from .grading import current_results, run_batch
 from .intake import IntakeError, group_submissions, read_input
-from .outputs import write_feedback_zip, write_formats, write_grades_csv, write_results_json
+from .outputs import write_feedback_zip, write_formats, write_grades_csv, write_reports, write_results_json
 from .store import ResultStore
 from .summary import summarise
 from .worksheet import fill_worksheet, worksheet_has_teams
@@ -88,10 +88,11 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
     if args.worksheet:
         notes += fill_worksheet(args.worksheet, results, args.out / "worksheet.csv")
     sources = {s.participant_id: s.source.decode("utf-8", "replace") for s in students if s.source}
-    summary = summarise(results, sources, assignment.template.read_text(encoding="utf-8"), notes)
+    links = write_reports(results, args.out / "reports")
+    summary = summarise(results, sources, assignment.template.read_text(encoding="utf-8"), notes, args.lang, links)
     (args.out / "summary.html").write_text(summary.html(), encoding="utf-8")
     print(summary.text(), end="")
-    print(f"kfgrade: wrote {args.out}/grades.csv, feedback.zip, summary.html, results/"
+    print(f"kfgrade: wrote {args.out}/grades.csv, feedback.zip, summary.html, reports/, results/"
           + (", worksheet.csv" if args.worksheet else ""))
     print(upload_steps(args.out, bool(args.worksheet)), end="")
     return 0

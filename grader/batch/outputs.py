@@ -43,6 +43,17 @@ def write_results_json(results: list[StoredResult], folder: Path) -> None:
                                                        encoding="utf-8")
 
 
+def write_reports(results: list[StoredResult], folder: Path) -> dict[str, str]:
+    """reports/<participant id>.html, each student's report beside the summary; returns the
+    links to them, relative to the output folder."""
+    folder.mkdir(parents=True, exist_ok=True)
+    links = {}
+    for r in results:
+        (folder / f"{r.participant_id}.html").write_text(r.html, encoding="utf-8")
+        links[r.participant_id] = f"{folder.name}/{r.participant_id}.html"
+    return links
+
+
 def write_feedback_zip(results: list[StoredResult], path: Path) -> list[str]:
     """`Full Name_12345_assignsubmission_file/kfgrade_report.html` for each participant: the
     first part of each path, split on '_', gives Moodle the participant id (a team's: the

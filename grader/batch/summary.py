@@ -1,79 +1,324 @@
-"""The class summary: score histogram, per-part averages, the most common
-diagnoses, who could not be graded and why, and pairs of near-identical
-submissions (the template's own code left out) for the instructor to look at."""
+"""The class summary, for the instructor: a table of every student (sortable, each with a
+link to the report file beside the summary), the score histogram with "not graded" kept
+apart, each part's distribution, each diagnosis with who has it, how many failed each
+scenario, the report PDF's check, and near-identical pairs with their files side by side
+(the template's own code left out). In the batch's language; titles, never codes."""
 
 from __future__ import annotations
 
+import difflib
 import html
-from collections import Counter
-from dataclasses import dataclass
+from collections import Counter, defaultdict
+from dataclasses import dataclass, field
+from functools import cached_property
 
+from .. import catalogue
 from ..reporters.charts import bar_chart
 from ..reporters.words import one_line
 from .similarity import near_identical
 from .store import StoredResult
 
+SIDE_BY_SIDE = 20  # pairs shown with their files side by side; the others are listed
+NOT_GRADED_COLOUR, GRADED_COLOUR = "#b0b0b0", "#4a7ab5"
+
+
+@dataclass(frozen=True)
+class PartFigures:
+    """One part across the class (graded files only)."""
+
+    id: str
+    title: str
+    max_score: float
+    average: float
+    distribution: list[tuple[str, int]]  # score -> how many; a part of no points: passed / not
+    passed: int  # with full marks and no diagnosis
+    count: int
+
+
+@dataclass(frozen=True)
+class DiagnosisFigures:
+    """One diagnosis across the class: its heading and who has it."""
+
+    code: str
+    heading: str  # "part: title"
+    who: list[tuple[str, str]]  # (participant id, name)
+
+
+@dataclass(frozen=True)
+class Pair:
+    """Two near-identical submissions."""
+
+    a: str
+    b: str
+    similarity: float
+    name_a: str
+    name_b: str
+
+
 @dataclass(frozen=True)
 class ClassSummary:
-    """Figures for the whole class."""
+    """Figures for the whole class, and the two ways of showing them."""
 
+    lang: str
     count: int
-    histogram: list[tuple[str, int]]
-    part_averages: list[tuple[str, float, float]]  # part id, average, max
-    diagnoses: list[tuple[str, int]]
-    not_graded: list[tuple[str, str, str]]  # participant, name, status or note
+    results: list[StoredResult]
+    histogram: list[tuple[str, int]]  # graded files' scores, by tenths
+    not_graded_count: int
+    parts: list[PartFigures]
+    found: list[DiagnosisFigures]
+    scenarios: list[tuple[str, str, int, int]]  # part title, scenario, failed, of
+    not_graded: list[tuple[str, str, str]]  # participant, name, why
     notes: list[str]
     pairs: list[tuple[str, str, float]]
+    sources: dict[str, str] = field(repr=False, default_factory=dict)
+    template: str = field(repr=False, default="")
+    report_links: dict[str, str] = field(default_factory=dict)  # participant id -> the report file, relative
+
+    @property
+    def part_averages(self) -> list[tuple[str, float, float]]:
+        """(part id, average, max) of each part (the service's JSON)."""
+        return [(p.id, p.average, p.max_score) for p in self.parts]
+
+    @property
+    def diagnoses(self) -> list[tuple[str, int]]:
+        """(code, how many) of each diagnosis, most common first (the service's JSON)."""
+        return [(d.code, len(d.who)) for d in self.found]
+
+    def word(self, key: str, **facts) -> str:
+        """A word of the summary in its language."""
+        return catalogue.summary_word(key, self.lang, **facts)
+
+    @cached_property
+    def _names(self) -> dict[str, str]:
+        return {r.participant_id: r.name for r in self.results}
+
+    def _label(self, participant_id: str) -> str:
+        """A participant as a pair names them: the id and the name."""
+        return f"{participant_id} {self._names.get(participant_id, '')}".strip()
 
     def text(self) -> str:
         """The summary printed at the end of a batch."""
-        lines = [f"{self.count} participants"]
-        lines.append("scores: " + "  ".join(f"{label}: {n}" for label, n in self.histogram))
-        lines.append("per part: " + "  ".join(f"{p} {avg:.1f}/{mx:g}" for p, avg, mx in self.part_averages if mx))
-        if self.diagnoses:
-            lines.append("most common: " + ", ".join(f"{code} ×{n}" for code, n in self.diagnoses[:8]))
-        lines += [f"not graded: {pid} {name}: {why}" for pid, name, why in self.not_graded]
-        lines += [f"note: {n}" for n in self.notes]
-        lines += [f"near-identical: {a} and {b} ({s:.0%} of their own code)" for a, b, s in self.pairs[:20]]
+        w = self.word
+        lines = [w("participants", count=self.count)]
+        lines.append(w("scores_line", bins="  ".join(f"{label}: {n}" for label, n in self.histogram),
+                       not_graded=self.not_graded_count))
+        lines.append(w("per_part_line", parts="  ".join(
+            f"{p.title} {p.average:.1f}/{p.max_score:g}" for p in self.parts if p.max_score)))
+        if self.found:
+            lines.append(w("most_common", found=", ".join(f"{d.heading} ×{len(d.who)}" for d in self.found[:8])))
+        lines += [w("not_graded_line", id=pid, name=name, why=why) for pid, name, why in self.not_graded]
+        lines += [w("note_line", note=n) for n in self.notes]
+        lines += [w("pair_line", a=self._label(a), b=self._label(b), similarity=s) for a, b, s in self.pairs[:20]]
         if len(self.pairs) > 20:
-            lines.append(f"near-identical: {len(self.pairs) - 20} more pairs in summary.html")
+            lines.append(w("pairs_more", count=len(self.pairs) - 20))
         # names, file names and notes come from the download: no terminal escape reaches the terminal
         return "".join(one_line(line) + "\n" for line in lines)
 
     def html(self) -> str:
-        """summary.html, self-contained."""
-        e = html.escape
-        rows = "".join(f"<tr><td>{e(p)}</td><td>{avg:.2f} / {mx:g}</td></tr>" for p, avg, mx in self.part_averages)
-        codes = "".join(f"<tr><td>{e(c)}</td><td>{n}</td></tr>" for c, n in self.diagnoses)
-        missing = "".join(f"<li>{e(pid)} {e(name)}: {e(why)}</li>" for pid, name, why in self.not_graded)
-        notes = "".join(f"<li>{e(n)}</li>" for n in self.notes)
-        pairs = "".join(f"<li>{e(a)} — {e(b)}: {s:.0%}</li>" for a, b, s in self.pairs)
-        chart = bar_chart("scores", [label for label, _ in self.histogram], [n for _, n in self.histogram])
-        return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>kfgrade class summary</title>"
-                "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto}td{padding:.2em .6em}</style>"
-                f"</head><body><h1>Class summary ({self.count})</h1>{chart}<h2>Per part</h2><table>{rows}</table>"
-                f"<h2>Most common diagnoses</h2><table>{codes}</table><h2>Not graded</h2><ul>{missing}</ul>"
-                f"<h2>Notes</h2><ul>{notes}</ul><h2>Near-identical submissions</h2><ul>{pairs or '<li>none</li>'}</ul>"
-                "</body></html>\n")
+        """summary.html, self-contained (its one script sorts the table)."""
+        w, e = self.word, html.escape
+        chart = bar_chart(w("scores"), [w("not_graded_bar")] + [label for label, _ in self.histogram],
+                          [self.not_graded_count] + [n for _, n in self.histogram],
+                          colours=[NOT_GRADED_COLOUR] + [GRADED_COLOUR] * len(self.histogram))
+        body = [f"<h1>{e(w('heading', count=self.count))}</h1>", chart,
+                f"<h2 id='students'>{e(w('students'))}</h2><p class='hint'>{e(w('sort_hint'))}</p>",
+                self._table(), f"<h2>{e(w('per_part'))}</h2>", self._parts(),
+                f"<h2>{e(w('diagnoses'))}</h2>", self._found(),
+                f"<h2>{e(w('scenarios'))}</h2>", self._scenarios(),
+                f"<h2>{e(w('not_graded'))}</h2><ul>"
+                + ("".join(f"<li>{e(pid)} {e(name)}: {e(why)}</li>" for pid, name, why in self.not_graded)
+                   or f"<li>{e(w('none'))}</li>") + "</ul>",
+                f"<h2>{e(w('notes'))}</h2><ul>" + ("".join(f"<li>{e(n)}</li>" for n in self.notes)
+                                                    or f"<li>{e(w('none'))}</li>") + "</ul>",
+                f"<h2>{e(w('pairs'))}</h2>", self._pairs()]
+        return (f"<!DOCTYPE html><html lang='{self.lang}'><head><meta charset='utf-8'><title>{e(w('title'))}</title>"
+                f"<style>{STYLE}</style></head><body>{''.join(body)}<script>{SORT_SCRIPT}</script></body></html>\n")
+
+    def _table(self) -> str:
+        e, w = html.escape, self.word
+        part_heads = [(p["id"], p["title"], p["max_score"]) for p in (self.results[0].result["parts"]
+                                                                       if self.results else [])]
+        heads = [(w("col_name"), "text"), (w("col_id"), "number"), (w("col_status"), "text"),
+                 (w("col_score"), "number")]
+        heads += [(f"{title} ({mx:g})" if mx else title, "number") for _, title, mx in part_heads]
+        heads += [(w("col_found"), "text"), (w("col_pdf"), "text"), (w("col_report"), "text")]
+        head = "".join(f"<th data-type='{kind}' tabindex='0'>{e(label)}</th>" for label, kind in heads)
+        rows = []
+        for r in self.results:
+            parts = {p["id"]: p for p in r.result["parts"]}
+            graded = r.status == "graded"
+            cells = [(r.name, r.name), (r.participant_id, _number(r.participant_id)),
+                     (r.result.get("status_title") or catalogue.status_title(r.status, self.lang), r.status),
+                     (f"{r.score:g}" if graded else "—", r.score if graded else -1)]
+            for pid, _, mx in part_heads:
+                p = parts.get(pid)
+                if p is None or not graded:
+                    cells.append(("—", -1))
+                elif mx:
+                    cells.append((f"{p['score']:g}", p["score"]))
+                else:
+                    ok = not p["diagnoses"]
+                    cells.append((w("check_ok") if ok else w("check_bad"), 1 if ok else 0))
+            found = [catalogue.phrase("diagnosis_heading", self.lang, part=p["title"],
+                                      title=d.get("title") or catalogue.title(d["code"], self.lang))
+                     for p in r.result["parts"] for d in p["diagnoses"]]
+            cells.append(("; ".join(dict.fromkeys(found)), len(found)))
+            pdf = r.result.get("report_pdf", {}).get("status")
+            cells.append((w(f"pdf_{pdf}") if pdf else "—", pdf or ""))
+            row = "".join(f"<td data-sort='{e(str(key))}'>{e(text)}</td>" for text, key in cells)
+            link = self.report_links.get(r.participant_id)
+            report = f"<a href='{e(link)}'>{e(w('open_report'))}</a>" if link else "—"
+            rows.append(f"<tr id='p-{e(r.participant_id)}' class='{e(r.status)}'>{row}<td data-sort=''>{report}</td></tr>")
+        return f"<table id='students-table' class='sortable'><thead><tr>{head}</tr></thead><tbody>{''.join(rows)}</tbody></table>"
+
+    def _parts(self) -> str:
+        e, w = html.escape, self.word
+        out = []
+        for p in self.parts:
+            if p.max_score:
+                figure = w("average", average=p.average, max_score=p.max_score)
+                chart = bar_chart(p.title, [label for label, _ in p.distribution], [n for _, n in p.distribution])
+            else:
+                figure, chart = w("checks", passed=p.passed, count=p.count), ""
+            out.append(f"<section class='part'><h3>{e(p.title)}</h3><p>{e(figure)}</p>{chart}</section>")
+        return "".join(out)
+
+    def _found(self) -> str:
+        e, w = html.escape, self.word
+        if not self.found:
+            return f"<p>{e(w('none'))}</p>"
+        items = []
+        for d in self.found:
+            who = ", ".join(f"<a href='#p-{e(pid)}'>{e(name)}</a>" for pid, name in d.who)
+            items.append(f"<details><summary>{e(d.heading)}: {e(w('diagnosis_count', count=len(d.who)))}</summary>"
+                         f"<p class='who'>{who}</p></details>")
+        return "".join(items)
+
+    def _scenarios(self) -> str:
+        e, w = html.escape, self.word
+        rows = [f"<tr><td>{e(part)}</td><td>{e(name)}</td><td data-sort='{failed}'>"
+                f"{e(w('scenario_failed', failed=failed, count=count))}</td></tr>"
+                for part, name, failed, count in self.scenarios if failed]
+        return f"<table class='scenarios'>{''.join(rows)}</table>" if rows else f"<p>{e(w('none'))}</p>"
+
+    def _pairs(self) -> str:
+        e, w = html.escape, self.word
+        if not self.pairs:
+            return f"<p>{e(w('pairs_none'))}</p>"
+        label = self._label
+        given = set(self.template.splitlines())
+        shown = []
+        for a, b, s in self.pairs[:SIDE_BY_SIDE]:
+            heading = w("pair", a=label(a), b=label(b), similarity=s)
+            shown.append(f"<details class='pair'><summary>{e(heading)}</summary><p class='hint'>{e(w('pair_shared'))}"
+                         f"</p>{side_by_side(self.sources.get(a, ''), self.sources.get(b, ''), given)}</details>")
+        rest = self.pairs[SIDE_BY_SIDE:]
+        if rest:
+            shown.append(f"<p>{e(w('pairs_unshown', count=len(rest)))}</p><ul>" + "".join(
+                f"<li>{e(w('pair', a=label(a), b=label(b), similarity=s))}</li>" for a, b, s in rest) + "</ul>")
+        return "".join(shown)
 
 
-def summarise(results: list[StoredResult], sources: dict[str, str], template: str, extra_notes: list[str]) -> ClassSummary:
-    """The summary of a batch's results."""
-    bins = Counter()
-    for r in results:
-        share = r.score / r.max_score if r.max_score else 0.0
-        bins[min(9, int(share * 10))] += 1
+def _number(text: str):
+    return int(text) if text.isdigit() else text
+
+
+def side_by_side(a: str, b: str, given: set[str]) -> str:
+    """The two files in two columns, line by line as difflib aligns them; a line both wrote
+    (not a line of the template) is marked."""
+    e = html.escape
+    left, right = a.splitlines(), b.splitlines()
+    rows = []
+    for tag, i1, i2, j1, j2 in difflib.SequenceMatcher(None, left, right, autojunk=False).get_opcodes():
+        for k in range(max(i2 - i1, j2 - j1)):
+            x = left[i1 + k] if i1 + k < i2 else ""
+            y = right[j1 + k] if j1 + k < j2 else ""
+            shared = tag == "equal" and x.strip() and x not in given
+            cls = " class='shared'" if shared else (" class='given'" if tag == "equal" else "")
+            rows.append(f"<tr{cls}><td>{i1 + k + 1 if i1 + k < i2 else ''}</td><td><pre>{e(x)}</pre></td>"
+                        f"<td>{j1 + k + 1 if j1 + k < j2 else ''}</td><td><pre>{e(y)}</pre></td></tr>")
+    return f"<table class='side-by-side'>{''.join(rows)}</table>"
+
+
+def summarise(results: list[StoredResult], sources: dict[str, str], template: str, extra_notes: list[str],
+              lang: str = "en", report_links: dict[str, str] | None = None) -> ClassSummary:
+    """The summary of a batch's (or the service's) results."""
+    lang = lang if lang in catalogue.LANGS else "en"
+    graded = [r for r in results if r.status == "graded"]
+    bins = Counter(min(9, int((r.score / r.max_score if r.max_score else 0.0) * 10)) for r in graded)
     histogram = [(f"{10 * b}-{10 * b + 10}%", bins[b]) for b in range(10)]
-    parts: dict[str, list[float]] = {}
-    maxima: dict[str, float] = {}
+    parts: list[PartFigures] = []
+    for i, first in enumerate(results[0].result["parts"] if results else []):
+        rows = [r.result["parts"][i] for r in graded if i < len(r.result["parts"])]
+        scores = Counter(p["score"] for p in rows)
+        passed = sum(1 for p in rows if p["score"] >= p["max_score"] and not p["diagnoses"])
+        if first["max_score"]:
+            distribution = [(f"{s:g}", scores[s]) for s in sorted(scores)]
+        else:
+            distribution = [(catalogue.summary_word("check_ok", lang), passed),
+                            (catalogue.summary_word("check_bad", lang), len(rows) - passed)]
+        average = sum(p["score"] for p in rows) / len(rows) if rows else 0.0
+        parts.append(PartFigures(first["id"], first["title"], first["max_score"], average, distribution, passed,
+                                 len(rows)))
+    who: dict[str, list[tuple[str, str]]] = defaultdict(list)
+    headings: dict[str, str] = {}
     for r in results:
         for p in r.result["parts"]:
-            parts.setdefault(p["id"], []).append(p["score"])
-            maxima[p["id"]] = p["max_score"]
-    averages = [(pid, sum(v) / len(v), maxima[pid]) for pid, v in parts.items()]
-    codes = Counter(d["code"] for r in results for p in r.result["parts"] for d in p["diagnoses"])
+            for d in p["diagnoses"]:
+                headings.setdefault(d["code"], catalogue.phrase(
+                    "diagnosis_heading", lang, part=p["title"], title=d.get("title") or catalogue.title(d["code"], lang)))
+                if (r.participant_id, r.name) not in who[d["code"]]:
+                    who[d["code"]].append((r.participant_id, r.name))
+    found = sorted((DiagnosisFigures(code, headings[code], people) for code, people in who.items()),
+                   key=lambda d: (-len(d.who), d.heading))
+    failed: dict[tuple[str, str], list[int]] = {}
+    for r in graded:
+        for p in r.result["parts"]:
+            for sc in p.get("scenarios", []):
+                tally = failed.setdefault((p["title"], sc["name"]), [0, 0])
+                tally[0] += not sc["passed"]
+                tally[1] += 1
+    scenarios = sorted(((part, name, f, n) for (part, name), (f, n) in failed.items()), key=lambda t: (-t[2], t[0], t[1]))
     not_graded = [(r.participant_id, r.name, r.result.get("message", r.status)[:200]) for r in results
                   if r.status != "graded"]
     notes = extra_notes + [f"{r.participant_id} {r.name}: {n}" for r in results for n in r.notes]
-    return ClassSummary(len(results), histogram, averages, codes.most_common(), not_graded, notes,
-                        near_identical(sources, template))
+    return ClassSummary(lang, len(results), results, histogram, len(results) - len(graded), parts, found, scenarios,
+                        not_graded, notes, near_identical(sources, template), sources, template, report_links or {})
+
+
+STYLE = """body{font-family:sans-serif;max-width:80em;margin:2em auto;padding:0 1em}
+td,th{padding:.2em .5em;text-align:left;vertical-align:top}
+table.sortable th{cursor:pointer;background:#eef;position:sticky;top:0}
+table.sortable th[aria-sort=ascending]::after{content:" ▲"}table.sortable th[aria-sort=descending]::after{content:" ▼"}
+tr.compile_error,tr.rejected,tr.internal_error{background:#f3f3f3;color:#555}
+tr:target{outline:2px solid #d80}
+.hint{color:#555;font-size:.9em}
+section.part{display:inline-block;vertical-align:top;margin:0 1em 1em 0}
+table.side-by-side{border-collapse:collapse;font-size:.8em;width:100%}
+table.side-by-side pre{margin:0;white-space:pre-wrap}
+table.side-by-side td{border-top:1px solid #eee;padding:0 .3em}
+tr.shared td{background:#fff1a8}tr.given td{color:#999}
+details{margin:.3em 0}"""
+
+# Sorting the students' table: by each cell's data-sort, as a number where the column holds
+# numbers; the second click on a head reverses.
+SORT_SCRIPT = """document.querySelectorAll('table.sortable').forEach(function (table) {
+  var heads = table.tHead.rows[0].cells;
+  Array.prototype.forEach.call(heads, function (th, column) {
+    function sort() {
+      var ascending = th.getAttribute('aria-sort') !== 'ascending';
+      Array.prototype.forEach.call(heads, function (h) { h.removeAttribute('aria-sort'); });
+      th.setAttribute('aria-sort', ascending ? 'ascending' : 'descending');
+      var numeric = th.dataset.type === 'number';
+      var rows = Array.prototype.slice.call(table.tBodies[0].rows);
+      rows.sort(function (a, b) {
+        var x = a.cells[column].dataset.sort, y = b.cells[column].dataset.sort;
+        var order = numeric ? (parseFloat(x) - parseFloat(y)) || 0 : x.localeCompare(y);
+        return ascending ? order : -order;
+      });
+      rows.forEach(function (row) { table.tBodies[0].appendChild(row); });
+    }
+    th.addEventListener('click', sort);
+    th.addEventListener('keydown', function (event) { if (event.key === 'Enter') sort(); });
+  });
+});"""

@@ -155,7 +155,7 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
     def instructor_summary(authorization: str | None = Header(None), accept_language: str | None = Header(None)):
         if not authorised(authorization):
             return _refusal(401, "token", _lang(None, accept_language))
-        return class_summary(store, template)
+        return class_summary(store, template, _lang(None, accept_language))
 
     @app.get("/api/health")
     def health():

@@ -8,7 +8,7 @@ a verified record (none can exist yet) is never replaced by a typed one."""
 
 from __future__ import annotations
 
-from ..batch import StoredResult
+from ..batch.store import StoredResult
 from ..batch.summary import summarise
 from .jobs import Job, JobStore
 
@@ -47,7 +47,7 @@ def summary_key(job: Job) -> tuple:
     return ("anonymous", job.id)
 
 
-def class_summary(store: JobStore, template: str) -> dict:
+def class_summary(store: JobStore, template: str, lang: str = "en") -> dict:
     """The class summary (figures, text and a self-contained page) of the finished jobs."""
     latest: dict[tuple, tuple[Job, bytes]] = {}
     for job, source in store.done_with_sources():
@@ -63,7 +63,7 @@ def class_summary(store: JobStore, template: str) -> dict:
     sources = {job.id: source.decode("utf-8", "replace") for job, source in chosen}
     notes = [f"{name} {UNVERIFIED}: submitted from {len(addresses)} different addresses"
              for name, addresses in sorted(clients.items()) if len(addresses) > 1]
-    summary = summarise(results, sources, template, notes)
+    summary = summarise(results, sources, template, notes, lang)
     return {"count": summary.count, "histogram": summary.histogram,
             "part_averages": [{"part": p, "average": avg, "max_score": mx} for p, avg, mx in summary.part_averages],
             "diagnoses": summary.diagnoses, "near_identical": summary.pairs,
