@@ -117,6 +117,9 @@ def batch(counts: list[int]) -> float:
             for jobs in (1, 2):
                 times[f"batch --jobs {jobs}"] = timed([KFGRADE, "batch", str(zip_path), "--out",
                                                        str(Path(tmp) / f"out{jobs}"), "--jobs", str(jobs)])
+            # the same batch again: nothing is left to grade, so this is the intake and every
+            # output (worksheet aside): grades, results, reports, feedback.zip and summary.html
+            outputs = timed([KFGRADE, "batch", str(zip_path), "--out", str(Path(tmp) / "out2"), "--jobs", "2"])
             start = time.perf_counter()
             for source in sources:
                 subprocess.run([KFGRADE, "grade", str(source), "--format", "json"], stdout=subprocess.DEVNULL,
@@ -126,6 +129,8 @@ def batch(counts: list[int]) -> float:
         print(f"   {count} submissions:")
         for name, value in times.items():
             print(f"     {name:22s} {value:7.1f} s  {count / value * 60:6.1f} a minute  {base / value:5.2f} x")
+        print(f"     the outputs alone        {outputs:7.2f} s  (a rerun with nothing to grade; "
+              f"target < 2 s for 200: {outputs / 2.0:.2f} of it)")
         speedup = base / times["batch --jobs 2"]
     return speedup
 

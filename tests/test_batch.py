@@ -53,6 +53,7 @@ def test_a_class_of_200_grades_end_to_end(class_of_200):
     assert one["schema_version"] == 1
     gradescope = json.loads((folder / "out" / "results" / "12000.gradescope.json").read_text())
     assert gradescope["score"] == one["score"] and len(gradescope["tests"]) == 7
+    assert 0 < gradescope["execution_time"] < 600  # this submission's own grading, in seconds
     prairie = json.loads((folder / "out" / "results" / "12000.prairielearn.json").read_text())
     assert 0 <= prairie["score"] <= 1 and prairie["gradable"] is True
     summary = (folder / "out" / "summary.html").read_text()
@@ -287,3 +288,31 @@ def test_resume_regrades_exactly_what_changed(tmp_path):
     assert regraded("--lang", "ja", download="changed.zip") == everyone
     assert json.loads((out / "results" / "12001.json").read_text())["lang"] == "ja"
     assert regraded("--regrade", "--lang", "ja", download="changed.zip") == everyone
+
+
+OLD_SCHEMA = """CREATE TABLE results (participant_id TEXT PRIMARY KEY, name TEXT NOT NULL, folder TEXT NOT NULL,
+    file TEXT, content_hash TEXT NOT NULL, config TEXT NOT NULL, status TEXT NOT NULL, score REAL NOT NULL,
+    max_score REAL NOT NULL, notes TEXT NOT NULL, result_json TEXT NOT NULL, report_html TEXT NOT NULL,
+    graded_at REAL NOT NULL)"""
+
+
+def test_a_store_of_an_older_kfgrade_is_migrated_and_resumed(tmp_path):
+    """A results.sqlite written before grading times were kept gains the column and keeps its
+    rows (broken copy tried: without MIGRATIONS, reading it fails on the missing column)."""
+    from grader.batch.intake import StudentSubmission
+    from grader.batch.store import ResultStore
+
+    path = tmp_path / "results.sqlite"
+    with sqlite3.connect(path) as db:
+        db.execute(OLD_SCHEMA)
+        db.execute("INSERT INTO results VALUES ('12000', 'Taro', 'Taro_12000_assignsubmission_file', "
+                   "'keyframe_sample.cpp', 'h', 'c', 'graded', 100, 100, '[]', '{}', '<html>', 1.0)")
+    store = ResultStore(path)
+    try:
+        assert store.is_done("12000", "h", "c")
+        assert [(r.participant_id, r.seconds) for r in store.results()] == [("12000", 0.0)]
+        student = StudentSubmission("12001", "Ken", "Ken_12001_assignsubmission_file", {}, None)
+        store.save(student, "h2", "c", {"status": "rejected", "score": 0, "max_score": 100}, "<html>", 2.5)
+        assert {r.participant_id: r.seconds for r in store.results()} == {"12000": 0.0, "12001": 2.5}
+    finally:
+        store.close()

@@ -140,3 +140,37 @@ def test_the_instructor_page_lists_the_submissions_after_the_token(browser, serv
     page.wait_for_selector("#recent tbody tr")
     assert "s0001" in page.inner_text("#recent")
     page.close()
+
+
+def test_the_instructor_page_keeps_its_view_filters_and_exports(browser, server, tmp_path):
+    """Each student's latest submission by default and all on request; a search; both kept
+    across the page's refresh and a reload; the CSV of what is shown, with a typed name that
+    looks like a formula made harmless. Broken copy tried: without the latest-per-student
+    filter, the default view lists both of the student's submissions."""
+    from service_server import submit, wait_done
+
+    first = submit(server.url, REFERENCE.read_bytes(), student="=s7777777").json()["id"]
+    wait_done(server.url, first)
+    second = submit(server.url, corpus_source("slerp_long_path"), student="=s7777777").json()["id"]
+    wait_done(server.url, second)
+    page = browser.new_page(accept_downloads=True)
+    page.goto(server.url + "/instructor")
+    page.fill("#token", TOKEN)
+    page.click("#login button")
+    page.wait_for_selector("#recent tbody tr")
+    page.fill("#search", "s7777777")
+    rows = page.locator("#recent tbody tr")
+    assert rows.count() == 1 and second in rows.nth(0).inner_text()  # the latest only
+    assert "unverified" in rows.nth(0).inner_text() and "Turns the long way round" in rows.nth(0).inner_text()
+    page.check("#all")
+    assert rows.count() == 2
+    page.reload()
+    page.wait_for_selector("#recent tbody tr")
+    assert page.input_value("#search") == "s7777777" and page.is_checked("#all") and rows.count() == 2
+    with page.expect_download() as download:
+        page.click("#export")
+    text = download.value.path().read_bytes().decode("utf-8-sig")
+    lines = text.strip().splitlines()
+    assert lines[0].startswith("submitted_at,student,verified") and len(lines) == 3
+    assert all(",'=s7777777," in line for line in lines[1:])  # a spreadsheet shows it, never runs it
+    page.close()

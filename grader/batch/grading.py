@@ -54,9 +54,10 @@ class Progress:
 
 
 def grade_student(student: StudentSubmission, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
-                  lang: str) -> tuple[dict, str]:
+                  lang: str) -> tuple[dict, str, float]:
     """One participant's result: the contract's JSON, with the report PDF's check added as
-    `report_pdf`, and the HTML report (run in a worker process)."""
+    `report_pdf`, the HTML report, and the seconds it took (run in a worker process)."""
+    start = time.monotonic()
     if student.source is None:
         report = missing_report(student, assignment)
     else:
@@ -66,7 +67,8 @@ def grade_student(student: StudentSubmission, assignment: Assignment, toolchain:
     decoded = decode_source(student.source) if student.source is not None else None
     source = decoded.text if isinstance(decoded, Submission) else None
     result["report_pdf"] = report_pdf.check(student.files, source, assignment.template.read_text(encoding="utf-8"))
-    return result, html_report.render(report, lang, student.name, with_viewer=False)
+    page = html_report.render(report, lang, student.name, with_viewer=False)
+    return result, page, time.monotonic() - start
 
 
 def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignment: Assignment, toolchain: Toolchain,
@@ -89,9 +91,9 @@ def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignme
                              initargs=(pinned, cpus)) as pool:
         futures = {pool.submit(grade_student, s, assignment, toolchain, sandbox, lang): s for s in todo}
         for future in as_completed(futures):
-            result, html = future.result()
+            result, html, seconds = future.result()
             student = futures[future]
-            store.save(student, content_hash(student), config, result, html)
+            store.save(student, content_hash(student), config, result, html, seconds)
             progress.step()
     return len(todo)
 

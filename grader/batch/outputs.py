@@ -74,7 +74,7 @@ def write_feedback_zip(results: list[StoredResult], path: Path) -> list[str]:
             "them, so give it to them by hand; the worksheet's comment does reach them" for name in left_out]
 
 
-def gradescope_results(result: dict) -> dict:
+def gradescope_results(result: dict, seconds: float | None = None) -> dict:
     """Gradescope's results.json for one result (gradescope-utils' JSON runner's rules): a
     test that lost any points, or of a file that was not graded, is `failed`; a part of no
     points is `failed` only where it was diagnosed. A compile error's output carries the
@@ -91,8 +91,11 @@ def gradescope_results(result: dict) -> dict:
     output = result.get("message", result["status"])
     if result.get("compiler_output"):
         output += "\n\n" + result["compiler_output"]
-    return {"score": result["score"], "output": output, "output_format": "text", "visibility": "visible",
-            "tests": tests}
+    out = {"score": result["score"], "output": output, "output_format": "text", "visibility": "visible",
+           "tests": tests}
+    if seconds:
+        out["execution_time"] = round(seconds, 2)  # seconds, as the autograder's own runs report it
+    return out
 
 
 def prairielearn_results(result: dict) -> dict:
@@ -108,8 +111,9 @@ def prairielearn_results(result: dict) -> dict:
 
 def write_formats(results: list[StoredResult], folder: Path, formats: tuple[str, ...]) -> None:
     """results/<id>.gradescope.json and results/<id>.prairielearn.json, as asked for."""
-    convert = {"gradescope": gradescope_results, "prairielearn": prairielearn_results}
+    convert = {"gradescope": lambda r: gradescope_results(r.result, r.seconds),
+               "prairielearn": lambda r: prairielearn_results(r.result)}
     for r in results:
         for name in formats:
             (folder / f"{r.participant_id}.{name}.json").write_text(
-                json.dumps(convert[name](r.result), ensure_ascii=False, indent=2) + "\n", encoding="utf-8")
+                json.dumps(convert[name](r), ensure_ascii=False, indent=2) + "\n", encoding="utf-8")

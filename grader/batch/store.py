@@ -27,9 +27,12 @@ CREATE TABLE IF NOT EXISTS results (
     notes TEXT NOT NULL,
     result_json TEXT NOT NULL,
     report_html TEXT NOT NULL,
-    graded_at REAL NOT NULL
+    graded_at REAL NOT NULL,
+    seconds REAL NOT NULL DEFAULT 0
 );
 """
+# Columns added since a store could first have been written, each with how to add it.
+MIGRATIONS = {"seconds": "ALTER TABLE results ADD COLUMN seconds REAL NOT NULL DEFAULT 0"}
 
 
 @dataclass(frozen=True)
@@ -47,6 +50,7 @@ class StoredResult:
     result: dict  # the contract's JSON
     html: str  # the student's report page
     team: bool = False  # a group's submission: participant_id is the group id (intake.StudentSubmission)
+    seconds: float = 0.0  # how long its grading took (0 where a store from before kept no time)
 
 
 class ResultStore:
@@ -59,6 +63,10 @@ class ResultStore:
         self._db.execute("PRAGMA journal_mode=WAL")
         self._db.execute("PRAGMA synchronous=NORMAL")
         self._db.executescript(SCHEMA)
+        present = {row[1] for row in self._db.execute("PRAGMA table_info(results)")}
+        for column, statement in MIGRATIONS.items():
+            if column not in present:  # a store written by an older kfgrade: resume it, do not regrade
+                self._db.execute(statement)
 
     def is_done(self, participant_id: str, content_hash: str, config: str) -> bool:
         """Whether this exact content was graded under this configuration."""
@@ -67,23 +75,27 @@ class ResultStore:
                                    (participant_id,)).fetchone()
         return row == (content_hash, config)
 
-    def save(self, student: StudentSubmission, content_hash: str, config: str, result: dict, html: str) -> None:
+    def save(self, student: StudentSubmission, content_hash: str, config: str, result: dict, html: str,
+             seconds: float = 0.0) -> None:
         """Store a result at once (one transaction a row: a crash loses at most the one in flight)."""
         with self._lock:
             self._db.execute(
-                "INSERT OR REPLACE INTO results VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                "INSERT OR REPLACE INTO results (participant_id, name, folder, file, content_hash, config, status, "
+                "score, max_score, notes, result_json, report_html, graded_at, seconds) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 (student.participant_id, student.name, student.folder, student.chosen, content_hash, config,
                  result["status"], result["score"], result["max_score"], json.dumps(list(student.notes)),
-                 json.dumps(result, ensure_ascii=False, sort_keys=True), html, time.time()))
+                 json.dumps(result, ensure_ascii=False, sort_keys=True), html, time.time(), seconds))
 
     def results(self, participant_ids: list[str] | None = None) -> list[StoredResult]:
         """Stored results, by participant id (numerically), optionally only these participants
         (``current_results`` gives them with the names of the current download)."""
         with self._lock:
             rows = self._db.execute("SELECT participant_id, name, folder, file, status, score, max_score, notes, "
-                                    "result_json, report_html FROM results").fetchall()
+                                    "result_json, report_html, seconds FROM results").fetchall()
         wanted = set(participant_ids) if participant_ids is not None else None
-        out = [StoredResult(r[0], r[1], r[2], r[3], r[4], r[5], r[6], tuple(json.loads(r[7])), json.loads(r[8]), r[9])
+        out = [StoredResult(r[0], r[1], r[2], r[3], r[4], r[5], r[6], tuple(json.loads(r[7])), json.loads(r[8]), r[9],
+                            seconds=r[10])
                for r in rows if wanted is None or r[0] in wanted]
         return sorted(out, key=lambda r: int(r.participant_id) if r.participant_id.isdigit() else 0)
 

@@ -25,8 +25,11 @@ def recent_rows(jobs: list[Job]) -> list[dict]:
                      "shown_as": shown_name(job), "file": job.file_name,
                      "client": job.client, "submitted_at": job.submitted_at, "finished_at": job.finished_at,
                      "status": result.get("status"), "score": result.get("score"),
-                     "max_score": result.get("max_score"),
-                     "diagnoses": [d["code"] for p in result.get("parts", []) for d in p["diagnoses"]]})
+                     "max_score": result.get("max_score"), "status_title": result.get("status_title"),
+                     "diagnoses": [d["code"] for p in result.get("parts", []) for d in p["diagnoses"]],
+                     "diagnosis_titles": list(dict.fromkeys(
+                         f"{p['title']}: {d.get('title', d['code'])}" for p in result.get("parts", [])
+                         for d in p["diagnoses"]))})
     return rows
 
 
