@@ -106,7 +106,8 @@ def upload_steps(out, with_worksheet: bool) -> str:
     if with_worksheet:
         steps.append(f"In the assignment, View all submissions > Grading action > Upload grading worksheet: "
                      f"{out}/worksheet.csv (encoding UTF-8, the separator said above).")
-    steps.append(f"Then Grading action > Upload multiple feedback files in a zip: {out}/feedback.zip.")
+    steps.append(("Then " if steps else "In the assignment, View all submissions > ")
+                 + f"Grading action > Upload multiple feedback files in a zip: {out}/feedback.zip.")
     lines = ["To put these into Moodle, in this order:"] + [f"  {i}. {s}" for i, s in enumerate(steps, 1)]
     if with_worksheet:
         lines.append("  If the feedback zip went first, upload the worksheet again and tick 'Allow updating "
