@@ -400,6 +400,166 @@ SUMMARY_WORDS: dict[str, tuple[str, str]] = {
 }
 
 
+# `kfgrade changes`: the listing of what a student changed, for the report.
+CHANGES_WORDS: dict[str, tuple[str, str]] = {
+    "heading": ("The changed parts of {file}", "{file} の変更箇所"),
+    "changed": ("{name} (changed, lines {first}–{last})", "{name}（変更、{first}〜{last} 行目）"),
+    "added": ("{name} (added, lines {first}–{last})", "{name}（追加、{first}〜{last} 行目）"),
+    "nothing": ("Nothing is changed: every definition of the file is the template's as given (comments and "
+                "spacing aside).",
+                "変更箇所はありません。ファイルの定義はすべて配布されたテンプレートのままです（コメントと空白は"
+                "比べていません）。"),
+    "count": ("{count} definitions changed or added.", "変更または追加した定義：{count} 個。"),
+    "latex_preamble": ("In the report's preamble put \\usepackage{listings}: it works with upLaTeX "
+                       "(\\documentclass[uplatex,dvipdfmx]{jsarticle}) and with LuaLaTeX "
+                       "(\\documentclass{ltjsarticle}), Japanese comments included. Then \\input this file where "
+                       "the listings go.",
+                       "レポートのプリアンブルに \\usepackage{listings} を書いてください。upLaTeX"
+                       "（\\documentclass[uplatex,dvipdfmx]{jsarticle}）でも LuaLaTeX（\\documentclass{ltjsarticle}）で"
+                       "も、日本語のコメントを含めて組めます。リストを置く場所でこのファイルを \\input してください。"),
+}
+
+
+# `kfgrade exercises`: the 演習問題, a Moodle question bank; {fields} are filled per question.
+EXERCISE_WORDS: dict[str, tuple[str, str]] = {
+    "bank": ("kfgrade exercises", "キーフレームアニメーション演習問題"),
+    "cat_slerp": ("Quaternions and slerp", "四元数と球面線形補間"),
+    "cat_euler": ("Euler angles and the yaw wrap", "オイラー角とヨー角の折り返し"),
+    "cat_bezier": ("Bézier control points", "ベジェ曲線の制御点"),
+    "cat_bspline": ("B-spline basis", "Bスプラインの基底関数"),
+    "cat_quaternion": ("Rotation matrix to quaternion", "回転行列と四元数"),
+    "cat_hermite": ("Hermite interpolation", "エルミート補間"),
+    "cat_mistakes": ("Classic mistakes", "よくある誤り"),
+    "name_slerp": ("slerp angle {n:02d} (s = {s:g})", "slerp の回転角 {n:02d}（s = {s:g}）"),
+    "q_slerp": ("Key 0 has the orientation q0 = {q0} and key 1 has q1 = {q1} (quaternions as (w, x, y, z)). "
+                "By how many degrees is the orientation slerp(q0, q1, s) at s = {s:g} turned from q0, when "
+                "slerp takes the short way?",
+                "キー0 の姿勢は q0 = {q0}、キー1 の姿勢は q1 = {q1} です（四元数を (w, x, y, z) で表します）。"
+                "球面線形補間 slerp(q0, q1, s) が近回りをするとき、s = {s:g} の姿勢は q0 から何度回転した姿勢ですか。"),
+    "f_slerp": ("q0·q1 = {dot:.4f} is negative, so q1 is replaced by −q1 (the same rotation: q and −q are the two "
+                "solutions). Then the angle between them is θ = 2 arccos|q0·q1| = {theta:.2f}°, and slerp turns "
+                "s θ = {answer:.2f}° from q0. Without the check slerp turns the long way, 360° − θ in all.",
+                "q0·q1 = {dot:.4f} は負なので、q1 を −q1 に置き換えます（q と −q は同じ回転を表す共役解です）。"
+                "このとき二つの姿勢のなす角は θ = 2 arccos|q0·q1| = {theta:.2f}° で、slerp は q0 から "
+                "sθ = {answer:.2f}° 回転します。この確認をしないと、slerp は遠回り（全体で 360° − θ）をします。"),
+    "name_yaw": ("yaw wrap {n:02d} ({a:g}° to {b:g}°, s = {s:g})", "ヨー角の折り返し {n:02d}（{a:g}° → {b:g}°、s = {s:g}）"),
+    "q_yaw": ("The yaw is {a:g}° at key 0 and {b:g}° at key 1 (pitch and roll are 0). Interpolated the short way, "
+              "what is the yaw at s = {s:g}? Answer in degrees from 0 to 360.",
+              "キー0 のヨー角は {a:g}°、キー1 のヨー角は {b:g}° です（ピッチとロールは 0）。近い方を回るように補間すると、"
+              "s = {s:g} でのヨー角は何度ですか。0 以上 360 未満の度で答えてください。"),
+    "f_yaw": ("The difference {b:g}° − {a:g}° = {diff:g}° is more than 180° in size, so it goes the other way: "
+              "{short:g}°. At s = {s:g} the yaw is {a:g}° + {s:g} × ({short:g}°) = {raw:.2f}°, that is {answer:.2f}°.",
+              "差 {b:g}° − {a:g}° = {diff:g}° は大きさが 180° を超えるので、逆向きの {short:g}° を使います。"
+              "s = {s:g} では {a:g}° + {s:g} × ({short:g}°) = {raw:.2f}°、つまり {answer:.2f}° です。"),
+    "name_bezier": ("Bézier control point {n:02d} (segment {seg}, b{which})", "ベジェの制御点 {n:02d}（区間 {seg}、b{which}）"),
+    "q_bezier": ("The keys are (t, x) = {keys}. Segment {seg} goes from key {seg} to key {next}. With the Hermite "
+                 "tangents m = v T (v the velocity at a key: (x_(i+1) − x_(i−1)) / (t_(i+1) − t_(i−1)) inside, "
+                 "one-sided at the first and last key; T the segment's duration), what is the x of the Bézier control "
+                 "point b{which} of segment {seg}?",
+                 "キーは (t, x) = {keys} です。区間 {seg} はキー {seg} からキー {next} までです。エルミート補間の接線を "
+                 "m = vT（v はキーでの速度：内側は (x_(i+1) − x_(i−1)) / (t_(i+1) − t_(i−1))、最初と最後のキーは"
+                 "片側差分。T は区間の長さ）とするとき、区間 {seg} のベジェ曲線の制御点 b{which} の x は"
+                 "いくつですか。"),
+    "f_bezier": ("T = {T:g}, v = {v:.4f}, so m = v T = {m:.4f}; b1 = p_i + m0 / 3 and b2 = p_(i+1) − m1 / 3 give "
+                 "b{which} = {answer:.4f}.",
+                 "T = {T:g}、v = {v:.4f} なので m = vT = {m:.4f} です。b1 = p_i + m0/3、b2 = p_(i+1) − m1/3 より "
+                 "b{which} = {answer:.4f} です。"),
+    "name_bspline": ("B-spline basis {n:02d} (B{k}, s = {s:g})", "Bスプライン基底 {n:02d}（B{k}、s = {s:g}）"),
+    "q_bspline": ("A uniform cubic B-spline uses the keys' positions as control points; segment i is drawn from "
+                  "P(i−1), P(i), P(i+1), P(i+2) with the weights B0(s), B1(s), B2(s), B3(s). What is the weight "
+                  "B{k}(s) at s = {s:g}?",
+                  "一様3次Bスプラインでは、キーの位置を制御点とし、区間 i の曲線を P(i−1), P(i), P(i+1), P(i+2) と重み "
+                  "B0(s), B1(s), B2(s), B3(s) で表します。s = {s:g} での重み B{k}(s) はいくつですか。"),
+    "f_bspline": ("B0 = (1 − s)³/6, B1 = (3s³ − 6s² + 4)/6, B2 = (−3s³ + 3s² + 3s + 1)/6, B3 = s³/6; the four add "
+                  "up to 1. At s = {s:g}, B{k} = {answer:.4f}.",
+                  "B0 = (1 − s)³/6、B1 = (3s³ − 6s² + 4)/6、B2 = (−3s³ + 3s² + 3s + 1)/6、B3 = s³/6 で、4 つの和は 1 "
+                  "です。s = {s:g} では B{k} = {answer:.4f} です。"),
+    "name_quaternion": ("quaternion of a matrix {n:02d} ({which})", "回転行列の四元数 {n:02d}（{which}）"),
+    "which_w": ("w ≥ 0", "w ≥ 0"),
+    "which_other": ("the other solution", "共役解"),
+    "q_quaternion": ("The rotation matrix is M = {matrix} (rows). Of the two unit quaternions that represent it, "
+                     "take q with w ≥ 0. What is {what}?",
+                     "回転行列は M = {matrix}（行ごと）です。これを表す二つの単位四元数のうち w ≥ 0 のものを q とします。"
+                     "{what}はいくつですか。"),
+    "what_w": ("the w of q", "q の w"),
+    "what_other": ("the x of the other solution, −q", "もう一方の解 −q の x"),
+    "f_quaternion": ("w = √(1 + M00 + M11 + M22) / 2 = {w:.4f}; x = (M21 − M12) / (4w) = {x:.4f}. q = {q} and "
+                     "−q = {negq} are the same rotation; here the answer is {answer:.4f}.",
+                     "w = √(1 + M00 + M11 + M22) / 2 = {w:.4f}、x = (M21 − M12) / (4w) = {x:.4f} です。q = {q} と "
+                     "−q = {negq} は同じ回転を表します。答えは {answer:.4f} です。"),
+    "name_hermite": ("Hermite position {n:02d} (segment {seg}, s = {s:g})", "エルミート補間の位置 {n:02d}（区間 {seg}、s = {s:g}）"),
+    "q_hermite": ("The keys are (t, x) = {keys}. With Hermite interpolation and tangents m = v T (v as in the "
+                  "sample program: the central difference inside, one-sided at the ends), what is x at s = {s:g} "
+                  "of segment {seg}?",
+                  "キーは (t, x) = {keys} です。接線を m = vT（v はサンプルプログラムと同じく内側は中心差分、両端は"
+                  "片側差分）とするエルミート補間で、区間 {seg} の s = {s:g} での x はいくつですか。"),
+    "f_hermite": ("h00 = 2s³ − 3s² + 1, h10 = s³ − 2s² + s, h01 = −2s³ + 3s², h11 = s³ − s²; x = h00 p0 + h10 m0 + "
+                  "h01 p1 + h11 m1 with m0 = {m0:.4f}, m1 = {m1:.4f}: x = {answer:.4f}.",
+                  "h00 = 2s³ − 3s² + 1、h10 = s³ − 2s² + s、h01 = −2s³ + 3s²、h11 = s³ − s² として、"
+                  "x = h00 p0 + h10 m0 + h01 p1 + h11 m1（m0 = {m0:.4f}、m1 = {m1:.4f}）= {answer:.4f} です。"),
+    "mc_slerp_name": ("slerp takes the long way: the fix", "slerp が遠回りをする：正しい修正"),
+    "mc_slerp_q": ("Between two keys slerp turns the long way round (nearly a full turn). Which change makes it "
+                   "take the short way?", "2 つのキーの間で slerp が遠回り（ほぼ一回転）をします。近回りにするには"
+                   "どう直せばよいですか。"),
+    "mc_slerp_right": ("If q0·q1 < 0, replace q1 by −q1 before interpolating", "q0·q1 < 0 なら、補間の前に q1 を −q1 に置き換える"),
+    "mc_slerp_conj": ("Replace q1 by its conjugate q1* (negate x, y and z)", "q1 を共役四元数 q1*（x, y, z の符号を反転）に置き換える"),
+    "mc_slerp_clamp": ("Clamp q0·q1 to [−1, 1] before acos", "acos の前に q0·q1 を [−1, 1] に収める"),
+    "mc_slerp_norm": ("Normalise the result", "結果を正規化する"),
+    "mc_slerp_f": ("q and −q are the same rotation, but slerp between q0 and q1 follows the arc between the two "
+                   "4D points: when q0·q1 < 0 that arc is the long one. −q1 is the same key on the short arc. The "
+                   "conjugate q1* is the inverse rotation, another key altogether; clamping and normalising only "
+                   "keep the numbers in range.",
+                   "q と −q は同じ回転ですが、slerp は 4 次元の 2 点 q0, q1 を結ぶ弧をたどるので、q0·q1 < 0 のとき"
+                   "は長い方の弧になります。−q1 は同じキーを短い弧の側で表します。共役 q1* は逆回転で、別のキーに"
+                   "なってしまいます。クランプや正規化は数値を範囲に収めるだけです。"),
+    "mc_tangent_name": ("Why tangents are multiplied by T", "接線に T を掛ける理由"),
+    "mc_tangent_q": ("In Hermite interpolation of a segment of duration T, the tangents are m = v T, where v is the "
+                     "velocity at a key. Why multiply by T?",
+                     "長さ T の区間のエルミート補間で、接線を m = vT（v はキーでの速度）とします。なぜ T を掛けるの"
+                     "ですか。"),
+    "mc_tangent_right": ("s runs from 0 to 1 over T seconds, so dp/ds = (dp/dt)(dt/ds) = v T",
+                         "s は T 秒の間に 0 から 1 まで進むので dp/ds = (dp/dt)(dt/ds) = vT となるから"),
+    "mc_tangent_unit": ("To make the tangent a unit vector", "接線を単位ベクトルにするため"),
+    "mc_tangent_pass": ("So that the curve passes through the keys", "曲線がキーを通るようにするため"),
+    "mc_tangent_time": ("To convert seconds into frames", "秒をフレーム数に換算するため"),
+    "mc_tangent_f": ("The Hermite basis is written in s, not in t: the tangents it takes are derivatives with "
+                     "respect to s. With t = t_i + s T, dp/ds = v T. Without T, a long segment moves too slowly at "
+                     "its ends and a short one overshoots; the curve passes through the keys either way.",
+                     "エルミート基底は t ではなく s の式なので、与える接線は s での微分です。t = t_i + sT より "
+                     "dp/ds = vT です。T を掛けないと長い区間では両端が遅すぎ、短い区間では行き過ぎます。曲線がキーを"
+                     "通ることは T があってもなくても変わりません。"),
+    "mc_yaw_name": ("Interpolating the yaw from 20° to 340°", "ヨー角 20° → 340° の補間"),
+    "mc_yaw_q": ("The yaw goes from 20° at one key to 340° at the next. What should the interpolation do?",
+                 "あるキーでヨー角が 20°、次のキーで 340° です。補間はどうあるべきですか。"),
+    "mc_yaw_right": ("Go through 0°: use the difference −40° (add or subtract 360° when it is over 180° in size)",
+                     "0° を通る：差を −40° とする（差の大きさが 180° を超えたら 360° を足すか引く）"),
+    "mc_yaw_long": ("Go through 180°: the difference is +320°", "180° を通る：差は +320°"),
+    "mc_yaw_abs": ("Take the absolute value of the difference", "差の絶対値を使う"),
+    "mc_yaw_clamp": ("Clamp both yaws to [0°, 180°]", "両方のヨー角を [0°, 180°] に収める"),
+    "mc_yaw_f": ("20° and 340° are 40° apart the short way, across 0°. Interpolating the numbers as they are turns "
+                 "the model 320° the long way. The fix wraps the difference into (−180°, 180°]; it must work in both "
+                 "directions (340° → 20° as well).",
+                 "20° と 340° は 0° をまたいで近い方に 40° 離れています。数値のまま補間するとモデルは遠回りに 320° "
+                 "回ります。差を (−180°, 180°] に折り返すのが正しい修正で、逆向き（340° → 20°）でも働く必要があります。"),
+    "mc_clock_name": ("Constant speed whatever the frame rate", "フレームレートによらない一定速度"),
+    "mc_clock_q": ("The animation must play at the same speed on a fast and a slow computer. How should Idle "
+                   "advance the animation time?",
+                   "アニメーションを速いコンピュータでも遅いコンピュータでも同じ速さで再生したい。Idle はアニメーション"
+                   "時刻をどう進めるべきですか。"),
+    "mc_clock_right": ("By the clock time elapsed since the last frame, clamped to 0.1 s",
+                       "前のフレームからの経過時間（時計）だけ進め、0.1 秒で頭打ちにする"),
+    "mc_clock_frame": ("By a fixed step each frame, such as 1/60 s", "毎フレーム一定量（たとえば 1/60 秒）進める"),
+    "mc_clock_total": ("By the time since the program started, unclamped", "プログラム開始からの時間をそのまま使う"),
+    "mc_clock_sleep": ("By sleeping so that every frame takes 1/60 s", "毎フレーム 1/60 秒になるように sleep する"),
+    "mc_clock_f": ("A fixed step per frame plays faster where frames are faster. The elapsed clock time keeps the "
+                   "speed; the clamp keeps a long pause (dragging the window, a breakpoint) from jumping the "
+                   "animation ahead.",
+                   "毎フレーム一定量では、フレームが速い環境ほど速く再生されます。経過時間を使えば速さが保たれ、"
+                   "0.1 秒の頭打ちによって長い中断（ウィンドウのドラッグやブレークポイント）の後にアニメーションが"
+                   "飛ぶことを防ぎます。"),
+}
+
+
 def page_words() -> dict[str, dict[str, str]]:
     """The student page's words, by language (with the status titles, as 'status_<status>', the
     sentence before a diagnosis's C++, and the score table's heads)."""
@@ -447,6 +607,16 @@ def entry(code: str) -> Entry:
 def phrase(name: str, lang: str, **facts) -> str:
     """A fixed phrase, filled in."""
     return fill(_pick(PHRASES[name], lang), facts)
+
+
+def exercise_word(key: str, lang: str, **facts) -> str:
+    """A word of `kfgrade exercises`, filled in."""
+    return fill(_pick(EXERCISE_WORDS[key], lang), facts)
+
+
+def changes_word(key: str, lang: str, **facts) -> str:
+    """A word of `kfgrade changes`, filled in."""
+    return fill(_pick(CHANGES_WORDS[key], lang), facts)
 
 
 def summary_word(key: str, lang: str, **facts) -> str:

@@ -129,6 +129,21 @@ def _scan(source: str, masked: str, start: int, end: int, found: list[Definition
         i += 1
 
 
+def _with_leading_comment(source: str, begin: int) -> int:
+    """Where a definition starts with the comment lines right above it (no blank line between):
+    what a student wrote to explain it belongs to its listing."""
+    line_start = source.rfind("\n", 0, begin) + 1
+    if source[line_start:begin].strip():
+        return begin  # the definition does not begin its line
+    while line_start > 0:
+        previous = source.rfind("\n", 0, line_start - 1) + 1
+        line = source[previous:line_start - 1].strip()
+        if not (line.startswith("//") or (line.startswith("/*") and line.endswith("*/"))):
+            break
+        line_start = previous
+    return line_start if source[line_start:begin].strip() else begin
+
+
 def _add(source: str, masked: str, start: int, stop: int, found: list[Definition], block: bool) -> None:
     header = masked[start:stop].strip()
     if not header:
@@ -138,12 +153,20 @@ def _add(source: str, masked: str, start: int, stop: int, found: list[Definition
     named = _name(masked[start:masked.find("{", start) if block else stop])
     if named is None:
         return
-    begin = start + (len(masked[start:stop]) - len(masked[start:stop].lstrip()))
+    begin = _with_leading_comment(source, start + (len(masked[start:stop]) - len(masked[start:stop].lstrip())))
     text = source[begin:stop]
     found.append(Definition(named[0], named[1], text, source.count("\n", 0, begin) + 1, tokens(text)))
 
 
-def changed_definitions(source: str, template: str) -> list[Definition]:
+@dataclass(frozen=True)
+class Change:
+    """A definition of the student's file that is not the template's."""
+
+    definition: Definition
+    added: bool  # the template has no definition of this name (else it was changed)
+
+
+def changes(source: str, template: str) -> list[Change]:
     """The definitions of source that the template lacks or that differ from the template's
     as tokens, in source's order; a name defined twice is matched by its order."""
     given: dict[tuple[str, int], tuple[str, ...]] = {}
@@ -151,9 +174,15 @@ def changed_definitions(source: str, template: str) -> list[Definition]:
     for d in definitions(template):
         counts[d.name] = counts.get(d.name, 0) + 1
         given[(d.name, counts[d.name])] = d.tokens
-    changed, seen = [], {}
+    found, seen = [], {}
     for d in definitions(source):
         seen[d.name] = seen.get(d.name, 0) + 1
-        if given.get((d.name, seen[d.name])) != d.tokens:
-            changed.append(d)
-    return changed
+        key = (d.name, seen[d.name])
+        if given.get(key) != d.tokens:
+            found.append(Change(d, added=key not in given))
+    return found
+
+
+def changed_definitions(source: str, template: str) -> list[Definition]:
+    """The definitions of changes(), without whether each was added or changed."""
+    return [c.definition for c in changes(source, template)]

@@ -1,5 +1,5 @@
-"""The command line: `kfgrade grade FILE`, `vpl-evaluate`, `vpl-bundle`, `batch`, `serve` and
-`reference --check|--update`."""
+"""The command line: `kfgrade grade FILE`, `vpl-evaluate`, `vpl-bundle`, `batch`, `serve`,
+`changes FILE`, `cache --build` and `reference --check|--update`."""
 
 from __future__ import annotations
 
@@ -65,6 +65,12 @@ def _parser() -> argparse.ArgumentParser:
                             "default none: the client is the connection's peer")
     serve.add_argument("--unsafe-rlimits-only", action="store_true", help="as for grade")
     _common(serve)
+    changes = sub.add_parser("changes", help="list the definitions a keyframe_sample.cpp changed or added against "
+                                              "the template, as listings for the report")
+    changes.add_argument("file", type=Path)
+    changes.add_argument("--format", choices=("latex", "markdown", "text"), default="text")
+    changes.add_argument("--lang", choices=["en", "ja"], default="ja")
+    _common(changes)
     cache = sub.add_parser("cache", help="build what every grading shares, once (at install time, as root: "
                                          "then every VPL evaluation starts warm)")
     cache.add_argument("--build", action="store_true", required=True)
@@ -86,6 +92,32 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--reference", type=Path, default=None, help="an instructor's own model answer")
     p.add_argument("--jobs", type=int, default=len(os.sched_getaffinity(0)) or 2,  # the CPUs this process may use
                    help="parallel processes (for serve: workers, each grading one submission)")
+
+
+def _changes(args, assignment) -> int:
+    """`kfgrade changes FILE`: the listing on stdout (UTF-8, whatever the file's encoding)."""
+    from .changes import changes
+    from .ingest import Refusal, decode_source
+    from .reporters.listing import render
+
+    try:
+        data, size = read_source_file(args.file)
+    except OSError as e:
+        print(f"kfgrade: cannot read {args.file}: {e.strerror}", file=sys.stderr)
+        return 2
+    decoded = decode_source(data, size)
+    if isinstance(decoded, Refusal):
+        print(f"kfgrade: {decoded.reason_ja if args.lang == 'ja' else decoded.reason_en}", file=sys.stderr)
+        return 2
+    template = assignment.template.read_text(encoding="utf-8")
+    listing = render(changes(decoded.text, template), args.format, args.lang, args.file.name)
+    if hasattr(sys.stdout, "buffer"):  # UTF-8 whatever the terminal's locale says
+        sys.stdout.flush()
+        sys.stdout.buffer.write(listing.encode("utf-8"))
+        sys.stdout.buffer.flush()
+    else:
+        sys.stdout.write(listing)
+    return 0
 
 
 def _toolchain(args) -> Toolchain:
@@ -124,6 +156,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "batch":
         from .batch import command as batch_command
         return batch_command.run(args, assignment, _toolchain(args), _allow_unsafe(args))
+    if args.command == "changes":
+        return _changes(args, assignment)
     if args.command == "cache":
         from .cache_command import build_cache
         toolchain = _toolchain(args)
