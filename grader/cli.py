@@ -1,5 +1,5 @@
 """The command line: `kfgrade grade FILE`, `vpl-evaluate`, `vpl-bundle`, `batch`, `serve`,
-`changes FILE`, `cache --build` and `reference --check|--update`."""
+`changes FILE`, `exercises --out FILE`, `cache --build` and `reference --check|--update`."""
 
 from __future__ import annotations
 
@@ -71,6 +71,12 @@ def _parser() -> argparse.ArgumentParser:
     changes.add_argument("--format", choices=("latex", "markdown", "text"), default="text")
     changes.add_argument("--lang", choices=["en", "ja"], default="ja")
     _common(changes)
+    exercises = sub.add_parser("exercises", help="write the exercises (演習問題) as a Moodle XML question bank, "
+                                                  "answered by the reference")
+    exercises.add_argument("--out", type=Path, required=True)
+    exercises.add_argument("--count", type=int, default=30, help="how many questions (default 30)")
+    exercises.add_argument("--lang", choices=["en", "ja"], default="ja")
+    _common(exercises)
     cache = sub.add_parser("cache", help="build what every grading shares, once (at install time, as root: "
                                          "then every VPL evaluation starts warm)")
     cache.add_argument("--build", action="store_true", required=True)
@@ -120,6 +126,20 @@ def _changes(args, assignment) -> int:
     return 0
 
 
+def _exercises(args, assignment) -> int:
+    """`kfgrade exercises --out FILE`: the question bank, the same for the same seed."""
+    from .exercises import generate, moodle_xml
+
+    if not 1 <= args.count <= 1000:
+        print("kfgrade: --count takes 1 to 1000 questions", file=sys.stderr)
+        return 2
+    seed = _seed(args)
+    questions = generate(args.count, assignment.seed if seed is None else seed, args.lang, _toolchain(args))
+    args.out.write_text(moodle_xml(questions, args.lang), encoding="utf-8")
+    print(f"kfgrade: wrote {len(questions)} questions to {args.out} (seed {assignment.seed if seed is None else seed})")
+    return 0
+
+
 def _toolchain(args) -> Toolchain:
     sources = Sources() if args.reference is None else Sources(reference_file=args.reference.resolve())
     return Toolchain(sources)
@@ -158,6 +178,8 @@ def main(argv: list[str] | None = None) -> int:
         return batch_command.run(args, assignment, _toolchain(args), _allow_unsafe(args))
     if args.command == "changes":
         return _changes(args, assignment)
+    if args.command == "exercises":
+        return _exercises(args, assignment)
     if args.command == "cache":
         from .cache_command import build_cache
         toolchain = _toolchain(args)
