@@ -1,12 +1,20 @@
 """Load on the grading service: N students press the button at once.
 
     .venv/bin/python bench/load.py [--count 40] [--concurrency 40] [--workers 2] [--queue-limit 200]
+    .venv/bin/python bench/load.py --queue postgresql://USER@HOST:PORT/DB   (or --queue throwaway)
 
 Starts `kfgrade serve` on 127.0.0.1 over a fresh data folder, then COUNT clients
 (CONCURRENCY at a time) each post a submission (the model answer and corpus
 mistakes in turn), honour 429's Retry-After, and poll until their job is done.
 Prints throughput and latency (submit -> done), and checks against the server's
 SQLite file that every accepted job was done, and done once. Exit 1 if not.
+
+With --queue, three rounds side by side in one run, the same submissions each: the
+embedded default (one `kfgrade serve --jobs 2`), then the shared PostgreSQL queue with a
+front end (`--workers 0`) and 2 grading nodes of 1 job each, then 1 node of 2 jobs; the
+throughput of each, and the shared queue's cost against the embedded default at the same
+number of workers. `--queue throwaway` starts a PostgreSQL cluster of its own for it
+(tests/throwaway_postgres.py); a given database has its kfgrade tables emptied per round.
 """
 
 from __future__ import annotations
@@ -66,13 +74,91 @@ def check(data: Path, accepted: list[str]) -> list[str]:
     return problems
 
 
+def shared_check(url: str, accepted: list[str]) -> list[str]:
+    """check(), against the shared queue's database."""
+    import psycopg
+
+    with psycopg.connect(url) as conn:
+        states = dict(conn.execute("SELECT id, state FROM jobs").fetchall())
+        done = Counter(r[0] for r in conn.execute("SELECT job_id FROM completions WHERE accepted").fetchall())
+    problems = [f"lost: {i} ({states.get(i)})" for i in accepted if states.get(i) != "done"]
+    problems += [f"done {n} times: {i}" for i, n in done.items() if n != 1]
+    return problems
+
+
+def _round(url: str, files: list[bytes], count: int, concurrency: int) -> tuple[float, list[float], list[str]]:
+    refusals: Counter = Counter()
+    lock = threading.Lock()
+    start = time.monotonic()
+    with ThreadPoolExecutor(max_workers=concurrency) as pool:
+        outcomes = list(pool.map(lambda n: one_client(url, files[n % len(files)], refusals, lock), range(count)))
+    return time.monotonic() - start, sorted(latency for _, latency, _ in outcomes), [i for i, _, _ in outcomes]
+
+
+def compare_queues(args, files: list[bytes]) -> int:
+    """The embedded default against the shared queue with 2 nodes of 1 job and 1 node of 2."""
+    import os
+    import subprocess
+
+    import psycopg
+    from throwaway_postgres import ThrowawayPostgres
+
+    cluster = ThrowawayPostgres().start() if args.queue == "throwaway" else None
+    url = cluster.url if cluster else args.queue
+    concurrency = args.concurrency or args.count
+    rows, problems = [], []
+    try:
+        with tempfile.TemporaryDirectory(prefix="kfgrade-load-") as tmp:
+            with Server(Path(tmp) / "embedded", ("--jobs", "2", "--rate-per-minute", "0")) as server:
+                wall, latencies, ids = _round(server.url, files, args.count, concurrency)
+            problems += check(Path(tmp) / "embedded", ids)
+            rows.append(("embedded SQLite, 1 process of 2 workers", wall, latencies))
+            for label, nodes in (("shared PostgreSQL, 2 nodes of 1 job", [1, 1]),
+                                 ("shared PostgreSQL, 1 node of 2 jobs", [2])):
+                try:
+                    with psycopg.connect(url, autocommit=True) as conn:
+                        conn.execute("DROP TABLE IF EXISTS jobs, completions, rate_buckets")
+                except psycopg.Error:
+                    pass
+                front = Server(Path(tmp) / f"front-{len(rows)}", ("--queue", url, "--workers", "0",
+                                                                  "--rate-per-minute", "0")).start()
+                workers = [subprocess.Popen([sys.executable, "-m", "grader", "worker", "--queue", url, "--jobs",
+                                             str(jobs)], cwd=PROJECT, stdout=subprocess.DEVNULL,
+                                            stderr=subprocess.DEVNULL, env=dict(os.environ)) for jobs in nodes]
+                try:
+                    wall, latencies, ids = _round(front.url, files, args.count, concurrency)
+                finally:
+                    for w in workers:
+                        w.terminate()
+                        w.wait(timeout=60)
+                    front.stop()
+                problems += shared_check(url, ids)
+                rows.append((label, wall, latencies))
+    finally:
+        if cluster:
+            cluster.remove()
+    base = rows[0][1]
+    print(f"{args.count} submissions, {concurrency} clients at once, 2 workers in every round")
+    for label, wall, latencies in rows:
+        print(f"  {label:42s} {args.count / wall * 60:6.1f} a minute  median latency "
+              f"{statistics.median(latencies):5.1f} s  p95 {latencies[int(0.95 * (len(latencies) - 1))]:5.1f} s  "
+              f"cost {wall / base - 1:+6.1%}")
+    for p in problems:
+        print(f"  PROBLEM: {p}")
+    print("  every accepted job done exactly once" if not problems else f"  {len(problems)} problems")
+    return 1 if problems else 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser()
     parser.add_argument("--count", type=int, default=40)
     parser.add_argument("--concurrency", type=int, default=None, help="clients at once (default: count)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--queue-limit", type=int, default=200)
+    parser.add_argument("--queue", default=None, help="postgresql://... (or 'throwaway'): compare the queues")
     args = parser.parse_args(argv)
+    if args.queue:
+        return compare_queues(args, sources())
     files = sources()
     refusals: Counter = Counter()
     lock = threading.Lock()

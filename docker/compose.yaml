@@ -1,6 +1,9 @@
 # docker compose -f docker/compose.yaml up -d   (from the project's root)
 # The instructor token comes from the environment (or .env beside this file):
 #   KFGRADE_INSTRUCTOR_TOKEN=... docker compose -f docker/compose.yaml up -d
+# Past one machine (the "scale-out" profile): PostgreSQL, a front end, N grading nodes:
+#   KFGRADE_INSTRUCTOR_TOKEN=... docker compose -f docker/compose.yaml --profile scale-out up -d \
+#       --scale worker=4 postgres frontend worker
 services:
   kfgrade:
     build:
@@ -27,5 +30,59 @@ services:
     restart: unless-stopped
     stop_grace_period: 40s
 
+  # --- the scale-out profile: one shared queue in PostgreSQL -------------------------
+  postgres:
+    profiles: ["scale-out"]
+    image: postgres:15
+    environment:
+      POSTGRES_USER: kfgrade
+      POSTGRES_PASSWORD: ${KFGRADE_DB_PASSWORD:-kfgrade}
+      POSTGRES_DB: kfgrade
+    volumes:
+      - kfgrade-queue:/var/lib/postgresql/data
+    healthcheck:
+      test: ["CMD-SHELL", "pg_isready -U kfgrade"]
+      interval: 2s
+      retries: 30
+    restart: unless-stopped
+
+  # The front end: the pages and the API, no grading; as many as the load balancer wants.
+  frontend:
+    profiles: ["scale-out"]
+    image: kfgrade:latest
+    build:
+      context: ..
+      dockerfile: docker/Dockerfile
+    command: ["/opt/kfgrade/.venv/bin/kfgrade", "serve", "--host", "0.0.0.0", "--port", "8000",
+              "--queue", "postgresql://kfgrade:${KFGRADE_DB_PASSWORD:-kfgrade}@postgres:5432/kfgrade",
+              "--workers", "0"]
+    ports:
+      - "8000:8000"
+    environment:
+      KFGRADE_INSTRUCTOR_TOKEN: ${KFGRADE_INSTRUCTOR_TOKEN:?set an instructor token}
+    depends_on:
+      postgres:
+        condition: service_healthy
+    restart: unless-stopped
+
+  # A grading node: `docker compose ... up --scale worker=N`, one job a core of its machine.
+  worker:
+    profiles: ["scale-out"]
+    image: kfgrade:latest
+    command: ["/opt/kfgrade/.venv/bin/kfgrade", "worker", "--jobs", "2",
+              "--queue", "postgresql://kfgrade:${KFGRADE_DB_PASSWORD:-kfgrade}@postgres:5432/kfgrade"]
+    depends_on:
+      postgres:
+        condition: service_healthy
+    security_opt:
+      - seccomp=unconfined
+      - apparmor=unconfined
+      - systempaths=unconfined
+    pids_limit: 1024
+    mem_limit: 8g
+    restart: unless-stopped
+    stop_grace_period: 40s
+
 volumes:
   kfgrade-data:
+  kfgrade-queue:

@@ -1,5 +1,6 @@
 """The command line: `kfgrade grade FILE`, `vpl-evaluate`, `vpl-bundle`, `batch`, `serve`,
-`changes FILE`, `exercises --out FILE`, `cache --build` and `reference --check|--update`."""
+`worker --queue URL`, `changes FILE`, `exercises --out FILE`, `cache --build` and
+`reference --check|--update`."""
 
 from __future__ import annotations
 
@@ -64,7 +65,17 @@ def _parser() -> argparse.ArgumentParser:
                        help="proxies (comma-separated addresses) whose X-Forwarded-For names the client; "
                             "default none: the client is the connection's peer")
     serve.add_argument("--unsafe-rlimits-only", action="store_true", help="as for grade")
+    serve.add_argument("--queue", default=None, metavar="URL|PATH",
+                       help="the job queue: a SQLite file (default DATA/jobs.sqlite) or a postgresql:// URL, "
+                            "shared by every front end and grading node")
+    serve.add_argument("--workers", type=int, default=None,
+                       help="grading workers in this process (default --jobs; 0: a front end only)")
     _common(serve)
+    worker = sub.add_parser("worker", help="a grading node of a shared queue: grade jobs, serve nothing")
+    worker.add_argument("--queue", required=True, metavar="URL", help="the shared queue's postgresql:// URL")
+    worker.add_argument("--queue-limit", type=int, default=200, help=argparse.SUPPRESS)
+    worker.add_argument("--unsafe-rlimits-only", action="store_true", help="as for grade")
+    _common(worker)
     changes = sub.add_parser("changes", help="list the definitions a keyframe_sample.cpp changed or added against "
                                               "the template, as listings for the report")
     changes.add_argument("file", type=Path)
@@ -191,6 +202,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "serve":
         from .service import command  # the web stack loads only for this command
         return command.run(args, assignment, _toolchain(args), _allow_unsafe(args))
+    if args.command == "worker":
+        from .service import command
+        return command.run_worker(args, assignment, _toolchain(args), _allow_unsafe(args))
     return _reference(args, assignment)
 
 

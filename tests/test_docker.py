@@ -81,3 +81,24 @@ def test_compose_builds_this_dockerfile_with_what_bubblewrap_needs():
     assert any(v.endswith(":" + env["KFGRADE_DATA"]) for v in service["volumes"])
     assert any(str(p).endswith(":8000") for p in service["ports"])
     assert "KFGRADE_INSTRUCTOR_TOKEN" in service["environment"]
+
+
+def test_the_scale_out_profile_is_one_queue_a_front_end_and_grading_nodes():
+    """docker compose --profile scale-out: PostgreSQL, a front end that grades nothing, and
+    grading nodes (scaled with --scale worker=N) on the same queue, with bubblewrap's needs."""
+    compose = yaml.safe_load(COMPOSE.read_text(encoding="utf-8"))
+    services = compose["services"]
+    scale_out = {name for name, s in services.items() if "scale-out" in s.get("profiles", [])}
+    assert scale_out == {"postgres", "frontend", "worker"} and "profiles" not in services["kfgrade"]
+    front, worker = services["frontend"]["command"], services["worker"]["command"]
+    cmd = json.loads([a for w, a in instructions() if w == "CMD"][-1])
+    assert front[0] == worker[0] == cmd[0]  # the image's own kfgrade
+    assert front[1] == "serve" and front[front.index("--workers") + 1] == "0"
+    assert worker[1] == "worker"
+    queue = front[front.index("--queue") + 1]
+    assert queue.startswith("postgresql://") and worker[worker.index("--queue") + 1] == queue
+    assert "@postgres:5432/" in queue and services["postgres"]["image"].startswith("postgres:")
+    assert set(services["worker"]["security_opt"]) >= {"seccomp=unconfined", "systempaths=unconfined"}
+    assert "ports" not in services["worker"]
+    for name in ("frontend", "worker"):
+        assert services[name]["depends_on"]["postgres"]["condition"] == "service_healthy"

@@ -1,4 +1,5 @@
-"""`kfgrade serve`: open the sandbox, build the shared parts, resume the queue, serve."""
+"""`kfgrade serve`: open the sandbox, build the shared parts, resume the queue, serve; and
+`kfgrade worker`: a grading node of a shared PostgreSQL queue, serving nothing."""
 
 from __future__ import annotations
 
@@ -12,8 +13,28 @@ from ..build import Toolchain
 from ..rubric import Assignment
 from ..sandbox import SandboxUnavailable, open_sandbox
 from .app import ServiceConfig, create_app
+from .guards import SharedRateLimiter
 from .jobs import JobStore
 from .workers import Grading, WorkerPool
+
+POSTGRES_SCHEMES = ("postgresql://", "postgres://")
+LEASE_ENV = "KFGRADE_LEASE_S"  # the shared queue's lease, in seconds (default pg_jobs.LEASE_S)
+
+
+def is_shared(queue: str | None) -> bool:
+    """Whether --queue names a PostgreSQL database (else it is a SQLite file, or the default)."""
+    return bool(queue) and queue.startswith(POSTGRES_SCHEMES)
+
+
+def open_store(args):
+    """The job store --queue names: the data folder's jobs.sqlite by default, a SQLite path,
+    or a postgresql:// URL (the shared queue)."""
+    if is_shared(args.queue):
+        from .pg_jobs import PostgresJobStore  # psycopg, only for the shared queue
+
+        lease = float(os.environ.get(LEASE_ENV) or 0) or None  # tests and operators may shorten it
+        return PostgresJobStore(args.queue, max_queued=args.queue_limit, **({"lease_s": lease} if lease else {}))
+    return JobStore(Path(args.queue) if args.queue else args.data / "jobs.sqlite", max_queued=args.queue_limit)
 
 TOKEN_ENV = "KFGRADE_INSTRUCTOR_TOKEN"
 
@@ -41,23 +62,29 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
         print(f"kfgrade: refusing to serve without a sandbox: {e}", file=sys.stderr)
         return 1
     args.data.mkdir(parents=True, exist_ok=True)
+    shared = is_shared(args.queue)
     lock = open(args.data / "server.lock", "w")  # held while serving: resume() takes every running job
-    try:
-        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        print(f"kfgrade: another kfgrade serve uses {args.data}; give this one its own --data", file=sys.stderr)
-        return 1
+    if not shared:  # (the shared queue resumes nothing: a dead node's jobs come back by their leases)
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            print(f"kfgrade: another kfgrade serve uses {args.data}; give this one its own --data", file=sys.stderr)
+            return 1
     token, token_from = instructor_token(args.data)
-    toolchain.reference_binary()  # build the shared parts once, before the workers race for them
-    store = JobStore(args.data / "jobs.sqlite", max_queued=args.queue_limit)
+    workers = args.jobs if args.workers is None else args.workers
+    if workers:
+        toolchain.reference_binary()  # build the shared parts once, before the workers race for them
+    store = open_store(args)
     resumed = store.resume()
-    config = ServiceConfig(data_dir=args.data, instructor_token=token, workers=args.jobs,
+    config = ServiceConfig(data_dir=args.data, instructor_token=token, workers=workers,
                            max_queued=args.queue_limit, max_upload_bytes=args.max_upload_kib * 1024,
                            rate_per_minute=args.rate_per_minute, rate_burst=args.rate_burst)
     pool = WorkerPool(store, Grading(assignment, toolchain, sandbox), config.workers)
-    app = create_app(config, store, pool, assignment.template.read_text(encoding="utf-8"))
+    limiter = SharedRateLimiter(store, args.rate_per_minute, args.rate_burst) if shared else None
+    app = create_app(config, store, pool, assignment.template.read_text(encoding="utf-8"), limiter)
+    where = "the shared queue" if shared else f"{resumed} unfinished jobs resumed"
     print(f"kfgrade: serving {assignment.id} on http://{args.host}:{args.port}/ with {config.workers} workers "
-          f"({sandbox.mode.value}); {resumed} unfinished jobs resumed; instructor page /instructor, "
+          f"({sandbox.mode.value}); {where}; instructor page /instructor, "
           f"token in {token_from}", file=sys.stderr, flush=True)
     try:
         # X-Forwarded-For is believed only from the proxies the operator names: by default
@@ -68,4 +95,32 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
     finally:
         store.close()
         lock.close()
+    return 0
+
+
+def run_worker(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) -> int:
+    """A grading node: take jobs from the shared queue until SIGTERM or SIGINT."""
+    import signal
+    import threading
+
+    if not is_shared(args.queue):
+        print("kfgrade: worker takes jobs from a shared queue: --queue postgresql://...", file=sys.stderr)
+        return 2
+    try:
+        sandbox = open_sandbox(allow_unsafe)
+    except SandboxUnavailable as e:
+        print(f"kfgrade: refusing to grade without a sandbox: {e}", file=sys.stderr)
+        return 1
+    toolchain.reference_binary()
+    store = open_store(args)
+    pool = WorkerPool(store, Grading(assignment, toolchain, sandbox), args.jobs)
+    stop = threading.Event()
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(sig, lambda *_: stop.set())
+    pool.start()
+    print(f"kfgrade: grading {assignment.id} from the shared queue with {args.jobs} workers ({sandbox.mode.value}), "
+          f"node {pool.node}", file=sys.stderr, flush=True)
+    stop.wait()
+    pool.stop(wait_s=10.0)
+    store.close()
     return 0

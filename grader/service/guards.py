@@ -46,6 +46,23 @@ class RateLimiter:
                 self._buckets[client] = (min(float(self.burst), tokens + 1.0), when)
 
 
+class SharedRateLimiter:
+    """RateLimiter's buckets kept in the shared queue's database, so that every front end
+    counts a client's submissions together (pg_jobs.PostgresJobStore.take_token)."""
+
+    def __init__(self, store, per_minute: float, burst: int):
+        self.store, self.per_minute, self.burst = store, per_minute, burst
+
+    def take(self, client: str) -> float:
+        """0 if the client may submit now (and a token is taken), else seconds until it may."""
+        return self.store.take_token(client, self.per_minute, self.burst)
+
+    def refund(self, client: str) -> None:
+        """Give back the token of a submission that was refused for another reason."""
+        if self.per_minute > 0:
+            self.store.refund_token(client, self.burst)
+
+
 def retry_after(seconds: float) -> str:
     """A Retry-After header value: whole seconds, at least 1."""
     return str(max(1, math.ceil(seconds)))

@@ -117,6 +117,8 @@ def _job(row: tuple, position: int | None = None) -> Job:
 class JobStore:
     """The queue's SQLite file. One store a process, shared by the web handlers and the workers."""
 
+    poll_s = 1.0  # an idle worker's wait for work (a submission here wakes it at once)
+
     def __init__(self, path: Path, max_queued: int):
         self.path = path
         self.max_queued = max_queued
@@ -149,14 +151,19 @@ class JobStore:
             return self._db.execute("UPDATE jobs SET state = 'queued', started_at = NULL "
                                     "WHERE state = 'running'").rowcount
 
-    def claim(self) -> Claimed | None:
-        """Take the oldest queued job, atomically (one UPDATE), or None."""
+    def claim(self, worker: str = "worker") -> Claimed | None:
+        """Take the oldest queued job, atomically (one UPDATE), or None (``worker`` is for the
+        shared queue's leases: here one process holds every running job)."""
         with self._lock:
             row = self._db.execute(
                 "UPDATE jobs SET state = 'running', started_at = ?, attempts = attempts + 1 "
                 "WHERE seq = (SELECT seq FROM jobs WHERE state = 'queued' ORDER BY seq LIMIT 1) "
                 "RETURNING id, source, file_name, lang, attempts", (time.time(),)).fetchone()
         return Claimed(*row) if row else None
+
+    def renew(self, job_id: str, worker: str) -> bool:
+        """The heartbeat of the shared queue's leases; a running job here is this process's."""
+        return True
 
     def finish(self, job_id: str, worker: str, result: dict, report_html: str) -> bool:
         """Store a job's result; False (and the result discarded) if it was not running.

@@ -1,0 +1,238 @@
+"""The job queue in PostgreSQL, shared by any number of front ends and grading nodes
+(`kfgrade serve --queue postgresql://...`, `kfgrade worker --queue ...`): the same
+operations as the embedded SQLite queue (jobs.JobStore), for many machines.
+
+- A grading node claims the oldest job with `SELECT ... FOR UPDATE SKIP LOCKED`, so two
+  nodes never take the same one and none waits for another's lock, and holds it by a
+  lease (LEASE_S) that its heartbeat renews while it grades. A node that stops renewing
+  (killed, cut off, frozen) loses the job to the next claim once the lease runs out.
+- A result is written once: by the node that holds the job's lease, while it holds it. A
+  late finish from a node whose lease ran out is discarded; every attempt, taken or not,
+  is a row of `completions`, so "each job done exactly once" can be checked.
+- Times are the database's (clock_timestamp()), so nodes' clocks need not agree.
+- The schema is made, and migrated, by the program at start (under an advisory lock, so
+  that nodes starting at once do not race); rate-limit buckets live here too, so every
+  front end counts the same submissions.
+"""
+
+from __future__ import annotations
+
+import json
+import secrets
+import time
+
+from psycopg.errors import OperationalError
+from psycopg_pool import ConnectionPool
+
+from .jobs import Claimed, Job, JobState, NewJob, QueueFull
+
+LEASE_S = 30.0  # how long a claim holds without a heartbeat
+POLL_S = 0.25  # how often an idle grading node asks for work (a front end elsewhere cannot wake it)
+HEARTBEAT_S = 5.0  # how often a grading node renews the leases of the jobs it grades
+SCHEMA_LOCK = 0x6B66677264  # pg_advisory_lock key: "kfgrd"
+NOW = "EXTRACT(EPOCH FROM clock_timestamp())"
+SCHEMA = [
+    """CREATE TABLE IF NOT EXISTS jobs (
+        seq BIGSERIAL PRIMARY KEY,
+        id TEXT NOT NULL UNIQUE,
+        state TEXT NOT NULL,
+        client TEXT NOT NULL,
+        student TEXT NOT NULL,
+        file_name TEXT NOT NULL,
+        lang TEXT NOT NULL,
+        source BYTEA NOT NULL,
+        attempts INTEGER NOT NULL DEFAULT 0,
+        submitted_at DOUBLE PRECISION NOT NULL,
+        started_at DOUBLE PRECISION,
+        finished_at DOUBLE PRECISION,
+        result_json TEXT,
+        report_html TEXT,
+        verified BOOLEAN NOT NULL DEFAULT FALSE,
+        lease_owner TEXT,
+        lease_until DOUBLE PRECISION)""",
+    "CREATE INDEX IF NOT EXISTS jobs_state ON jobs (state, seq)",
+    """CREATE TABLE IF NOT EXISTS completions (
+        job_id TEXT NOT NULL,
+        worker TEXT NOT NULL,
+        at DOUBLE PRECISION NOT NULL,
+        accepted BOOLEAN NOT NULL)""",
+    """CREATE TABLE IF NOT EXISTS rate_buckets (
+        client TEXT PRIMARY KEY,
+        tokens DOUBLE PRECISION NOT NULL,
+        updated DOUBLE PRECISION NOT NULL)""",
+]
+# Columns added since the first schema, added to an older database at start.
+MIGRATIONS: tuple[tuple[str, str, str], ...] = ()
+_COLUMNS = ("id, state, student, file_name, lang, client, attempts, submitted_at, started_at, finished_at, "
+            "result_json, verified")
+RETRIES = 30  # a statement is tried again this many times, a second apart, while the database is away
+
+
+def _job(row, position: int | None = None) -> Job:
+    return Job(row[0], JobState(row[1]), row[2], row[3], row[4], row[5], row[6], row[7], row[8], row[9],
+               json.loads(row[10]) if row[10] else None, bool(row[11]), position)
+
+
+class PostgresJobStore:
+    """The queue in a PostgreSQL database; safe to share between threads and machines."""
+
+    poll_s = POLL_S
+
+    def __init__(self, url: str, max_queued: int, lease_s: float = LEASE_S):
+        self.url, self.max_queued, self.lease_s = url, max_queued, lease_s
+        self._pool = ConnectionPool(url, min_size=1, max_size=16, kwargs={"autocommit": True}, open=True,
+                                    check=ConnectionPool.check_connection)
+        self._run(self._create_schema)
+
+    # -- plumbing -----------------------------------------------------------------------
+
+    def _run(self, work):
+        """work(connection), tried again while the database is restarting or unreachable."""
+        for attempt in range(RETRIES):
+            try:
+                with self._pool.connection() as conn:
+                    return work(conn)
+            except OperationalError:
+                if attempt == RETRIES - 1:
+                    raise
+                time.sleep(1.0)
+        return None
+
+    def _create_schema(self, conn) -> None:
+        with conn.transaction():
+            conn.execute("SELECT pg_advisory_xact_lock(%s)", (SCHEMA_LOCK,))
+            for statement in SCHEMA:
+                conn.execute(statement)
+            for table, column, definition in MIGRATIONS:
+                conn.execute(f"ALTER TABLE {table} ADD COLUMN IF NOT EXISTS {column} {definition}")
+
+    # -- the queue --------------------------------------------------------------------
+
+    def submit(self, job: NewJob) -> str:
+        """Accept a job (QueueFull when max_queued are already waiting); returns its id."""
+        job_id = secrets.token_urlsafe(12)
+
+        def work(conn):
+            with conn.transaction():
+                (queued,) = conn.execute("SELECT COUNT(*) FROM jobs WHERE state = 'queued'").fetchone()
+                if queued >= self.max_queued:
+                    raise QueueFull()
+                # ON CONFLICT: a retry after a commit whose answer was lost adds no second job
+                conn.execute(
+                    "INSERT INTO jobs (id, state, client, student, file_name, lang, source, submitted_at, verified) "
+                    f"VALUES (%s, 'queued', %s, %s, %s, %s, %s, {NOW}, %s) ON CONFLICT (id) DO NOTHING",
+                    (job_id, job.client, job.student, job.file_name, job.lang, job.source, job.verified))
+        self._run(work)
+        return job_id
+
+    def resume(self) -> int:
+        """Nothing to do at a start: another node may be grading what is running; a job whose
+        node died is taken again when its lease runs out."""
+        return 0
+
+    def claim(self, worker: str = "worker") -> Claimed | None:
+        """Take the oldest job that is queued, or running on a lease that ran out, and hold it."""
+        def work(conn):
+            return conn.execute(
+                f"UPDATE jobs SET state = 'running', started_at = {NOW}, attempts = attempts + 1, "
+                f"lease_owner = %s, lease_until = {NOW} + %s "
+                "WHERE seq = (SELECT seq FROM jobs WHERE state = 'queued' "
+                f"OR (state = 'running' AND lease_until < {NOW}) ORDER BY seq LIMIT 1 FOR UPDATE SKIP LOCKED) "
+                "RETURNING id, source, file_name, lang, attempts", (worker, self.lease_s)).fetchone()
+        row = self._run(work)
+        return Claimed(row[0], bytes(row[1]), row[2], row[3], row[4]) if row else None
+
+    def renew(self, job_id: str, worker: str) -> bool:
+        """The heartbeat: extend this worker's lease on the job; False if it holds it no more."""
+        def work(conn):
+            return conn.execute(
+                f"UPDATE jobs SET lease_until = {NOW} + %s WHERE id = %s AND state = 'running' "
+                f"AND lease_owner = %s AND lease_until >= {NOW}", (self.lease_s, job_id, worker)).rowcount
+        return bool(self._run(work))
+
+    def finish(self, job_id: str, worker: str, result: dict, report_html: str) -> bool:
+        """Store a job's result if this worker holds its lease; else discard it. Logged either way."""
+        def work(conn):
+            with conn.transaction():
+                changed = conn.execute(
+                    f"UPDATE jobs SET state = 'done', finished_at = {NOW}, result_json = %s, report_html = %s, "
+                    "lease_owner = NULL, lease_until = NULL "
+                    f"WHERE id = %s AND state = 'running' AND lease_owner = %s AND lease_until >= {NOW}",
+                    (json.dumps(result, ensure_ascii=False), report_html, job_id, worker)).rowcount
+                conn.execute(f"INSERT INTO completions (job_id, worker, at, accepted) VALUES (%s, %s, {NOW}, %s)",
+                             (job_id, worker, bool(changed)))
+                return bool(changed)
+        return self._run(work)
+
+    # -- reading ----------------------------------------------------------------------
+
+    def get(self, job_id: str) -> Job | None:
+        def work(conn):
+            row = conn.execute(f"SELECT {_COLUMNS}, seq FROM jobs WHERE id = %s", (job_id,)).fetchone()
+            if row is None:
+                return None
+            position = None
+            if row[1] == JobState.QUEUED.value:
+                (position,) = conn.execute("SELECT COUNT(*) FROM jobs WHERE state = 'queued' AND seq < %s",
+                                           (row[-1],)).fetchone()
+            return _job(row, position)
+        return self._run(work)
+
+    def report_html(self, job_id: str) -> str | None:
+        row = self._run(lambda conn: conn.execute("SELECT report_html FROM jobs WHERE id = %s", (job_id,)).fetchone())
+        return row[0] if row else None
+
+    def recent(self, limit: int) -> list[Job]:
+        rows = self._run(lambda conn: conn.execute(f"SELECT {_COLUMNS} FROM jobs ORDER BY seq DESC LIMIT %s",
+                                                   (limit,)).fetchall())
+        return [_job(r) for r in rows]
+
+    def done_with_sources(self) -> list[tuple[Job, bytes]]:
+        rows = self._run(lambda conn: conn.execute(
+            f"SELECT {_COLUMNS}, source FROM jobs WHERE state = 'done' ORDER BY seq").fetchall())
+        return [(_job(r[:-1]), bytes(r[-1])) for r in rows]
+
+    def counts(self) -> dict[str, int]:
+        rows = self._run(lambda conn: conn.execute("SELECT state, COUNT(*) FROM jobs GROUP BY state").fetchall())
+        return {s.value: 0 for s in JobState} | {state: int(n) for state, n in rows}
+
+    def mean_seconds(self, last: int = 20) -> float | None:
+        (mean,) = self._run(lambda conn: conn.execute(
+            "SELECT AVG(finished_at - started_at) FROM (SELECT finished_at, started_at FROM jobs "
+            "WHERE state = 'done' AND started_at IS NOT NULL ORDER BY seq DESC LIMIT %s) AS last", (last,)).fetchone())
+        return float(mean) if mean is not None else None
+
+    def completions(self) -> list[tuple[str, str, bool]]:
+        """Every grading attempt that ended: (job id, worker, whether its result was taken)."""
+        return [tuple(r) for r in self._run(lambda conn: conn.execute(
+            "SELECT job_id, worker, accepted FROM completions ORDER BY at").fetchall())]
+
+    # -- rate limits, shared by every front end -----------------------------------------
+
+    def take_token(self, client: str, per_minute: float, burst: int) -> float:
+        """The token bucket of guards.RateLimiter, kept in the database: 0 if the client may
+        submit now (a token taken), else seconds until it may."""
+        if per_minute <= 0:
+            return 0.0
+        rate = per_minute / 60.0
+
+        def work(conn):
+            with conn.transaction():
+                conn.execute(f"INSERT INTO rate_buckets (client, tokens, updated) VALUES (%s, %s, {NOW}) "
+                             "ON CONFLICT (client) DO NOTHING", (client, float(burst)))
+                tokens, now = conn.execute(
+                    f"SELECT LEAST(%s, tokens + ({NOW} - updated) * %s), {NOW} FROM rate_buckets "
+                    "WHERE client = %s FOR UPDATE", (float(burst), rate, client)).fetchone()
+                taken = tokens >= 1.0
+                conn.execute("UPDATE rate_buckets SET tokens = %s, updated = %s WHERE client = %s",
+                             (tokens - 1.0 if taken else tokens, now, client))
+                return 0.0 if taken else (1.0 - tokens) / rate
+        return self._run(work)
+
+    def refund_token(self, client: str, burst: int) -> None:
+        """Give back the token of a submission refused for another reason."""
+        self._run(lambda conn: conn.execute("UPDATE rate_buckets SET tokens = LEAST(%s, tokens + 1) WHERE client = %s",
+                                            (float(burst), client)))
+
+    def close(self) -> None:
+        self._pool.close()

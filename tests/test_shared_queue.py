@@ -1,0 +1,187 @@
+"""The service past one machine: front ends and grading nodes on one PostgreSQL queue (a
+throwaway cluster). Any front end answers for any job, every job is graded and its result
+written exactly once, a grading node killed mid-job loses it to another after its lease, a
+front end killed and restarted loses nothing, and a database restart is survived."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import psycopg
+import pytest
+
+from conftest import PROJECT, kfgrade
+from corpus_entries import REFERENCE
+from service_server import Server, submit, wait_done
+from test_service_api import corpus_source
+from throwaway_postgres import ThrowawayPostgres
+
+pytestmark = pytest.mark.slow
+LEASE_S = "4"
+
+
+@pytest.fixture
+def postgres():
+    with ThrowawayPostgres() as cluster:
+        yield cluster
+
+
+class Node:
+    """A `kfgrade worker` process on the shared queue."""
+
+    def __init__(self, url: str, jobs: int = 1):
+        env = dict(os.environ, KFGRADE_LEASE_S=LEASE_S)
+        self.process = subprocess.Popen([sys.executable, "-m", "grader", "worker", "--queue", url, "--jobs", str(jobs)],
+                                        cwd=PROJECT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                        start_new_session=True)
+        line = self.process.stderr.readline().decode(errors="replace")
+        assert "from the shared queue" in line, line + self.process.stderr.read().decode(errors="replace")
+        self.node = line.rsplit("node ", 1)[-1].strip()
+        threading.Thread(target=self.process.stderr.read, daemon=True).start()  # never let its pipe fill
+
+    def kill(self) -> None:
+        os.killpg(self.process.pid, signal.SIGKILL)
+        self.process.wait()
+
+    def stop(self) -> None:
+        if self.process.poll() is None:
+            os.killpg(self.process.pid, signal.SIGTERM)
+            try:
+                self.process.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                self.kill()
+
+
+def front_end(tmp_path, name: str, url: str) -> Server:
+    return Server(tmp_path / name, ("--queue", url, "--workers", "0", "--rate-per-minute", "0")).start()
+
+
+def completions(url: str) -> list[tuple[str, str, bool]]:
+    with psycopg.connect(url) as conn:
+        return conn.execute("SELECT job_id, worker, accepted FROM completions").fetchall()
+
+
+def running_owner(url: str, job_id: str) -> str | None:
+    with psycopg.connect(url) as conn:
+        row = conn.execute("SELECT lease_owner FROM jobs WHERE id = %s AND state = 'running'", (job_id,)).fetchone()
+    return row[0] if row else None
+
+
+def test_any_front_end_answers_any_job_and_each_is_graded_exactly_once(postgres, tmp_path):
+    """40 jobs posted at once to two front ends, graded by two nodes: every one completes,
+    each with exactly one accepted result, equal to `kfgrade grade --format json`; a job
+    posted to one front end is answered by the other."""
+    sources = {"reference": REFERENCE.read_bytes(), "slerp": corpus_source("slerp_long_path")}
+    (tmp_path / "slerp.cpp").write_bytes(sources["slerp"])
+    expected = {"reference": kfgrade("grade", REFERENCE, "--format", "json").json(),
+                "slerp": kfgrade("grade", tmp_path / "slerp.cpp", "--format", "json").json()}
+    a, b = front_end(tmp_path, "a", postgres.url), front_end(tmp_path, "b", postgres.url)
+    nodes = [Node(postgres.url), Node(postgres.url)]
+    try:
+        kinds = ["reference" if i % 2 else "slerp" for i in range(40)]
+        with ThreadPoolExecutor(8) as pool:
+            posted = list(pool.map(lambda i: (submit((a, b)[i % 2].url, sources[kinds[i]]).json()["id"], kinds[i]),
+                                   range(40)))
+        for i, (job_id, kind) in enumerate(posted):
+            view = wait_done((b, a)[i % 2].url, job_id)  # asked of the other front end
+            got, want = view["result"], expected[kind]
+            assert (got["status"], got["score"]) == (want["status"], want["score"])
+            assert [p["score"] for p in got["parts"]] == [p["score"] for p in want["parts"]]
+        log = completions(postgres.url)
+        accepted = [job for job, _, ok in log if ok]
+        assert sorted(accepted) == sorted(job for job, _ in posted)  # exactly once each
+        assert {worker.rsplit("-worker-", 1)[0] for _, worker, _ in log} == {n.node for n in nodes}  # both worked
+    finally:
+        for node in nodes:
+            node.stop()
+        a.stop()
+        b.stop()
+
+
+def test_a_node_killed_mid_job_loses_it_to_another_after_its_lease(postgres, tmp_path):
+    a = front_end(tmp_path, "a", postgres.url)
+    first = Node(postgres.url)
+    second = None
+    try:
+        job_id = submit(a.url, REFERENCE.read_bytes()).json()["id"]
+        deadline = time.monotonic() + 60
+        while running_owner(postgres.url, job_id) is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert running_owner(postgres.url, job_id).startswith(first.node)
+        first.kill()  # mid-job: no chance to finish or give the job back
+        killed_at = time.monotonic()
+        second = Node(postgres.url)
+        view = wait_done(a.url, job_id, timeout_s=120)
+        assert time.monotonic() - killed_at >= float(LEASE_S) - 1  # not before the lease ran out
+        assert view["result"]["status"] == "graded" and view["result"]["score"] == 100
+        log = completions(postgres.url)
+        assert [(w.rsplit("-worker-", 1)[0], ok) for j, w, ok in log if j == job_id] == [(second.node, True)]
+    finally:
+        first.stop()
+        if second:
+            second.stop()
+        a.stop()
+
+
+def test_a_front_end_restarted_and_the_database_restarted_lose_nothing(postgres, tmp_path):
+    a = front_end(tmp_path, "a", postgres.url)
+    node = Node(postgres.url)
+    try:
+        ids = [submit(a.url, REFERENCE.read_bytes()).json()["id"] for _ in range(4)]
+        a.kill()  # the front end crashes: the jobs are in the database, not in it
+        postgres.restart()  # and the database goes away and comes back while the node grades
+        a.start()
+        ids += [submit(a.url, REFERENCE.read_bytes()).json()["id"] for _ in range(2)]
+        for job_id in ids:
+            assert wait_done(a.url, job_id, timeout_s=240)["result"]["score"] == 100
+        accepted = [j for j, _, ok in completions(postgres.url) if ok]
+        assert sorted(accepted) == sorted(ids)
+    finally:
+        node.stop()
+        a.stop()
+
+
+def test_a_late_finish_from_an_expired_lease_is_discarded_and_logged(postgres):
+    """Broken copy tried: with finish() not checking the lease, the late node's result is
+    written over the job's and both attempts count as accepted."""
+    from grader.service.jobs import NewJob
+    from grader.service.pg_jobs import PostgresJobStore
+
+    one, two = PostgresJobStore(postgres.url, 10, lease_s=1.0), PostgresJobStore(postgres.url, 10, lease_s=1.0)
+    try:
+        job_id = one.submit(NewJob(b"int main() {}", "keyframe_sample.cpp", "en", "127.0.0.1"))
+        assert one.claim("slow-node").id == job_id
+        assert two.claim("other-node") is None  # held: SKIP LOCKED and the lease keep it from a second node
+        time.sleep(1.5)
+        assert not one.renew(job_id, "slow-node")  # the lease ran out
+        assert two.claim("other-node").id == job_id
+        assert two.finish(job_id, "other-node", {"status": "graded", "score": 1}, "<p>other</p>")
+        assert not one.finish(job_id, "slow-node", {"status": "graded", "score": 2}, "<p>slow</p>")
+        assert one.get(job_id).result == {"status": "graded", "score": 1}
+        assert sorted(one.completions()) == [(job_id, "other-node", True), (job_id, "slow-node", False)]
+    finally:
+        one.close()
+        two.close()
+
+
+def test_rate_limits_are_shared_by_every_front_end(postgres):
+    from grader.service.guards import SharedRateLimiter
+    from grader.service.pg_jobs import PostgresJobStore
+
+    stores = [PostgresJobStore(postgres.url, 10), PostgresJobStore(postgres.url, 10)]
+    try:
+        limiters = [SharedRateLimiter(store, per_minute=6, burst=3) for store in stores]
+        waits = [limiters[i % 2].take("10.0.0.7") for i in range(4)]
+        assert waits[:3] == [0.0, 0.0, 0.0] and waits[3] > 5  # the fourth, at either front end, waits
+        assert limiters[1].take("10.0.0.8") == 0.0  # another client has its own bucket
+        limiters[0].refund("10.0.0.7")
+        assert limiters[1].take("10.0.0.7") == 0.0
+    finally:
+        for store in stores:
+            store.close()
