@@ -37,6 +37,7 @@ import httpx  # noqa: E402
 from service_server import Server, submit, wait_done  # noqa: E402
 from test_service_api import REFERENCE, corpus_source  # noqa: E402
 
+POLL_S = 0.7  # how often a client asks after its job, as the student page does
 MIX = ("slerp_long_path", "euler_no_yaw_wrap", "bezier_no_third", "hermite_swapped_basis",
        "compile_error_missing_semicolon")
 
@@ -59,7 +60,7 @@ def one_client(url: str, source: bytes, refusals: Counter, lock: threading.Lock)
             refusals[answer.json()["error"]] += 1
         time.sleep(float(answer.headers["retry-after"]))
     job_id = answer.json()["id"]
-    view = wait_done(url, job_id, timeout_s=1800)
+    view = wait_done(url, job_id, timeout_s=1800, every_s=POLL_S)
     return job_id, time.monotonic() - start, view["result"]["score"]
 
 
@@ -87,62 +88,91 @@ def shared_check(url: str, accepted: list[str]) -> list[str]:
 
 
 def _round(url: str, files: list[bytes], count: int, concurrency: int) -> tuple[float, list[float], list[str]]:
+    """One timed round, after a warm-up job a worker (every worker process loads the grader's
+    modules on its first job: not what a queue costs). Returns wall, latencies and the ids."""
     refusals: Counter = Counter()
     lock = threading.Lock()
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        warm = list(pool.map(lambda n: one_client(url, files[n], refusals, lock), range(2)))
     start = time.monotonic()
     with ThreadPoolExecutor(max_workers=concurrency) as pool:
         outcomes = list(pool.map(lambda n: one_client(url, files[n % len(files)], refusals, lock), range(count)))
-    return time.monotonic() - start, sorted(latency for _, latency, _ in outcomes), [i for i, _, _ in outcomes]
+    ids = [i for i, _, _ in warm + outcomes]
+    return time.monotonic() - start, sorted(latency for _, latency, _ in outcomes), ids
 
 
-def compare_queues(args, files: list[bytes]) -> int:
-    """The embedded default against the shared queue with 2 nodes of 1 job and 1 node of 2."""
+KINDS = (("embedded SQLite, 1 process of 2 workers", None),
+         ("shared PostgreSQL, 2 nodes of 1 job", [1, 1]),
+         ("shared PostgreSQL, 1 node of 2 jobs", [2]))
+
+
+def _embedded_round(folder: Path, files, count: int, concurrency: int):
+    with Server(folder, ("--jobs", "2", "--rate-per-minute", "0")) as server:
+        wall, latencies, ids = _round(server.url, files, count, concurrency)
+    return wall, latencies, check(folder, ids)
+
+
+def _shared_round(folder: Path, url: str, nodes: list[int], files, count: int, concurrency: int):
     import os
     import subprocess
 
     import psycopg
+
+    with psycopg.connect(url, autocommit=True) as conn:  # each round on empty tables (the program remakes them)
+        conn.execute("DROP TABLE IF EXISTS jobs, completions, rate_buckets")
+    front = Server(folder, ("--queue", url, "--workers", "0", "--rate-per-minute", "0")).start()
+    workers = [subprocess.Popen([sys.executable, "-m", "grader", "worker", "--queue", url, "--jobs", str(jobs)],
+                                cwd=PROJECT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=dict(os.environ))
+               for jobs in nodes]
+    for w in workers:  # ready: it has said so (its sandbox open, the reference built)
+        w.stderr.readline()
+        threading.Thread(target=w.stderr.read, daemon=True).start()
+    try:
+        wall, latencies, ids = _round(front.url, files, count, concurrency)
+    finally:
+        for w in workers:
+            w.terminate()
+            w.wait(timeout=60)
+        front.stop()
+    return wall, latencies, shared_check(url, ids)
+
+
+def compare_queues(args, files: list[bytes]) -> int:
+    """The embedded default against the shared queue with 2 nodes of 1 job and 1 node of 2,
+    the rounds interleaved --repeat times (a shared machine drifts: each kind gets early and
+    late turns), each kind's median wall time compared."""
     from throwaway_postgres import ThrowawayPostgres
 
     cluster = ThrowawayPostgres().start() if args.queue == "throwaway" else None
     url = cluster.url if cluster else args.queue
     concurrency = args.concurrency or args.count
-    rows, problems = [], []
+    walls: dict[str, list[float]] = {label: [] for label, _ in KINDS}
+    latencies: dict[str, list[float]] = {label: [] for label, _ in KINDS}
+    problems = []
     try:
         with tempfile.TemporaryDirectory(prefix="kfgrade-load-") as tmp:
-            with Server(Path(tmp) / "embedded", ("--jobs", "2", "--rate-per-minute", "0")) as server:
-                wall, latencies, ids = _round(server.url, files, args.count, concurrency)
-            problems += check(Path(tmp) / "embedded", ids)
-            rows.append(("embedded SQLite, 1 process of 2 workers", wall, latencies))
-            for label, nodes in (("shared PostgreSQL, 2 nodes of 1 job", [1, 1]),
-                                 ("shared PostgreSQL, 1 node of 2 jobs", [2])):
-                try:
-                    with psycopg.connect(url, autocommit=True) as conn:
-                        conn.execute("DROP TABLE IF EXISTS jobs, completions, rate_buckets")
-                except psycopg.Error:
-                    pass
-                front = Server(Path(tmp) / f"front-{len(rows)}", ("--queue", url, "--workers", "0",
-                                                                  "--rate-per-minute", "0")).start()
-                workers = [subprocess.Popen([sys.executable, "-m", "grader", "worker", "--queue", url, "--jobs",
-                                             str(jobs)], cwd=PROJECT, stdout=subprocess.DEVNULL,
-                                            stderr=subprocess.DEVNULL, env=dict(os.environ)) for jobs in nodes]
-                try:
-                    wall, latencies, ids = _round(front.url, files, args.count, concurrency)
-                finally:
-                    for w in workers:
-                        w.terminate()
-                        w.wait(timeout=60)
-                    front.stop()
-                problems += shared_check(url, ids)
-                rows.append((label, wall, latencies))
+            for turn in range(args.repeat):
+                order = KINDS if turn % 2 == 0 else KINDS[::-1]
+                for label, nodes in order:
+                    folder = Path(tmp) / f"{turn}-{len(walls[label])}-{'embedded' if nodes is None else 'front'}"
+                    if nodes is None:
+                        wall, lat, found = _embedded_round(folder, files, args.count, concurrency)
+                    else:
+                        wall, lat, found = _shared_round(folder, url, nodes, files, args.count, concurrency)
+                    walls[label].append(wall)
+                    latencies[label] += lat
+                    problems += found
     finally:
         if cluster:
             cluster.remove()
-    base = rows[0][1]
-    print(f"{args.count} submissions, {concurrency} clients at once, 2 workers in every round")
-    for label, wall, latencies in rows:
+    base = statistics.median(walls[KINDS[0][0]])
+    print(f"{args.count} submissions a round, {concurrency} clients at once, 2 workers in every round, "
+          f"{args.repeat} rounds of each kind, interleaved")
+    for label, _ in KINDS:
+        wall, lat = statistics.median(walls[label]), sorted(latencies[label])
         print(f"  {label:42s} {args.count / wall * 60:6.1f} a minute  median latency "
-              f"{statistics.median(latencies):5.1f} s  p95 {latencies[int(0.95 * (len(latencies) - 1))]:5.1f} s  "
-              f"cost {wall / base - 1:+6.1%}")
+              f"{statistics.median(lat):5.1f} s  p95 {lat[int(0.95 * (len(lat) - 1))]:5.1f} s  "
+              f"cost {wall / base - 1:+6.1%}  (walls {', '.join(f'{w:.1f}' for w in walls[label])} s)")
     for p in problems:
         print(f"  PROBLEM: {p}")
     print("  every accepted job done exactly once" if not problems else f"  {len(problems)} problems")
@@ -156,6 +186,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--queue-limit", type=int, default=200)
     parser.add_argument("--queue", default=None, help="postgresql://... (or 'throwaway'): compare the queues")
+    parser.add_argument("--repeat", type=int, default=3, help="with --queue: rounds of each kind, interleaved")
     args = parser.parse_args(argv)
     if args.queue:
         return compare_queues(args, sources())

@@ -90,12 +90,12 @@ def submit(url: str, source: bytes, file_name: str = "keyframe_sample.cpp", **fi
                       data=fields, timeout=30)
 
 
-def wait_done(url: str, job_id: str, timeout_s: float = 300.0) -> dict:
-    """Poll until the job is done; its API view."""
+def wait_done(url: str, job_id: str, timeout_s: float = 300.0, every_s: float = 0.2) -> dict:
+    """Poll (every every_s) until the job is done; its API view."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         view = httpx.get(f"{url}/api/submissions/{job_id}", timeout=10).json()
         if view["state"] == "done":
             return view
-        time.sleep(0.2)
+        time.sleep(every_s)
     raise TimeoutError(f"job {job_id} not done in {timeout_s} s")

@@ -80,8 +80,9 @@ class PostgresJobStore:
 
     def __init__(self, url: str, max_queued: int, lease_s: float = LEASE_S):
         self.url, self.max_queued, self.lease_s = url, max_queued, lease_s
-        self._pool = ConnectionPool(url, min_size=1, max_size=16, kwargs={"autocommit": True}, open=True,
-                                    check=ConnectionPool.check_connection)
+        # no check on every checkout (a round trip each): a broken connection fails its statement,
+        # which _run tries again on a new one
+        self._pool = ConnectionPool(url, min_size=2, max_size=16, kwargs={"autocommit": True}, open=True)
         self._run(self._create_schema)
 
     # -- plumbing -----------------------------------------------------------------------
@@ -167,16 +168,12 @@ class PostgresJobStore:
     # -- reading ----------------------------------------------------------------------
 
     def get(self, job_id: str) -> Job | None:
-        def work(conn):
-            row = conn.execute(f"SELECT {_COLUMNS}, seq FROM jobs WHERE id = %s", (job_id,)).fetchone()
-            if row is None:
-                return None
-            position = None
-            if row[1] == JobState.QUEUED.value:
-                (position,) = conn.execute("SELECT COUNT(*) FROM jobs WHERE state = 'queued' AND seq < %s",
-                                           (row[-1],)).fetchone()
-            return _job(row, position)
-        return self._run(work)
+        """A job, with its place in the queue when it waits (one statement: a page polls this)."""
+        row = self._run(lambda conn: conn.execute(
+            f"SELECT {', '.join('j.' + c.strip() for c in _COLUMNS.split(','))}, "
+            "CASE WHEN j.state = 'queued' THEN (SELECT COUNT(*) FROM jobs q WHERE q.state = 'queued' "
+            "AND q.seq < j.seq) END FROM jobs j WHERE j.id = %s", (job_id,)).fetchone())
+        return None if row is None else _job(row, None if row[-1] is None else int(row[-1]))
 
     def report_html(self, job_id: str) -> str | None:
         row = self._run(lambda conn: conn.execute("SELECT report_html FROM jobs WHERE id = %s", (job_id,)).fetchone())
