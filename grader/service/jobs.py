@@ -105,11 +105,12 @@ class Claimed:
     attempts: int
 
 
-_COLUMNS = ("id, state, student, file_name, lang, client, attempts, submitted_at, started_at, finished_at, "
+JOB_COLUMNS = ("id, state, student, file_name, lang, client, attempts, submitted_at, started_at, finished_at, "
             "result_json, verified")
 
 
-def _job(row: tuple, position: int | None = None) -> Job:
+def job_from_row(row: tuple, position: int | None = None) -> Job:
+    """A Job from a row of JOB_COLUMNS (either queue's)."""
     return Job(row[0], JobState(row[1]), row[2], row[3], row[4], row[5], row[6], row[7], row[8], row[9],
                json.loads(row[10]) if row[10] else None, bool(row[11]), position)
 
@@ -118,6 +119,7 @@ class JobStore:
     """The queue's SQLite file. One store a process, shared by the web handlers and the workers."""
 
     poll_s = 1.0  # an idle worker's wait for work (a submission here wakes it at once)
+    leases = False  # one process holds every running job: nothing to renew
 
     def __init__(self, path: Path, max_queued: int):
         self.path = path
@@ -161,10 +163,6 @@ class JobStore:
                 "RETURNING id, source, file_name, lang, attempts", (time.time(),)).fetchone()
         return Claimed(*row) if row else None
 
-    def renew(self, job_id: str, worker: str) -> bool:
-        """The heartbeat of the shared queue's leases; a running job here is this process's."""
-        return True
-
     def finish(self, job_id: str, worker: str, result: dict, report_html: str) -> bool:
         """Store a job's result; False (and the result discarded) if it was not running.
         The attempt is logged either way."""
@@ -186,14 +184,14 @@ class JobStore:
     def get(self, job_id: str) -> Job | None:
         """A job, with its place in the queue when it waits."""
         with self._lock:
-            row = self._db.execute(f"SELECT {_COLUMNS}, seq FROM jobs WHERE id = ?", (job_id,)).fetchone()
+            row = self._db.execute(f"SELECT {JOB_COLUMNS}, seq FROM jobs WHERE id = ?", (job_id,)).fetchone()
             if row is None:
                 return None
             position = None
             if row[1] == JobState.QUEUED.value:
                 (position,) = self._db.execute("SELECT COUNT(*) FROM jobs WHERE state = 'queued' AND seq < ?",
                                                (row[-1],)).fetchone()
-        return _job(row, position)
+        return job_from_row(row, position)
 
     def report_html(self, job_id: str) -> str | None:
         """The HTML report of a finished job."""
@@ -204,14 +202,14 @@ class JobStore:
     def recent(self, limit: int) -> list[Job]:
         """The newest jobs first."""
         with self._lock:
-            rows = self._db.execute(f"SELECT {_COLUMNS} FROM jobs ORDER BY seq DESC LIMIT ?", (limit,)).fetchall()
-        return [_job(r) for r in rows]
+            rows = self._db.execute(f"SELECT {JOB_COLUMNS} FROM jobs ORDER BY seq DESC LIMIT ?", (limit,)).fetchall()
+        return [job_from_row(r) for r in rows]
 
     def done_with_sources(self) -> list[tuple[Job, bytes]]:
         """Every finished job with its source, oldest first (for the class summary)."""
         with self._lock:
-            rows = self._db.execute(f"SELECT {_COLUMNS}, source FROM jobs WHERE state = 'done' ORDER BY seq").fetchall()
-        return [(_job(r[:-1]), r[-1]) for r in rows]
+            rows = self._db.execute(f"SELECT {JOB_COLUMNS}, source FROM jobs WHERE state = 'done' ORDER BY seq").fetchall()
+        return [(job_from_row(r[:-1]), r[-1]) for r in rows]
 
     def counts(self) -> dict[str, int]:
         """How many jobs are in each state."""

@@ -24,7 +24,7 @@ import time
 from psycopg.errors import OperationalError
 from psycopg_pool import ConnectionPool
 
-from .jobs import Claimed, Job, JobState, NewJob, QueueFull
+from .jobs import JOB_COLUMNS, Claimed, Job, JobState, NewJob, QueueFull, job_from_row
 
 LEASE_S = 30.0  # how long a claim holds without a heartbeat
 POLL_S = 0.25  # how often an idle grading node asks for work (a front end elsewhere cannot wake it)
@@ -63,20 +63,14 @@ SCHEMA = [
 ]
 # Columns added since the first schema, added to an older database at start.
 MIGRATIONS: tuple[tuple[str, str, str], ...] = ()
-_COLUMNS = ("id, state, student, file_name, lang, client, attempts, submitted_at, started_at, finished_at, "
-            "result_json, verified")
 RETRIES = 30  # a statement is tried again this many times, a second apart, while the database is away
-
-
-def _job(row, position: int | None = None) -> Job:
-    return Job(row[0], JobState(row[1]), row[2], row[3], row[4], row[5], row[6], row[7], row[8], row[9],
-               json.loads(row[10]) if row[10] else None, bool(row[11]), position)
 
 
 class PostgresJobStore:
     """The queue in a PostgreSQL database; safe to share between threads and machines."""
 
     poll_s = POLL_S
+    leases = True  # a running job is held by a lease its node's heartbeat renews
 
     def __init__(self, url: str, max_queued: int, lease_s: float = LEASE_S):
         self.url, self.max_queued, self.lease_s = url, max_queued, lease_s
@@ -170,24 +164,24 @@ class PostgresJobStore:
     def get(self, job_id: str) -> Job | None:
         """A job, with its place in the queue when it waits (one statement: a page polls this)."""
         row = self._run(lambda conn: conn.execute(
-            f"SELECT {', '.join('j.' + c.strip() for c in _COLUMNS.split(','))}, "
+            f"SELECT {', '.join('j.' + c.strip() for c in JOB_COLUMNS.split(','))}, "
             "CASE WHEN j.state = 'queued' THEN (SELECT COUNT(*) FROM jobs q WHERE q.state = 'queued' "
             "AND q.seq < j.seq) END FROM jobs j WHERE j.id = %s", (job_id,)).fetchone())
-        return None if row is None else _job(row, None if row[-1] is None else int(row[-1]))
+        return None if row is None else job_from_row(row, None if row[-1] is None else int(row[-1]))
 
     def report_html(self, job_id: str) -> str | None:
         row = self._run(lambda conn: conn.execute("SELECT report_html FROM jobs WHERE id = %s", (job_id,)).fetchone())
         return row[0] if row else None
 
     def recent(self, limit: int) -> list[Job]:
-        rows = self._run(lambda conn: conn.execute(f"SELECT {_COLUMNS} FROM jobs ORDER BY seq DESC LIMIT %s",
+        rows = self._run(lambda conn: conn.execute(f"SELECT {JOB_COLUMNS} FROM jobs ORDER BY seq DESC LIMIT %s",
                                                    (limit,)).fetchall())
-        return [_job(r) for r in rows]
+        return [job_from_row(r) for r in rows]
 
     def done_with_sources(self) -> list[tuple[Job, bytes]]:
         rows = self._run(lambda conn: conn.execute(
-            f"SELECT {_COLUMNS}, source FROM jobs WHERE state = 'done' ORDER BY seq").fetchall())
-        return [(_job(r[:-1]), bytes(r[-1])) for r in rows]
+            f"SELECT {JOB_COLUMNS}, source FROM jobs WHERE state = 'done' ORDER BY seq").fetchall())
+        return [(job_from_row(r[:-1]), bytes(r[-1])) for r in rows]
 
     def counts(self) -> dict[str, int]:
         rows = self._run(lambda conn: conn.execute("SELECT state, COUNT(*) FROM jobs GROUP BY state").fetchall())

@@ -67,7 +67,7 @@ class WorkerPool:
             thread = threading.Thread(target=self._work, args=(name,), name=f"kfgrade-worker-{n}", daemon=True)
             thread.start()
             self._threads.append(thread)
-        if self.count:
+        if self.count and self.store.leases:
             threading.Thread(target=self._heartbeat, name="kfgrade-heartbeat", daemon=True).start()
 
     def _heartbeat(self) -> None:
