@@ -27,6 +27,7 @@ import select
 import shutil
 import signal
 import subprocess
+import sys
 import tempfile
 import threading
 import time
@@ -390,3 +391,13 @@ def open_sandbox(allow_rlimits_only: bool, problem: str | None = None) -> Sandbo
     if allow_rlimits_only:
         return Sandbox(SandboxMode.RLIMITS_ONLY, why_unsafe=problem)
     raise SandboxUnavailable(problem)
+
+
+def open_sandbox_or_refuse(allow_rlimits_only: bool, refusing: str) -> Sandbox | None:
+    """open_sandbox() for a command that runs submissions; None, after saying on stderr
+    "kfgrade: refusing to <refusing> without a sandbox: <why>", where there is none."""
+    try:
+        return open_sandbox(allow_rlimits_only)
+    except SandboxUnavailable as e:
+        print(f"kfgrade: refusing to {refusing} without a sandbox: {e}", file=sys.stderr)
+        return None

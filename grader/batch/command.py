@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..build import Toolchain
 from ..rubric import Assignment
-from ..sandbox import SandboxUnavailable, open_sandbox
+from ..sandbox import open_sandbox_or_refuse
 from .grading import current_results, run_batch
 from .intake import IntakeError, group_submissions, read_input
 from .outputs import write_feedback_zip, write_formats, write_grades_csv, write_reports, write_results_json
@@ -63,10 +63,8 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
         print(f"kfgrade: {args.input} holds no Moodle submission folders or files "
               "(named 'Full Name_12345_assignsubmission_file...')", file=sys.stderr)
         return 2
-    try:
-        sandbox = open_sandbox(allow_unsafe)
-    except SandboxUnavailable as e:
-        print(f"kfgrade: refusing to run submitted code without a sandbox: {e}", file=sys.stderr)
+    sandbox = open_sandbox_or_refuse(allow_unsafe, "run submitted code")
+    if sandbox is None:
         return 1
     args.out.mkdir(parents=True, exist_ok=True)
     store = ResultStore(args.out / "results.sqlite")

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from ..build import Toolchain
 from ..rubric import Assignment
-from ..sandbox import SandboxUnavailable, open_sandbox
+from ..sandbox import open_sandbox_or_refuse
 from .app import ServiceConfig, create_app
 from .guards import SharedRateLimiter
 from .jobs import JobStore
@@ -56,10 +56,8 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
     """Serve until stopped; exit 1 if submissions could not be confined."""
     import uvicorn  # the web stack, only for this command
 
-    try:
-        sandbox = open_sandbox(allow_unsafe)
-    except SandboxUnavailable as e:
-        print(f"kfgrade: refusing to serve without a sandbox: {e}", file=sys.stderr)
+    sandbox = open_sandbox_or_refuse(allow_unsafe, "serve")
+    if sandbox is None:
         return 1
     args.data.mkdir(parents=True, exist_ok=True)
     shared = is_shared(args.queue)
@@ -106,10 +104,8 @@ def run_worker(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe:
     if not is_shared(args.queue):
         print("kfgrade: worker takes jobs from a shared queue: --queue postgresql://...", file=sys.stderr)
         return 2
-    try:
-        sandbox = open_sandbox(allow_unsafe)
-    except SandboxUnavailable as e:
-        print(f"kfgrade: refusing to grade without a sandbox: {e}", file=sys.stderr)
+    sandbox = open_sandbox_or_refuse(allow_unsafe, "grade")
+    if sandbox is None:
         return 1
     toolchain.reference_binary()
     store = open_store(args)
