@@ -5,7 +5,8 @@
 
 Starts `kfgrade serve` on 127.0.0.1 over a fresh data folder, then COUNT clients
 (CONCURRENCY at a time) each post a submission (the model answer and corpus
-mistakes in turn), honour 429's Retry-After, and poll until their job is done.
+mistakes in turn), honour 429's Retry-After, and poll until their job is done, each on a
+connection it keeps, as a browser does.
 Prints throughput and latency (submit -> done), and checks against the server's
 SQLite file that every accepted job was done, and done once. Exit 1 if not.
 
@@ -48,19 +49,23 @@ def sources() -> list[bytes]:
 
 
 def one_client(url: str, source: bytes, refusals: Counter, lock: threading.Lock) -> tuple[str, float, float]:
-    """Post (again after Retry-After while refused), wait for the result: id, latency, score."""
+    """Post (again after Retry-After while refused), wait for the result: id, latency, score.
+    A student's browser keeps its connection: so does each client here (a new connection a
+    poll cost this process 23 ms of CPU each, most of a core at 40 clients, taken from the
+    gradings it measures)."""
     start = time.monotonic()
-    while True:
-        answer = submit(url, source)
-        if answer.status_code == 202:
-            break
-        if answer.status_code != 429:
-            raise RuntimeError(f"unexpected {answer.status_code}: {answer.text}")
-        with lock:
-            refusals[answer.json()["error"]] += 1
-        time.sleep(float(answer.headers["retry-after"]))
-    job_id = answer.json()["id"]
-    view = wait_done(url, job_id, timeout_s=1800, every_s=POLL_S)
+    with httpx.Client(timeout=30) as http:
+        while True:
+            answer = submit(url, source, client=http)
+            if answer.status_code == 202:
+                break
+            if answer.status_code != 429:
+                raise RuntimeError(f"unexpected {answer.status_code}: {answer.text}")
+            with lock:
+                refusals[answer.json()["error"]] += 1
+            time.sleep(float(answer.headers["retry-after"]))
+        job_id = answer.json()["id"]
+        view = wait_done(url, job_id, timeout_s=1800, every_s=POLL_S, client=http)
     return job_id, time.monotonic() - start, view["result"]["score"]
 
 

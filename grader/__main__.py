@@ -1,3 +1,4 @@
 from .cli import entry
 
-entry()
+if __name__ == "__main__":  # not when a grading process (multiprocessing's spawn) imports it as __mp_main__
+    entry()

@@ -35,3 +35,39 @@ def own_folder(prefix: str, parent: str | None = None):
         yield folder
     finally:
         shutil.rmtree(folder, ignore_errors=True)
+
+
+def grading_processes(parent_pid: int) -> list[int]:
+    """The grading processes a server or grading node started (multiprocessing's spawn
+    children of ``parent_pid``): this test's own, found through its process."""
+    children = []
+    for task in Path(f"/proc/{parent_pid}/task").glob("*/children"):
+        try:
+            children += [int(pid) for pid in task.read_text().split()]
+        except OSError:
+            continue
+    found = []
+    for pid in children:
+        try:
+            cmdline = Path(f"/proc/{pid}/cmdline").read_bytes()
+        except OSError:
+            continue
+        if b"multiprocessing.spawn" in cmdline:
+            found.append(pid)
+    return found
+
+
+def kill_grading_while_running(parent_pid: int, attempt_running, times: int, timeout_s: float = 120.0) -> None:
+    """SIGKILL the grading process of ``parent_pid`` while a job runs its attempt 1, 2, ...
+    ``times`` (attempt_running() is the attempt of the job, if it is running, else None)."""
+    import signal
+    import time
+
+    for attempt in range(1, times + 1):
+        deadline = time.monotonic() + timeout_s
+        while attempt_running() != attempt:
+            assert time.monotonic() < deadline, f"attempt {attempt} did not start"
+            time.sleep(0.05)
+        children = grading_processes(parent_pid)
+        assert len(children) == 1, children
+        os.kill(children[0], signal.SIGKILL)

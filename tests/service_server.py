@@ -84,17 +84,20 @@ class Server:
         self.stop()
 
 
-def submit(url: str, source: bytes, file_name: str = "keyframe_sample.cpp", **fields) -> httpx.Response:
-    """POST a file as the page does."""
-    return httpx.post(url + "/api/submissions", files={"file": (file_name, source, "text/x-c++src")},
+def submit(url: str, source: bytes, file_name: str = "keyframe_sample.cpp", client: httpx.Client | None = None,
+           **fields) -> httpx.Response:
+    """POST a file as the page does (on ``client``'s connections, else a new one)."""
+    return (client or httpx).post(url + "/api/submissions", files={"file": (file_name, source, "text/x-c++src")},
                       data=fields, timeout=30)
 
 
-def wait_done(url: str, job_id: str, timeout_s: float = 300.0, every_s: float = 0.2) -> dict:
-    """Poll (every every_s) until the job is done; its API view."""
+def wait_done(url: str, job_id: str, timeout_s: float = 300.0, every_s: float = 0.2,
+              client: httpx.Client | None = None) -> dict:
+    """Poll (every every_s) until the job is done; its API view. With ``client``, on its kept-alive
+    connection, as a browser polls (a new client a poll costs the poller milliseconds of CPU)."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
-        view = httpx.get(f"{url}/api/submissions/{job_id}", timeout=10).json()
+        view = (client or httpx).get(f"{url}/api/submissions/{job_id}", timeout=10).json()
         if view["state"] == "done":
             return view
         time.sleep(every_s)

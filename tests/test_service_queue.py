@@ -79,7 +79,7 @@ def test_the_rate_limiter_lets_a_burst_through_then_one_a_period():
 
 def test_a_job_that_keeps_taking_the_server_down_ends_with_an_internal_error(assignment, toolchain, sandbox):
     from grader.service.jobs import Claimed
-    from grader.service.workers import MAX_ATTEMPTS, Grading
+    from grader.service.grading_child import MAX_ATTEMPTS, Grading
 
     report = Grading(assignment, toolchain, sandbox).grade(
         Claimed("x", b"int main() {}", "keyframe_sample.cpp", "en", MAX_ATTEMPTS + 1))
@@ -122,3 +122,31 @@ def test_an_older_queue_file_gains_the_new_columns(tmp_path):
     job_id = store.submit(job())
     assert store.get(job_id).verified is False
     store.close()
+
+
+def test_a_grading_process_grades_as_this_one_does_and_is_stopped_past_its_deadline(assignment, toolchain, sandbox):
+    """The worker's child process (spawned: nothing inherited but what it is sent) gives the
+    result this process gives; one that has not answered by its deadline is killed and says so
+    (broken copy tried: without the kill, the overrunning child is still alive after)."""
+    from corpus_entries import REFERENCE
+    from test_service_api import corpus_source
+
+    from grader.service.grading_child import ChildDied, Grading, GradingChild
+    from grader.service.jobs import Claimed
+
+    grading = Grading(assignment, toolchain, sandbox)
+    child = GradingChild(grading)
+    try:
+        reference = Claimed("r", REFERENCE.read_bytes(), "keyframe_sample.cpp", "ja", 1)
+        result, page = child.result(reference)
+        here, _ = grading.result(reference)
+        assert result["score"] == here["score"] == 100.0
+        assert [p["scenarios"] for p in result["parts"]] == [p["scenarios"] for p in here["parts"]]
+        assert "<html" in page and "エルミート" in page  # the report, in the job's language
+        slow = Claimed("s", corpus_source("bezier_timeout"), "keyframe_sample.cpp", "en", 1)
+        with pytest.raises(ChildDied, match="no result in 0 s"):
+            child.result(slow, deadline_s=0.4)
+        assert not child.process.is_alive() and child.worn
+    finally:
+        child.close()
+    child.close()  # again: nothing

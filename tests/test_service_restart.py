@@ -9,7 +9,7 @@ import time
 
 import httpx
 
-from own_processes import own_folder, processes_mentioning
+from own_processes import kill_grading_while_running, own_folder, processes_mentioning
 from service_server import PROJECT, Server, submit, wait_done
 from test_service_api import REFERENCE, corpus_source
 
@@ -74,3 +74,27 @@ def test_a_second_server_on_the_same_queue_is_refused(tmp_path):
         second = subprocess.run([sys.executable, "-m", "grader", "serve", "--port", "0", "--data", str(tmp_path)],
                                 cwd=PROJECT, capture_output=True, text=True, timeout=120)
     assert second.returncode == 1 and "another kfgrade serve" in second.stderr
+
+
+def test_a_job_that_kills_its_grading_process_three_times_ends_as_an_internal_error(tmp_path):
+    """Each worker grades in a process of its own. Killed mid-job (out of memory, say), the
+    job goes back to the queue, its attempt counted; after the third, the job ends with an
+    internal error instead of taking the grader down again, and the worker grades on with a
+    new process. (Broken copy tried: with the job not given back, it stays running for good.)"""
+    server = Server(tmp_path, ("--jobs", "1", "--rate-per-minute", "0")).start()
+    try:
+        job_id = submit(server.url, corpus_source("bezier_timeout")).json()["id"]  # seconds long: time to kill
+
+        def attempt_running():
+            with sqlite3.connect(tmp_path / "jobs.sqlite") as db:
+                state, attempts = db.execute("SELECT state, attempts FROM jobs WHERE id = ?", (job_id,)).fetchone()
+            return attempts if state == "running" else None
+
+        kill_grading_while_running(server.process.pid, attempt_running, times=3)
+        result = wait_done(server.url, job_id)["result"]
+        assert result["status"] == "internal_error" and "not tried again" in result["reason"], result
+        assert _completions(tmp_path) == [job_id], "one result, the last attempt's"
+        after = wait_done(server.url, submit(server.url, REFERENCE.read_bytes()).json()["id"])
+        assert after["result"]["score"] == 100.0
+    finally:
+        server.stop()

@@ -17,6 +17,7 @@ import psycopg
 import pytest
 
 from conftest import PROJECT, kfgrade
+from own_processes import kill_grading_while_running
 from corpus_entries import REFERENCE
 from service_server import Server, submit, wait_done
 from test_service_api import corpus_source
@@ -35,8 +36,8 @@ def postgres():
 class Node:
     """A `kfgrade worker` process on the shared queue."""
 
-    def __init__(self, url: str, jobs: int = 1):
-        env = dict(os.environ, KFGRADE_LEASE_S=LEASE_S)
+    def __init__(self, url: str, jobs: int = 1, lease_s: str = LEASE_S):
+        env = dict(os.environ, KFGRADE_LEASE_S=lease_s)
         self.process = subprocess.Popen([sys.executable, "-m", "grader", "worker", "--queue", url, "--jobs", str(jobs)],
                                         cwd=PROJECT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                         start_new_session=True)
@@ -126,6 +127,32 @@ def test_a_node_killed_mid_job_loses_it_to_another_after_its_lease(postgres, tmp
         first.stop()
         if second:
             second.stop()
+        a.stop()
+
+
+def test_a_job_that_kills_its_grading_process_three_times_ends_as_an_internal_error(postgres, tmp_path):
+    """On the shared queue too: a grading process killed mid-job gives the job back at once
+    (no wait for its lease), the attempt counted; the fourth claim ends it with an internal
+    error, stored once, and the node grades on."""
+    a = front_end(tmp_path, "a", postgres.url)
+    node = Node(postgres.url, lease_s="60")  # a job left to its lease would be taken again after a minute
+    try:
+        job_id = submit(a.url, corpus_source("bezier_timeout")).json()["id"]  # seconds long: time to kill
+
+        def attempt_running():
+            with psycopg.connect(postgres.url) as conn:
+                state, attempts = conn.execute("SELECT state, attempts FROM jobs WHERE id = %s", (job_id,)).fetchone()
+            return attempts if state == "running" else None
+
+        started = time.monotonic()
+        kill_grading_while_running(node.process.pid, attempt_running, times=3)
+        result = wait_done(a.url, job_id)["result"]
+        assert time.monotonic() - started < 60, "given back, not left for its lease to run out"
+        assert result["status"] == "internal_error" and "not tried again" in result["reason"], result
+        assert [(j, ok) for j, _, ok in completions(postgres.url)] == [(job_id, True)]
+        assert wait_done(a.url, submit(a.url, REFERENCE.read_bytes()).json()["id"])["result"]["score"] == 100
+    finally:
+        node.stop()
         a.stop()
 
 

@@ -163,6 +163,13 @@ class JobStore:
                 "RETURNING id, source, file_name, lang, attempts", (time.time(),)).fetchone()
         return Claimed(*row) if row else None
 
+    def release(self, job_id: str, worker: str) -> bool:
+        """Put a running job back in the queue, in its place: its grading stopped before it gave
+        a result (the attempt stays counted). False if it was not running."""
+        with self._lock:
+            return bool(self._db.execute("UPDATE jobs SET state = 'queued', started_at = NULL "
+                                         "WHERE id = ? AND state = 'running'", (job_id,)).rowcount)
+
     def finish(self, job_id: str, worker: str, result: dict, report_html: str) -> bool:
         """Store a job's result; False (and the result discarded) if it was not running.
         The attempt is logged either way."""

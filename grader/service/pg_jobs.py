@@ -145,6 +145,13 @@ class PostgresJobStore:
                 f"AND lease_owner = %s AND lease_until >= {NOW}", (self.lease_s, job_id, worker)).rowcount
         return bool(self._run(work))
 
+    def release(self, job_id: str, worker: str) -> bool:
+        """Put a job this worker holds back in the queue, in its place: its grading stopped before
+        it gave a result (the attempt stays counted). False if the worker holds it no more."""
+        return bool(self._run(lambda conn: conn.execute(
+            "UPDATE jobs SET state = 'queued', started_at = NULL, lease_owner = NULL, lease_until = NULL "
+            "WHERE id = %s AND state = 'running' AND lease_owner = %s", (job_id, worker)).rowcount))
+
     def finish(self, job_id: str, worker: str, result: dict, report_html: str) -> bool:
         """Store a job's result if this worker holds its lease; else discard it. Logged either way."""
         def work(conn):

@@ -1,6 +1,7 @@
-"""The worker pool: one thread a core, each taking the oldest queued job and grading
-it with the very call `kfgrade grade` makes. Threads suffice: the work is done by
-g++ and the sandboxed harness, in processes of their own."""
+"""The worker pool: a thread a worker, each taking the oldest queued job and handing it
+to a grading process of its own (grading_child), which grades it with the very call
+`kfgrade grade` makes. The threads claim, renew leases and store results; the Python
+of the grading runs in the children, on as many cores as there are workers."""
 
 from __future__ import annotations
 
@@ -8,45 +9,20 @@ import os
 import socket
 import sys
 import threading
-from dataclasses import dataclass
 
-from ..build import Toolchain
-from ..pipeline import empty_parts, grade_submission
-from ..reporters import html_report
-from ..reporters.json_report import to_dict
-from ..result import Report, Status
-from ..rubric import Assignment
-from ..sandbox import Sandbox
-from .jobs import Claimed, JobStore
+from .grading_child import MAX_ATTEMPTS, ChildDied, Grading, GradingChild
+from .jobs import JobStore
 
-MAX_ATTEMPTS = 3  # a job that took the server down this often is not tried again
+__all__ = ["Grading", "MAX_ATTEMPTS", "WorkerPool"]
+
 HEARTBEAT_S = 5.0  # how often the leases of the jobs being graded are renewed (pg_jobs.LEASE_S is 30 s)
-
-
-@dataclass(frozen=True)
-class Grading:
-    """What every job is graded with."""
-
-    assignment: Assignment
-    toolchain: Toolchain
-    sandbox: Sandbox
-    jobs_per_submission: int = 1
-
-    def grade(self, job: Claimed) -> Report:
-        """The report of one job, as `kfgrade grade` would make it (and its pictures)."""
-        if job.attempts > MAX_ATTEMPTS:
-            reason = (f"kfgrade stopped {MAX_ATTEMPTS} times while grading this submission; "
-                      "it was not tried again. Tell the course staff.")
-            return Report(Status.INTERNAL_ERROR, empty_parts(self.assignment), job.file_name, reason=reason,
-                          sandbox=self.sandbox.mode.value)
-        return grade_submission(job.source, assignment=self.assignment, toolchain=self.toolchain,
-                                sandbox=self.sandbox, file_name=job.file_name, lang=job.lang,
-                                jobs=self.jobs_per_submission, size=len(job.source), pictures=True)
+RESTART_WAIT_S = 5.0  # a worker whose grading process could not start waits this long to try again
 
 
 class WorkerPool:
-    """``count`` threads draining the store's queue until stopped, and a heartbeat that renews
-    the leases of the jobs they grade (the shared queue's; the SQLite queue needs none).
+    """``count`` threads draining the store's queue until stopped, each grading in a process of
+    its own, and a heartbeat that renews the leases of the jobs they grade (the shared
+    queue's; the SQLite queue needs none).
     Worker names carry the host and the process, so that they are unique across nodes."""
 
     def __init__(self, store: JobStore, grading: Grading, count: int, heartbeat_s: float | None = None):
@@ -58,6 +34,7 @@ class WorkerPool:
         self._stopping = threading.Event()
         self._threads: list[threading.Thread] = []
         self._grading: dict[str, str] = {}  # worker -> the job it grades
+        self._children: dict[str, GradingChild] = {}  # worker -> its grading process
         self._grading_lock = threading.Lock()
 
     def start(self) -> None:
@@ -86,38 +63,79 @@ class WorkerPool:
             self._wake.notify()
 
     def stop(self, wait_s: float) -> None:
-        """Take no more jobs; wait up to wait_s for those running (any left are resumed at the next start)."""
+        """Take no more jobs; wait up to wait_s for those running, then stop their grading
+        processes (a job so stopped goes back to the queue, or is resumed at the next start)."""
         self._stopping.set()
         with self._wake:
             self._wake.notify_all()
         for thread in self._threads:
             thread.join(wait_s / max(1, len(self._threads)))
+        with self._grading_lock:
+            children = list(self._children.values())
+        for child in children:
+            child.close()
 
     def _work(self, name: str) -> None:
-        while not self._stopping.is_set():
-            try:
-                job = self.store.claim(name)
-            except Exception:  # the database away for longer than its retries: ask again later
-                job = None
-            if job is None:
-                with self._wake:
-                    self._wake.wait(timeout=self.store.poll_s)
-                continue
-            with self._grading_lock:
-                self._grading[name] = job.id
-            try:
-                report = self._grade(job)
-                self.store.finish(job.id, name, to_dict(report, job.lang), html_report.render(report, job.lang))
-            except Exception as e:  # not stored: the shared queue's lease runs out and another node takes
-                # the job; the SQLite queue resumes it at the next start
-                print(f"kfgrade: {name} could not store job {job.id}: {type(e).__name__}: {e}", file=sys.stderr)
-            finally:
-                with self._grading_lock:
-                    self._grading.pop(name, None)
-
-    def _grade(self, job: Claimed) -> Report:
+        child = self._start_child(name)
         try:
-            return self.grading.grade(job)
-        except Exception as e:  # the grader's own failure: the job ends, with a result that says so
-            return Report(Status.INTERNAL_ERROR, empty_parts(self.grading.assignment), job.file_name,
-                          reason=f"kfgrade failed: {type(e).__name__}: {e}", sandbox=self.grading.sandbox.mode.value)
+            while not self._stopping.is_set():
+                if child is None or child.worn:  # before a claim: a job is never taken without one
+                    if child is not None:
+                        child.close()
+                    child = self._start_child(name)
+                    if child is None:
+                        self._stopping.wait(RESTART_WAIT_S)
+                        continue
+                try:
+                    job = self.store.claim(name)
+                except Exception:  # the database away for longer than its retries: ask again later
+                    job = None
+                if job is None:
+                    with self._wake:
+                        self._wake.wait(timeout=self.store.poll_s)
+                    continue
+                with self._grading_lock:
+                    self._grading[name] = job.id
+                try:
+                    self._grade_and_store(name, child, job)
+                except ChildDied as e:
+                    print(f"kfgrade: {name}: {e}; job {job.id} goes back to the queue", file=sys.stderr, flush=True)
+                    self._give_back(name, job.id)
+                    child.close()
+                    child = None
+                finally:
+                    with self._grading_lock:
+                        self._grading.pop(name, None)
+        finally:
+            if child is not None:
+                child.close()
+
+    def _start_child(self, name: str) -> GradingChild | None:
+        """A new grading process for the worker, or None if none could start (said why)."""
+        try:
+            child = GradingChild(self.grading)
+        except OSError as e:  # out of processes or memory: the worker waits and tries again
+            print(f"kfgrade: {name} could not start a grading process ({e}); trying again in {RESTART_WAIT_S:.0f} s",
+                  file=sys.stderr, flush=True)
+            return None
+        with self._grading_lock:
+            self._children[name] = child
+        return child
+
+    def _grade_and_store(self, name: str, child: GradingChild, job) -> None:
+        """Grade the job (in the child: ChildDied if it gave nothing) and store its result."""
+        if job.attempts > MAX_ATTEMPTS:  # nothing to grade: say so, here
+            result, page = self.grading.result(job)
+        else:
+            result, page = child.result(job)
+        try:
+            self.store.finish(job.id, name, result, page)
+        except Exception as e:  # not stored: the shared queue's lease runs out and another node takes
+            # the job; the SQLite queue resumes it at the next start
+            print(f"kfgrade: {name} could not store job {job.id}: {type(e).__name__}: {e}", file=sys.stderr)
+
+    def _give_back(self, name: str, job_id: str) -> None:
+        try:
+            self.store.release(job_id, name)
+        except Exception as e:  # the store closed, or away: resumed at the next start, or by its lease
+            print(f"kfgrade: {name} could not give back job {job_id}: {type(e).__name__}: {e}", file=sys.stderr)

@@ -1,0 +1,138 @@
+"""Grading in child processes. Each worker of the pool hands its jobs to a process of its
+own, started once and kept warm: half of a grading is Python (the comparison, the
+pictures, the report), and two gradings in threads of one process take turns at
+Python's interpreter lock, so that two workers did little more than one
+(`bench/load.py --queue throwaway`: 1 process of 2 threads graded ~47 a minute where
+2 processes of 1 graded ~70).
+
+A child that dies (killed, out of memory) or overruns DEADLINE_S gives its job back
+to the queue, as a server that died would: the job's attempts count it, and a job
+that took its grader down MAX_ATTEMPTS times is not tried again."""
+
+from __future__ import annotations
+
+import multiprocessing
+import signal
+import threading
+from dataclasses import dataclass
+
+from ..build import Toolchain
+from ..pipeline import empty_parts, grade_submission
+from ..reporters import html_report
+from ..reporters.json_report import to_dict
+from ..result import Report, Status
+from ..rubric import Assignment
+from ..sandbox import Sandbox
+from .jobs import Claimed
+
+MAX_ATTEMPTS = 3  # a job that took the server (or its grading process) down this often is not tried again
+DEADLINE_S = 300.0  # a grading not done by then is stopped: every stage has its own limit, far below this
+GRADINGS_PER_CHILD = 250  # a child is replaced after this many gradings, whatever it may have leaked
+# spawn, not fork: the server's threads (the web, the heartbeat, the other workers) may hold
+# locks at the moment of a fork, which the child would inherit held
+CONTEXT = multiprocessing.get_context("spawn")
+
+
+@dataclass(frozen=True)
+class Grading:
+    """What every job is graded with."""
+
+    assignment: Assignment
+    toolchain: Toolchain
+    sandbox: Sandbox
+    jobs_per_submission: int = 1
+
+    def grade(self, job: Claimed) -> Report:
+        """The report of one job, as `kfgrade grade` would make it (and its pictures)."""
+        if job.attempts > MAX_ATTEMPTS:
+            reason = (f"kfgrade stopped {MAX_ATTEMPTS} times while grading this submission; "
+                      "it was not tried again. Tell the course staff.")
+            return Report(Status.INTERNAL_ERROR, empty_parts(self.assignment), job.file_name, reason=reason,
+                          sandbox=self.sandbox.mode.value)
+        try:
+            return grade_submission(job.source, assignment=self.assignment, toolchain=self.toolchain,
+                                    sandbox=self.sandbox, file_name=job.file_name, lang=job.lang,
+                                    jobs=self.jobs_per_submission, size=len(job.source), pictures=True)
+        except Exception as e:  # the grader's own failure: the job ends, with a result that says so
+            return Report(Status.INTERNAL_ERROR, empty_parts(self.assignment), job.file_name,
+                          reason=f"kfgrade failed: {type(e).__name__}: {e}", sandbox=self.sandbox.mode.value)
+
+    def result(self, job: Claimed) -> tuple[dict, str]:
+        """The job's JSON result and HTML report."""
+        report = self.grade(job)
+        return to_dict(report, job.lang), html_report.render(report, job.lang)
+
+
+class ChildDied(Exception):
+    """The grading process exited, was killed or overran before it answered."""
+
+
+class GradingChild:
+    """One process that grades one job at a time for one worker thread."""
+
+    def __init__(self, grading: Grading):
+        self._conn, child_end = CONTEXT.Pipe()
+        self.process = CONTEXT.Process(target=_serve, args=(child_end, grading), name="kfgrade-grading",
+                                       daemon=True)
+        self.process.start()
+        child_end.close()
+        self.gradings = 0
+        self._closing = threading.Lock()  # the pool's stop and the worker may close it at once
+
+    def result(self, job: Claimed, deadline_s: float = DEADLINE_S) -> tuple[dict, str]:
+        """What Grading.result gives, from the child; ChildDied if it gave nothing."""
+        self.gradings += 1
+        try:
+            self._conn.send(job)
+            if self._conn.poll(deadline_s):
+                return self._conn.recv()
+        except (EOFError, OSError) as e:
+            raise ChildDied(f"the grading process {self.process.pid} ended "
+                            f"(exit {self.process.exitcode}): {type(e).__name__}") from None
+        self.close()
+        raise ChildDied(f"the grading process {self.process.pid} gave no result in {deadline_s:.0f} s; stopped")
+
+    @property
+    def worn(self) -> bool:
+        """Due to be replaced."""
+        return self.gradings >= GRADINGS_PER_CHILD or not self.process.is_alive()
+
+    def close(self) -> None:
+        """Stop the process, whatever it is doing (again: nothing)."""
+        with self._closing:
+            self._conn.close()
+            if self.process.is_alive():
+                self.process.kill()
+            self.process.join(10)
+
+
+def _serve(conn, grading: Grading) -> None:
+    """The child: grade what comes until the parent closes its end (or dies)."""
+    # A terminal's Ctrl-C or a service manager's SIGTERM reaches the whole process group; the
+    # parent decides when a grading stops (it lets those running finish, then kills this).
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    _warm()
+    while True:
+        try:
+            job = conn.recv()
+        except (EOFError, OSError):
+            return
+        try:
+            conn.send(grading.result(job))
+        except (BrokenPipeError, OSError):
+            return
+
+
+def _warm() -> None:
+    """Load what the first report draws with, before the first student waits for it."""
+    import importlib
+
+    import matplotlib
+
+    from ..model_mesh import load_model
+
+    matplotlib.use("Agg")
+    for module in ("matplotlib.pyplot", "mpl_toolkits.mplot3d.art3d"):
+        importlib.import_module(module)
+    load_model()
