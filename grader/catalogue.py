@@ -280,6 +280,10 @@ PHRASES: dict[str, tuple[str, str]] = {
                          "{functions} は、名前はありますが引数がテンプレートと違います。テンプレートのまま"
                          "（const std::vector<Keyframe>& keys, int seg, float s）にしてください。"),
     "internal_error": ("The grader failed on its own (not your fault): {reason}", "採点システム側のエラーです（あなたの誤りではありません）：{reason}"),
+    "not_tried_again": ("the grader stopped {attempts} times while grading this file, so it was not tried again. "
+                        "Tell the course staff.",
+                        "このファイルの採点中に採点システムが {attempts} 回止まったため、これ以上は採点していません。"
+                        "担当の先生に知らせてください。"),
     "total": ("Total", "合計"),
     "vpl_total": ("Total: {score:g} / {max_score:g} points, which is {grade:g} / {grade_max:g} in this activity.",
                   "合計 {score:g} / {max_score:g} 点（この課題の評点では {grade:g} / {grade_max:g}）。"),

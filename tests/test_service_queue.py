@@ -84,6 +84,9 @@ def test_a_job_that_keeps_taking_the_server_down_ends_with_an_internal_error(ass
     report = Grading(assignment, toolchain, sandbox).grade(
         Claimed("x", b"int main() {}", "keyframe_sample.cpp", "en", MAX_ATTEMPTS + 1))
     assert report.status.value == "internal_error" and "not tried again" in report.reason
+    report = Grading(assignment, toolchain, sandbox).grade(
+        Claimed("x", b"int main() {}", "keyframe_sample.cpp", "ja", MAX_ATTEMPTS + 1))
+    assert "3 回止まった" in report.reason, "in the student's language"
 
 
 def test_a_job_graded_twice_shows_in_the_completions_log(tmp_path):

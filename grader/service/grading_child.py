@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import multiprocessing
 import signal
-import threading
 from dataclasses import dataclass
 
+from .. import catalogue
 from ..build import Toolchain
 from ..pipeline import empty_parts, grade_submission
 from ..reporters import html_report
@@ -45,8 +45,7 @@ class Grading:
     def grade(self, job: Claimed) -> Report:
         """The report of one job, as `kfgrade grade` would make it (and its pictures)."""
         if job.attempts > MAX_ATTEMPTS:
-            reason = (f"kfgrade stopped {MAX_ATTEMPTS} times while grading this submission; "
-                      "it was not tried again. Tell the course staff.")
+            reason = catalogue.phrase("not_tried_again", job.lang, attempts=MAX_ATTEMPTS)
             return Report(Status.INTERNAL_ERROR, empty_parts(self.assignment), job.file_name, reason=reason,
                           sandbox=self.sandbox.mode.value)
         try:
@@ -77,7 +76,6 @@ class GradingChild:
         self.process.start()
         child_end.close()
         self.gradings = 0
-        self._closing = threading.Lock()  # the pool's stop and the worker may close it at once
 
     def result(self, job: Claimed, deadline_s: float = DEADLINE_S) -> tuple[dict, str]:
         """What Grading.result gives, from the child; ChildDied if it gave nothing."""
@@ -97,13 +95,17 @@ class GradingChild:
         """Due to be replaced."""
         return self.gradings >= GRADINGS_PER_CHILD or not self.process.is_alive()
 
+    def kill(self) -> None:
+        """Kill the process, whatever it is doing: the worker waiting on it hears it end (from
+        another thread: closing the pipe under a waiting poll() would not wake it)."""
+        if self.process.is_alive():
+            self.process.kill()
+
     def close(self) -> None:
-        """Stop the process, whatever it is doing (again: nothing)."""
-        with self._closing:
-            self._conn.close()
-            if self.process.is_alive():
-                self.process.kill()
-            self.process.join(10)
+        """Stop the process and close the pipe (again: nothing). By the worker's thread only."""
+        self.kill()
+        self._conn.close()
+        self.process.join(10)
 
 
 def _serve(conn, grading: Grading) -> None:

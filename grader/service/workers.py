@@ -73,7 +73,7 @@ class WorkerPool:
         with self._grading_lock:
             children = list(self._children.values())
         for child in children:
-            child.close()
+            child.kill()  # its worker gives its job back and closes it
 
     def _work(self, name: str) -> None:
         child = self._start_child(name)
