@@ -79,3 +79,14 @@ def test_a_lost_task_has_a_chart_with_axes_keys_and_a_legend(assignment, toolcha
     assert len(motion.times) >= 32 * (keys - 1)
     assert "<figure" not in html_report.render(grade_submission(REFERENCE.read_bytes(), assignment=assignment,
                                                                 toolchain=toolchain, sandbox=sandbox, pictures=True), "en")
+
+
+def test_an_orientation_chart_speaks_the_students_language(assignment, toolchain, sandbox):
+    """The long-path slerp's chart of the angle off, in Japanese: its axis, its legend and its
+    keys (broken copy tried: the axis label left in English)."""
+    report = grade_submission(corpus("slerp_long_path"), assignment=assignment, toolchain=toolchain, sandbox=sandbox,
+                              pictures=True, lang="ja")
+    [chart] = re.findall(r'<figure class="chart" data-part="slerp">(.*?)</figure>', html_report.render(report, "ja"),
+                         re.S)
+    assert "ずれの角度（°）" in chart and "キー 1" in chart
+    assert "angle off" not in chart and "key 1" not in chart

@@ -13,6 +13,7 @@ from .. import catalogue
 from ..model_mesh import load_model
 from ..result import Trace
 from ..rubric import POSITION_PARTS
+from .matplotlib_setup import matplotlib_agg
 
 PARTS_SHOWN = ("hermite", "bezier", "bspline", "slerp", "euler", "linear")  # the four tasks first
 MOMENTS = 4
@@ -56,9 +57,7 @@ def moments(errors: np.ndarray, times: np.ndarray, count: int = MOMENTS) -> list
 def strip_png(trace: Trace, by_part: dict[str, Trace], lang: str) -> bytes:
     """The part's strip: MOMENTS views (each about 330 x 280 px) where the submission and the
     reference differ most, titled with the method and the time."""
-    import matplotlib
-
-    matplotlib.use("Agg")
+    matplotlib = matplotlib_agg()
     from matplotlib import pyplot as plt
     from matplotlib.patches import Patch
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection

@@ -14,10 +14,10 @@ from .. import catalogue, geometry
 from ..result import Trace
 from ..rubric import POSITION_PARTS
 from .method_strip import FONTS, REFERENCE_COLOUR, STUDENT_COLOUR, drawable
+from .matplotlib_setup import matplotlib_agg
 
 # (horizontal, vertical) axes of each view, by coordinate index, and the view's name
-PROJECTIONS = (((0, 2), ("top (x, z)", "上から（x, z）")), ((0, 1), ("front (x, y)", "正面から（x, y）")),
-               ((2, 1), ("side (z, y)", "横から（z, y）")))
+PROJECTIONS = (((0, 2), "picture_top"), ((0, 1), "picture_front"), ((2, 1), "picture_side"))  # axes, catalogue title
 
 
 def _svg(fig) -> str:
@@ -29,9 +29,7 @@ def _svg(fig) -> str:
 
 def trajectory_svg(trace: Trace, lang: str) -> str:
     """The three projections of a position task's trajectory, with the keys numbered."""
-    import matplotlib
-
-    matplotlib.use("Agg")
+    matplotlib = matplotlib_agg()
     from matplotlib import pyplot as plt
 
     got, expected = np.asarray(trace.got), np.asarray(trace.expected)
@@ -39,13 +37,13 @@ def trajectory_svg(trace: Trace, lang: str) -> str:
     keys = np.array([k.pos for k in trace.keys]) if trace.keys else np.zeros((0, 3))
     with matplotlib.rc_context({"font.family": FONTS, "font.size": 9, "svg.fonttype": "none"}):
         fig, axes = plt.subplots(1, 3, figsize=(10, 3.6))
-        for ax, ((h, v), names) in zip(axes, PROJECTIONS):
+        for ax, ((h, v), title) in zip(axes, PROJECTIONS):
             ax.plot(expected[:, h], expected[:, v], "--", color=REFERENCE_COLOUR, label=reference, linewidth=1.5)
             ax.plot(got[:, h], got[:, v], "-", color=STUDENT_COLOUR, label=mine, linewidth=1.5)
-            ax.plot(keys[:, h], keys[:, v], "o", color="#333", markersize=4, label="keys" if lang == "en" else "キー")
+            ax.plot(keys[:, h], keys[:, v], "o", color="#333", markersize=4, label=catalogue.phrase("picture_keys", lang))
             for i, key in enumerate(keys):
                 ax.annotate(str(i), (key[h], key[v]), textcoords="offset points", xytext=(4, 4), fontsize=8)
-            ax.set_title(names[0] if lang == "en" else names[1])
+            ax.set_title(catalogue.phrase(title, lang))
             ax.set_xlabel("xyz"[h])
             ax.set_ylabel("xyz"[v])
             ax.grid(True, alpha=0.4)
@@ -61,22 +59,20 @@ def trajectory_svg(trace: Trace, lang: str) -> str:
 
 def orientation_error_svg(trace: Trace, lang: str) -> str:
     """The angle between the student's and the reference's rotation over time, keys marked."""
-    import matplotlib
-
-    matplotlib.use("Agg")
+    matplotlib = matplotlib_agg()
     from matplotlib import pyplot as plt
 
     got, expected = np.asarray(trace.got), np.asarray(trace.expected)
     finite = np.isfinite(got).all(axis=(1, 2))
     angles = np.full(len(got), np.nan)
     angles[finite] = np.degrees(geometry.rotation_angle_between(got[finite], expected[finite]))
-    label = "angle off (°)" if lang == "en" else "ずれの角度（°）"
+    label = catalogue.phrase("picture_angle_off", lang)
     with matplotlib.rc_context({"font.family": FONTS, "font.size": 9, "svg.fonttype": "none"}):
         fig, ax = plt.subplots(figsize=(8, 3.2))
         ax.plot(trace.times, angles, color=STUDENT_COLOUR, label=label)
         for i, key in enumerate(trace.keys):
             ax.axvline(key.time, color="#999", linewidth=0.8, linestyle=":")
-            ax.annotate(f"{'key' if lang == 'en' else 'キー'} {i}", (key.time, 1), xycoords=("data", "axes fraction"),
+            ax.annotate(catalogue.phrase("picture_key", lang, n=i), (key.time, 1), xycoords=("data", "axes fraction"),
                         xytext=(2, -10), textcoords="offset points", fontsize=8)
         ax.set_xlabel("t (s)")
         ax.set_ylabel(label)

@@ -130,11 +130,10 @@ def _warm() -> None:
     """Load what the first report draws with, before the first student waits for it."""
     import importlib
 
-    import matplotlib
-
     from ..model_mesh import load_model
+    from ..reporters.matplotlib_setup import matplotlib_agg
 
-    matplotlib.use("Agg")
+    matplotlib_agg()
     for module in ("matplotlib.pyplot", "mpl_toolkits.mplot3d.art3d"):
         importlib.import_module(module)
     load_model()
