@@ -2,10 +2,10 @@
 
 matplotlib keeps its font list in ~/.config/matplotlib (or $MPLCONFIGDIR). Where that
 cannot be written (nobody's HOME is /nonexistent, a service user has none), it builds the
-list again at every start, in a throwaway folder, and says so on stderr: 1.2 s a report
-measured here. There, it is given a folder of this user's own in the temporary folder,
-private (0700), and used only if it is a real folder of this user's (not a link, nobody
-else's, nobody else may write it)."""
+list again at every start, in a throwaway folder, and says so on stderr: 0.8 s a report
+(bench/reports_without_home.py). There, it is given a folder of this user's own in the
+temporary folder, private (0700), used only if it is a real folder of this user's (not a
+link, nobody else's, writable by nobody else)."""
 
 from __future__ import annotations
 
