@@ -146,6 +146,9 @@ def test_a_grading_process_grades_as_this_one_does_and_is_stopped_past_its_deadl
         assert result["score"] == here["score"] == 100.0
         assert [p["scenarios"] for p in result["parts"]] == [p["scenarios"] for p in here["parts"]]
         assert "<html" in page and "エルミート" in page  # the report, in the job's language
+        assert 50 << 20 < child.resident_bytes() < child.max_rss_bytes and not child.worn
+        child.max_rss_bytes = 50 << 20
+        assert child.worn, "a child grown past its memory is replaced"
         slow = Claimed("s", corpus_source("bezier_timeout"), "keyframe_sample.cpp", "en", 1)
         with pytest.raises(ChildDied, match="no result in 0 s"):
             child.result(slow, deadline_s=0.4)

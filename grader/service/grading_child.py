@@ -28,6 +28,7 @@ from .jobs import Claimed
 MAX_ATTEMPTS = 3  # a job that took the server (or its grading process) down this often is not tried again
 DEADLINE_S = 300.0  # a grading not done by then is stopped: every stage has its own limit, far below this
 GRADINGS_PER_CHILD = 250  # a child is replaced after this many gradings, whatever it may have leaked
+MAX_RSS_BYTES = 1 << 30  # or as soon as it holds more than this (it starts at about 170 MB)
 # spawn, not fork: the server's threads (the web, the heartbeat, the other workers) may hold
 # locks at the moment of a fork, which the child would inherit held
 CONTEXT = multiprocessing.get_context("spawn")
@@ -69,13 +70,14 @@ class ChildDied(Exception):
 class GradingChild:
     """One process that grades one job at a time for one worker thread."""
 
-    def __init__(self, grading: Grading):
+    def __init__(self, grading: Grading, max_rss_bytes: int = MAX_RSS_BYTES):
         self._conn, child_end = CONTEXT.Pipe()
         self.process = CONTEXT.Process(target=_serve, args=(child_end, grading), name="kfgrade-grading",
                                        daemon=True)
         self.process.start()
         child_end.close()
         self.gradings = 0
+        self.max_rss_bytes = max_rss_bytes
 
     def result(self, job: Claimed, deadline_s: float = DEADLINE_S) -> tuple[dict, str]:
         """What Grading.result gives, from the child; ChildDied if it gave nothing."""
@@ -92,8 +94,20 @@ class GradingChild:
 
     @property
     def worn(self) -> bool:
-        """Due to be replaced."""
-        return self.gradings >= GRADINGS_PER_CHILD or not self.process.is_alive()
+        """Due to be replaced: dead, or after GRADINGS_PER_CHILD gradings, or grown past max_rss_bytes."""
+        return (self.gradings >= GRADINGS_PER_CHILD or not self.process.is_alive()
+                or self.resident_bytes() > self.max_rss_bytes)
+
+    def resident_bytes(self) -> int:
+        """The child's resident memory now (0 if it cannot be read: it has ended)."""
+        try:
+            with open(f"/proc/{self.process.pid}/status", "rb") as status:
+                for line in status:
+                    if line.startswith(b"VmRSS:"):
+                        return int(line.split()[1]) * 1024
+        except (OSError, ValueError, IndexError):
+            pass
+        return 0
 
     def kill(self) -> None:
         """Kill the process, whatever it is doing: the worker waiting on it hears it end (from
