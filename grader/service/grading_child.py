@@ -2,8 +2,8 @@
 own, started once and kept warm: half of a grading is Python (the comparison, the
 pictures, the report), and two gradings in threads of one process take turns at
 Python's interpreter lock, so that two workers did little more than one
-(`bench/load.py --queue throwaway`: 1 process of 2 threads graded ~47 a minute where
-2 processes of 1 graded ~70).
+(`bench/load.py --count 40`, 2 workers on 2 cores: 59-66 a minute as threads, 95-104
+as processes).
 
 A child that dies (killed, out of memory) or overruns DEADLINE_S gives its job back
 to the queue, as a server that died would: the job's attempts count it, and a job
