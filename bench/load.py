@@ -74,27 +74,43 @@ def check(data: Path, accepted: list[str]) -> list[str]:
     with sqlite3.connect(data / "jobs.sqlite") as db:
         states = dict(db.execute("SELECT id, state FROM jobs").fetchall())
         done = Counter(r[0] for r in db.execute("SELECT job_id FROM completions"))
-    problems = [f"lost: {i} ({states.get(i)})" for i in accepted if states.get(i) != "done"]
-    problems += [f"done {n} times: {i}" for i, n in done.items() if n != 1]
+    problems = _lost_or_repeated(states, done, accepted)
     problems += [f"done but never accepted: {i}" for i in set(done) - set(accepted)]
     return problems
 
 
 def shared_check(url: str, accepted: list[str]) -> list[str]:
-    """check(), against the shared queue's database."""
+    """check(), against the shared queue's database (a finish discarded after a lease ran out
+    is expected there, when a node was slow: only results taken count)."""
     import psycopg
 
     with psycopg.connect(url) as conn:
         states = dict(conn.execute("SELECT id, state FROM jobs").fetchall())
         done = Counter(r[0] for r in conn.execute("SELECT job_id FROM completions WHERE accepted").fetchall())
+    return _lost_or_repeated(states, done, accepted)
+
+
+def _lost_or_repeated(states: dict[str, str], done: Counter, accepted: list[str]) -> list[str]:
+    """Accepted jobs not done; jobs whose completions are not exactly one."""
     problems = [f"lost: {i} ({states.get(i)})" for i in accepted if states.get(i) != "done"]
-    problems += [f"done {n} times: {i}" for i, n in done.items() if n != 1]
-    return problems
+    return problems + [f"done {n} times: {i}" for i, n in done.items() if n != 1]
+
+
+def p95(sorted_values: list[float]) -> float:
+    """The 95th percentile of sorted values (the nearest rank below)."""
+    return sorted_values[int(0.95 * (len(sorted_values) - 1))]
+
+
+def print_problems(problems: list[str]) -> None:
+    for p in problems:
+        print(f"  PROBLEM: {p}")
+    print("  every accepted job done exactly once" if not problems else f"  {len(problems)} problems")
 
 
 def _round(url: str, files: list[bytes], count: int, concurrency: int) -> tuple[float, list[float], list[str]]:
-    """One timed round, after a warm-up job a worker (every worker process loads the grader's
-    modules on its first job: not what a queue costs). Returns wall, latencies and the ids."""
+    """One timed round, after a warm-up job a worker (a worker's first job finds its grading
+    process still warming, and its caches cold: not what a queue costs). Returns wall,
+    latencies and the ids."""
     refusals: Counter = Counter()
     lock = threading.Lock()
     with ThreadPoolExecutor(max_workers=2) as pool:
@@ -118,26 +134,18 @@ def _embedded_round(folder: Path, files, count: int, concurrency: int):
 
 
 def _shared_round(folder: Path, url: str, nodes: list[int], files, count: int, concurrency: int):
-    import os
-    import subprocess
-
     import psycopg
+    from grading_node import GradingNode
 
     with psycopg.connect(url, autocommit=True) as conn:  # each round on empty tables (the program remakes them)
         conn.execute("DROP TABLE IF EXISTS jobs, completions, rate_buckets")
     front = Server(folder, ("--queue", url, "--workers", "0", "--rate-per-minute", "0")).start()
-    workers = [subprocess.Popen([sys.executable, "-m", "grader", "worker", "--queue", url, "--jobs", str(jobs)],
-                                cwd=PROJECT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=dict(os.environ))
-               for jobs in nodes]
-    for w in workers:  # ready: it has said so (its sandbox open, the reference built)
-        w.stderr.readline()
-        threading.Thread(target=w.stderr.read, daemon=True).start()
+    workers = [GradingNode(url, jobs) for jobs in nodes]  # each ready: its sandbox open, the reference built
     try:
         wall, latencies, ids = _round(front.url, files, count, concurrency)
     finally:
         for w in workers:
-            w.terminate()
-            w.wait(timeout=60)
+            w.stop()
         front.stop()
     return wall, latencies, shared_check(url, ids)
 
@@ -176,11 +184,9 @@ def compare_queues(args, files: list[bytes]) -> int:
     for label, _ in KINDS:
         wall, lat = statistics.median(walls[label]), sorted(latencies[label])
         print(f"  {label:42s} {args.count / wall * 60:6.1f} a minute  median latency "
-              f"{statistics.median(lat):5.1f} s  p95 {lat[int(0.95 * (len(lat) - 1))]:5.1f} s  "
+              f"{statistics.median(lat):5.1f} s  p95 {p95(lat):5.1f} s  "
               f"cost {wall / base - 1:+6.1%}  (walls {', '.join(f'{w:.1f}' for w in walls[label])} s)")
-    for p in problems:
-        print(f"  PROBLEM: {p}")
-    print("  every accepted job done exactly once" if not problems else f"  {len(problems)} problems")
+    print_problems(problems)
     return 1 if problems else 0
 
 
@@ -220,12 +226,10 @@ def main(argv: list[str] | None = None) -> int:
           f"queue limit {args.queue_limit}")
     print(f"  wall {wall:.1f} s, throughput {args.count / wall * 60:.1f} a minute ({wall / args.count:.2f} s each)")
     print(f"  latency submit->done: median {statistics.median(latencies):.1f} s, "
-          f"p95 {latencies[int(0.95 * (len(latencies) - 1))]:.1f} s, max {latencies[-1]:.1f} s")
+          f"p95 {p95(latencies):.1f} s, max {latencies[-1]:.1f} s")
     print(f"  refused with 429 and retried: {sum(refusals.values())} {dict(refusals) or ''}")
     print(f"  server counts at the end: {counts}")
-    for p in problems:
-        print(f"  PROBLEM: {p}")
-    print("  every accepted job done exactly once" if not problems else f"  {len(problems)} problems")
+    print_problems(problems)
     return 1 if problems else 0
 
 

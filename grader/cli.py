@@ -144,10 +144,9 @@ def _exercises(args, assignment) -> int:
     if not 1 <= args.count <= 1000:
         print("kfgrade: --count takes 1 to 1000 questions", file=sys.stderr)
         return 2
-    seed = _seed(args)
-    questions = generate(args.count, assignment.seed if seed is None else seed, args.lang, _toolchain(args))
+    questions = generate(args.count, assignment.seed, args.lang, _toolchain(args))  # --seed, or the assignment's
     args.out.write_text(moodle_xml(questions, args.lang), encoding="utf-8")
-    print(f"kfgrade: wrote {len(questions)} questions to {args.out} (seed {assignment.seed if seed is None else seed})")
+    print(f"kfgrade: wrote {len(questions)} questions to {args.out} (seed {assignment.seed})")
     return 0
 
 

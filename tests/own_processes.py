@@ -6,7 +6,9 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import tempfile
+import time
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -60,9 +62,6 @@ def grading_processes(parent_pid: int) -> list[int]:
 def kill_grading_while_running(parent_pid: int, attempt_running, times: int, timeout_s: float = 120.0) -> None:
     """SIGKILL the grading process of ``parent_pid`` while a job runs its attempt 1, 2, ...
     ``times`` (attempt_running() is the attempt of the job, if it is running, else None)."""
-    import signal
-    import time
-
     for attempt in range(1, times + 1):
         deadline = time.monotonic() + timeout_s
         while attempt_running() != attempt:

@@ -5,20 +5,16 @@ front end killed and restarted loses nothing, and a database restart is survived
 
 from __future__ import annotations
 
-import os
-import signal
-import subprocess
-import sys
-import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 
 import psycopg
 import pytest
 
-from conftest import PROJECT, kfgrade
-from own_processes import kill_grading_while_running
+from conftest import kfgrade
 from corpus_entries import REFERENCE
+from grading_node import GradingNode
+from own_processes import kill_grading_while_running
 from service_server import Server, submit, wait_done
 from test_service_api import corpus_source
 from throwaway_postgres import ThrowawayPostgres
@@ -33,30 +29,11 @@ def postgres():
         yield cluster
 
 
-class Node:
-    """A `kfgrade worker` process on the shared queue."""
+class Node(GradingNode):
+    """A grading node with the tests' short lease."""
 
     def __init__(self, url: str, jobs: int = 1, lease_s: str = LEASE_S):
-        env = dict(os.environ, KFGRADE_LEASE_S=lease_s)
-        self.process = subprocess.Popen([sys.executable, "-m", "grader", "worker", "--queue", url, "--jobs", str(jobs)],
-                                        cwd=PROJECT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                        start_new_session=True)
-        line = self.process.stderr.readline().decode(errors="replace")
-        assert "from the shared queue" in line, line + self.process.stderr.read().decode(errors="replace")
-        self.node = line.rsplit("node ", 1)[-1].strip()
-        threading.Thread(target=self.process.stderr.read, daemon=True).start()  # never let its pipe fill
-
-    def kill(self) -> None:
-        os.killpg(self.process.pid, signal.SIGKILL)
-        self.process.wait()
-
-    def stop(self) -> None:
-        if self.process.poll() is None:
-            os.killpg(self.process.pid, signal.SIGTERM)
-            try:
-                self.process.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                self.kill()
+        super().__init__(url, jobs, lease_s)
 
 
 def front_end(tmp_path, name: str, url: str) -> Server:

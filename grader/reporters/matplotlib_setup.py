@@ -11,13 +11,15 @@ from __future__ import annotations
 
 import os
 import stat
+import sys
 import tempfile
 from pathlib import Path
 
 
 def matplotlib_agg():
-    """matplotlib on its Agg back end, its config folder one it can write."""
-    if "MPLCONFIGDIR" not in os.environ and not _default_folder_writable():
+    """matplotlib on its Agg back end, its config folder one it can write (chosen before its
+    first import, which is when matplotlib reads it; every call after is the import alone)."""
+    if "matplotlib" not in sys.modules and "MPLCONFIGDIR" not in os.environ and not _default_folder_writable():
         folder = own_folder()
         if folder is not None:
             os.environ["MPLCONFIGDIR"] = str(folder)

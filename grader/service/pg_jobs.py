@@ -28,7 +28,6 @@ from .jobs import JOB_COLUMNS, Claimed, Job, JobState, NewJob, QueueFull, job_fr
 
 LEASE_S = 30.0  # how long a claim holds without a heartbeat
 POLL_S = 0.25  # how often an idle grading node asks for work (a front end elsewhere cannot wake it)
-HEARTBEAT_S = 5.0  # how often a grading node renews the leases of the jobs it grades
 SCHEMA_LOCK = 0x6B66677264  # pg_advisory_lock key: "kfgrd"
 NOW = "EXTRACT(EPOCH FROM clock_timestamp())"
 SCHEMA = [
