@@ -36,7 +36,7 @@ PICTURE_SIZE = (160, 120)  # the harness's framebuffer (offscreen_glut.cpp): eve
 NUMBER_CHARS = 17  # the most a " %.9g" takes
 # The harness's failure codes (harness_main.cpp's Fail) that the catalogue words
 # (failure_harness_CODE); any other is the harness's own failure.
-HARNESS_FAILURES = ("no_window", "no_display", "no_main", "main_returned")
+HARNESS_FAILURES = ("no_window", "no_display", "no_main", "main_returned", "disk_full")
 # The variants of a sample file that are the submission's own functions: sampled with the
 # harness's decoy keys in the global `keyframes` ("student"), and again with the scenario's
 # own keys there too (KEYS_IN_GLOBAL): where the two differ, the function reads the global.
@@ -73,11 +73,13 @@ def picture_bound(count: int) -> int:
     return count * (64 + PICTURE_SIZE[0] * PICTURE_SIZE[1] * 3)
 
 
-def harness_failure(text: str) -> str | None:
+def harness_failure(text: str, limits: Limits = RUN_LIMITS) -> str | None:
     """The failure detail of the harness's failure record ("fail CODE"), if that is what text is."""
     words = text.split("\n")
     if len(words) == 2 and words[1] == "" and words[0].startswith("fail "):
         code = words[0][5:]
+        if code == "disk_full":
+            return failure_detail("harness_disk_full", mib=limits.scratch_bytes >> 20)
         return failure_detail(f"harness_{code}" if code in HARNESS_FAILURES else "harness_own")
     return None
 
@@ -269,7 +271,7 @@ def describe(outcome: RunOutcome, limits: Limits = RUN_LIMITS, out: Channel | No
     start = {"starting": 1} if starting else {}
     if out is not None and outcome.returncode == 3 and not outcome.timed_out:
         try:
-            failure = harness_failure(out.text())
+            failure = harness_failure(out.text(), limits)
         except ChannelOverflow:
             failure = None
         if failure:
@@ -311,7 +313,7 @@ def run_probe(binary: Path, workdir: Path, runner: Runner, limits: Limits = RUN_
     with Channels() as channels:
         out = channels.open(16)
         outcome = runner([str(binary), "probe", str(out.fd)], workdir, limits, RUN_ENV,
-                         [Mount(binary), Mount(workdir, writable=True)], channels.fds)
+                         [Mount(binary), Mount(workdir, scratch=True)], channels.fds)
         if outcome.ok and out.head() == b"ok\n":
             return None
     return failed_run(outcome, describe(outcome, limits, starting=True))
@@ -326,7 +328,7 @@ def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ..
     with Channels() as channels:
         out = channels.open(sample_bound(part, scenarios, 64 if all_variants else 0))
         argv = [str(binary), "functions", part, inp.name, str(out.fd)] + (["--all-variants"] if all_variants else [])
-        outcome = runner(argv, workdir, limits, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)], channels.fds)
+        outcome = runner(argv, workdir, limits, RUN_ENV, [Mount(binary), Mount(workdir, scratch=True)], channels.fds)
         if not outcome.ok:
             return failed_run(outcome, describe(outcome, limits, out))
         try:
@@ -345,7 +347,7 @@ def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path, runner
     with Channels() as channels:
         out, pictures = channels.open(frame_bound(scenario)), channels.open(picture_bound(len(snapshots)))
         outcome = runner([str(binary), "playback", inp.name, str(out.fd), str(pictures.fd)], workdir, limits,
-                         RUN_ENV, [Mount(binary), Mount(workdir, writable=True)], channels.fds)
+                         RUN_ENV, [Mount(binary), Mount(workdir, scratch=True)], channels.fds)
         taken = read_pictures(pictures, snapshots)
         if not outcome.ok:
             return ScenarioRun(outcome, None, describe(outcome, limits, out), taken)

@@ -53,6 +53,7 @@ class Limits:
     open_files: int = 64
     processes: int = 32
     output_bytes: int = 64 << 10  # kept of stdout and of stderr each
+    scratch_bytes: int = 64 << 20  # each writable place inside the sandbox: a tmpfs of this size
 
 
 @dataclass(frozen=True)
@@ -192,10 +193,17 @@ class SandboxUnavailable(RuntimeError):
 
 @dataclass(frozen=True)
 class Mount:
-    """A host folder or file made visible inside the sandbox at the same path."""
+    """A host folder or file made visible inside the sandbox at the same path.
+
+    ``writable`` binds the host's own folder: what is written there lands on the host's
+    disk (the compiler's object and binary, which the grader takes back; each file within
+    RLIMIT_FSIZE). ``scratch`` shows the folder as a fresh tmpfs of Limits.scratch_bytes
+    holding read-only binds of what the folder holds now (the grader's input files): the
+    run writes there as in a folder of its own, and none of it reaches the host."""
 
     path: Path
     writable: bool = False
+    scratch: bool = False
 
 
 @dataclass(frozen=True)
@@ -224,17 +232,21 @@ class Sandbox:
         with prisoner_uid(self._root) as uid:
             if uid is not None:
                 for m in mounts:
-                    if m.writable:
+                    if m.writable or m.scratch:
                         _give(m.path, uid)
+            # bubblewrap itself runs as the submission's uid, as pid 1 of its namespace, where the
+            # program can read its /proc/1/environ: it gets the program's environment and nothing
+            # of the grader's (docs/sandbox.md, "What a sandboxed process can see").
             if self.mode is SandboxMode.RLIMITS_ONLY:
                 outcome = run_limited(argv, cwd, limits, env, uid, pass_fds)
             elif self.seccomp is None:
-                outcome = run_limited(bwrap_argv(argv, cwd, env, mounts), cwd, limits, None, uid, pass_fds)
+                outcome = run_limited(bwrap_argv(argv, cwd, mounts, limits.scratch_bytes), cwd, limits, dict(env),
+                                      uid, pass_fds)
             else:
                 with open(self.seccomp, "rb") as bpf:
-                    outcome = run_limited(bwrap_argv(argv, cwd, env, mounts, bpf.fileno()), cwd,
-                                          dataclasses.replace(limits, open_files=limits.open_files + 1), None, uid,
-                                          (*pass_fds, bpf.fileno()))
+                    outcome = run_limited(bwrap_argv(argv, cwd, mounts, limits.scratch_bytes, bpf.fileno()), cwd,
+                                          dataclasses.replace(limits, open_files=limits.open_files + 1), dict(env),
+                                          uid, (*pass_fds, bpf.fileno()))
             if uid is not None:
                 sweep(uid)
             return outcome
@@ -296,8 +308,8 @@ def sweep(uid: int, wait_s: float = 5.0) -> None:
     while (pids := processes_of(uid)) and (left := deadline - time.monotonic()) > 0:
         if not grace:
             # kill(-1) as the prisoner itself: every process of that uid, wherever it is
-            subprocess.run(["/bin/kill", "-KILL", "-1"], preexec_fn=lambda: _become(uid),
-                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            subprocess.run(["/bin/kill", "-KILL", "-1"], preexec_fn=lambda: _become(uid), env={},
+                           stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         _wait_for_exit(pids, min(left, SWEEP_GRACE_S))
         grace = False
 
@@ -333,12 +345,18 @@ def _give(folder: Path, uid: int) -> None:
             os.chown(os.path.join(root, name), uid, uid, follow_symlinks=False)
 
 
-def bwrap_argv(argv: list[str], cwd: Path, env: dict[str, str], mounts: list[Mount],
+def bwrap_argv(argv: list[str], cwd: Path, mounts: list[Mount], scratch_bytes: int,
                seccomp_fd: int | None = None) -> list[str]:
     """The bubblewrap command line that confines argv (with the seccomp filter read from
-    ``seccomp_fd``, if given)."""
+    ``seccomp_fd``, if given). Its environment is the one bubblewrap is started with (no
+    --setenv: the command line is readable inside, as /proc/1/cmdline).
+
+    Every place the run can write is a tmpfs of ``scratch_bytes`` (/tmp, /dev/shm, each
+    scratch mount) or a ``writable`` host folder; the root and /dev are read-only."""
+    size = ["--size", str(scratch_bytes)]
     out = [shutil.which("bwrap") or "bwrap", "--unshare-all", "--die-with-parent", "--new-session",
-           "--cap-drop", "ALL", "--proc", "/proc", "--dev", "/dev", "--tmpfs", "/tmp", "--clearenv"]
+           "--cap-drop", "ALL", "--proc", "/proc", "--dev", "/dev", *size, "--tmpfs", "/dev/shm",
+           "--remount-ro", "/dev", *size, "--tmpfs", "/tmp"]
     if seccomp_fd is not None:
         out += ["--seccomp", str(seccomp_fd)]
     for d in SYSTEM_DIRS:
@@ -349,10 +367,13 @@ def bwrap_argv(argv: list[str], cwd: Path, env: dict[str, str], mounts: list[Mou
         if os.path.islink("/" + name) and os.path.exists(target):
             out += ["--symlink", os.path.relpath(target, "/"), "/" + name]
     for m in mounts:
-        out += ["--bind" if m.writable else "--ro-bind", str(m.path), str(m.path)]
-    for key, value in env.items():
-        out += ["--setenv", key, value]
-    return out + ["--chdir", str(cwd), "--", *argv]
+        if m.scratch:
+            out += [*size, "--tmpfs", str(m.path)]
+            for entry in sorted(os.listdir(m.path)):
+                out += ["--ro-bind", str(m.path / entry), str(m.path / entry)]
+        else:
+            out += ["--bind" if m.writable else "--ro-bind", str(m.path), str(m.path)]
+    return out + ["--remount-ro", "/", "--chdir", str(cwd), "--", *argv]
 
 
 def probe_bubblewrap() -> str:
@@ -364,7 +385,7 @@ def probe_bubblewrap() -> str:
         os.chmod(folder, 0o755)
         sandbox = Sandbox(SandboxMode.BUBBLEWRAP)
         outcome = sandbox.run(["/bin/true"], folder, Limits(wall_s=10), {"PATH": "/usr/bin:/bin"},
-                              [Mount(folder, writable=True)])
+                              [Mount(folder, scratch=True)])
     if outcome.ok:
         return ""
     detail = outcome.stderr.decode("utf-8", "replace").strip().splitlines()

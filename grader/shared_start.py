@@ -111,7 +111,7 @@ def run_shared_start(binary: Path, functions: list[tuple[str, tuple[FunctionScen
         whole = replace(limits, wall_s=math.ceil(SHARED_START_RUNS / parallel) * limits.wall_s + SHARED_START_MARGIN_S,
                         open_files=limits.open_files + len(channels.fds))
         argv = [str(binary), "all", "jobs", str(status.fd), str(parallel), f"{limits.wall_s:g}"]
-        outcome = runner(argv, workdir, whole, RUN_ENV, [Mount(binary), Mount(workdir, writable=True)], channels.fds)
+        outcome = runner(argv, workdir, whole, RUN_ENV, [Mount(binary), Mount(workdir, scratch=True)], channels.fds)
         if not outcome.ok:
             return None
         try:

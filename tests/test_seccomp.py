@@ -23,7 +23,8 @@ PROBE = Path(__file__).parent / "sandbox" / "syscall_probe.c"
 REFUSED = ("perf_event_open", "keyctl", "add_key", "request_key", "bpf", "userfaultfd", "io_uring_setup",
            "io_uring_enter", "io_uring_register", "unshare", "setns", "mount", "umount2", "pivot_root", "ptrace",
            "kexec_load", "kexec_file_load", "init_module", "finit_module", "reboot", "swapon", "clone_newuser",
-           "ioctl_tiocsti")
+           "ioctl_tiocsti", "socket_vsock", "socket_inet", "socket_inet6", "socket_netlink", "socket_packet",
+           "socketpair_inet")
 
 
 @pytest.fixture(scope="module")
@@ -52,6 +53,7 @@ def test_listed_system_calls_fail_with_eperm(probe, sandbox):
     assert {name: results[name] for name in REFUSED} == {name: errno.EPERM for name in REFUSED}
     assert results["clone3"] == errno.ENOSYS, "glibc falls back to clone, whose flags the filter sees"
     assert results["fork"] == 0
+    assert results["socket_unix"] == 0, "a Unix socket is all a program has, and may have"
 
 
 def test_without_the_filter_the_probe_sees_the_difference(probe, sandbox):

@@ -18,6 +18,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -81,6 +82,19 @@ int result_fd = -1;  // OUT of the current run or job: where a failure is record
             (void)!write(result_fd, record.data(), record.size());
     }
     _exit(3);
+}
+
+// Whether the program (nearly) filled a place it may write (the run folder, /tmp, /dev/shm:
+// each a tmpfs of a fixed size in the sandbox), in bytes or in files: less than an eighth
+// left. Then the part is lost, told as such, rather than graded on what a full disk let it do.
+bool ScratchFull() {
+    for (const char* place : {".", "/tmp", "/dev/shm"}) {
+        struct statvfs fs;
+        if (statvfs(place, &fs) == 0 && !(fs.f_flag & ST_RDONLY) &&
+            (fs.f_bavail < fs.f_blocks / 8 || fs.f_favail < fs.f_files / 8))
+            return true;
+    }
+    return false;
 }
 
 // A descriptor the grader passed in, as a number; the run's failure if it is not one.
@@ -215,6 +229,7 @@ void RunFunctions(const std::string& part, const char* in_path, int out_fd, bool
             }
         }
     }
+    if (ScratchFull()) Fail("disk_full");
     std::fputs("end\n", out);
     std::fclose(out);
 }
@@ -393,6 +408,7 @@ extern "C" void kf_on_model_drawn() {
         }
         std::fprintf(out, " %.9g\n", model_drawn ? EstimateAnimationTime(drawn_position) : -1.0);
     }
+    if (ScratchFull()) Fail("disk_full");
     std::fputs("end\n", out);
     std::fclose(out);
     Finish();

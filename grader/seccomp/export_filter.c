@@ -6,8 +6,9 @@
  * keyframe program needs, which fails with EPERM (docs/sandbox.md says why each):
  * namespaces and mounts (the sandbox's own walls), tracing and other processes'
  * memory, the kernel's keyrings, BPF, perf events, userfaultfd and io_uring (the
- * usual doors to kernel exploits), modules, kexec, reboot, swap, the clock, and
- * injecting keystrokes into a terminal. Another architecture's system calls (a
+ * usual doors to kernel exploits), modules, kexec, reboot, swap, the clock,
+ * injecting keystrokes into a terminal, and every socket but a Unix one (the network
+ * namespace has no network, but vsock, for one, does not belong to it). Another architecture's system calls (a
  * 32-bit int 0x80) are killed by libseccomp's bad-architecture action. */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -16,6 +17,7 @@
 #include <seccomp.h>
 #include <stdio.h>
 #include <sys/ioctl.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 static const char* const kDenied[] = {
@@ -58,6 +60,12 @@ int main(int argc, char** argv) {
     failed |= seccomp_rule_add(ctx, SCMP_ACT_ERRNO(ENOSYS), SCMP_SYS(clone3), 0) != 0;
     failed |= seccomp_rule_add(ctx, SCMP_ACT_ERRNO(EPERM), SCMP_SYS(ioctl), 1,
                                SCMP_A1(SCMP_CMP_MASKED_EQ, 0xffffffffu, TIOCSTI)) != 0;
+    /* Sockets of any family but AF_UNIX: AF_VSOCK reaches a VM's host whatever the network
+     * namespace, and no other family has anything to reach here. */
+    failed |= seccomp_rule_add(ctx, SCMP_ACT_ERRNO(EPERM), SCMP_SYS(socket), 1,
+                               SCMP_A0(SCMP_CMP_NE, AF_UNIX)) != 0;
+    failed |= seccomp_rule_add(ctx, SCMP_ACT_ERRNO(EPERM), SCMP_SYS(socketpair), 1,
+                               SCMP_A0(SCMP_CMP_NE, AF_UNIX)) != 0;
     const int fd = open(argv[1], O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (failed || fd < 0 || seccomp_export_bpf(ctx, fd) != 0 || close(fd) != 0) {
         fprintf(stderr, "export_filter: the filter was not written\n");

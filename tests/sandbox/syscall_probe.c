@@ -11,6 +11,7 @@
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/ptrace.h>
+#include <sys/socket.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -58,7 +59,15 @@ int main(void) {
     if (pid > 0) waitpid(pid, NULL, 0);
     TRY("clone3", SYS_clone3, NULL, 0);
     char c = 'x';
+    int pair[2];
     TRY("ioctl_tiocsti", SYS_ioctl, 0, TIOCSTI, &c);
+    TRY("socket_vsock", SYS_socket, AF_VSOCK, SOCK_STREAM, 0);
+    TRY("socket_inet", SYS_socket, AF_INET, SOCK_STREAM, 0);
+    TRY("socket_inet6", SYS_socket, AF_INET6, SOCK_DGRAM, 0);
+    TRY("socket_netlink", SYS_socket, AF_NETLINK, SOCK_RAW, 0);
+    TRY("socket_packet", SYS_socket, AF_PACKET, SOCK_RAW, 0);
+    TRY("socketpair_inet", SYS_socketpair, AF_INET, SOCK_STREAM, 0, pair);
+    TRY("socket_unix", SYS_socket, AF_UNIX, SOCK_STREAM, 0);  /* still allowed */
     errno = 0;
     const pid_t forked = fork();  /* still allowed: a program may fork */
     if (forked == 0) _exit(0);
