@@ -34,6 +34,8 @@ class Server:
     port: int = field(default_factory=free_port)
     tmpdir: Path | None = None  # where its gradings make their folders (a test's own, to find its processes)
     process: subprocess.Popen | None = None
+    env: dict[str, str] | None = None  # its whole environment (default: the test's, with the token)
+    as_user: tuple[int, Path] | None = None  # (uid, HOME): run as that user instead of the test's
 
     @property
     def url(self) -> str:
@@ -41,13 +43,17 @@ class Server:
 
     def start(self, timeout_s: float = 120.0) -> "Server":
         """Start and wait until it answers /api/health."""
-        env = dict(os.environ, KFGRADE_INSTRUCTOR_TOKEN=TOKEN)
+        env = dict(os.environ, KFGRADE_INSTRUCTOR_TOKEN=TOKEN) if self.env is None else dict(self.env)
         if self.tmpdir is not None:
             env["TMPDIR"] = str(self.tmpdir)
-        self.process = subprocess.Popen(
-            [sys.executable, "-m", "grader", "serve", "--port", str(self.port), "--data", str(self.data),
-             *self.options], cwd=PROJECT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-            start_new_session=True)
+        argv = [sys.executable, "-m", "grader", "serve", "--port", str(self.port), "--data", str(self.data),
+                *self.options]
+        if self.as_user is not None:
+            uid, home = self.as_user
+            env["HOME"] = str(home)
+            argv = ["setpriv", f"--reuid={uid}", f"--regid={uid}", "--clear-groups", "--", *argv]
+        self.process = subprocess.Popen(argv, cwd=PROJECT, env=env, stdout=subprocess.PIPE,
+                                        stderr=subprocess.STDOUT, start_new_session=True)
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
             if self.process.poll() is not None:

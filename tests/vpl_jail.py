@@ -126,16 +126,18 @@ def _on_a_terminal(argv: list[str], cwd: Path, env: dict[str, str], timeout_s: f
 def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "evaluate", grade_max: float = 10,
                  grade_min: float = 0, lang: str = "en", max_time: float = 240, keep: tuple[str, ...] = (),
                  folder: Path | None = None, hard_limits: tuple[str, ...] = JAIL_HARD_LIMITS,
-                 path_first: Path | None = None) -> VplRun:
+                 path_first: Path | None = None, extra_env: dict[str, str] | None = None,
+                 uid: int | None = None) -> VplRun:
     """One VPL action (evaluate, run) of ``submitted`` with the activity ``bundle``, as the
     jail runs it: a new uid that is not root, HOME the task's folder (fresh; ``folder`` if
     given, an empty folder removed afterwards), only the jail's variables and mod_vpl's
     vpl_environment.sh, the server's hard limits set before the script, the script on a
     pseudo-terminal, and ``max_time`` over the script and vpl_execution together. An
     execution past max_time is None, as the monitor gives no result. ``path_first`` is a folder
-    put first on PATH (a test's own stand-ins for system tools)."""
+    put first on PATH (a test's own stand-ins for system tools); ``extra_env`` is added to the
+    task's environment, and ``uid`` replaces the fresh prisoner (0: a jail run as root)."""
     folder = folder or Path(tempfile.mkdtemp(prefix="vpl-jail-", dir="/tmp"))
-    uid = _fresh_uid()
+    uid = _fresh_uid() if uid is None else uid
     try:
         execution_files = [p for p in bundle.iterdir() if p.name not in NOT_EXECUTION_FILES]
         for p in execution_files:
@@ -155,7 +157,8 @@ def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "ev
         os.chmod(folder, 0o700)
         path = f"{PROJECT / '.venv' / 'bin'}:/usr/local/bin:/usr/bin:/bin"
         env = {"HOME": str(folder), "TMPDIR": "/tmp", "PATH": f"{path_first}:{path}" if path_first else path,
-               "TERM": "dumb", "UID": str(uid), "USER": f"p{uid}", "USERNAME": f"p{uid}", "VPL_LANG": lang}
+               "TERM": "dumb", "UID": str(uid), "USER": f"p{uid}", "USERNAME": f"p{uid}", "VPL_LANG": lang,
+               **(extra_env or {})}
         start = time.monotonic()
         compiled, late = _on_a_terminal(_as_prisoner(uid, ["bash", f"vpl_{action}.sh"], hard_limits), folder, env,
                                         max_time)
@@ -178,5 +181,6 @@ def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "ev
             return VplRun(compiled, None)
         return VplRun(compiled, executed.stdout.decode(errors="replace"))
     finally:
-        subprocess.run(["pkill", "-KILL", "-U", str(uid)], capture_output=True)
+        if uid != 0:
+            subprocess.run(["pkill", "-KILL", "-U", str(uid)], capture_output=True)
         shutil.rmtree(folder, ignore_errors=True)
