@@ -140,3 +140,47 @@ def test_the_batch_records_the_check_for_each_participant(tmp_path):
               for pid in ("12000", "12001", "12002")}
     assert [checks[p]["status"] for p in ("12000", "12001", "12002")] == ["matches", "differs", "missing"]
     assert checks["12000"]["file"] == "report.pdf"
+
+
+def stalling_pdf(repeats: int) -> bytes:
+    """A PDF of a few hundred bytes whose text opens the same function ``repeats`` times and
+    never closes it: compared naively, every opening's body runs to the end of the text."""
+    import zlib
+
+    opening = "glm::vec3 InterpolatePositionHermite(const std::vector<Keyframe>& keys, int seg, float s) {"
+    content = zlib.compress(b"BT /F1 8 Tf 10 780 Td " + b"".join(
+        b"(" + opening.encode() + b") Tj 0 -9 Td " for _ in range(repeats)) + b"ET", 9)
+    objects = [b"<</Type/Catalog/Pages 2 0 R>>", b"<</Type/Pages/Kids[3 0 R]/Count 1>>",
+               b"<</Type/Page/Parent 2 0 R/Contents 4 0 R/MediaBox[0 0 612 792]/Resources<</Font<</F1 5 0 R>>>>>>",
+               b"<</Length " + str(len(content)).encode() + b"/Filter/FlateDecode>>stream\n" + content + b"\nendstream",
+               b"<</Type/Font/Subtype/Type1/BaseFont/Helvetica>>"]
+    pdf, offsets = bytearray(b"%PDF-1.4\n"), []
+    for i, body in enumerate(objects, 1):
+        offsets.append(len(pdf))
+        pdf += f"{i} 0 obj".encode() + body + b"endobj\n"
+    xref = len(pdf)
+    pdf += f"xref\n0 {len(objects) + 1}\n0000000000 65535 f \n".encode()
+    pdf += b"".join(f"{o:010d} 00000 n \n".encode() for o in offsets)
+    pdf += f"trailer<</Size {len(objects) + 1}/Root 1 0 R>>\nstartxref\n{xref}\n%%EOF\n".encode()
+    return bytes(pdf)
+
+
+@pytest.mark.slow
+def test_a_pdf_made_to_stall_the_comparison_costs_a_moment(tmp_path):
+    """The issue's 806-byte PDF, with 2,000 unclosed openings: the batch finishes in under a
+    minute (broken copy: the comparison before its bounds took 6 s at 200 openings, growing
+    faster than the square, and ran in the batch's own worker, without a limit)."""
+    import time
+
+    stall = stalling_pdf(2000)
+    assert len(stall) < 2000
+    assert pdf_text(stall).count("InterpolatePositionHermite(") == 2000
+    with zipfile.ZipFile(tmp_path / "download.zip", "w") as z:
+        z.writestr("Taro Yamada_12000_assignsubmission_file/keyframe_sample.cpp", MODEL)
+        z.writestr("Taro Yamada_12000_assignsubmission_file/report.pdf", stall)
+    start = time.monotonic()
+    result = kfgrade("batch", tmp_path / "download.zip", "--out", tmp_path / "out")
+    assert time.monotonic() - start < 60
+    assert result.status == 0, result.stderr
+    checked = json.loads((tmp_path / "out" / "results" / "12000.json").read_text())["report_pdf"]
+    assert checked["status"] == "differs" and checked["functions_differing"] == ["InterpolatePositionHermite"]

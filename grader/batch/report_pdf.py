@@ -1,8 +1,10 @@
 """The report PDF, the submission's second file (a report of only the changed parts): does
 it quote the code of the functions the student changed, as submitted?
 
-The PDF's text is read by pypdf in a child process with its own limits (a PDF is
-untrusted data: a decompression bomb or a parse that never ends costs that child only).
+The PDF is read by pypdf, and compared, in a child process with its own limits (the PDF
+and the program are untrusted data: a decompression bomb, a parse that never ends or a
+text made to make the comparison slow costs that child only, and the comparison itself is
+bounded: MAX_QUOTES places a function, bodies no longer than the submitted one can match).
 The text is normalised (Unicode compatibility forms, the look-alike characters typesetting
 makes of ASCII, listing line numbers), and both it and the code are compared without
 comments and whitespace (extraction drops and adds spaces); each changed definition is
@@ -21,6 +23,7 @@ compared character by character (SAME_CODE).
 from __future__ import annotations
 
 import difflib
+import itertools
 import json
 import re
 import resource
@@ -35,6 +38,7 @@ MAX_TEXT_CHARS = 2_000_000
 CHILD_SECONDS = 30
 CHILD_MEMORY = 1 << 30
 SAME_CODE = 0.9  # SequenceMatcher ratio of a quoted body to the submitted one (extraction noise aside)
+MAX_QUOTES = 16  # places a function's name is looked at as a quoted definition (a report quotes it once or twice)
 LOOK_ALIKES = str.maketrans({"\u2212": "-", "\u2013": "-", "\u2014": "-", "\u2217": "*", "\u2018": "'", "\u2019": "'",
                              "\u201c": '"', "\u201d": '"', "\u02c6": "^", "\u02dc": "~", "\u223c": "~", "\u00a0": " ",
                              "\u2032": "'", "\u2010": "-", "\u2011": "-", "\u2423": " "})
@@ -52,19 +56,29 @@ def _child_limits() -> None:
     resource.setrlimit(resource.RLIMIT_AS, (CHILD_MEMORY, CHILD_MEMORY))
 
 
-def pdf_text(data: bytes) -> str | None:
-    """The PDF's text (its pages' in order), or None if it cannot be read."""
+def _in_child(request: dict, data: bytes) -> dict | None:
+    """What the child answers to ``request`` about the PDF ``data``, or None if it failed
+    (out of time or memory, a damaged file)."""
+    message = json.dumps(request).encode() + b"\n" + data
     try:
-        done = subprocess.run([sys.executable, "-m", "grader.batch.report_pdf"], input=data, capture_output=True,
+        done = subprocess.run([sys.executable, "-m", "grader.batch.report_pdf"], input=message, capture_output=True,
                               timeout=CHILD_SECONDS * 2, preexec_fn=_child_limits)
     except subprocess.TimeoutExpired:
         return None
     if done.returncode != 0:
         return None
     try:
-        return json.loads(done.stdout[:MAX_TEXT_CHARS * 4].decode("utf-8"))["text"][:MAX_TEXT_CHARS]
-    except (ValueError, KeyError, TypeError):
+        answer = json.loads(done.stdout[:MAX_TEXT_CHARS * 4].decode("utf-8"))
+    except ValueError:
         return None
+    return answer if isinstance(answer, dict) else None
+
+
+def pdf_text(data: bytes) -> str | None:
+    """The PDF's text (its pages' in order), or None if it cannot be read."""
+    answer = _in_child({"text": True}, data)
+    text = answer.get("text") if answer else None
+    return text[:MAX_TEXT_CHARS] if isinstance(text, str) else None
 
 
 def _extract(data: bytes) -> str:
@@ -94,21 +108,23 @@ def compact(code: str) -> str:
     return re.sub(r"\s+", "", without_comments(code))
 
 
-def _braced(text: str, start: int) -> int:
-    """The index just past the brace closing the one at start (the end if none does)."""
+def _braced(text: str, start: int, longest: int) -> int | None:
+    """The index just past the brace closing the one at start, if it closes within ``longest``
+    characters."""
     depth = 0
-    for i in range(start, len(text)):
+    for i in range(start, min(len(text), start + longest)):
         depth += {"{": 1, "}": -1}.get(text[i], 0)
         if depth == 0:
             return i + 1
-    return len(text)
+    return None
 
 
-def _quoted_bodies(pdf: str, name: str) -> list[str]:
-    """Each place the PDF's compact text defines a function of this name: its braced body
-    (a call or a prototype has a ';' or nothing braced after its parameters)."""
+def _quoted_bodies(pdf: str, name: str, longest: int) -> list[str]:
+    """Each place (the first MAX_QUOTES) the PDF's compact text defines a function of this
+    name: its braced body, "" where that is longer than ``longest`` (a call or a prototype
+    has a ';' or nothing braced after its parameters)."""
     bodies = []
-    for m in re.finditer(re.escape(name) + r"\(", pdf):
+    for m in itertools.islice(re.finditer(re.escape(name) + r"\(", pdf), MAX_QUOTES):
         depth, j = 0, m.end() - 1
         while j < len(pdf) and j < m.end() + 600:  # the parameter list
             depth += {"(": 1, ")": -1}.get(pdf[j], 0)
@@ -118,7 +134,8 @@ def _quoted_bodies(pdf: str, name: str) -> list[str]:
         brace = pdf.find("{", j, j + 40)  # const, noexcept, ...
         if brace < 0 or ";" in pdf[j:brace]:
             continue
-        bodies.append(pdf[brace:_braced(pdf, brace)])
+        end = _braced(pdf, brace, longest)
+        bodies.append("" if end is None else pdf[brace:end])
     return bodies
 
 
@@ -133,8 +150,10 @@ def compare(definitions: list[Definition], text: str) -> dict:
             found.append(d.name)
             continue
         body = mine[mine.find("{"):] if "{" in mine else mine
-        bodies = _quoted_bodies(pdf, d.name) if d.kind == "function" else []
-        best = max((difflib.SequenceMatcher(None, body, b, autojunk=False).ratio() for b in bodies), default=None)
+        # A body more than 2/SAME_CODE - 1 times as long as the submitted one cannot reach SAME_CODE.
+        longest = int(len(body) * (2 / SAME_CODE - 1)) + 2
+        bodies = _quoted_bodies(pdf, d.name, longest) if d.kind == "function" else []
+        best = max((_likeness(body, b) for b in bodies), default=None)
         if best is not None and best >= SAME_CODE:
             found.append(d.name)
         elif best is not None:
@@ -142,6 +161,13 @@ def compare(definitions: list[Definition], text: str) -> dict:
         else:
             missing.append(d.name)
     return {"functions_found": found, "functions_differing": differing, "functions_missing": missing}
+
+
+def _likeness(mine: str, quoted: str) -> float:
+    """SequenceMatcher's ratio, where its cheap upper bound does not already rule it out."""
+    matcher = difflib.SequenceMatcher(None, mine, quoted, autojunk=False)
+    return matcher.ratio() if quoted and matcher.real_quick_ratio() >= SAME_CODE and matcher.quick_ratio() >= SAME_CODE \
+        else 0.0
 
 
 def check(files: dict[str, bytes], source: str | None, template: str) -> dict:
@@ -156,14 +182,17 @@ def check(files: dict[str, bytes], source: str | None, template: str) -> dict:
     data = files[name]
     if len(data) > MAX_PDF_BYTES:
         return {**base, "status": "unreadable", "reason": f"larger than {MAX_PDF_BYTES >> 20} MiB"}
-    text = pdf_text(data) if data.startswith(b"%PDF") or b"%PDF" in data[:1024] else None
-    if text is None:
+    answer = _in_child({"source": source, "template": template}, data) \
+        if data.startswith(b"%PDF") or b"%PDF" in data[:1024] else None
+    if answer is None or not isinstance(answer.get("text_chars"), int):
         return {**base, "status": "unreadable", "reason": "not a PDF that can be read (damaged, or locked)"}
-    if len(re.sub(r"\s", "", text)) < 20:
+    if answer["text_chars"] < 20:
         return {**base, "status": "unreadable", "reason": "no text in it (a scan or a picture of the pages)"}
-    if source is None:
+    result = answer.get("comparison")
+    if source is None or not isinstance(result, dict):
         return {**base, "status": "not_compared"}
-    result = compare(changed_definitions(source, template), text)
+    result = {key: [str(name) for name in result.get(key, [])][:100]
+              for key in ("functions_found", "functions_differing", "functions_missing")}
     if result["functions_differing"]:
         status = "differs"
     elif result["functions_missing"]:
@@ -173,9 +202,22 @@ def check(files: dict[str, bytes], source: str | None, template: str) -> dict:
     return {**base, "status": status, **result}
 
 
+def _answer(request: dict, data: bytes) -> dict:
+    """In the child: the PDF's text, or how much text it has and its comparison with the
+    definitions ``request["source"]`` changed against ``request["template"]``."""
+    text = _extract(data)[:MAX_TEXT_CHARS]
+    if request.get("text"):
+        return {"text": text}
+    answer = {"text_chars": len(re.sub(r"\s", "", text))}
+    if request.get("source") is not None and answer["text_chars"] >= 20:
+        answer["comparison"] = compare(changed_definitions(request["source"], request["template"]), text)
+    return answer
+
+
 if __name__ == "__main__":
     try:
-        print(json.dumps({"text": _extract(sys.stdin.buffer.read())}, ensure_ascii=False))
+        header, _, pdf_data = sys.stdin.buffer.read().partition(b"\n")
+        print(json.dumps(_answer(json.loads(header), pdf_data), ensure_ascii=False))
     except Exception as e:  # noqa: BLE001 - any failure of a hostile file is "unreadable"
         print(json.dumps({"error": type(e).__name__}))
         sys.exit(1)
