@@ -61,6 +61,8 @@ def _parser() -> argparse.ArgumentParser:
     serve.add_argument("--rate-per-minute", type=float, default=12.0,
                        help="submissions a client may make a minute on average (0: no limit)")
     serve.add_argument("--rate-burst", type=int, default=6, help="submissions a client may make at once")
+    serve.add_argument("--connections-per-client", type=int, default=64, metavar="N",  # front_door.PER_CLIENT
+                       help="open connections an address (an IPv6 /64) may hold; more are closed at once")
     serve.add_argument("--forwarded-allow-ips", default="", metavar="IPS",
                        help="proxies (comma-separated addresses) whose X-Forwarded-For names the client; "
                             "default none: the client is the connection's peer")

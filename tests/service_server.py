@@ -36,6 +36,7 @@ class Server:
     process: subprocess.Popen | None = None
     env: dict[str, str] | None = None  # its whole environment (default: the test's, with the token)
     as_user: tuple[int, Path] | None = None  # (uid, HOME): run as that user instead of the test's
+    wrapper: tuple[str, ...] = ()  # a command that runs it (e.g. prlimit with its limits)
 
     @property
     def url(self) -> str:
@@ -52,7 +53,7 @@ class Server:
             uid, home = self.as_user
             env["HOME"] = str(home)
             argv = ["setpriv", f"--reuid={uid}", f"--regid={uid}", "--clear-groups", "--", *argv]
-        self.process = subprocess.Popen(argv, cwd=PROJECT, env=env, stdout=subprocess.PIPE,
+        self.process = subprocess.Popen([*self.wrapper, *argv], cwd=PROJECT, env=env, stdout=subprocess.PIPE,
                                         stderr=subprocess.STDOUT, start_new_session=True)
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:

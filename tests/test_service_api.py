@@ -127,7 +127,11 @@ def test_the_pages_are_served(server):
 
 def test_a_client_over_its_rate_gets_429_with_retry_after(tmp_path):
     with Server(tmp_path, ("--rate-per-minute", "2", "--rate-burst", "2", "--jobs", "1")) as s:
-        answers = [submit(s.url, REFERENCE.read_bytes(), lang="ja") for _ in range(3)]
+        # (a refusal made before the upload is read knows the language from the query or the
+        # headers, as the student page sends it, not from the form's lang field)
+        answers = [httpx.post(s.url + "/api/submissions?lang=ja", files={"file": ("keyframe_sample.cpp",
+                                                                                   REFERENCE.read_bytes())})
+                   for _ in range(3)]
         assert [a.status_code for a in answers] == [202, 202, 429]
         assert int(answers[2].headers["retry-after"]) >= 1
         assert "秒後" in answers[2].json()["message"]

@@ -13,11 +13,13 @@ return short signed sizeof static struct switch typedef unsigned void volatile w
 template typename using std glm vec3 mat3 mat4 quat""".split())
 SHINGLE = 10
 NEAR_IDENTICAL = 0.9
+MAX_SOURCE_CHARS = 256 << 10  # of each file compared (the assignment's file is about 10 kB)
 
 
 def normalised_tokens(source: str) -> list[str]:
-    """Tokens without comments and whitespace, every identifier but keywords and GLM's names as 'ID'."""
-    source = re.sub(r"//[^\n]*|/\*.*?\*/", " ", source, flags=re.S)
+    """Tokens without comments and whitespace, every identifier but keywords and GLM's names as 'ID'
+    (of the first MAX_SOURCE_CHARS; an unclosed comment runs to the end, as it does for g++)."""
+    source = re.sub(r"//[^\n]*|/\*.*?(?:\*/|\Z)", " ", source[:MAX_SOURCE_CHARS], flags=re.S)
     return [t if not (t[0].isalpha() or t[0] == "_") or t in KEYWORDS else "ID" for t in TOKEN.findall(source)]
 
 

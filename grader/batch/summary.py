@@ -6,7 +6,6 @@ scenario, the report PDF's check, and near-identical pairs with their files side
 
 from __future__ import annotations
 
-import difflib
 import html
 from collections import Counter, defaultdict
 from dataclasses import dataclass, field
@@ -15,6 +14,7 @@ from functools import cached_property
 from .. import catalogue
 from ..reporters.charts import bar_chart
 from ..reporters.words import one_line
+from .side_by_side import side_by_side
 from .similarity import near_identical
 from .store import StoredResult
 
@@ -223,23 +223,6 @@ def _number(text: str):
     return int(text) if text.isdigit() else text
 
 
-def side_by_side(a: str, b: str, given: set[str]) -> str:
-    """The two files in two columns, line by line as difflib aligns them; a line both wrote
-    (not a line of the template) is marked."""
-    e = html.escape
-    left, right = a.splitlines(), b.splitlines()
-    rows = []
-    for tag, i1, i2, j1, j2 in difflib.SequenceMatcher(None, left, right, autojunk=False).get_opcodes():
-        for k in range(max(i2 - i1, j2 - j1)):
-            x = left[i1 + k] if i1 + k < i2 else ""
-            y = right[j1 + k] if j1 + k < j2 else ""
-            shared = tag == "equal" and x.strip() and x not in given
-            cls = " class='shared'" if shared else (" class='given'" if tag == "equal" else "")
-            rows.append(f"<tr{cls}><td>{i1 + k + 1 if i1 + k < i2 else ''}</td><td><pre>{e(x)}</pre></td>"
-                        f"<td>{j1 + k + 1 if j1 + k < j2 else ''}</td><td><pre>{e(y)}</pre></td></tr>")
-    return f"<table class='side-by-side'>{''.join(rows)}</table>"
-
-
 def summarise(results: list[StoredResult], sources: dict[str, str], template: str, extra_notes: list[str],
               lang: str = "en", report_links: dict[str, str] | None = None) -> ClassSummary:
     """The summary of a batch's (or the service's) results."""
@@ -283,7 +266,9 @@ def summarise(results: list[StoredResult], sources: dict[str, str], template: st
                   if r.status != "graded"]
     notes = extra_notes + [f"{r.participant_id} {r.name}: {n}" for r in results for n in r.notes]
     return ClassSummary(lang, len(results), results, histogram, len(results) - len(graded), parts, found, scenarios,
-                        not_graded, notes, near_identical(sources, template), sources, template, report_links or {})
+                        not_graded, notes, near_identical({r.participant_id: sources[r.participant_id] for r in graded
+                                                           if r.participant_id in sources}, template),
+                        sources, template, report_links or {})
 
 
 STYLE = """body{font-family:sans-serif;max-width:80em;margin:2em auto;padding:0 1em}

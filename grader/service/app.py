@@ -16,8 +16,9 @@ from fastapi.responses import HTMLResponse, JSONResponse
 
 from .. import catalogue
 from ..reporters import html_report, viewer
-from .guards import BodyLimit, RateLimiter, retry_after
-from .instructor import class_summary, recent_rows
+from .front_door import client_bucket
+from .guards import BodyLimit, RateLimiter, SubmissionRateLimit, retry_after
+from .instructor import SummaryMaker, class_summary, recent_rows
 from .jobs import Job, JobState, JobStore, NewJob, QueueFull
 from .workers import WorkerPool
 
@@ -77,15 +78,18 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
                limiter: RateLimiter | None = None) -> FastAPI:
     """The application; it starts the pool when it starts and stops it when it stops."""
     limiter = limiter or RateLimiter(config.rate_per_minute, config.rate_burst)
+    summaries = SummaryMaker(lambda lang: class_summary(store, template, lang))
 
     @contextlib.asynccontextmanager
     async def lifespan(_app):
         pool.start()
         yield
+        summaries.close()
         pool.stop(config.stop_wait_s)
 
     app = FastAPI(title="kfgrade", lifespan=lifespan, docs_url="/api/docs", openapi_url="/api/openapi.json")
     app.add_middleware(BodyLimit, path=SUBMISSIONS, max_bytes=config.max_upload_bytes)
+    app.add_middleware(SubmissionRateLimit, path=SUBMISSIONS, limiter=limiter)  # outermost: before the body
 
     @app.get("/", response_class=HTMLResponse)
     def student_page():
@@ -101,18 +105,15 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
     async def submit(request: Request, file: UploadFile | None = File(None), lang: str | None = Form(None),
                      student: str = Form(""), accept_language: str | None = Header(None)):
         lang = _lang(lang, accept_language)
+        client = request.client.host if request.client else "unknown"
         if file is None:
+            limiter.refund(client_bucket(client))  # (SubmissionRateLimit took it)
             return _refusal(400, "no_file", lang)
         source = await file.read()
-        client = request.client.host if request.client else "unknown"
-        wait = limiter.take(client)
-        if wait:
-            return _refusal(429, "rate_limited", lang, {"Retry-After": retry_after(wait)},
-                            seconds=retry_after(wait))
         try:
             job_id = store.submit(NewJob(source, _file_name(file.filename), lang, client, student.strip()[:100]))
         except QueueFull:
-            limiter.refund(client)
+            limiter.refund(client_bucket(client))
             queued = store.counts()[JobState.QUEUED.value]
             wait = queued * (store.mean_seconds() or 2.0) / max(1, config.workers)
             return _refusal(429, "queue_full", lang, {"Retry-After": retry_after(wait)}, queued=queued,
@@ -152,10 +153,11 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
         return {"counts": store.counts(), "submissions": recent_rows(store.recent(max(1, min(limit, 1000))))}
 
     @app.get("/api/instructor/summary")
-    def instructor_summary(authorization: str | None = Header(None), accept_language: str | None = Header(None)):
+    async def instructor_summary(authorization: str | None = Header(None),
+                                 accept_language: str | None = Header(None)):
         if not authorised(authorization):
             return _refusal(401, "token", _lang(None, accept_language))
-        return class_summary(store, template, _lang(None, accept_language))
+        return await summaries.get(_lang(None, accept_language))
 
     @app.get("/api/health")
     def health():

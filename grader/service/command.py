@@ -13,6 +13,7 @@ from ..build import Toolchain
 from ..rubric import Assignment
 from ..sandbox import open_sandbox_or_refuse
 from .app import ServiceConfig, create_app
+from .front_door import guarded_http
 from .guards import SharedRateLimiter
 from .jobs import JobStore
 from .workers import Grading, WorkerPool
@@ -88,8 +89,9 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
         # X-Forwarded-For is believed only from the proxies the operator names: by default
         # uvicorn believes 127.0.0.1, and anyone on the host could then choose a rate bucket.
         proxies = args.forwarded_allow_ips.strip()
+        http = guarded_http(args.connections_per_client, frozenset(p.strip() for p in proxies.split(",") if p.strip()))
         uvicorn.run(app, host=args.host, port=args.port, log_level="warning", timeout_graceful_shutdown=5,
-                    proxy_headers=bool(proxies), forwarded_allow_ips=proxies or "")
+                    proxy_headers=bool(proxies), forwarded_allow_ips=proxies or "", http=http)
     finally:
         store.close()
         lock.close()

@@ -1,14 +1,21 @@
-"""What keeps the service up when a class, or one script, presses at once: a cap on
-the size of an upload (checked as the bytes arrive, before any is parsed) and a
-per-client rate limit on submissions."""
+"""What keeps the service up when a class, or one script, presses at once: a per-client
+rate limit on submissions, checked before a byte of the upload is read, and a cap on the
+size of an upload (checked as the bytes arrive, before any is parsed). A client is an
+IPv4 address or an IPv6 /64 (front_door.client_bucket). The connections themselves are
+guarded in front_door.py."""
 
 from __future__ import annotations
 
 import json
 import math
+
 import threading
 import time
+
+import anyio
+
 from .. import catalogue
+from .front_door import client_bucket
 
 
 class RateLimiter:
@@ -68,6 +75,44 @@ def retry_after(seconds: float) -> str:
     return str(max(1, math.ceil(seconds)))
 
 
+def _lang(headers: dict[bytes, bytes], query: bytes = b"") -> str:
+    """The language of a refusal made before the body (and its form's lang) is read: the
+    query's lang=, else Accept-Language (the student page sends both)."""
+    for pair in query.split(b"&"):
+        if pair in (b"lang=ja", b"lang=en"):
+            return pair[5:].decode()
+    return "ja" if headers.get(b"accept-language", b"").lower().startswith(b"ja") else "en"
+
+
+async def _refuse(send, status: int, error: str, lang: str, extra_headers: list | None = None, **facts) -> None:
+    body = json.dumps({"error": error, "message": catalogue.phrase(f"service_{error}", lang, **facts)},
+                      ensure_ascii=False).encode()
+    await send({"type": "http.response.start", "status": status,
+                "headers": [(b"content-type", b"application/json; charset=utf-8"), (b"connection", b"close"),
+                            *(extra_headers or [])]})
+    await send({"type": "http.response.body", "body": body})
+
+
+class SubmissionRateLimit:
+    """ASGI middleware: a POST to ``path`` from a client over its rate gets 429 with
+    Retry-After before any of its body is read (the token is taken here; the handler gives
+    it back when it refuses the submission for another reason)."""
+
+    def __init__(self, app, path: str, limiter):
+        self.app, self.path, self.limiter = app, path, limiter
+
+    async def __call__(self, scope, receive, send):
+        if scope["type"] != "http" or scope["method"] != "POST" or scope["path"] != self.path:
+            return await self.app(scope, receive, send)
+        client = client_bucket((scope.get("client") or (None,))[0])
+        wait = await anyio.to_thread.run_sync(self.limiter.take, client)  # the shared one asks its database
+        if wait:
+            return await _refuse(send, 429, "rate_limited",
+                                 _lang(dict(scope.get("headers") or []), scope.get("query_string", b"")),
+                                 [(b"retry-after", retry_after(wait).encode())], seconds=retry_after(wait))
+        return await self.app(scope, receive, send)
+
+
 class TooLarge(Exception):
     """The body went past the limit."""
 
@@ -83,7 +128,7 @@ class BodyLimit:
         if scope["type"] != "http" or scope["method"] != "POST" or scope["path"] != self.path:
             return await self.app(scope, receive, send)
         headers = dict(scope.get("headers") or [])
-        lang = "ja" if headers.get(b"accept-language", b"").lower().startswith(b"ja") else "en"
+        lang = _lang(headers)
         length = headers.get(b"content-length", b"")
         if length.isdigit() and int(length) > self.max_bytes:
             return await self._refuse(send, lang)
@@ -111,10 +156,4 @@ class BodyLimit:
             await self._refuse(send, lang)
 
     async def _refuse(self, send, lang: str) -> None:
-        body = json.dumps({"error": "too_large",
-                           "message": catalogue.phrase("service_too_large", lang, limit_kib=self.max_bytes // 1024)},
-                          ensure_ascii=False).encode()
-        await send({"type": "http.response.start", "status": 413,
-                    "headers": [(b"content-type", b"application/json; charset=utf-8"),
-                                (b"connection", b"close")]})
-        await send({"type": "http.response.body", "body": body})
+        await _refuse(send, 413, "too_large", lang, limit_kib=self.max_bytes // 1024)

@@ -8,11 +8,18 @@ a verified record (none can exist yet) is never replaced by a typed one."""
 
 from __future__ import annotations
 
+import asyncio
+import threading
+import time
+from concurrent.futures import Future, ThreadPoolExecutor
+
+from ..batch.similarity import MAX_SOURCE_CHARS
 from ..batch.store import StoredResult
 from ..batch.summary import summarise
 from .jobs import Job, JobStore
 
 SUMMARY_LIMIT = 500  # the newest students' submissions the summary compares
+SUMMARY_FRESH_S = 5.0  # a summary this young is answered again rather than made anew
 UNVERIFIED = "(typed name, unverified)"
 
 
@@ -53,7 +60,7 @@ def summary_key(job: Job) -> tuple:
 def class_summary(store: JobStore, template: str, lang: str = "en") -> dict:
     """The class summary (figures, text and a self-contained page) of the finished jobs."""
     latest: dict[tuple, tuple[Job, bytes]] = {}
-    for job, source in store.done_with_sources():
+    for job, source in store.done_with_sources(MAX_SOURCE_CHARS * 4):  # (UTF-8: at most 4 bytes a character)
         latest[summary_key(job)] = (job, source)  # a later job of the same line replaces an earlier one
     chosen = list(latest.values())[-SUMMARY_LIMIT:]
     clients = {}
@@ -78,3 +85,30 @@ def _summary_name(job: Job, clients: dict[str, set[str]]) -> str:
     if job.student and not job.verified and len(clients.get(job.student, ())) > 1:
         name += f" from {job.client}"
     return name
+
+
+class SummaryMaker:
+    """The class summary, made off the request path: in one thread of its own, one at a time
+    (a request that comes while one is being made waits for that one, without holding a
+    thread of the server's), and answered again while it is younger than SUMMARY_FRESH_S.
+    Forty instructor pages asking at once cost one summary, and nothing else waits for it."""
+
+    def __init__(self, make):
+        self._make = make  # lang -> the summary
+        self._thread = ThreadPoolExecutor(max_workers=1, thread_name_prefix="class-summary")
+        self._lock = threading.Lock()
+        self._made: dict[str, tuple[float, Future]] = {}  # lang -> (when it was asked for, the summary)
+
+    async def get(self, lang: str) -> dict:
+        """The summary in ``lang``: a fresh one, or the one being made."""
+        with self._lock:
+            asked, made = self._made.get(lang, (0.0, None))
+            if made is None or (made.done() and time.monotonic() - asked > SUMMARY_FRESH_S) or \
+                    (made.done() and made.exception() is not None):
+                made = self._thread.submit(self._make, lang)
+                self._made[lang] = (time.monotonic(), made)
+        return await asyncio.wrap_future(made)
+
+    def close(self) -> None:
+        """Stop making summaries (one under way is finished)."""
+        self._thread.shutdown(wait=False, cancel_futures=True)

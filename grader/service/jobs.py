@@ -212,10 +212,12 @@ class JobStore:
             rows = self._db.execute(f"SELECT {JOB_COLUMNS} FROM jobs ORDER BY seq DESC LIMIT ?", (limit,)).fetchall()
         return [job_from_row(r) for r in rows]
 
-    def done_with_sources(self) -> list[tuple[Job, bytes]]:
-        """Every finished job with its source, oldest first (for the class summary)."""
+    def done_with_sources(self, prefix_bytes: int) -> list[tuple[Job, bytes]]:
+        """Every finished job with the first ``prefix_bytes`` of its source, oldest first (for
+        the class summary)."""
         with self._lock:
-            rows = self._db.execute(f"SELECT {JOB_COLUMNS}, source FROM jobs WHERE state = 'done' ORDER BY seq").fetchall()
+            rows = self._db.execute(f"SELECT {JOB_COLUMNS}, substr(source, 1, ?) FROM jobs WHERE state = 'done' "
+                                    "ORDER BY seq", (prefix_bytes,)).fetchall()
         return [(job_from_row(r[:-1]), r[-1]) for r in rows]
 
     def counts(self) -> dict[str, int]:

@@ -184,9 +184,10 @@ class PostgresJobStore:
                                                    (limit,)).fetchall())
         return [job_from_row(r) for r in rows]
 
-    def done_with_sources(self) -> list[tuple[Job, bytes]]:
+    def done_with_sources(self, prefix_bytes: int) -> list[tuple[Job, bytes]]:
         rows = self._run(lambda conn: conn.execute(
-            f"SELECT {JOB_COLUMNS}, source FROM jobs WHERE state = 'done' ORDER BY seq").fetchall())
+            f"SELECT {JOB_COLUMNS}, substring(source from 1 for %s) FROM jobs WHERE state = 'done' ORDER BY seq",
+            (prefix_bytes,)).fetchall())
         return [(job_from_row(r[:-1]), bytes(r[-1])) for r in rows]
 
     def counts(self) -> dict[str, int]:
