@@ -648,9 +648,9 @@ FAILURES: dict[str, tuple[str, str]] = {
     "harness_main_returned": ("the program's main returned without starting glutMainLoop",
                               "main が glutMainLoop を始めずに戻りました"),
     "harness_disk_full": ("your program filled the space it may write ({mib} MiB, or as many files, in its "
-                          "folder, /tmp or /dev/shm)",
+                          "folder, /tmp or /dev/shm): a graded run needs no files at all",
                           "プログラムが書き込める領域（作業フォルダー、/tmp、/dev/shm のそれぞれ {mib} MiB、"
-                          "またはファイル数の上限）を使い切りました"),
+                          "またはファイル数の上限）を使い切りました。採点の実行にファイルの書き込みは要りません"),
     "harness_own": ("the grader's harness could not run this part", "採点用のハーネスがこの部分を実行できませんでした"),
     "sample_not_number": ("a value it returned could not be read back", "返された値を読み取れませんでした"),
     "samples_incomplete": ("it ended before all its values were written", "すべての値を書き出す前に終了しました"),

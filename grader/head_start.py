@@ -18,6 +18,16 @@ from .sandbox import Limits, Sandbox
 from .timings import Timings
 
 
+def grading_parent(sandbox: Sandbox) -> str:
+    """Where a grading's folder is made: the temporary folder, unless prisoner uids cannot
+    pass through it (a private TMPDIR of root's), where bubblewrap, started as the prisoner,
+    could not reach the build folder; then /tmp, which every uid passes."""
+    parent = tempfile.gettempdir()
+    if sandbox.uses_other_uid and not all(os.stat(p).st_mode & 0o001 for p in [Path(parent), *Path(parent).parents]):
+        return "/tmp"
+    return parent
+
+
 class HeadStart:
     """The decoded submission, its grading folder, and its build under way (none if refused)."""
 
@@ -26,7 +36,7 @@ class HeadStart:
         self.timings = timings or Timings()
         with self.timings.span("ingest"):
             self.decoded: Submission | Refusal = decode_source(data, size)
-        self._folder = tempfile.TemporaryDirectory(prefix="kfgrade-")
+        self._folder = tempfile.TemporaryDirectory(prefix="kfgrade-", dir=grading_parent(sandbox))
         self.workdir = Path(self._folder.name)
         os.chmod(self.workdir, 0o711)  # prisoner uids pass through to their own folders, no further
         self._pool = ThreadPoolExecutor(max_workers=1)

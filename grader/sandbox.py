@@ -53,7 +53,7 @@ class Limits:
     open_files: int = 64
     processes: int = 32
     output_bytes: int = 64 << 10  # kept of stdout and of stderr each
-    scratch_bytes: int = 64 << 20  # each writable place inside the sandbox: a tmpfs of this size
+    scratch_bytes: int = 32 << 20  # each writable place inside the sandbox: a tmpfs of this size
 
 
 @dataclass(frozen=True)

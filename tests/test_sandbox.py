@@ -104,3 +104,22 @@ def test_rlimits_only_must_be_asked_for_and_shows(folder, monkeypatch):
     monkeypatch.setenv("KFGRADE_UNSAFE_RLIMITS_ONLY", "1")
     vpl = kfgrade("grade", reference, "--format", "vpl").stdout
     assert "-WARNING: the submission ran under rlimits only" in vpl
+
+
+@pytest.mark.slow
+def test_a_root_grader_with_a_private_tmpdir_still_grades(tmp_path):
+    """A prisoner uid cannot pass through root's private TMPDIR (0700), so bubblewrap, which
+    it starts, could not reach the build folder there: the grading is made in /tmp instead.
+    Broken copy tried: the grading folder in TMPDIR gave compile_error ("bwrap: Can't find
+    source path ...: Permission denied"), 0 points for the model answer."""
+    private = Path(tempfile.mkdtemp(prefix="kfgrade-test-private-"))
+    private.chmod(0o700)
+    try:
+        source = private / "keyframe_sample.cpp"
+        shutil.copy(PROJECT / "reference" / "keyframe_sample.cpp", source)
+        done = subprocess.run([str(PROJECT / ".venv" / "bin" / "kfgrade"), "grade", str(source), "--format", "json"],
+                              env={**os.environ, "TMPDIR": str(private)}, capture_output=True, timeout=300)
+        result = json.loads(done.stdout)
+        assert (result["status"], result["score"]) == ("graded", 100.0), result.get("compiler_output")
+    finally:
+        shutil.rmtree(private)
