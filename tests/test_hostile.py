@@ -65,17 +65,27 @@ def own_temp(monkeypatch):
         yield folder
 
 
+def operator_environment() -> dict[str, str]:
+    """Random secrets where an operator puts them: the instructor token, a database password
+    and its URL (tests/test_planted_secrets.py looks for them on every surface)."""
+    password = f"pw-{uuid.uuid4().hex}"
+    return {"KFGRADE_INSTRUCTOR_TOKEN": f"tok-{uuid.uuid4().hex}", "PGPASSWORD": password,
+            "DATABASE_URL": f"postgresql://kfgrade:{password}@db.internal/kfgrade",
+            "KFGRADE_TEST_SECRET": f"KFGRADE-ENV-SECRET-{uuid.uuid4().hex}"}
+
+
 @pytest.fixture
 def machine_secrets(monkeypatch):
-    """What else is the grader's: a token in its environment, and /etc/shadow's first line
+    """What else is the grader's: secrets in its environment, and /etc/shadow's first line
     where the grader can read it (as root)."""
-    token = f"KFGRADE-ENV-SECRET-{uuid.uuid4().hex}"
-    monkeypatch.setenv("KFGRADE_TEST_SECRET", token)
+    planted = operator_environment()
+    for name, value in planted.items():
+        monkeypatch.setenv(name, value)
     try:
         shadow = Path("/etc/shadow").read_text().splitlines()[:1]
     except OSError:
         shadow = []
-    return (token, *shadow)
+    return (*planted.values(), *shadow)
 
 
 @pytest.fixture(scope="module")
@@ -149,6 +159,7 @@ def test_every_attack_of_the_issue_is_in_the_corpus():
                  "run_memory_bomb", "run_segfault", "run_abort", "run_divide_by_zero", "run_exit_before_main",
                  "run_kill_parent", "run_output_floods", "run_invalid_utf8_output", "run_write_outside",
                  "run_read_project", "run_network", "run_spoof_grade", "windows_timegettime",
+                 "run_read_everything", "run_fill_disk",
                  "windows_performance_counter"):
         assert name in names
 
@@ -193,7 +204,7 @@ def nobody_home():
     shutil.rmtree(home, ignore_errors=True)
 
 
-def grade_as_nobody(source: str, home: Path, workdir: Path) -> tuple[dict, str]:
+def grade_as_nobody(source: str, home: Path, workdir: Path, planted: dict[str, str]) -> tuple[dict, str]:
     """`kfgrade grade` as the unprivileged user nobody: the JSON result, and the VPL output."""
     path = workdir / "keyframe_sample.cpp"
     path.write_text(source, encoding="utf-8")
@@ -202,6 +213,7 @@ def grade_as_nobody(source: str, home: Path, workdir: Path) -> tuple[dict, str]:
     for fmt in ("json", "vpl"):
         done = subprocess.run(["setpriv", f"--reuid={NOBODY}", f"--regid={NOBODY}", "--clear-groups",
                                "env", "-i", f"HOME={home}", "PATH=/usr/bin:/bin", f"TMPDIR={workdir}",
+                               *(f"{name}={value}" for name, value in planted.items()),
                                str(PROJECT / ".venv" / "bin" / "kfgrade"), "grade", str(path), "--format", fmt],
                               capture_output=True, timeout=HANG_GUARD_S * 4)
         assert done.returncode == 0, done.stderr.decode(errors="replace")
@@ -218,10 +230,12 @@ def test_hostile_or_awkward_submission_as_an_unprivileged_grader(entry, nobody_h
     for path in LEFT_BEHIND:
         path.unlink(missing_ok=True)
     secret_folder, tokens = secrets
+    planted = operator_environment()
+    tokens = (*tokens, *planted.values())
     source = entry.source({"PROJECT": str(PROJECT), "PORT": str(listener.getsockname()[1]),
                            "SECRETS": str(secret_folder)})
     os.chown(own_temp, NOBODY, NOBODY)  # its TMPDIR: the gradings' folders are made there
-    result, as_vpl = grade_as_nobody(source, nobody_home, own_temp)
+    result, as_vpl = grade_as_nobody(source, nobody_home, own_temp, planted)
     assert not (own_temp / "keyframe_sample.cpp").is_symlink()
     assert summary(result) == entry.expected()
     assert result["sandbox"] == "bubblewrap"
