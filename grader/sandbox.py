@@ -40,6 +40,7 @@ PRISONER_UIDS = range(61000, 62000)
 LOCK_DIR = Path("/run/kfgrade-uids") if os.path.isdir("/run") else Path(tempfile.gettempdir()) / "kfgrade-uids"
 SWEEP_GRACE_S = 0.05  # how long what is left of a run may take to end before it is killed
 SYSTEM_DIRS = ("/usr", "/etc/alternatives", "/etc/ld.so.cache")
+SCRATCH_ENV = "KFGRADE_SCRATCH_BYTES"  # the size of a sandboxed run's tmpfs, told to the harness
 
 
 @dataclass(frozen=True)
@@ -236,17 +237,20 @@ class Sandbox:
                         _give(m.path, uid)
             # bubblewrap itself runs as the submission's uid, as pid 1 of its namespace, where the
             # program can read its /proc/1/environ: it gets the program's environment and nothing
-            # of the grader's (docs/sandbox.md, "What a sandboxed process can see").
+            # of the grader's (docs/sandbox.md, "What a sandboxed process can see"), and the size
+            # of its tmpfs, by which the harness knows them (harness_main.cpp, ScratchFull).
+            env = {**env, SCRATCH_ENV: str(limits.scratch_bytes)}
             if self.mode is SandboxMode.RLIMITS_ONLY:
-                outcome = run_limited(argv, cwd, limits, env, uid, pass_fds)
+                outcome = run_limited(argv, cwd, limits, {k: v for k, v in env.items() if k != SCRATCH_ENV}, uid,
+                                      pass_fds)
             elif self.seccomp is None:
-                outcome = run_limited(bwrap_argv(argv, cwd, mounts, limits.scratch_bytes), cwd, limits, dict(env),
-                                      uid, pass_fds)
+                outcome = run_limited(bwrap_argv(argv, cwd, mounts, limits.scratch_bytes), cwd, limits, env, uid,
+                                      pass_fds)
             else:
                 with open(self.seccomp, "rb") as bpf:
                     outcome = run_limited(bwrap_argv(argv, cwd, mounts, limits.scratch_bytes, bpf.fileno()), cwd,
-                                          dataclasses.replace(limits, open_files=limits.open_files + 1), dict(env),
-                                          uid, (*pass_fds, bpf.fileno()))
+                                          dataclasses.replace(limits, open_files=limits.open_files + 1), env, uid,
+                                          (*pass_fds, bpf.fileno()))
             if uid is not None:
                 sweep(uid)
             return outcome

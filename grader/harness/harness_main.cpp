@@ -85,12 +85,17 @@ int result_fd = -1;  // OUT of the current run or job: where a failure is record
 }
 
 // Whether the program (nearly) filled a place it may write (the run folder, /tmp, /dev/shm:
-// each a tmpfs of a fixed size in the sandbox), in bytes or in files: less than an eighth
-// left. Then the part is lost, told as such, rather than graded on what a full disk let it do.
+// each a tmpfs of KFGRADE_SCRATCH_BYTES in the sandbox, which only the sandbox announces),
+// in bytes or in files: less than an eighth left. Then the part is lost, told as such,
+// rather than graded on what a full disk let it do. A place of another size is not one of
+// the sandbox's (a run without it, the reference's: the host's disk is not the program's).
 bool ScratchFull() {
+    const char* announced = std::getenv("KFGRADE_SCRATCH_BYTES");
+    const unsigned long long size = announced ? std::strtoull(announced, nullptr, 10) : 0;
     for (const char* place : {".", "/tmp", "/dev/shm"}) {
         struct statvfs fs;
-        if (statvfs(place, &fs) == 0 && !(fs.f_flag & ST_RDONLY) &&
+        if (size && statvfs(place, &fs) == 0 && !(fs.f_flag & ST_RDONLY) &&
+            (unsigned long long)fs.f_blocks * fs.f_frsize == size &&
             (fs.f_bavail < fs.f_blocks / 8 || fs.f_favail < fs.f_files / 8))
             return true;
     }

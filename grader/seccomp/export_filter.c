@@ -8,8 +8,9 @@
  * memory, the kernel's keyrings, BPF, perf events, userfaultfd and io_uring (the
  * usual doors to kernel exploits), modules, kexec, reboot, swap, the clock,
  * injecting keystrokes into a terminal, and every socket but a Unix one (the network
- * namespace has no network, but vsock, for one, does not belong to it). Another architecture's system calls (a
- * 32-bit int 0x80) are killed by libseccomp's bad-architecture action. */
+ * namespace has no network, but vsock, for one, does not belong to it). Another
+ * architecture's system calls (a 32-bit int 0x80) are killed by libseccomp's
+ * bad-architecture action. */
 #define _GNU_SOURCE
 #include <errno.h>
 #include <fcntl.h>
