@@ -400,6 +400,8 @@ SUMMARY_WORDS: dict[str, tuple[str, str]] = {
     "pair_shared": ("Lines both wrote (the template's left out) are marked.",
                     "二人とも書いた行（テンプレートの行を除く）に印を付けています。"),
     "pairs_unshown": ("{count} more pairs, without their files side by side:", "ほかに {count} 組（ファイルの比較は省略）："),
+    "pairs_cut": ("near-identical: the comparison stopped after {seconds} s; these are the pairs it found by then",
+                  "ほぼ同一：比較は {seconds} 秒で打ち切りました。それまでに見つかった組です"),
     "none": ("none", "なし"),
     "pdf_missing": ("no PDF", "PDF なし"),
     "pdf_unreadable": ("unreadable (a scan?)", "読み取れない（スキャン？）"),

@@ -4,6 +4,7 @@ an interrupted run that resumes to the same result."""
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 import itertools
 import json
@@ -316,3 +317,27 @@ def test_a_store_of_an_older_kfgrade_is_migrated_and_resumed(tmp_path):
         assert {r.participant_id: r.seconds for r in store.results()} == {"12000": 0.0, "12001": 2.5}
     finally:
         store.close()
+
+
+def test_identical_copies_are_compared_once_and_a_long_comparison_stops_and_says_so():
+    """The class summary's comparison is bounded: a hundred identical large files (the
+    helper's attack: 58 s for 48 copies on the service, 273 s and 841 MB for 100) are one
+    set compared once, so the pairs come complete within half a second of comparing
+    (broken copy tried: without grouping the copies, 4,950 intersections of 12,000
+    shingles do not finish in it); and a comparison out of time stops, with what it found,
+    and the summary says so in the batch's language."""
+    from grader.batch.similarity import MAX_PAIRS
+    from grader.batch.summary import summarise
+
+    model = (PROJECT / "reference" / "keyframe_sample.cpp").read_text(encoding="utf-8")
+    template = (PROJECT / "student_template" / "keyframe_sample.cpp").read_text(encoding="utf-8")
+    big = model + "int table[] = {" + ",".join(map(str, range(44000))) + "};\n"
+    copies = near_identical({f"{i:03d}": big for i in range(100)}, template, seconds=0.5)
+    assert copies.complete and len(copies) == min(MAX_PAIRS, 4950) and copies[0] == ("000", "001", 1.0)
+    near = {f"{i:03d}": big.replace("{0,", "{%d," % (i * 7919), 1) for i in range(30)}
+    cut = near_identical(near, template, seconds=0.0)
+    assert not cut.complete
+    assert near_identical(near, template).complete
+    summary = summarise([], {}, template, [], "ja")
+    summary = dataclasses.replace(summary, pairs=cut)
+    assert "比較は 8 秒で打ち切りました" in summary.text() and "比較は 8 秒で打ち切りました" in summary.html()

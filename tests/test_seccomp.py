@@ -24,7 +24,7 @@ REFUSED = ("perf_event_open", "keyctl", "add_key", "request_key", "bpf", "userfa
            "io_uring_enter", "io_uring_register", "unshare", "setns", "mount", "umount2", "pivot_root", "ptrace",
            "kexec_load", "kexec_file_load", "init_module", "finit_module", "reboot", "swapon", "clone_newuser",
            "ioctl_tiocsti", "socket_vsock", "socket_inet", "socket_inet6", "socket_netlink", "socket_packet",
-           "socketpair_inet")
+           "socketpair_inet", "memfd_create", "shmget", "msgget", "mq_open", "fallocate_keep_size")
 
 
 @pytest.fixture(scope="module")
@@ -54,6 +54,7 @@ def test_listed_system_calls_fail_with_eperm(probe, sandbox):
     assert results["clone3"] == errno.ENOSYS, "glibc falls back to clone, whose flags the filter sees"
     assert results["fork"] == 0
     assert results["socket_unix"] == 0, "a Unix socket is all a program has, and may have"
+    assert results["fallocate"] == 0, "posix_fallocate's mode 0 grows the file, within RLIMIT_FSIZE"
 
 
 def test_without_the_filter_the_probe_sees_the_difference(probe, sandbox):

@@ -27,12 +27,13 @@ def test_a_client_is_an_ipv4_address_or_an_ipv6_64():
     assert client_bucket(None) == "unknown"
 
 
-def half_request(source: str, port: int, announced: int = 1_000_000) -> socket.socket:
-    """A connection from ``source`` that sends a POST's headers, announces a body, and sends none of it."""
+def half_request(source: str, port: int, headers_end: bool = True) -> socket.socket:
+    """A connection from ``source`` that sends a POST's headers (all of them, or without their
+    end), announces a body of a megabyte, and sends none of it."""
     conn = socket.create_connection(("127.0.0.1", port), timeout=10, source_address=(source, 0))
     conn.sendall(b"POST /api/submissions HTTP/1.1\r\nHost: kfgrade\r\nAccept-Language: ja\r\n"
-                 b"Content-Type: multipart/form-data; boundary=x\r\nContent-Length: " + str(announced).encode() +
-                 b"\r\n\r\n")
+                 b"Content-Type: multipart/form-data; boundary=x\r\nContent-Length: 1000000\r\n" +
+                 (b"\r\n" if headers_end else b""))
     return conn
 
 
@@ -67,8 +68,9 @@ def test_a_client_over_its_rate_is_refused_before_its_upload_is_read(tmp_path):
 
 
 def test_half_sent_requests_keep_neither_descriptors_nor_the_door(tmp_path):
-    """1,100 connections from one client that never finish their request, against a server
-    limited to 1,024 descriptors: /api/health still answers at once, and a half request is
+    """1,100 connections from one client that never finish their request (most never end
+    their headers, some announce a body and send none), against a server limited to 1,024
+    descriptors: /api/health still answers at once, and a half request is
     closed when its time is up. Broken copy tried: with uvicorn's own protocol (no
     http=guarded_http), the server runs out of descriptors (EMFILE) and health times out."""
     soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
@@ -76,13 +78,14 @@ def test_half_sent_requests_keep_neither_descriptors_nor_the_door(tmp_path):
     held = []
     try:
         with Server(tmp_path, ("--workers", "0"), wrapper=("prlimit", "--nofile=1024:1024", "--")) as s:
-            for _ in range(1100):
+            for i in range(1100):
                 try:
-                    held.append(half_request("127.0.0.2", s.port))
+                    held.append(half_request("127.0.0.2", s.port, headers_end=i % 10 == 0))
                 except OSError:  # closed at the door before the headers went: what the cap does
                     continue
             start = time.monotonic()
             health = httpx.get(s.url + "/api/health", timeout=5)
+            print(f"health answered in {time.monotonic() - start:.2f} s")
             assert health.status_code == 200 and time.monotonic() - start < 5
             deadline = time.monotonic() + 10  # (the last ones may still wait in the listen backlog)
             while len(still_open := [c for c in held if is_open(c)]) > 64 and time.monotonic() < deadline:

@@ -11,6 +11,7 @@ import html
 from diff_match_patch import diff_match_patch
 
 MAX_LINES = 2000  # of each file shown (the assignment's file is about 300 lines)
+MAX_CHARS = 64 << 10  # of each file shown (about 10 kB)
 DIFF_SECONDS = 0.5  # the most one pair's alignment may take
 
 
@@ -50,10 +51,10 @@ def aligned_rows(left: list[str], right: list[str], seconds: float = DIFF_SECOND
 
 
 def side_by_side(a: str, b: str, given: set[str]) -> str:
-    """The two files (their first MAX_LINES lines) in two columns; a line both wrote (not a
+    """The two files (their first MAX_LINES lines, MAX_CHARS characters) in two columns; a line both wrote (not a
     line of the template) is marked."""
     e = html.escape
-    left, right = a.splitlines()[:MAX_LINES], b.splitlines()[:MAX_LINES]
+    left, right = a[:MAX_CHARS].splitlines()[:MAX_LINES], b[:MAX_CHARS].splitlines()[:MAX_LINES]
     rows = []
     for i, j, same in aligned_rows(left, right):
         x = left[i] if i is not None else ""

@@ -15,7 +15,7 @@ from .. import catalogue
 from ..reporters.charts import bar_chart
 from ..reporters.words import one_line
 from .side_by_side import side_by_side
-from .similarity import near_identical
+from .similarity import COMPARE_SECONDS, near_identical
 from .store import StoredResult
 
 SIDE_BY_SIDE = 20  # pairs shown with their files side by side; the others are listed
@@ -111,6 +111,8 @@ class ClassSummary:
         lines += [w("pair_line", a=self._label(a), b=self._label(b), similarity=s) for a, b, s in self.pairs[:20]]
         if len(self.pairs) > 20:
             lines.append(w("pairs_more", count=len(self.pairs) - 20))
+        if not getattr(self.pairs, "complete", True):
+            lines.append(w("pairs_cut", seconds=f"{COMPARE_SECONDS:g}"))
         # names, file names and notes come from the download: no terminal escape reaches the terminal
         return "".join(one_line(line) + "\n" for line in lines)
 
@@ -203,11 +205,13 @@ class ClassSummary:
 
     def _pairs(self) -> str:
         e, w = html.escape, self.word
+        cut = "" if getattr(self.pairs, "complete", True) else \
+            f"<p class='hint'>{e(w('pairs_cut', seconds=f'{COMPARE_SECONDS:g}'))}</p>"
         if not self.pairs:
-            return f"<p>{e(w('pairs_none'))}</p>"
+            return cut + f"<p>{e(w('pairs_none'))}</p>"
         label = self._label
         given = set(self.template.splitlines())
-        shown = []
+        shown = [cut]
         for a, b, s in self.pairs[:SIDE_BY_SIDE]:
             heading = w("pair", a=label(a), b=label(b), similarity=s)
             shown.append(f"<details class='pair'><summary>{e(heading)}</summary><p class='hint'>{e(w('pair_shared'))}"

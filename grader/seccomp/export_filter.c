@@ -7,8 +7,10 @@
  * namespaces and mounts (the sandbox's own walls), tracing and other processes'
  * memory, the kernel's keyrings, BPF, perf events, userfaultfd and io_uring (the
  * usual doors to kernel exploits), modules, kexec, reboot, swap, the clock,
- * injecting keystrokes into a terminal, and every socket but a Unix one (the network
- * namespace has no network, but vsock, for one, does not belong to it). Another
+ * injecting keystrokes into a terminal, every socket but a Unix one (the network
+ * namespace has no network, but vsock, for one, does not belong to it), memory no rlimit
+ * counts (memfds, System V shared memory and message queues) and fallocate's modes that
+ * reserve disk past a file's size. Another
  * architecture's system calls (a 32-bit int 0x80) are killed by libseccomp's
  * bad-architecture action. */
 #define _GNU_SOURCE
@@ -31,6 +33,10 @@ static const char* const kDenied[] = {
     "reboot", "swapon", "swapoff", "acct", "quotactl", "syslog", "vhangup",
     "open_by_handle_at", "name_to_handle_at", "lookup_dcookie", "uselib", "iopl", "ioperm",
     "settimeofday", "clock_settime", "clock_adjtime", "adjtimex",
+    /* memory that no rlimit of the process counts (RLIMIT_AS sees only what is mapped):
+     * memfds grown without a mapping, System V shared memory that outlives its process,
+     * message queues. POSIX shared memory is /dev/shm, a sized tmpfs. */
+    "memfd_create", "memfd_secret", "shmget", "shmat", "msgget", "mq_open",
 };
 
 /* clone's flags that make a namespace: refused like unshare. */
@@ -61,6 +67,10 @@ int main(int argc, char** argv) {
     failed |= seccomp_rule_add(ctx, SCMP_ACT_ERRNO(ENOSYS), SCMP_SYS(clone3), 0) != 0;
     failed |= seccomp_rule_add(ctx, SCMP_ACT_ERRNO(EPERM), SCMP_SYS(ioctl), 1,
                                SCMP_A1(SCMP_CMP_MASKED_EQ, 0xffffffffu, TIOCSTI)) != 0;
+    /* fallocate with a mode (FALLOC_FL_KEEP_SIZE above all) reserves disk past a file's
+     * size, where RLIMIT_FSIZE does not look: only mode 0, which grows the size, is left. */
+    failed |= seccomp_rule_add(ctx, SCMP_ACT_ERRNO(EPERM), SCMP_SYS(fallocate), 1,
+                               SCMP_A1(SCMP_CMP_NE, 0)) != 0;
     /* Sockets of any family but AF_UNIX: AF_VSOCK reaches a VM's host whatever the network
      * namespace, and no other family has anything to reach here. */
     failed |= seccomp_rule_add(ctx, SCMP_ACT_ERRNO(EPERM), SCMP_SYS(socket), 1,

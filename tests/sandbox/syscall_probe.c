@@ -12,6 +12,9 @@
 #include <sys/ioctl.h>
 #include <sys/ptrace.h>
 #include <sys/socket.h>
+#include <sys/ipc.h>
+#include <fcntl.h>
+#include <linux/falloc.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -68,6 +71,16 @@ int main(void) {
     TRY("socket_packet", SYS_socket, AF_PACKET, SOCK_RAW, 0);
     TRY("socketpair_inet", SYS_socketpair, AF_INET, SOCK_STREAM, 0, pair);
     TRY("socket_unix", SYS_socket, AF_UNIX, SOCK_STREAM, 0);  /* still allowed */
+    TRY("memfd_create", SYS_memfd_create, "kfgrade", 0);
+    TRY("shmget", SYS_shmget, IPC_PRIVATE, 1 << 20, IPC_CREAT | 0600);
+    TRY("msgget", SYS_msgget, IPC_PRIVATE, IPC_CREAT | 0600);
+    TRY("mq_open", SYS_mq_open, "kfgrade", O_CREAT | O_RDWR, 0600, NULL);
+    {
+        FILE* scratch = tmpfile();
+        TRY("fallocate_keep_size", SYS_fallocate, fileno(scratch), FALLOC_FL_KEEP_SIZE, 0, 4096);
+        TRY("fallocate", SYS_fallocate, fileno(scratch), 0, 0, 4096);  /* still allowed: it grows the size */
+        fclose(scratch);
+    }
     errno = 0;
     const pid_t forked = fork();  /* still allowed: a program may fork */
     if (forked == 0) _exit(0);
