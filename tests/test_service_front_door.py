@@ -100,6 +100,38 @@ def test_half_sent_requests_keep_neither_descriptors_nor_the_door(tmp_path):
             conn.close()
 
 
+def test_many_clients_holding_connections_leave_room_for_one_more(tmp_path):
+    """The review's attack: twenty clients (as from twenty /64s) holding 64 connections each
+    (1,280, over the 1,024 descriptors the server has), each a request whose headers never
+    end: a new client still gets in and /api/health answers in under 5 s, because the
+    connections are capped below the descriptors and a newcomer takes the place of a
+    waiting connection of the client holding the most, and asyncio accepts no more at a time
+    than the descriptors kept spare. Broken copy tried: with uvicorn's backlog of 2,048, the
+    server reaches EMFILE, where asyncio's accept loop retries for every waiting connection
+    and does nothing else: health times out."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
+    resource.setrlimit(resource.RLIMIT_NOFILE, (max(soft, min(hard, 4096)), hard))
+    held = []
+    try:
+        with Server(tmp_path, ("--workers", "0"), wrapper=("prlimit", "--nofile=1024:1024", "--")) as s:
+            for client in range(20):
+                for _ in range(64):
+                    try:
+                        held.append(half_request(f"127.0.1.{client + 1}", s.port, headers_end=False))
+                    except OSError:
+                        continue
+            start = time.monotonic()
+            health = httpx.get(s.url + "/api/health", timeout=5)
+            assert health.status_code == 200 and time.monotonic() - start < 5
+            deadline = time.monotonic() + 5
+            while len(still_open := [c for c in held if is_open(c)]) > 1024 - 128 and time.monotonic() < deadline:
+                time.sleep(0.2)
+            assert len(still_open) <= 1024 - 128  # front_door.SPARE_DESCRIPTORS kept for the server's own
+    finally:
+        for conn in held:
+            conn.close()
+
+
 @pytest.mark.slow
 def test_files_made_to_slow_the_summary_cost_it_seconds(tmp_path):
     """The issue's attack: one graded file with 20,000 repeated lines, uploaded twice (a

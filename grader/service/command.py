@@ -13,7 +13,7 @@ from ..build import Toolchain
 from ..rubric import Assignment
 from ..sandbox import open_sandbox_or_refuse
 from .app import ServiceConfig, create_app
-from .front_door import guarded_http
+from .front_door import BACKLOG, guarded_http
 from .guards import SharedRateLimiter
 from .jobs import JobStore
 from .workers import Grading, WorkerPool
@@ -91,7 +91,7 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
         proxies = args.forwarded_allow_ips.strip()
         http = guarded_http(args.connections_per_client, frozenset(p.strip() for p in proxies.split(",") if p.strip()))
         uvicorn.run(app, host=args.host, port=args.port, log_level="warning", timeout_graceful_shutdown=5,
-                    proxy_headers=bool(proxies), forwarded_allow_ips=proxies or "", http=http)
+                    proxy_headers=bool(proxies), forwarded_allow_ips=proxies or "", http=http, backlog=BACKLOG)
     finally:
         store.close()
         lock.close()

@@ -9,7 +9,12 @@ server (slowloris) and nothing else was answered. GuardedHttp adds to it:
 - at most ``per_client`` open connections a client (an IPv4 address, an IPv6 /64, which
   one machine has whole), past which a new connection is closed at once; the proxies
   the operator names (--forwarded-allow-ips) are not counted: every client comes through
-  them.
+  them;
+- at most ``total`` open connections in all, below the process's descriptors (an attacker
+  with many addresses, or /64s, fills no more): at the limit, a new client's connection
+  takes the place of the oldest waiting connection (one whose request has not come
+  whole) of the client holding the most, so that the client with the fewest always gets
+  in; the new one is closed only if no such connection is left.
 
 What was closed, and why, is counted and logged once a minute at most.
 """
@@ -18,8 +23,9 @@ from __future__ import annotations
 
 import ipaddress
 import logging
+import resource
 import time
-from collections import Counter
+from collections import Counter, defaultdict
 
 import h11
 from uvicorn.protocols.http.h11_impl import H11Protocol
@@ -28,6 +34,13 @@ HEADERS_S = 10.0
 REQUEST_S = 60.0  # a 2 MiB upload at 40 kB/s
 PER_CLIENT = 64  # connections; a browser keeps six at most, a class behind one NAT shares more
 LOG_EVERY_S = 60.0
+# asyncio accepts up to the listen backlog's number of connections at a time, before any
+# reaches GuardedHttp; at EMFILE it retries once for every connection still waiting, each
+# retry accepting as many again (CPython 3.11's selector_events._accept_connection), and the
+# loop does nothing else. So the backlog is small, and the descriptors left spare are more
+# than it: the process never runs out.
+BACKLOG = 64
+SPARE_DESCRIPTORS = 128  # of the process's, kept from connections: a backlog's worth, the job store, the workers
 log = logging.getLogger("kfgrade.front_door")
 
 
@@ -61,12 +74,36 @@ class FrontDoorLog:
                         ", ".join(f"{n} {r}" for r, n in sorted(self.closed.items())), reason, client)
 
 
+def connections_for_descriptors() -> int:
+    """How many connections the process's descriptors leave room for."""
+    soft = resource.getrlimit(resource.RLIMIT_NOFILE)[0]
+    return max(16, (soft if soft != resource.RLIM_INFINITY else 65536) - SPARE_DESCRIPTORS)
+
+
 def guarded_http(per_client: int = PER_CLIENT, exempt: frozenset[str] = frozenset(), headers_s: float = HEADERS_S,
-                 request_s: float = REQUEST_S) -> type[H11Protocol]:
+                 request_s: float = REQUEST_S, total: int | None = None) -> type[H11Protocol]:
     """uvicorn's h11 protocol with the front door's limits (one class a server: its counts
-    are the server's)."""
-    open_by_client: Counter[str] = Counter()
+    are the server's); ``total`` defaults to what the descriptors leave room for."""
+    total = connections_for_descriptors() if total is None else total
+    open_by_client: dict[str, dict] = defaultdict(dict)  # client -> its open connections, oldest first
+    everyone: set = set()
     closed = FrontDoorLog()
+
+    def make_room(newcomer: str) -> bool:
+        """At the total: close the oldest waiting connection of the client holding the most
+        (if that is not the newcomer's own); whether there is room now."""
+        if len(everyone) < total:
+            return True
+        mine = len(open_by_client.get(newcomer, ()))
+        for client in sorted(open_by_client, key=lambda c: -len(open_by_client[c])):
+            if len(open_by_client[client]) <= mine + 1:
+                return False
+            waiting = next((c for c in open_by_client[client] if c._deadline is not None), None)
+            if waiting is not None:
+                closed.count("making room for another client", client)
+                waiting._close()
+                return True
+        return False
 
     class GuardedHttp(H11Protocol):
         """H11Protocol with deadlines for a request and a cap on a client's connections."""
@@ -78,21 +115,32 @@ def guarded_http(per_client: int = PER_CLIENT, exempt: frozenset[str] = frozense
             self._deadline = None
             self._waiting_since = time.monotonic()
             self._finished = None  # the last request cycle that was read whole
+            if self._counted and len(open_by_client.get(self._bucket, ())) >= per_client:
+                self._refuse("over the connections of one client")
+                return
+            if not make_room(self._bucket):
+                self._refuse("over the connections of the server")
+                return
+            everyone.add(self)
             if self._counted:
-                if open_by_client[self._bucket] >= per_client:
-                    self._counted = False
-                    closed.count("over the connections of one client", self._bucket)
-                    transport.abort()
-                    return
-                open_by_client[self._bucket] += 1
+                open_by_client[self._bucket][self] = None
             self._arm(headers_s)
 
-        def connection_lost(self, exc) -> None:
+        def _refuse(self, reason: str) -> None:
+            self._counted = False
+            closed.count(reason, self._bucket)
+            self.transport.abort()
+
+        def _forget(self) -> None:
+            everyone.discard(self)
             if self._counted:
                 self._counted = False
-                open_by_client[self._bucket] -= 1
-                if open_by_client[self._bucket] <= 0:
+                open_by_client[self._bucket].pop(self, None)
+                if not open_by_client[self._bucket]:
                     del open_by_client[self._bucket]
+
+        def connection_lost(self, exc) -> None:
+            self._forget()
             self._disarm()
             super().connection_lost(exc)
 
@@ -126,6 +174,12 @@ def guarded_http(per_client: int = PER_CLIENT, exempt: frozenset[str] = frozense
             if self.transport.is_closing() or (self.cycle is not None and self.cycle.response_started):
                 return
             closed.count(f"{what} not received in time", self._bucket)
+            self._close()
+
+        def _close(self) -> None:
+            """Close a connection whose request has not come whole (its place is free at once)."""
+            self._disarm()
+            self._forget()
             try:
                 self.conn.send(h11.ConnectionClosed())
             except h11.LocalProtocolError:
