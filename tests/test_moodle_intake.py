@@ -154,3 +154,34 @@ def test_past_the_download_s_bounds_members_are_skipped_and_said(tmp_path, monke
     download = read_input(path)
     assert len(download.files) == 3 and len(download.budget.skipped) == 2
     assert all("skipped" in n for n in download.budget.skipped)
+
+
+def test_a_zip_inside_a_submission_is_read_only_as_far_as_its_share():
+    """The review's zip: 16 MB holding 14,600 members of a MiB each. Each member was inflated
+    before the download's budget was looked at (73 s, 539 MiB, 496 MiB kept for one student,
+    and the next one's report skipped). Now a zip inside a submission keeps at most
+    MAX_NESTED_KEPT_BYTES, nothing is inflated past a budget, the next participant's files
+    are all kept, and the summary names 20 skipped files and counts the rest as one line
+    (200 members here: making 14,600 takes the test a minute and a half). Broken copy tried:
+    reading each member before the budget (as before) keeps all 200 MiB."""
+    from grader.batch.intake import MAX_NESTED_KEPT_BYTES, MAX_SKIPPED_NOTES, IntakeBudget
+
+    inner = io.BytesIO()
+    with zipfile.ZipFile(inner, "w", zipfile.ZIP_DEFLATED) as z:
+        for i in range(200):
+            z.writestr(f"f{i}.cpp", b" " * (1 << 20))
+    first, second = "Taro Yamada_12000_assignsubmission_file", "Ken Sato_12001_assignsubmission_file"
+    files = {f"{first}/keyframe_sample.cpp": b"int x;", f"{first}/extra.zip": inner.getvalue(),
+             f"{second}/keyframe_sample.cpp": b"int y;", f"{second}/report.pdf": b"%PDF-1.4 " + b"x" * (8 << 20)}
+    budget = IntakeBudget()
+    tracemalloc.start()
+    students, _ = group_submissions(files, budget)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    by_id = {s.participant_id: s for s in students}
+    kept = sum(len(v) for v in by_id["12000"].files.values())
+    assert kept <= MAX_NESTED_KEPT_BYTES + 64
+    assert len(by_id["12001"].files["report.pdf"]) == 8 * (1 << 20) + 9
+    assert peak < 200 << 20
+    skipped = [n for n in by_id["12000"].notes if "skipped" in n]
+    assert len(skipped) == MAX_SKIPPED_NOTES + 1 and skipped[-1] == "more files skipped, for the same reason"

@@ -41,6 +41,8 @@ MAX_PDF_BYTES = 16 << 20  # the report PDF (report_pdf.MAX_PDF_BYTES): one byte 
 MAX_MEMBERS = 50_000  # of the whole download, nested zips included
 MAX_PDFS_READ = 2  # a participant's PDFs whose content is kept (the largest is taken for the report)
 MAX_KEPT_BYTES = 512 << 20  # all content kept from one download (200 reports of a few MiB fit)
+MAX_SKIPPED_NOTES = 20  # files skipped for the bounds, named in the summary; the rest counted as one
+MAX_NESTED_KEPT_BYTES = 24 << 20  # kept from a zip inside one submission (its program and its report)
 
 
 class IntakeError(ValueError):
@@ -92,12 +94,29 @@ class IntakeBudget:
     def take(self, name: str, data_size: int) -> bool:
         """Whether a member of ``data_size`` kept bytes still fits; if not, it is noted as skipped."""
         if self.members <= 0 or data_size > self.kept_bytes:
-            self.skipped.append(f"{name}: skipped (the download is larger than kfgrade reads: "
-                                f"{MAX_MEMBERS} files, {MAX_KEPT_BYTES >> 20} MiB of sources)")
+            self.skip(name)
             return False
         self.members -= 1
         self.kept_bytes -= data_size
         return True
+
+    def skip(self, name: str) -> None:
+        """Note a member left out for the download's bounds (the first MAX_SKIPPED_NOTES by name)."""
+        if len(self.skipped) < MAX_SKIPPED_NOTES:
+            self.skipped.append(f"{name}: skipped (the download is larger than kfgrade reads: "
+                                f"{MAX_MEMBERS} files, {MAX_KEPT_BYTES >> 20} MiB of sources)")
+        elif len(self.skipped) == MAX_SKIPPED_NOTES:
+            self.skipped.append("more files skipped, for the same reason")
+
+    def share(self, kept_bytes: int) -> "IntakeBudget":
+        """A part of this budget, of at most ``kept_bytes`` (settle() gives back what it did not use)."""
+        return IntakeBudget(self.members, min(self.kept_bytes, kept_bytes))
+
+    def settle(self, part: "IntakeBudget", kept_bytes: int) -> None:
+        """Charge this budget with what ``part`` (made by share(kept_bytes)) used."""
+        self.kept_bytes -= min(self.kept_bytes, kept_bytes) - part.kept_bytes
+        self.members = part.members
+        self.skipped += part.skipped
 
 
 def _kept(name: str) -> bool:
@@ -109,8 +128,11 @@ def _add_member(members: dict[str, bytes], name: str, open_member, limit_of, bud
     bound, any other by name (b""); skipped (and noted) past the download's bounds."""
     data = b""
     if _kept(name):
+        if budget.members <= 0 or budget.kept_bytes <= 0:  # nothing is read (inflated) past the bounds
+            budget.skip(name)
+            return
         with open_member() as f:
-            data = f.read(limit_of(name))
+            data = f.read(min(limit_of(name), budget.kept_bytes + 1))
     if budget.take(name, len(data)):
         members[name] = data
 
@@ -222,12 +244,15 @@ def choose_file(student: StudentSubmission, budget: IntakeBudget | None = None) 
         if len(files[name]) > MAX_NESTED_ZIP_BYTES:
             notes.append(f"{name}: not opened (larger than {MAX_NESTED_ZIP_BYTES >> 20} MiB)")
             continue
-        skipped_before = len(budget.skipped)
+        part = budget.share(MAX_NESTED_KEPT_BYTES)
         try:
-            inner = _read_zip(files.pop(name), name, budget)
+            inner = _read_zip(files.pop(name), name, part)
         except IntakeError as e:
             notes.append(f"{name}: {e}")
             continue
+        finally:
+            skipped_before = len(budget.skipped)
+            budget.settle(part, MAX_NESTED_KEPT_BYTES)
         notes.append(f"{name}: opened the zip inside the submission")
         notes += budget.skipped[skipped_before:]
         nested = [k for k in inner if k.lower().endswith(".zip")]
