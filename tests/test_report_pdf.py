@@ -142,14 +142,12 @@ def test_the_batch_records_the_check_for_each_participant(tmp_path):
     assert checks["12000"]["file"] == "report.pdf"
 
 
-def stalling_pdf(repeats: int) -> bytes:
-    """A PDF of a few hundred bytes whose text opens the same function ``repeats`` times and
-    never closes it: compared naively, every opening's body runs to the end of the text."""
+def text_pdf(lines: list[str]) -> bytes:
+    """A PDF of one page whose text is ``lines`` (ASCII; parentheses only in pairs, no backslash), made by hand."""
     import zlib
 
-    opening = "glm::vec3 InterpolatePositionHermite(const std::vector<Keyframe>& keys, int seg, float s) {"
     content = zlib.compress(b"BT /F1 8 Tf 10 780 Td " + b"".join(
-        b"(" + opening.encode() + b") Tj 0 -9 Td " for _ in range(repeats)) + b"ET", 9)
+        b"(" + line.encode() + b") Tj 0 -9 Td " for line in lines) + b"ET", 9)
     objects = [b"<</Type/Catalog/Pages 2 0 R>>", b"<</Type/Pages/Kids[3 0 R]/Count 1>>",
                b"<</Type/Page/Parent 2 0 R/Contents 4 0 R/MediaBox[0 0 612 792]/Resources<</Font<</F1 5 0 R>>>>>>",
                b"<</Length " + str(len(content)).encode() + b"/Filter/FlateDecode>>stream\n" + content + b"\nendstream",
@@ -163,6 +161,13 @@ def stalling_pdf(repeats: int) -> bytes:
     pdf += b"".join(f"{o:010d} 00000 n \n".encode() for o in offsets)
     pdf += f"trailer<</Size {len(objects) + 1}/Root 1 0 R>>\nstartxref\n{xref}\n%%EOF\n".encode()
     return bytes(pdf)
+
+
+def stalling_pdf(repeats: int) -> bytes:
+    """A PDF of a few hundred bytes whose text opens the same function ``repeats`` times and
+    never closes it: compared naively, every opening's body runs to the end of the text."""
+    return text_pdf(["glm::vec3 InterpolatePositionHermite(const std::vector<Keyframe>& keys, int seg, float s) {"]
+                    * repeats)
 
 
 @pytest.mark.slow
@@ -184,3 +189,23 @@ def test_a_pdf_made_to_stall_the_comparison_costs_a_moment(tmp_path):
     assert result.status == 0, result.stderr
     checked = json.loads((tmp_path / "out" / "results" / "12000.json").read_text())["report_pdf"]
     assert checked["status"] == "differs" and checked["functions_differing"] == ["InterpolatePositionHermite"]
+
+
+def test_a_huge_function_quoted_shuffled_is_compared_within_the_childs_time():
+    """The review's PDF: a 4,000-line function of the program, quoted 16 times with its lines
+    shuffled. difflib's alignment of each quote ran the child out of its 30 s, and the check
+    said "damaged, or locked"; now each alignment has a deadline and the quote is told as
+    other code (broken copy tried: with difflib's SequenceMatcher, "unreadable")."""
+    import random
+
+    body = [f"    total += {i} * table[{i % 97}];" for i in range(4000)]
+    big = "int Huge(const int* table) {\n    int total = 0;\n" + "\n".join(body) + "\n    return total;\n}\n"
+    source = MODEL + "\n" + big
+    rng = random.Random(4)
+    quoted = []
+    for _ in range(16):
+        shuffled = body[:]
+        rng.shuffle(shuffled)
+        quoted += ["int Huge(const int* table) {", "    int total = 0;", *shuffled, "    return total;", "}"]
+    result = check({"report.pdf": text_pdf(quoted)}, source, TEMPLATE)
+    assert result["status"] == "differs" and "Huge" in result["functions_differing"], result

@@ -9,7 +9,7 @@ The text is normalised (Unicode compatibility forms, the look-alike characters t
 makes of ASCII, listing line numbers), and both it and the code are compared without
 comments and whitespace (extraction drops and adds spaces); each changed definition is
 looked for whole, and a function also by its name, its parameters and its braced body,
-compared character by character (SAME_CODE).
+compared character by character (SAME_CODE, _likeness).
 
 `status` is one of:
 - `missing`: no PDF in the submission;
@@ -22,14 +22,16 @@ compared character by character (SAME_CODE).
 
 from __future__ import annotations
 
-import difflib
 import itertools
 import json
 import re
 import resource
+import signal
 import subprocess
 import sys
 import unicodedata
+
+from diff_match_patch import diff_match_patch
 
 from ..changes import Definition, changed_definitions, without_comments
 
@@ -37,8 +39,10 @@ MAX_PDF_BYTES = 16 << 20  # a report of a few pages is far less; intake reads no
 MAX_TEXT_CHARS = 2_000_000
 CHILD_SECONDS = 30
 CHILD_MEMORY = 1 << 30
-SAME_CODE = 0.9  # SequenceMatcher ratio of a quoted body to the submitted one (extraction noise aside)
-MAX_QUOTES = 16  # places a function's name is looked at as a quoted definition (a report quotes it once or twice)
+SAME_CODE = 0.9  # the share of characters a quoted body has in common with the submitted one (_likeness)
+MAX_QUOTES = 8  # places a function's name is looked at as a quoted definition (a report quotes it once or twice)
+MAX_DEFINITIONS = 64  # changed definitions looked for (the assignment changes five)
+LIKENESS_SECONDS = 0.05  # the most one body's alignment may take (diff-match-patch's deadline)
 LOOK_ALIKES = str.maketrans({"\u2212": "-", "\u2013": "-", "\u2014": "-", "\u2217": "*", "\u2018": "'", "\u2019": "'",
                              "\u201c": '"', "\u201d": '"', "\u02c6": "^", "\u02dc": "~", "\u223c": "~", "\u00a0": " ",
                              "\u2032": "'", "\u2010": "-", "\u2011": "-", "\u2423": " "})
@@ -57,14 +61,16 @@ def _child_limits() -> None:
 
 
 def _in_child(request: dict, data: bytes) -> dict | None:
-    """What the child answers to ``request`` about the PDF ``data``, or None if it failed
-    (out of time or memory, a damaged file)."""
+    """What the child answers to ``request`` about the PDF ``data``: {"timed_out": True} if it
+    ran out of time, None if it failed otherwise (out of memory, a damaged file)."""
     message = json.dumps(request).encode() + b"\n" + data
     try:
         done = subprocess.run([sys.executable, "-m", "grader.batch.report_pdf"], input=message, capture_output=True,
                               timeout=CHILD_SECONDS * 2, preexec_fn=_child_limits)
     except subprocess.TimeoutExpired:
-        return None
+        return {"timed_out": True}
+    if done.returncode in (-signal.SIGXCPU, -signal.SIGKILL):
+        return {"timed_out": True}
     if done.returncode != 0:
         return None
     try:
@@ -144,7 +150,7 @@ def compare(definitions: list[Definition], text: str) -> dict:
     other code, and which it does not quote."""
     pdf = compact(normalised_text(text))
     found, differing, missing = [], [], []
-    for d in definitions:
+    for d in definitions[:MAX_DEFINITIONS]:
         mine = compact(d.text)
         if mine and mine in pdf:
             found.append(d.name)
@@ -164,10 +170,15 @@ def compare(definitions: list[Definition], text: str) -> dict:
 
 
 def _likeness(mine: str, quoted: str) -> float:
-    """SequenceMatcher's ratio, where its cheap upper bound does not already rule it out."""
-    matcher = difflib.SequenceMatcher(None, mine, quoted, autojunk=False)
-    return matcher.ratio() if quoted and matcher.real_quick_ratio() >= SAME_CODE and matcher.quick_ratio() >= SAME_CODE \
-        else 0.0
+    """The share of the two texts' characters that an alignment matches (difflib's ratio,
+    2M / (len + len)), aligned by diff-match-patch within LIKENESS_SECONDS: a huge body's
+    alignment is coarser, never slow (difflib's took minutes on a 4,000-line function)."""
+    if not quoted or 2 * min(len(mine), len(quoted)) / (len(mine) + len(quoted)) < SAME_CODE:
+        return 0.0
+    dmp = diff_match_patch()
+    dmp.Diff_Timeout = LIKENESS_SECONDS
+    matched = sum(len(text) for op, text in dmp.diff_main(mine, quoted, False) if op == 0)
+    return 2 * matched / (len(mine) + len(quoted))
 
 
 def check(files: dict[str, bytes], source: str | None, template: str) -> dict:
@@ -184,6 +195,8 @@ def check(files: dict[str, bytes], source: str | None, template: str) -> dict:
         return {**base, "status": "unreadable", "reason": f"larger than {MAX_PDF_BYTES >> 20} MiB"}
     answer = _in_child({"source": source, "template": template}, data) \
         if data.startswith(b"%PDF") or b"%PDF" in data[:1024] else None
+    if answer is not None and answer.get("timed_out"):
+        return {**base, "status": "unreadable", "reason": f"too long to read and compare (over {CHILD_SECONDS} s)"}
     if answer is None or not isinstance(answer.get("text_chars"), int):
         return {**base, "status": "unreadable", "reason": "not a PDF that can be read (damaged, or locked)"}
     if answer["text_chars"] < 20:
