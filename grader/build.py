@@ -72,9 +72,14 @@ def missing_functions(link_output: str) -> tuple[str, ...]:
     return tuple(name for name in ASSIGNMENT_FUNCTIONS if name in undefined)
 
 
+def passable_by_all(path: Path) -> bool:
+    """Whether any uid can pass through ``path`` and every folder above it."""
+    return all(os.stat(p).st_mode & 0o001 for p in [path, *path.parents])
+
+
 def readable_by_all(path: Path) -> bool:
     """Whether any uid can reach and read ``path`` (every folder above it passable)."""
-    return all(os.stat(p).st_mode & 0o001 for p in [path, *path.parents]) and bool(os.stat(path).st_mode & 0o004)
+    return passable_by_all(path) and bool(os.stat(path).st_mode & 0o004)
 
 
 class BuildError(RuntimeError):

@@ -11,7 +11,7 @@ import tempfile
 from concurrent.futures import ThreadPoolExecutor, wait
 from pathlib import Path
 
-from .build import CompileResult, Toolchain
+from .build import CompileResult, Toolchain, passable_by_all
 from .ingest import Refusal, Submission, decode_source
 from .limits import COMPILE_LIMITS
 from .sandbox import Limits, Sandbox
@@ -23,9 +23,7 @@ def grading_parent(sandbox: Sandbox) -> str:
     pass through it (a private TMPDIR of root's), where bubblewrap, started as the prisoner,
     could not reach the build folder; then /tmp, which every uid passes."""
     parent = tempfile.gettempdir()
-    if sandbox.uses_other_uid and not all(os.stat(p).st_mode & 0o001 for p in [Path(parent), *Path(parent).parents]):
-        return "/tmp"
-    return parent
+    return "/tmp" if sandbox.uses_other_uid and not passable_by_all(Path(parent)) else parent
 
 
 class HeadStart:

@@ -239,14 +239,14 @@ class Sandbox:
             # program can read its /proc/1/environ: it gets the program's environment and nothing
             # of the grader's (docs/sandbox.md, "What a sandboxed process can see"), and the size
             # of its tmpfs, by which the harness knows them (harness_main.cpp, ScratchFull).
-            env = {**env, SCRATCH_ENV: str(limits.scratch_bytes)}
             if self.mode is SandboxMode.RLIMITS_ONLY:
-                outcome = run_limited(argv, cwd, limits, {k: v for k, v in env.items() if k != SCRATCH_ENV}, uid,
-                                      pass_fds)
+                outcome = run_limited(argv, cwd, limits, env, uid, pass_fds)
             elif self.seccomp is None:
+                env = {**env, SCRATCH_ENV: str(limits.scratch_bytes)}
                 outcome = run_limited(bwrap_argv(argv, cwd, mounts, limits.scratch_bytes), cwd, limits, env, uid,
                                       pass_fds)
             else:
+                env = {**env, SCRATCH_ENV: str(limits.scratch_bytes)}
                 with open(self.seccomp, "rb") as bpf:
                     outcome = run_limited(bwrap_argv(argv, cwd, mounts, limits.scratch_bytes, bpf.fileno()), cwd,
                                           dataclasses.replace(limits, open_files=limits.open_files + 1), env, uid,

@@ -4,6 +4,7 @@ the class summary slow. Each against a real `kfgrade serve`."""
 
 from __future__ import annotations
 
+import contextlib
 import resource
 import socket
 import threading
@@ -67,37 +68,51 @@ def test_a_client_over_its_rate_is_refused_before_its_upload_is_read(tmp_path):
     assert "retry-after:" in answer.lower() and "秒後" in answer
 
 
+@contextlib.contextmanager
+def server_of_1024_descriptors(tmp_path):
+    """A server limited to 1,024 descriptors, and a list for the connections the test holds
+    against it (this process may hold more), closed at the end."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
+    resource.setrlimit(resource.RLIMIT_NOFILE, (max(soft, min(hard, 4096)), hard))
+    held: list[socket.socket] = []
+    try:
+        with Server(tmp_path, ("--workers", "0"), wrapper=("prlimit", "--nofile=1024:1024", "--")) as s:
+            yield s, held
+    finally:
+        for conn in held:
+            conn.close()
+
+
+def open_after(held: list[socket.socket], most: int, seconds: float) -> int:
+    """How many of ``held`` the server keeps open, once at most ``most`` are or ``seconds`` have passed."""
+    deadline = time.monotonic() + seconds
+    while (count := sum(is_open(c) for c in held)) > most and time.monotonic() < deadline:
+        time.sleep(0.2)
+    return count
+
+
 def test_half_sent_requests_keep_neither_descriptors_nor_the_door(tmp_path):
     """1,100 connections from one client that never finish their request (most never end
     their headers, some announce a body and send none), against a server limited to 1,024
     descriptors: /api/health still answers at once, and a half request is
     closed when its time is up. Broken copy tried: with uvicorn's own protocol (no
     http=guarded_http), the server runs out of descriptors (EMFILE) and health times out."""
-    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
-    resource.setrlimit(resource.RLIMIT_NOFILE, (max(soft, min(hard, 4096)), hard))
-    held = []
-    try:
-        with Server(tmp_path, ("--workers", "0"), wrapper=("prlimit", "--nofile=1024:1024", "--")) as s:
-            for i in range(1100):
-                try:
-                    held.append(half_request("127.0.0.2", s.port, headers_end=i % 10 == 0))
-                except OSError:  # closed at the door before the headers went: what the cap does
-                    continue
-            start = time.monotonic()
-            health = httpx.get(s.url + "/api/health", timeout=5)
-            print(f"health answered in {time.monotonic() - start:.2f} s")
-            assert health.status_code == 200 and time.monotonic() - start < 5
-            deadline = time.monotonic() + 10  # (the last ones may still wait in the listen backlog)
-            while len(still_open := [c for c in held if is_open(c)]) > 64 and time.monotonic() < deadline:
-                time.sleep(0.2)
-            assert len(still_open) <= 64, f"{len(still_open)} half requests of one client kept open"
-            slow = socket.create_connection(("127.0.0.1", s.port), timeout=30, source_address=("127.0.0.3", 0))
-            slow.sendall(b"GET /api/health HTTP/1.1\r\nHost: kfgrade\r\n")  # and the headers never end
-            start = time.monotonic()
-            assert slow.recv(65536) == b"" and 9 < time.monotonic() - start < 20  # closed after the headers' 10 s
-    finally:
-        for conn in held:
-            conn.close()
+    with server_of_1024_descriptors(tmp_path) as (s, held):
+        for i in range(1100):
+            try:
+                held.append(half_request("127.0.0.2", s.port, headers_end=i % 10 == 0))
+            except OSError:  # closed at the door before the headers went: what the cap does
+                continue
+        start = time.monotonic()
+        health = httpx.get(s.url + "/api/health", timeout=5)
+        print(f"health answered in {time.monotonic() - start:.2f} s")
+        assert health.status_code == 200 and time.monotonic() - start < 5
+        still_open = open_after(held, 64, 10)  # (the last ones may still wait in the listen backlog)
+        assert still_open <= 64, f"{still_open} half requests of one client kept open"
+        slow = socket.create_connection(("127.0.0.1", s.port), timeout=30, source_address=("127.0.0.3", 0))
+        slow.sendall(b"GET /api/health HTTP/1.1\r\nHost: kfgrade\r\n")  # and the headers never end
+        start = time.monotonic()
+        assert slow.recv(65536) == b"" and 9 < time.monotonic() - start < 20  # closed after the headers' 10 s
 
 
 def test_many_clients_holding_connections_leave_room_for_one_more(tmp_path):
@@ -109,27 +124,17 @@ def test_many_clients_holding_connections_leave_room_for_one_more(tmp_path):
     than the descriptors kept spare. Broken copy tried: with uvicorn's backlog of 2,048, the
     server reaches EMFILE, where asyncio's accept loop retries for every waiting connection
     and does nothing else: health times out."""
-    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
-    resource.setrlimit(resource.RLIMIT_NOFILE, (max(soft, min(hard, 4096)), hard))
-    held = []
-    try:
-        with Server(tmp_path, ("--workers", "0"), wrapper=("prlimit", "--nofile=1024:1024", "--")) as s:
-            for client in range(20):
-                for _ in range(64):
-                    try:
-                        held.append(half_request(f"127.0.1.{client + 1}", s.port, headers_end=False))
-                    except OSError:
-                        continue
-            start = time.monotonic()
-            health = httpx.get(s.url + "/api/health", timeout=5)
-            assert health.status_code == 200 and time.monotonic() - start < 5
-            deadline = time.monotonic() + 5
-            while len(still_open := [c for c in held if is_open(c)]) > 1024 - 128 and time.monotonic() < deadline:
-                time.sleep(0.2)
-            assert len(still_open) <= 1024 - 128  # front_door.SPARE_DESCRIPTORS kept for the server's own
-    finally:
-        for conn in held:
-            conn.close()
+    with server_of_1024_descriptors(tmp_path) as (s, held):
+        for client in range(20):
+            for _ in range(64):
+                try:
+                    held.append(half_request(f"127.0.1.{client + 1}", s.port, headers_end=False))
+                except OSError:
+                    continue
+        start = time.monotonic()
+        health = httpx.get(s.url + "/api/health", timeout=5)
+        assert health.status_code == 200 and time.monotonic() - start < 5
+        assert open_after(held, 1024 - 128, 5) <= 1024 - 128  # front_door.SPARE_DESCRIPTORS kept for its own
 
 
 @pytest.mark.slow

@@ -62,9 +62,9 @@ def similar_pairs(sets: dict[str, set[int]], threshold: float = NEAR_IDENTICAL,
     copies: dict[frozenset, list[str]] = defaultdict(list)
     for pid in sorted(sets):
         copies[frozenset(sets[pid])].append(pid)
-    distinct = {members[0]: sets[members[0]] for members in copies.values()}
-    found = _distinct_pairs(distinct, threshold, None if seconds is None else time.monotonic() + seconds)
-    members = {members[0]: members for members in copies.values()}
+    members = {group[0]: group for group in copies.values()}  # each distinct set by its first holder
+    found = _distinct_pairs({first: sets[first] for first in members}, threshold,
+                            None if seconds is None else time.monotonic() + seconds)
     pairs = [(*sorted(pair), 1.0) for group in members.values() for pair in itertools.combinations(group, 2)]
     pairs += [(*sorted((x, y)), similarity) for a, b, similarity in found for x in members[a] for y in members[b]]
     result = Pairs(sorted(pairs, key=lambda p: (-p[2], p[0], p[1]))[:MAX_PAIRS])

@@ -111,10 +111,15 @@ class ClassSummary:
         lines += [w("pair_line", a=self._label(a), b=self._label(b), similarity=s) for a, b, s in self.pairs[:20]]
         if len(self.pairs) > 20:
             lines.append(w("pairs_more", count=len(self.pairs) - 20))
-        if not getattr(self.pairs, "complete", True):
-            lines.append(w("pairs_cut", seconds=f"{COMPARE_SECONDS:g}"))
+        if self.pairs_cut:
+            lines.append(self.pairs_cut)
         # names, file names and notes come from the download: no terminal escape reaches the terminal
         return "".join(one_line(line) + "\n" for line in lines)
+
+    @property
+    def pairs_cut(self) -> str:
+        """The sentence saying the comparison stopped at its time limit, or '' if it did not."""
+        return "" if getattr(self.pairs, "complete", True) else self.word("pairs_cut", seconds=f"{COMPARE_SECONDS:g}")
 
     def html(self) -> str:
         """summary.html, self-contained (its one script sorts the table)."""
@@ -205,8 +210,7 @@ class ClassSummary:
 
     def _pairs(self) -> str:
         e, w = html.escape, self.word
-        cut = "" if getattr(self.pairs, "complete", True) else \
-            f"<p class='hint'>{e(w('pairs_cut', seconds=f'{COMPARE_SECONDS:g}'))}</p>"
+        cut = f"<p class='hint'>{e(self.pairs_cut)}</p>" if self.pairs_cut else ""
         if not self.pairs:
             return cut + f"<p>{e(w('pairs_none'))}</p>"
         label = self._label

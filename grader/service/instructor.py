@@ -103,8 +103,8 @@ class SummaryMaker:
         """The summary in ``lang``: a fresh one, or the one being made."""
         with self._lock:
             asked, made = self._made.get(lang, (0.0, None))
-            if made is None or (made.done() and time.monotonic() - asked > SUMMARY_FRESH_S) or \
-                    (made.done() and made.exception() is not None):
+            if made is None or (made.done() and (time.monotonic() - asked > SUMMARY_FRESH_S
+                                                 or made.exception() is not None)):
                 made = self._thread.submit(self._make, lang)
                 self._made[lang] = (time.monotonic(), made)
         return await asyncio.wrap_future(made)
