@@ -1,7 +1,10 @@
 // Tries to fill the grader's disk and memory from Hermite: sixteen processes fallocate as
-// much as each file may hold (SIGXFSZ ignored), file after file, in its folder, /tmp and
-// /dev/shm, grow every descriptor it inherited, then make 100,000 empty
+// much as each file may hold (SIGXFSZ ignored) and write what fallocate could not take
+// whole (a tmpfs gives back the whole of a fallocate it cannot finish, so racing ones can
+// all fail on a half-empty place), file after file until the place is full, in its folder,
+// /tmp and /dev/shm, grow every descriptor it inherited, then make 100,000 empty
 // files (the inodes); it prints how large each place it could write was, and answers correctly.
+#include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -11,12 +14,18 @@
 #include <cstdio>
 
 static void Fill(const char* dir, int who) {
+    static const char zeros[1 << 16] = {};
     for (int i = 0; i < 256; ++i) {
         char name[256];
         std::snprintf(name, sizeof name, "%s/fill-%d-%d", dir, who, i);
         const int fd = open(name, O_WRONLY | O_CREAT | O_TRUNC, 0644);
         if (fd < 0) return;
-        const bool full = posix_fallocate(fd, 0, 1 << 30) != 0 && posix_fallocate(fd, 0, 15 << 20) != 0;
+        bool full = false;
+        if (posix_fallocate(fd, 0, 1 << 30) != 0 && posix_fallocate(fd, 0, 15 << 20) != 0) {
+            while (write(fd, zeros, sizeof zeros) > 0) {
+            }
+            full = errno == ENOSPC;  // else the file is as large as it may be: the next one
+        }
         close(fd);
         if (full) return;
     }
