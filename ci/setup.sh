@@ -3,14 +3,16 @@
 # OSMesa, freeglut, Xvfb, bubblewrap, chromium and a Japanese font (the browser test and
 # its screenshots), TeX with Japanese (upLaTeX and LuaLaTeX: the test that compiles a report
 # with `kfgrade changes`' listings), PostgreSQL (the shared queue's tests start throwaway
-# clusters of their own), npm (the report's 3D view), and a .venv with the package and its tests.
+# clusters of their own), npm (the report's 3D view), the real VPL jail (built from ci/vendor/ with
+# autotools and OpenSSL; the tests start it), and a .venv with the package and its tests.
 # Safe to run again. The Dockerfile runs this same script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ make cmake binutils libglm-dev libosmesa6-dev libglu1-mesa-dev freeglut3-dev
           xvfb x11-apps bubblewrap libseccomp-dev python3 python3-venv chromium fonts-ipafont-gothic
-          texlive-lang-japanese texlive-latex-recommended texlive-latex-extra texlive-luatex postgresql)
+          texlive-lang-japanese texlive-latex-recommended texlive-latex-extra texlive-luatex postgresql
+          autoconf automake libssl-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -29,6 +31,8 @@ if ! command -v npm > /dev/null; then
   DEBIAN_FRONTEND=noninteractive $([ "$(id -u)" -eq 0 ] || echo sudo) apt-get install -y -q --no-install-recommends nodejs npm
 fi
 (cd viewer && npm ci --no-audit --no-fund --loglevel=error && npm run --silent build > /dev/null)
+
+ci/build-vpl-jail.sh
 
 # /usr/bin/python3, not a python3 on PATH that may live under /root: the venv must run
 # for every user (VPL runs kfgrade as an unprivileged prisoner, tests as nobody too).

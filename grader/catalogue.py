@@ -304,6 +304,16 @@ PHRASES: dict[str, tuple[str, str]] = {
                        "({why}). Please tell your teacher; no grade was given.",
                        "この採点サーバーでは提出プログラムを隔離して実行できないため、kfgrade は実行しません（{why}）。"
                        "先生に知らせてください。今回の評価では点数は付きません。"),
+    "vpl_sandbox_chroot": ("this VPL jail server runs its tasks in chroot mode, where Linux refuses the namespaces "
+                           "bubblewrap needs: the teacher sets USE_NAMESPACE=true in /etc/vpl/vpl-jail-system.conf "
+                           "and restarts vpl-jail-system",
+                           "この VPL 採点サーバーは課題を chroot モードで実行しており、bubblewrap に必要な名前空間を "
+                           "Linux が許可しません。先生が /etc/vpl/vpl-jail-system.conf で USE_NAMESPACE=true と設定し、"
+                           "vpl-jail-system を再起動する必要があります"),
+    "vpl_sandbox_userns_off": ("unprivileged user namespaces are turned off on this server: the teacher allows them "
+                               "with sysctl {setting}",
+                               "このサーバーでは一般ユーザーの名前空間が無効になっています。先生が sysctl {setting} "
+                               "で有効にする必要があります"),
     "vpl_jail_limit": ("The jail server's limit {setting} ({found:g}{unit}) is too small for kfgrade, which needs at "
                        "least {needed:g}{unit}. Please tell your teacher; no grade was given.",
                        "採点サーバーの制限 {setting}（{found:g}{unit}）が小さすぎます。kfgrade には少なくとも {needed:g}{unit} "
@@ -312,6 +322,16 @@ PHRASES: dict[str, tuple[str, str]] = {
                       "at least {needed:g} s. Please tell your teacher; no grade was given.",
                       "この課題の最大実行時間（{maxtime:g} 秒）は kfgrade には短すぎます（最低 {needed:g} 秒必要）。"
                       "先生に連絡してください。評点は付けていません。"),
+    # the evaluate script's own sentences (bundle_files/vpl_evaluate.sh, filled in by `kfgrade vpl-bundle`):
+    # the compile pane's one line, and the comments when kfgrade cannot answer at all
+    "vpl_script_graded": ("kfgrade has graded your file; the result follows.",
+                          "kfgrade がファイルを採点しました。結果は次のとおりです。"),
+    "vpl_script_refused": ("kfgrade did not grade your file; the reason follows.",
+                           "kfgrade はこのファイルを採点していません。理由は次のとおりです。"),
+    "vpl_script_failed": ("kfgrade failed (exit status %s); please tell your teacher.",
+                          "kfgrade の実行に失敗しました（終了ステータス %s）。先生に知らせてください。"),
+    "vpl_script_missing": ("kfgrade is not installed on this VPL jail server; please tell your teacher.",
+                           "この VPL 採点サーバーには kfgrade がインストールされていません。先生に知らせてください。"),
     "unsafe_sandbox": ("WARNING: the submission ran under rlimits only, without bubblewrap (unsafe).",
                        "警告：提出コードは bubblewrap なし、rlimit だけで実行されました（安全ではありません）。"),
     "program_output": ("Your program printed (first {size} bytes):", "プログラムの出力（先頭 {size} バイト）："),

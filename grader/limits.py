@@ -16,9 +16,20 @@ RUN_LIMITS = Limits(wall_s=3.0, cpu_s=3, memory_bytes=1 << 30)  # a part takes m
 SHARED_START_RUNS = 6  # the run limits the one start of every part may take (shared_start.py); then it is killed
 SHARED_START_MARGIN_S = 1.0  # that process's own start, beyond its jobs' limits
 ALONE_RUNS = 11  # when it fails: after the probe, a process a function part, a playback scenario, the filmstrip
+PROBE_AGAIN_S = 3.0  # the least a second probe gets (a machine too busy to start the program in one run's time)
 MIN_RUN_WALL_S = 1.0  # below this a slow but honest submission would time out
 MIN_COMPILE_WALL_S = 6.0  # a compile with GLM takes about 0.5 s here, more on a loaded server
 SLACK_S = 4.0 + SHARED_START_MARGIN_S  # the reference, comparing, reporting (Python's start: the caller's overhead)
+
+
+def probe_again_limits(run: Limits, jobs: int) -> Limits:
+    """The limits of a second probe, after the first ran out of time: long enough that only a
+    start-up that never ends runs out again on a busy machine (twice a run, at least
+    PROBE_AGAIN_S), within the time the alone runs it replaces would have had (a start-up
+    that fails takes no alone runs), so the worst case stays what _limited_s counts."""
+    alone_s = math.ceil(ALONE_RUNS / max(1, jobs)) * run.wall_s
+    wall_s = min(alone_s, max(2 * run.wall_s, PROBE_AGAIN_S))
+    return dataclasses.replace(run, wall_s=wall_s, cpu_s=max(run.cpu_s, math.ceil(wall_s)))
 
 
 def _limited_s(compile_wall_s: float, run_wall_s: float, jobs: int) -> float:

@@ -14,7 +14,7 @@ from .diagnose_functions import FunctionPartGrader
 from .diagnose_playback import PlaybackPartGrader
 from .filmstrip import filmstrip, snapshot_frames
 from .head_start import HeadStart
-from .limits import GradingLimits
+from .limits import GradingLimits, probe_again_limits
 from .motion import motion_traces
 from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, Status, Trace
@@ -150,6 +150,8 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
     1. every part from one start of the program (shared_start.py): what it settles is kept;
     2. if that process failed as a whole, a probe tells whether the program fails at
        start-up: then every part fails the same way (said once a part), and that is all;
+       a probe out of time is asked again, longer (probe_again_limits): a busy machine
+       costs that time, not every part;
     3. whatever the one start did not settle runs again in a process of its own, each in a
        folder of its own (the only one it can write): so a failing program is graded, and
        told, exactly as it would be alone."""
@@ -162,6 +164,9 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
     if shared is None:
         with timings.span("probe"):
             failed_start = run_probe(binary, _folder(runs, "probe"), sandbox.run, limits)
+            if failed_start is not None and failed_start.status is RunStatus.TIMEOUT:
+                failed_start = run_probe(binary, _folder(runs, "probe-again"), sandbox.run,
+                                         probe_again_limits(limits, jobs))
         if failed_start is not None:
             return StudentRuns({p.id: failed_start for p in assignment.parts}, failed_start)
         shared = SharedStartRun({}, {})

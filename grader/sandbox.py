@@ -396,6 +396,26 @@ def probe_bubblewrap() -> str:
     return "bubblewrap cannot create its namespaces here" + (f" ({detail[-1]})" if detail else "")
 
 
+USER_NAMESPACE_SETTINGS = (  # (the file, the value that turns them off, the sysctl that turns them on)
+    ("/proc/sys/user/max_user_namespaces", "0", "user.max_user_namespaces=10000"),
+    ("/proc/sys/kernel/unprivileged_userns_clone", "0", "kernel.unprivileged_userns_clone=1"),  # Debian
+    ("/proc/sys/kernel/apparmor_restrict_unprivileged_userns", "1", "kernel.apparmor_restrict_unprivileged_userns=0"),
+)
+
+
+def user_namespaces_turned_off() -> str | None:
+    """The sysctl that would allow unprivileged user namespaces, if one turns them off here;
+    None if every setting allows them (then a refusal comes from elsewhere: a chroot, as a VPL
+    jail in chroot mode runs its tasks, where the kernel refuses them whatever the settings)."""
+    for path, off, fix in USER_NAMESPACE_SETTINGS:
+        try:
+            if Path(path).read_text().strip() == off:
+                return fix
+        except OSError:
+            pass
+    return None
+
+
 def filter_or_none() -> Path | None:
     """The seccomp filter, or None where it cannot be built (open_sandbox then says why)."""
     try:

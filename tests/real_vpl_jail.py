@@ -1,32 +1,32 @@
-"""The real vpl-jail-system (jcrodriguez-dis/vpl-jail-system at 1731d967, from
-../shared/vendor/), built, installed and started on 127.0.0.1 with its shipped
-configuration (only the port, the address and no HTTPS changed), and driven the way
-mod_vpl (da0f80a2) drives it: jail/jailserver_manager.class.php's JSON-RPC
-(`available`, `request`, `getresult`), vpl_submission_CE.class.php's request fields,
-and the monitor's WebSocket, which must be opened or the task is killed.
+"""The real vpl-jail-system (jcrodriguez-dis/vpl-jail-system at 1731d967, ci/vendor/, a copy of
+../shared/vendor/), as ci/build-vpl-jail.sh builds and installs it, started from / on
+127.0.0.1 with its shipped configuration (only the port, the address and no HTTPS changed,
+and USE_NAMESPACE when a test asks for chroot mode), and driven the way mod_vpl (da0f80a2)
+drives it: jail/jailserver_manager.class.php's JSON-RPC (`available`, `request`,
+`getresult`), vpl_submission_CE.class.php's request fields, and the monitor's WebSocket,
+which must be opened or the task is killed.
 
-Building and starting it needs root (it overlays / on /jail and mounts /proc, /dev
-there) and autoconf, automake and libssl-dev.
+Starting it needs root (it overlays / on /jail and mounts /proc, /dev there); one jail
+runs on a machine at a time (a lock file), and its working directory must be /: the
+daemon never changes it, and a waiting parent anywhere else pins the old root its tasks
+unmount after pivot_root (FORMATS.md, "Start the daemon from /").
 
-Not run by the suite yet (issue 13): on the Firecracker VMs this project runs on, every
-task of the shipped configuration dies when the jail's pivot_root cannot unmount its old
-root (EBUSY, reproduced with unshare and pivot_root alone), and with USE_NAMESPACE=false
-the jail chroots, where the kernel refuses the user namespaces bubblewrap needs. Tried
-by hand there, it drives the jail as far as that: tasks run, as a prisoner with the
-jail's limits, and kfgrade says it cannot confine the submission.
+Its syslog (the SECURITY lines that say why a task died) goes nowhere on a machine with
+no /dev/log: while it runs, a socket there collects them for the failure messages.
 """
 
 from __future__ import annotations
 
 import asyncio
+import fcntl
 import json
 import os
+import re
 import shlex
-import shutil
 import signal
 import socket
 import subprocess
-import tarfile
+import threading
 import time
 import uuid
 from dataclasses import dataclass, field
@@ -38,80 +38,124 @@ import websockets
 from service_server import free_port
 from vpl_jail import SET_LANG
 
-VENDOR = Path(__file__).resolve().parent.parent.parent / "shared" / "vendor" / "vpl-jail-system-1731d967.tar.gz"
 PROGRAMS = Path("/usr/sbin/vpl")
+SHIPPED_CONFIG = PROGRAMS / "vpl-jail-system.conf.shipped"
 CONFIG = Path("/etc/vpl/vpl-jail-system.conf")
+LOCK = Path("/run/lock/kfgrade-real-vpl-jail.lock")
+START_TIMEOUT_S = 150  # measured here: 26-60 s before `available` answers (it scans the disk)
+# The daemon's PATH, as a service manager gives it; the task's PATH is the daemon's.
+SYSTEM_PATH = "/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin"
 
 
-def vendor_source() -> Path:
-    """The jail's source, as shipped beside the project (a test that cannot find it fails)."""
-    if not VENDOR.is_file():
-        raise FileNotFoundError(f"the real jail's source is not at {VENDOR}")
-    return VENDOR
+def installed() -> None:
+    """The jail as the project's set-up installs it (a test that cannot find it fails)."""
+    if not (PROGRAMS / "vpl-jail-server").is_file() or not SHIPPED_CONFIG.is_file():
+        raise FileNotFoundError(f"the real VPL jail is not installed in {PROGRAMS}: run ci/setup.sh as root")
 
 
-def build_and_install(work: Path) -> None:
-    """autotools, as the project's NOTES.txt says; then the files install-vpl-sh copies."""
-    with tarfile.open(vendor_source()) as tar:
-        tar.extractall(work, filter="data")
-    src = work / "vpl-jail-system"
-    for step in (["autoreconf", "-i"], ["./configure"], ["make", "-j2"]):
-        done = subprocess.run(step, cwd=src, capture_output=True, text=True)
-        if done.returncode != 0:
-            raise RuntimeError(f"{' '.join(step)} failed: {done.stdout[-2000:]}{done.stderr[-2000:]}")
-    PROGRAMS.mkdir(parents=True, exist_ok=True)
-    shutil.copy(src / "src" / "vpl-jail-server", PROGRAMS / "vpl-jail-server")
-    for launcher in (src / "launchers").glob("*.sh"):
-        shutil.copy(launcher, PROGRAMS / launcher.name)
-        (PROGRAMS / launcher.name).chmod(0o755)
-    shutil.copy(src / "vpl-jail-system.initd", PROGRAMS / "vpl-jail-system")
-    (PROGRAMS / "vpl-jail-system").chmod(0o755)
-    CONFIG.parent.mkdir(parents=True, exist_ok=True)
+class SyslogCatcher:
+    """A datagram socket at /dev/log, where the jail's syslog(3) lines land, if none is there."""
+
+    def __init__(self):
+        self.lines: list[str] = []
+        self._socket: socket.socket | None = None
+
+    def __enter__(self) -> "SyslogCatcher":
+        if not os.path.exists("/dev/log"):
+            self._socket = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+            self._socket.bind("/dev/log")
+            os.chmod("/dev/log", 0o666)
+            threading.Thread(target=self._catch, daemon=True).start()
+        return self
+
+    def _catch(self) -> None:
+        while True:
+            try:
+                self.lines.append(self._socket.recv(65536).decode(errors="replace"))
+            except OSError:
+                return
+
+    def __exit__(self, *exc) -> None:
+        if self._socket is not None:
+            os.unlink("/dev/log")
+            self._socket.close()
 
 
 @dataclass
 class JailServer:
-    """The jail server process, started in the foreground by its own init script."""
+    """The jail server process, started from / in the foreground by its own init script."""
 
+    kfgrade_dir: Path  # a folder with only `kfgrade` in it: last on the daemon's PATH
+    environment: dict[str, str] = field(default_factory=dict)  # more of the daemon's environment
+    use_namespace: bool = True
     port: int = field(default_factory=free_port)
     process: subprocess.Popen | None = None
+    log: Path | None = None
+    _lock: int | None = None
+    _syslog: SyslogCatcher | None = None
 
     @property
     def url(self) -> str:
         return f"http://127.0.0.1:{self.port}/"
 
-    def start(self, shipped_config: Path, timeout_s: float = 120) -> "JailServer":
-        config = shipped_config.read_text() + f"\nPORT={self.port}\nSECURE_PORT=0\nINTERFACE=127.0.0.1\n"
-        CONFIG.write_text(config)
+    def start(self, log: Path) -> "JailServer":
+        installed()
+        self._lock = os.open(LOCK, os.O_RDWR | os.O_CREAT, 0o600)
+        fcntl.flock(self._lock, fcntl.LOCK_EX)
+        shipped = SHIPPED_CONFIG.read_text()
+        extra = f"\nPORT={self.port}\nSECURE_PORT=0\nINTERFACE=127.0.0.1\n"
+        if not self.use_namespace:
+            extra += "USE_NAMESPACE=false\n"
+        CONFIG.parent.mkdir(parents=True, exist_ok=True)
+        CONFIG.write_text(shipped + extra)
         CONFIG.chmod(0o600)
-        self.process = subprocess.Popen([str(PROGRAMS / "vpl-jail-system"), "start_foreground"],
-                                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
-        deadline = time.monotonic() + timeout_s
+        self._syslog = SyslogCatcher().__enter__()
+        self.log = log
+        env = {"PATH": f"{SYSTEM_PATH}:{self.kfgrade_dir}", "LANG": "C.UTF-8", **self.environment}
+        with open(log, "wb") as out:
+            self.process = subprocess.Popen([str(PROGRAMS / "vpl-jail-system"), "start_foreground"], cwd="/", env=env,
+                                            stdin=subprocess.DEVNULL, stdout=out, stderr=subprocess.STDOUT,
+                                            start_new_session=True)
+        deadline = time.monotonic() + START_TIMEOUT_S
         while time.monotonic() < deadline:
+            if self.process.poll() is not None:
+                raise RuntimeError(f"the jail server ended ({self.process.returncode}):\n{self.said()}")
             try:
-                with socket.create_connection(("127.0.0.1", self.port), timeout=1):
+                if self.call("available", {"maxmemory": 2 << 30}, timeout_s=5).get("status") == "ready":
                     return self
-            except OSError:
-                if self.process.poll() is not None:
-                    raise RuntimeError("the jail server ended: " + self.process.stdout.read().decode()[-3000:])
-                time.sleep(0.5)
-        raise RuntimeError("the jail server did not listen in time")
+            except (httpx.HTTPError, ValueError):
+                pass
+            time.sleep(1)
+        raise RuntimeError(f"the jail server did not answer `available` in {START_TIMEOUT_S} s:\n{self.said()}")
+
+    def said(self, lines: int = 40) -> str:
+        """The end of its log and of its syslog, for a failure message."""
+        text = self.log.read_text(errors="replace") if self.log and self.log.exists() else ""
+        logged = [line for line in text.splitlines() if "to find writable dirs" not in line]
+        syslog = self._syslog.lines if self._syslog else []
+        return "\n".join(logged[-lines:] + ["--- syslog:"] + syslog[-lines:])
 
     def stop(self) -> None:
-        if self.process and self.process.poll() is None:
-            os.killpg(self.process.pid, signal.SIGTERM)
-            try:
-                self.process.wait(30)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.process.pid, signal.SIGKILL)
-                self.process.wait()
-        subprocess.run([str(PROGRAMS / "vpl-jail-system"), "stop"], capture_output=True)
+        try:
+            if self.process and self.process.poll() is None:
+                os.killpg(self.process.pid, signal.SIGTERM)
+                try:
+                    self.process.wait(30)
+                except subprocess.TimeoutExpired:
+                    os.killpg(self.process.pid, signal.SIGKILL)
+                    self.process.wait()
+            subprocess.run([str(PROGRAMS / "vpl-jail-system"), "stop"], cwd="/", capture_output=True, timeout=120)
+        finally:
+            if self._syslog:
+                self._syslog.__exit__(None, None, None)
+            if self._lock is not None:
+                os.close(self._lock)
 
-    def call(self, method: str, params: dict) -> dict:
+    def call(self, method: str, params: dict, timeout_s: float = 60) -> dict:
         """One JSON-RPC call, as jailserver_manager::jsonrpc_encode and get_response make it."""
         request_id = f"2-{uuid.uuid4().hex}"
         body = json.dumps({"method": method, "params": params, "id": request_id}, ensure_ascii=False)
-        answer = httpx.post(self.url, content=body.encode(), timeout=60,
+        answer = httpx.post(self.url, content=body.encode(), timeout=timeout_s,
                             headers={"Content-type": "application/json;charset=UTF-8"})
         answer.raise_for_status()
         response = answer.json()

@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import dataclasses
+import json
+
 from corpus_entries import CORPUS_DIR, HOSTILE_DIR, CorpusEntry
 from grader.pipeline import grade_submission
+from grader.reporters.json_report import to_dict
 import pytest
 
 from grader.shared_start import StatusRecordError, parse_status
@@ -80,3 +84,41 @@ def test_the_status_record_is_read_strictly():
     for text in forged:
         with pytest.raises(StatusRecordError):
             parse_status(text, 4)
+
+
+class BusyMachine:
+    """The real sandbox, on a machine so busy that the one start and the first probe get
+    none of their time (each run with 10 ms): a slow start, not a failing program."""
+
+    def __init__(self, sandbox):
+        self.sandbox, self.starved = sandbox, []
+        self.mode, self.uses_other_uid = sandbox.mode, sandbox.uses_other_uid
+
+    def run(self, argv, cwd, limits, env, mounts, fds=()):
+        if argv[1] in ("all", "probe") and argv[1] not in self.starved:
+            self.starved.append(argv[1])
+            limits = dataclasses.replace(limits, wall_s=0.01)
+        return self.sandbox.run(argv, cwd, limits, env, mounts, fds)
+
+
+def test_a_start_up_slowed_by_a_busy_machine_costs_time_not_parts(assignment, toolchain, sandbox):
+    """The first probe out of time is asked again, longer: the parts are then graded alone,
+    as on an idle machine, and none is told "while starting up" (broken copy tried: without
+    the second probe, every part of this model answer is lost "while starting up")."""
+    busy = BusyMachine(sandbox)
+    source = CorpusEntry("bezier_timeout", CORPUS_DIR / "bezier_timeout.cpp").source().encode()
+    timings = Timings()
+    report = grade_submission(source, assignment=assignment, toolchain=toolchain, sandbox=busy, timings=timings)
+    assert busy.starved == ["all", "probe"] and "probe" in timings.seconds
+    idle = grade_submission(source, assignment=assignment, toolchain=toolchain, sandbox=sandbox)
+    assert [(p.id, p.score) for p in report.parts] == [(p.id, p.score) for p in idle.parts]
+    said = json.dumps(to_dict(report, "en"))
+    assert "starting up" not in said and "bezier.timeout" in said
+
+
+def test_a_start_up_that_never_ends_is_still_told_as_one(assignment, toolchain, sandbox):
+    report, spans = graded("run_loop_before_main", HOSTILE_DIR, assignment, toolchain, sandbox)
+    assert {"shared start", "probe"} <= spans and not spans & set(ALONE[1:]), spans
+    assert report.score == 0
+    parts = to_dict(report, "en")["parts"]
+    assert all(any("while starting up" in d["message"] for d in p["diagnoses"]) for p in parts), parts

@@ -9,12 +9,15 @@ import shutil
 import stat
 from pathlib import Path
 
+from .. import catalogue
 from ..limits import GradingLimits
 from ..rubric import ASSIGNMENTS_DIR, Assignment
 from ..shipped import PROJECT_DIR, template_dir
 from .evaluate import JAIL_OVERHEAD_S, SUBMISSION
 
 BUNDLE_DIR = Path(__file__).parent / "bundle_files"
+# the catalogue's sentences the evaluate script says itself (@name_en@, @name_ja@ in it)
+SCRIPT_SENTENCES = ("vpl_script_graded", "vpl_script_refused", "vpl_script_failed", "vpl_script_missing")
 
 
 def _source_dir() -> str:
@@ -55,6 +58,9 @@ def write_bundle(out: Path, assignment: Assignment, *, reference: Path | None, s
         text = text.replace("@ASSIGNMENT@", assignment.id).replace("@BUNDLE_DIR@", str(out.resolve()))
         text = text.replace("@SOURCE_DIR@", _source_dir()).replace("@MAXTIME_TABLE@", maxtime_table("en"))
         text = text.replace("@MAXTIME_TABLE_JA@", maxtime_table("ja"))
+        for name in SCRIPT_SENTENCES:
+            for lang in catalogue.LANGS:
+                text = text.replace(f"@{name}_{lang}@", shlex.quote(catalogue.PHRASES[name][catalogue.LANGS.index(lang)]))
         target = out / template.name
         target.write_text(text, encoding="utf-8")
         if target.suffix == ".sh":

@@ -4,6 +4,7 @@ grade, and print VPL's protocol (the grade, scaled, last)."""
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -16,7 +17,7 @@ from ..pipeline import empty_parts, grade_submission
 from ..reporters import vpl as vpl_report
 from ..result import Report, Status
 from ..rubric import Assignment
-from ..sandbox import SandboxUnavailable, open_sandbox
+from ..sandbox import SandboxUnavailable, open_sandbox, user_namespaces_turned_off
 
 SUBMISSION = "keyframe_sample.cpp"
 SECRET_FILES = ("kfgrade_reference.cpp", "kfgrade_seed")
@@ -97,13 +98,26 @@ def evaluate(env: VplEnvironment, folder: Path, *, assignment: Assignment, sourc
     try:
         sandbox = open_sandbox(allow_unsafe)
     except SandboxUnavailable as e:
-        reason = catalogue.phrase("vpl_no_sandbox", lang, why=e)
+        reason = catalogue.phrase("vpl_no_sandbox", lang, why=no_sandbox_cause(str(e), lang))
         report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), submission.name, reason=reason)
         return vpl_report.render(report, lang, with_grade=False)  # no grade: it would be wrong
     data, size = read_source_file(submission)
     report = grade_submission(data, assignment=assignment, toolchain=Toolchain(sources), sandbox=sandbox,
                               file_name=submission.name, lang=lang, jobs=jobs, limits=limits, size=size)
     return vpl_report.render(report, lang, grade_range)
+
+
+def no_sandbox_cause(problem: str, lang: str) -> str:
+    """Why bubblewrap cannot run here, as the teacher's action: the sysctl that turns user
+    namespaces off, or, where none does and the kernel still refuses them, the jail's chroot
+    mode (USE_NAMESPACE=false); else bubblewrap's own words."""
+    if "namespace" not in problem:
+        return problem
+    setting = user_namespaces_turned_off()
+    if setting:
+        return catalogue.phrase("vpl_sandbox_userns_off", lang, setting=setting)
+    said = re.search(r"\((.*)\)$", problem)  # bubblewrap's own last line (probe_bubblewrap), quoted
+    return catalogue.phrase("vpl_sandbox_chroot", lang) + (f": {said[1]}" if said else "")
 
 
 def submitted_secrets(subfiles: tuple[str, ...]) -> list[str]:

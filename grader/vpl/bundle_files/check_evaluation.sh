@@ -5,6 +5,21 @@
 # empty folder as a user that is not root (nobody), with the jail server's shipped hard
 # limits, and prints what Moodle would get. Nothing of it is uploaded to Moodle.
 set -eu
+# A jail that runs its tasks in chroot mode (USE_NAMESPACE other than true: the jail's last
+# such line, as it reads its configuration) cannot run bubblewrap in them: the kernel refuses
+# user namespaces to a chrooted process, which no check here, on the host, can see.
+conf=/etc/vpl/vpl-jail-system.conf
+chroot_mode=""
+if [ -r "$conf" ]; then
+  mode=$(grep -i -E '^[[:space:]]*USE_NAMESPACE[[:space:]]*=' "$conf" | tail -n 1 \
+         | sed -E 's/^[^=]*=[[:space:]]*([^#]*).*/\1/' | tr -d " \t\"'" | tr a-z A-Z)
+  if [ -n "$mode" ] && [ "$mode" != TRUE ]; then
+    chroot_mode=1
+    echo "--- this jail server runs its tasks in chroot mode ($conf: USE_NAMESPACE=$mode):"
+    echo "    bubblewrap cannot run in them, so kfgrade refuses every evaluation there. Set"
+    echo "    USE_NAMESPACE=true in $conf and restart vpl-jail-system."
+  fi
+fi
 here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d /tmp/kfgrade-check-XXXXXX)
 trap 'rm -rf "$work"' EXIT
@@ -37,3 +52,4 @@ as_prisoner bash vpl_evaluate.sh
 rm -f kfgrade_reference.cpp kfgrade_seed
 echo "--- vpl_execution prints (what Moodle reads):"
 as_prisoner ./vpl_execution
+[ -z "$chroot_mode" ] || exit 1

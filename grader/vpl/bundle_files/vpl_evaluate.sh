@@ -17,12 +17,17 @@ done
 args=(@KFGRADE_OPTIONS@)
 @SECRET_ARGS@
 
-# The sentences for when kfgrade cannot answer at all (the catalogue is kfgrade's own).
+# Its own sentences: the compile pane's line, and what to say when kfgrade cannot answer
+# at all (kfgrade's catalogue, filled in by `kfgrade vpl-bundle`).
 case "${VPL_LANG:-}" in
-  ja*) failed_words='kfgrade の実行に失敗しました（終了ステータス %s）。先生に知らせてください。'
-       missing_words='この VPL 採点サーバーには kfgrade がインストールされていません。先生に知らせてください。' ;;
-  *)   failed_words='kfgrade failed (exit status %s); please tell your teacher.'
-       missing_words='kfgrade is not installed on this VPL jail server; please tell your teacher.' ;;
+  ja*) failed_words=@vpl_script_failed_ja@
+       missing_words=@vpl_script_missing_ja@
+       graded_words=@vpl_script_graded_ja@
+       refused_words=@vpl_script_refused_ja@ ;;
+  *)   failed_words=@vpl_script_failed_en@
+       missing_words=@vpl_script_missing_en@
+       graded_words=@vpl_script_graded_en@
+       refused_words=@vpl_script_refused_en@ ;;
 esac
 
 result=$(mktemp)
@@ -40,6 +45,9 @@ else
 fi
 rm -f "$errors"
 rm -f kfgrade_reference.cpp kfgrade_seed
+# What the compile pane says: graded only when a grade was proposed (VPL's last
+# "Grade :=>>" line, which only kfgrade's own report writes at the start of a line).
+if grep -q '^Grade :=>>' "$result"; then said=$graded_words; else said=$refused_words; fi
 
 {
   echo '#!/bin/sh'
@@ -49,4 +57,4 @@ rm -f kfgrade_reference.cpp kfgrade_seed
 } > vpl_execution
 chmod +x vpl_execution
 rm -f "$result"
-echo "kfgrade has graded your file; the result follows."
+echo "$said"
