@@ -7,6 +7,8 @@
 # rebuilds only when the installed one is not this source.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# (The service's image needs no jail: docker/Dockerfile sets KFGRADE_SKIP_VPL_JAIL=1.)
+[ -z "${KFGRADE_SKIP_VPL_JAIL:-}" ] || exit 0
 [ "$(id -u)" -eq 0 ] || { echo "build-vpl-jail.sh: the jail installs as root; skipped" >&2; exit 0; }
 tarball=ci/vendor/vpl-jail-system-1731d967.tar.gz
 expected=c5d5cfe37fecf4492663a3eda01705fc6b487e37d20ca0b7153c03a910be20ab

@@ -19,7 +19,7 @@ COPY reference ./reference
 COPY student_template ./student_template
 COPY viewer/package.json viewer/package-lock.json ./viewer/
 COPY viewer/src ./viewer/src
-RUN ci/setup.sh \
+RUN KFGRADE_SKIP_VPL_JAIL=1 ci/setup.sh \
  && rm -rf /var/lib/apt/lists/* /root/.cache \
  && mkdir -p /var/lib/kfgrade \
  && chown -R kfgrade:kfgrade /opt/kfgrade /var/lib/kfgrade

@@ -9,6 +9,7 @@ Moodle parses.
 
 from __future__ import annotations
 
+import atexit
 import os
 import random
 import select
@@ -73,9 +74,26 @@ do
 done
 """
 # The jail server's own hard limits while the scripts run (vpl-jail-system's shipped
-# configuration, FORMATS.md "The real VPL jail"): set before the script starts.
-JAIL_HARD_LIMITS = ("--fsize=67108864", "--cpu=1800", "--nproc=500", f"--as={2000 << 20}")
-PRISONER_UIDS = range(63000, 64000)  # not the grader's own prisoner range (61000-61999)
+# configuration, as `ulimit -a` in a real task shows them: tests/real_vpl_jail.py): set
+# before the script starts. No address-space limit: the real jail's memory limit is a
+# cgroup's, where the host has the memory controller.
+JAIL_HARD_LIMITS = ("--fsize=67108864", "--cpu=1800", "--nproc=500", "--nofile=20000")
+PRISONER_UIDS = range(10000, 12001)  # the shipped MIN_PRISONER_UGID..MAX_PRISONER_UGID
+# A task's PATH is the daemon's, as a service manager gives it; kfgrade is found where an
+# install puts it (here: a folder holding only kfgrade, last), never the project's .venv/bin first.
+SYSTEM_PATH = "/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin"
+_KFGRADE_ONLY: list[Path] = []
+
+
+def _kfgrade_only_dir() -> Path:
+    """A folder (this process's own, removed at its exit) with only `kfgrade` in it."""
+    if not _KFGRADE_ONLY:
+        folder = Path(tempfile.mkdtemp(prefix="kfgrade-vpl-path-"))
+        folder.chmod(0o755)
+        (folder / "kfgrade").symlink_to(PROJECT / ".venv" / "bin" / "kfgrade")
+        atexit.register(shutil.rmtree, folder, True)
+        _KFGRADE_ONLY.append(folder)
+    return _KFGRADE_ONLY[0]
 
 
 def _fresh_uid() -> int:
@@ -155,9 +173,9 @@ def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "ev
         for path in [folder, *folder.iterdir()]:
             os.chown(path, uid, uid)
         os.chmod(folder, 0o700)
-        path = f"{PROJECT / '.venv' / 'bin'}:/usr/local/bin:/usr/bin:/bin"
+        path = f"{SYSTEM_PATH}:{_kfgrade_only_dir()}"
         env = {"HOME": str(folder), "TMPDIR": "/tmp", "PATH": f"{path_first}:{path}" if path_first else path,
-               "TERM": "dumb", "UID": str(uid), "USER": f"p{uid}", "USERNAME": f"p{uid}", "VPL_LANG": lang,
+               "TERM": "dumb", "UID": str(uid), "USER": f"p{uid}", "USERNAME": f"Prisoner {uid}", "VPL_LANG": lang,
                **(extra_env or {})}
         start = time.monotonic()
         compiled, late = _on_a_terminal(_as_prisoner(uid, ["bash", f"vpl_{action}.sh"], hard_limits), folder, env,
