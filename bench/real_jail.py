@@ -5,7 +5,8 @@ it (a cgroup v2 memory controller).
 
     sudo .venv/bin/python bench/real_jail.py [--runs 5]
 
-Needs root and the jail ci/setup.sh builds (tests/real_vpl_jail.py starts it from /).
+Needs root and the jail ci/setup.sh builds (tests/real_vpl_jail.py starts it from /, with
+kfgrade installed by ci/install-jail-server.sh into a prefix of its own).
 Prints each median, the jail's extra seconds and the ratio, and the evaluation's peak:
 the sum of its processes' resident sizes, sampled every 5 ms (the most a cgroup counts of
 anonymous memory; files it reads are shared page cache).
@@ -26,7 +27,7 @@ from pathlib import Path
 PROJECT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(PROJECT / "tests"))
 
-from real_vpl_jail import JailServer, evaluate  # noqa: E402
+from real_vpl_jail import JailServer, evaluate, kfgrade_installed_for_the_jail  # noqa: E402
 
 
 class TreeMemory:
@@ -73,10 +74,8 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory(prefix="kfgrade-bench-jail-", dir="/var/lib") as tmp:
         work = Path(tmp)
         work.chmod(0o755)
-        (work / "bin").mkdir(mode=0o755)
-        (work / "bin" / "kfgrade").symlink_to(kfgrade)
         subprocess.run([str(kfgrade), "vpl-bundle", "--out", str(work / "bundle")], check=True, capture_output=True)
-        server = JailServer(kfgrade_dir=work / "bin")
+        server = JailServer(kfgrade_dir=kfgrade_installed_for_the_jail())
         started = time.monotonic()
         server.start(work / "jail.log")
         print(f"the jail answered `available` {time.monotonic() - started:.0f} s after its start")

@@ -21,8 +21,7 @@ import pytest
 from conftest import PROJECT, kfgrade
 from corpus_entries import HOSTILE_DIR, corpus_entries
 from moodle_vpl_parser import read_like_moodle
-from own_processes import own_folder
-from real_vpl_jail import JailResult, JailServer, evaluate
+from real_vpl_jail import kfgrade_installed_for_the_jail, JailResult, JailServer, evaluate
 
 MODEL = (PROJECT / "reference" / "keyframe_sample.cpp").read_bytes()
 TEMPLATE = (PROJECT / "student_template" / "keyframe_sample.cpp").read_bytes()
@@ -47,14 +46,13 @@ def bundle(tmp_path_factory):
 @pytest.fixture(scope="module")
 def jail(tmp_path_factory):
     """The real jail, in its shipped (namespace) mode; kfgrade on its PATH as an install puts it there."""
-    with own_folder("kfgrade-jail-path-", "/var/lib") as path_dir:  # not /tmp, /var/tmp: a task has its own
-        (path_dir / "kfgrade").symlink_to(PROJECT / ".venv" / "bin" / "kfgrade")
-        server = JailServer(kfgrade_dir=path_dir, environment=PLANTED)
-        try:
-            server.start(tmp_path_factory.mktemp("jail-log") / "jail.log")
-            yield server
-        finally:
-            server.stop()
+    path_dir = kfgrade_installed_for_the_jail()
+    server = JailServer(kfgrade_dir=path_dir, environment=PLANTED)
+    try:
+        server.start(tmp_path_factory.mktemp("jail-log") / "jail.log")
+        yield server
+    finally:
+        server.stop()
 
 
 def graded(jail: JailServer, bundle: Path, source: bytes, **options) -> tuple[JailResult, str]:

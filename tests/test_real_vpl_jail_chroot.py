@@ -14,10 +14,9 @@ import subprocess
 
 import pytest
 
-from conftest import PROJECT, kfgrade
+from conftest import kfgrade
 from moodle_vpl_parser import read_like_moodle
-from own_processes import own_folder
-from real_vpl_jail import CONFIG, JailServer, evaluate
+from real_vpl_jail import kfgrade_installed_for_the_jail, CONFIG, JailServer, evaluate
 
 
 @pytest.fixture(scope="module")
@@ -29,14 +28,13 @@ def bundle(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def chroot_jail(tmp_path_factory):
-    with own_folder("kfgrade-jail-path-", "/var/lib") as path_dir:
-        (path_dir / "kfgrade").symlink_to(PROJECT / ".venv" / "bin" / "kfgrade")
-        server = JailServer(kfgrade_dir=path_dir, use_namespace=False)
-        try:
-            server.start(tmp_path_factory.mktemp("jail-log") / "jail.log")
-            yield server
-        finally:
-            server.stop()
+    path_dir = kfgrade_installed_for_the_jail()
+    server = JailServer(kfgrade_dir=path_dir, use_namespace=False)
+    try:
+        server.start(tmp_path_factory.mktemp("jail-log") / "jail.log")
+        yield server
+    finally:
+        server.stop()
 
 
 @pytest.mark.slow
