@@ -300,16 +300,24 @@ PHRASES: dict[str, tuple[str, str]] = {
                              "gave no grade.",
                              "採点用に先生が使うファイルと同じ名前のファイル（{files}）が提出されています。この名前は先生専用です。"
                              "ファイルを削除するか名前を変えて、もう一度提出してください。今回の評価では点数は付きません。"),
-    "vpl_no_sandbox": ("kfgrade cannot confine submitted programs on this jail server, so it does not run them "
-                       "({why}). Please tell your teacher; no grade was given.",
-                       "この採点サーバーでは提出プログラムを隔離して実行できないため、kfgrade は実行しません（{why}）。"
-                       "先生に知らせてください。今回の評価では点数は付きません。"),
-    "vpl_sandbox_chroot": ("this VPL jail server runs its tasks in chroot mode, where Linux refuses the namespaces "
-                           "bubblewrap needs: the teacher sets USE_NAMESPACE=true in /etc/vpl/vpl-jail-system.conf "
-                           "and restarts vpl-jail-system",
-                           "この VPL 採点サーバーは課題を chroot モードで実行しており、bubblewrap に必要な名前空間を "
-                           "Linux が許可しません。先生が /etc/vpl/vpl-jail-system.conf で USE_NAMESPACE=true と設定し、"
-                           "vpl-jail-system を再起動する必要があります"),
+    "vpl_no_sandbox": ("kfgrade cannot confine submitted programs on this jail server, so it does not run them. "
+                       "{why}. Please tell your teacher; no grade was given.",
+                       "この採点サーバーでは提出プログラムを隔離して実行できないため、kfgrade は実行しません。"
+                       "{why}。先生に知らせてください。今回の評価では点数は付きません。"),
+    "vpl_sandbox_chroot": ("Linux refuses this jail's tasks the namespaces bubblewrap needs, though no setting of "
+                           "the server turns them off: the VPL jail server most likely runs its tasks in chroot mode. "
+                           "The teacher sets USE_NAMESPACE=true in /etc/vpl/vpl-jail-system.conf and restarts "
+                           "vpl-jail-system (a jail in a container needs them allowed by the container too)",
+                           "サーバーの設定では無効になっていないのに、bubblewrap に必要な名前空間を Linux がこの採点の"
+                           "課題に許可しません。VPL 採点サーバーが課題を chroot モードで実行している可能性が高いです。"
+                           "先生が /etc/vpl/vpl-jail-system.conf で USE_NAMESPACE=true と設定し、vpl-jail-system を"
+                           "再起動してください（コンテナー内の採点サーバーでは、コンテナー側の許可も必要です）"),
+    "vpl_sandbox_missing": ("bubblewrap (bwrap) is not installed on this server: the teacher installs it with "
+                            "kfgrade's install script for jail servers",
+                            "このサーバーには bubblewrap（bwrap）がインストールされていません。先生が kfgrade の採点サーバー用"
+                            "インストールスクリプトで入れる必要があります"),
+    "vpl_sandbox_other": ("bubblewrap could not start on this server; it said: {said}",
+                          "このサーバーでは bubblewrap を起動できませんでした。bubblewrap のメッセージ：{said}"),
     "vpl_sandbox_userns_off": ("unprivileged user namespaces are turned off on this server: the teacher allows them "
                                "with sysctl {setting}",
                                "このサーバーでは一般ユーザーの名前空間が無効になっています。先生が sysctl {setting} "
@@ -322,8 +330,8 @@ PHRASES: dict[str, tuple[str, str]] = {
                       "at least {needed:g} s. Please tell your teacher; no grade was given.",
                       "この課題の最大実行時間（{maxtime:g} 秒）は kfgrade には短すぎます（最低 {needed:g} 秒必要）。"
                       "先生に連絡してください。評点は付けていません。"),
-    # the evaluate script's own sentences (bundle_files/vpl_evaluate.sh, filled in by `kfgrade vpl-bundle`):
-    # the compile pane's one line, and the comments when kfgrade cannot answer at all
+    # the compile pane's one line (`kfgrade vpl-evaluate --pane`), and the evaluate script's own sentences
+    # when kfgrade cannot answer at all (bundle_files/vpl_evaluate.sh, filled in by `kfgrade vpl-bundle`)
     "vpl_script_graded": ("kfgrade has graded your file; the result follows.",
                           "kfgrade がファイルを採点しました。結果は次のとおりです。"),
     "vpl_script_refused": ("kfgrade did not grade your file; the reason follows.",

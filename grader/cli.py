@@ -35,6 +35,8 @@ def _parser() -> argparse.ArgumentParser:
     evaluate = sub.add_parser("vpl-evaluate", help="inside Moodle VPL's jail: grade the submission VPL's "
                                                    "environment names, print VPL's protocol")
     evaluate.add_argument("--unsafe-rlimits-only", action="store_true", help="as for grade")
+    evaluate.add_argument("--pane", type=Path, help="write here the compile pane's line: whether the file was "
+                                                    "graded, in the student's language")
     _common(evaluate)
     bundle = sub.add_parser("vpl-bundle", help="write a VPL activity's execution files and instructor guide")
     bundle.add_argument("--out", type=Path, required=True)
@@ -223,9 +225,13 @@ def _vpl_evaluate(args, assignment) -> int:
     from . import vpl
     env = vpl.VplEnvironment.from_env(os.environ)
     sources = _toolchain(args).sources
-    sys.stdout.write(vpl.evaluate(env, Path.cwd(), assignment=assignment, sources=sources,
-                                  allow_unsafe=_allow_unsafe(args),
-                                  jobs=args.jobs))
+    answer = vpl.evaluate(env, Path.cwd(), assignment=assignment, sources=sources, allow_unsafe=_allow_unsafe(args),
+                          jobs=args.jobs)
+    sys.stdout.write(answer.text)
+    if args.pane is not None:
+        from . import catalogue
+        said = "vpl_script_graded" if answer.graded else "vpl_script_refused"
+        args.pane.write_text(catalogue.phrase(said, env.lang) + "\n", encoding="utf-8")
     return 0
 
 

@@ -25,8 +25,11 @@ SLACK_S = 4.0 + SHARED_START_MARGIN_S  # the reference, comparing, reporting (Py
 def probe_again_limits(run: Limits, jobs: int) -> Limits:
     """The limits of a second probe, after the first ran out of time: long enough that only a
     start-up that never ends runs out again on a busy machine (twice a run, at least
-    PROBE_AGAIN_S), within the time the alone runs it replaces would have had (a start-up
-    that fails takes no alone runs), so the worst case stays what _limited_s counts."""
+    PROBE_AGAIN_S), and no longer than the alone runs would take. A start-up that fails it
+    takes no alone runs, so that case stays within what _limited_s counts; one that passes
+    it (a slow machine, or a program that starts slowly on purpose) is followed by the alone
+    runs, and the grading may then take up to this probe's time more than the worst case
+    (within SLACK_S at the default limits; at the shortest maxtime VPL's own margin)."""
     alone_s = math.ceil(ALONE_RUNS / max(1, jobs)) * run.wall_s
     wall_s = min(alone_s, max(2 * run.wall_s, PROBE_AGAIN_S))
     return dataclasses.replace(run, wall_s=wall_s, cpu_s=max(run.cpu_s, math.ceil(wall_s)))

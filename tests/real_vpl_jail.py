@@ -27,6 +27,7 @@ import shlex
 import shutil
 import signal
 import socket
+import stat
 import subprocess
 import tempfile
 import threading
@@ -77,31 +78,84 @@ def installed() -> None:
 
 
 class SyslogCatcher:
-    """A datagram socket at /dev/log, where the jail's syslog(3) lines land, if none is there."""
+    """A datagram socket at /dev/log, where the jail's syslog(3) lines land, if none listens
+    there (a socket left by a run that was killed is taken over)."""
 
     def __init__(self):
         self.lines: list[str] = []
         self._socket: socket.socket | None = None
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+
+    @staticmethod
+    def _someone_listens() -> bool:
+        if not os.path.exists("/dev/log"):
+            return False
+        probe = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+        try:
+            probe.connect("/dev/log")
+            return True
+        except OSError:  # ECONNREFUSED: nobody reads it (or not a socket)
+            return False
+        finally:
+            probe.close()
 
     def __enter__(self) -> "SyslogCatcher":
-        if not os.path.exists("/dev/log"):
-            self._socket = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
-            self._socket.bind("/dev/log")
-            os.chmod("/dev/log", 0o666)
-            threading.Thread(target=self._catch, daemon=True).start()
+        if not self._someone_listens():
+            if os.path.lexists("/dev/log") and stat.S_ISSOCK(os.lstat("/dev/log").st_mode):
+                os.unlink("/dev/log")
+            if not os.path.lexists("/dev/log"):
+                self._socket = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+                self._socket.bind("/dev/log")
+                self._socket.settimeout(0.5)
+                os.chmod("/dev/log", 0o666)
+                self._thread = threading.Thread(target=self._catch, daemon=True)
+                self._thread.start()
         return self
 
     def _catch(self) -> None:
-        while True:
+        while not self._stop.is_set():
             try:
                 self.lines.append(self._socket.recv(65536).decode(errors="replace"))
+            except TimeoutError:
+                continue
             except OSError:
                 return
 
     def __exit__(self, *exc) -> None:
         if self._socket is not None:
+            self._stop.set()
+            self._thread.join()
             os.unlink("/dev/log")
             self._socket.close()
+
+
+def running_jail_servers() -> list[int]:
+    """The pids of every vpl-jail-server running on this machine."""
+    found = []
+    for entry in os.scandir("/proc"):
+        if entry.name.isdigit():
+            try:
+                if os.readlink(f"/proc/{entry.name}/exe") == str(PROGRAMS / "vpl-jail-server"):
+                    found.append(int(entry.name))
+            except OSError:
+                pass
+    return found
+
+
+def take_the_machines_jail(timeout_s: float = 900) -> int:
+    """The lock that makes this the one test jail of the machine, waited for at most timeout_s."""
+    fd = os.open(LOCK, os.O_RDWR | os.O_CREAT, 0o600)
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return fd
+        except BlockingIOError:
+            if time.monotonic() > deadline:
+                os.close(fd)
+                raise RuntimeError(f"another test's jail held {LOCK} for {timeout_s:.0f} s")
+            time.sleep(1)
 
 
 @dataclass
@@ -116,6 +170,8 @@ class JailServer:
     log: Path | None = None
     _lock: int | None = None
     _syslog: SyslogCatcher | None = None
+    _config_before: str | None = None  # the machine's configuration, put back at the stop
+    _owns_the_jail: bool = False  # past the checks: the stop undoes what the start did
 
     @property
     def url(self) -> str:
@@ -123,8 +179,14 @@ class JailServer:
 
     def start(self, log: Path) -> "JailServer":
         installed()
-        self._lock = os.open(LOCK, os.O_RDWR | os.O_CREAT, 0o600)
-        fcntl.flock(self._lock, fcntl.LOCK_EX)
+        self._lock = take_the_machines_jail()
+        if others := running_jail_servers():
+            os.close(self._lock)
+            self._lock = None
+            raise RuntimeError(f"a vpl-jail-server not started by this test runs on this machine (pids {others}): "
+                               "its init script would stop it; stop it first")
+        self._config_before = CONFIG.read_text() if CONFIG.exists() else None
+        self._owns_the_jail = True
         shipped = SHIPPED_CONFIG.read_text()
         extra = f"\nPORT={self.port}\nSECURE_PORT=0\nINTERFACE=127.0.0.1\n"
         if not self.use_namespace:
@@ -159,6 +221,9 @@ class JailServer:
         return "\n".join(logged[-lines:] + ["--- syslog:"] + syslog[-lines:])
 
     def stop(self) -> None:
+        if not self._owns_the_jail:
+            return
+        self._owns_the_jail = False
         try:
             if self.process and self.process.poll() is None:
                 os.killpg(self.process.pid, signal.SIGTERM)
@@ -169,6 +234,10 @@ class JailServer:
                     self.process.wait()
             subprocess.run([str(PROGRAMS / "vpl-jail-system"), "stop"], cwd="/", capture_output=True, timeout=120)
         finally:
+            if self._config_before is None:
+                CONFIG.unlink(missing_ok=True)
+            else:
+                CONFIG.write_text(self._config_before)
             if self._syslog:
                 self._syslog.__exit__(None, None, None)
             if self._lock is not None:

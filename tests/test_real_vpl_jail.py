@@ -21,7 +21,7 @@ import pytest
 from conftest import PROJECT, kfgrade
 from corpus_entries import HOSTILE_DIR, corpus_entries
 from moodle_vpl_parser import read_like_moodle
-from real_vpl_jail import kfgrade_installed_for_the_jail, JailResult, JailServer, evaluate
+from real_vpl_jail import JailResult, JailServer, evaluate, kfgrade_installed_for_the_jail, running_jail_servers
 
 MODEL = (PROJECT / "reference" / "keyframe_sample.cpp").read_bytes()
 TEMPLATE = (PROJECT / "student_template" / "keyframe_sample.cpp").read_bytes()
@@ -109,3 +109,12 @@ def test_a_maxtime_too_short_is_refused_in_words(jail, bundle):
         assert grade == ""
         assert any(words in t for t in read_like_moodle(result.execution).shown.titles), result.execution
         assert pane in result.compilation and "has graded" not in result.compilation, result.compilation
+
+
+@pytest.mark.slow
+def test_the_planted_secrets_are_where_an_operator_puts_them(jail, bundle):
+    """The positive control of the leak checks above: the daemon holds every planted secret."""
+    daemons = running_jail_servers()
+    assert daemons, "no vpl-jail-server runs"
+    held = b"".join(open(f"/proc/{pid}/environ", "rb").read() for pid in daemons).decode(errors="replace")
+    assert all(f"{name}={value}" in held for name, value in PLANTED.items())

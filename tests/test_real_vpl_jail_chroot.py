@@ -16,7 +16,7 @@ import pytest
 
 from conftest import kfgrade
 from moodle_vpl_parser import read_like_moodle
-from real_vpl_jail import kfgrade_installed_for_the_jail, CONFIG, JailServer, evaluate
+from real_vpl_jail import CONFIG, JailServer, evaluate, kfgrade_installed_for_the_jail
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +47,7 @@ def test_in_chroot_mode_the_student_reads_the_jail_setting_to_change(chroot_jail
         reading = read_like_moodle(result.execution)
         assert reading.grade == "", result.execution
         assert any(words in t for t in reading.shown.titles), (result.execution, chroot_jail.said())
-        assert "sysctl" not in result.execution
+        assert "sysctl" not in result.execution and "bwrap:" not in result.execution
         assert pane in result.compilation, result.compilation
 
 
@@ -55,4 +55,6 @@ def test_in_chroot_mode_the_student_reads_the_jail_setting_to_change(chroot_jail
 def test_the_host_check_names_the_setting_of_a_chroot_mode_jail(chroot_jail, bundle):
     assert "USE_NAMESPACE=false" in CONFIG.read_text()
     done = subprocess.run(["sh", str(bundle / "check_evaluation.sh")], capture_output=True, text=True, timeout=300)
-    assert "USE_NAMESPACE" in done.stdout + done.stderr and "chroot" in done.stdout + done.stderr, done.stdout[-2000:]
+    assert done.returncode == 1, done.stdout[-2000:]
+    assert "runs its tasks in chroot mode" in done.stdout and "USE_NAMESPACE=[false], not true" in done.stdout, \
+        done.stdout[-2000:]

@@ -297,5 +297,37 @@ def test_a_jail_where_bubblewrap_cannot_run_says_so_and_gives_no_grade(bundles):
         run = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": reference}, lang="ja_JP.UTF-8",
                            path_first=tools)
     assert run.grade == ""
-    assert any("隔離して実行できない" in t and "No permissions to create new namespace" in t for t in run.titles), \
+    # no setting of this machine turns user namespaces off: what is left is the jail's chroot mode
+    assert any("隔離して実行できない" in t and "USE_NAMESPACE=true" in t and "sysctl" not in t for t in run.titles), \
         run.titles
+
+
+@pytest.mark.slow
+def test_a_bubblewrap_that_fails_otherwise_is_quoted_not_blamed_on_the_jail(bundles):
+    """A refusal that is not the kernel's EPERM for a user namespace (here: /proc cannot be
+    mounted, as in a container) is told with bubblewrap's words, not as chroot mode."""
+    with own_folder("kfgrade-test-nobwrap-") as tools:
+        fake = tools / "bwrap"
+        fake.write_text("#!/bin/sh\necho \"bwrap: Can't mount proc on /newroot/proc: Operation not permitted\" >&2\n"
+                        "exit 1\n")
+        fake.chmod(0o755)
+        reference = (PROJECT / "reference" / "keyframe_sample.cpp").read_bytes()
+        run = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": reference}, path_first=tools)
+    assert run.grade == ""
+    assert any("bubblewrap could not start on this server; it said: bwrap: Can't mount proc" in t
+               and "USE_NAMESPACE" not in t for t in run.titles), run.titles
+
+
+@pytest.mark.slow
+def test_the_compile_pane_says_whether_the_file_was_graded(bundles):
+    """VPL shows the evaluate script's output in its compile pane: "graded" for a grade (a
+    compile error's 0 too), "did not grade" for a rejection, even one that proposes 0, in the
+    student's language (broken copy tried: the script's old fixed "has graded" line)."""
+    reference = (PROJECT / "reference" / "keyframe_sample.cpp").read_bytes()
+    graded = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": reference}, lang="ja_JP.UTF-8")
+    assert "kfgrade がファイルを採点しました。" in graded.compilation, graded.compilation
+    broken = next(e for e in CORPUS if e.name == "compile_error_missing_semicolon").source().encode()
+    assert "kfgrade has graded your file" in run_like_vpl(bundles["report"], {"keyframe_sample.cpp": broken}).compilation
+    other = run_like_vpl(bundles["report"], {"main.cpp": reference})
+    assert other.grade == "0" and "kfgrade did not grade your file; the reason follows." in other.compilation
+    assert "has graded" not in other.compilation

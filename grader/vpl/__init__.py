@@ -9,7 +9,7 @@ deletes them, and leaves a vpl_execution that only prints the finished result.
 """
 
 from .bundle import write_bundle
-from .evaluate import SECRET_FILES, SUBMISSION, VplEnvironment, evaluate, find_submission, submitted_secrets
+from .evaluate import SECRET_FILES, SUBMISSION, VplAnswer, VplEnvironment, evaluate, find_submission, submitted_secrets
 
-__all__ = ["SECRET_FILES", "SUBMISSION", "VplEnvironment", "evaluate", "find_submission", "submitted_secrets",
+__all__ = ["SECRET_FILES", "SUBMISSION", "VplAnswer", "VplEnvironment", "evaluate", "find_submission", "submitted_secrets",
            "write_bundle"]

@@ -17,7 +17,7 @@ from .evaluate import JAIL_OVERHEAD_S, SUBMISSION
 
 BUNDLE_DIR = Path(__file__).parent / "bundle_files"
 # the catalogue's sentences the evaluate script says itself (@name_en@, @name_ja@ in it)
-SCRIPT_SENTENCES = ("vpl_script_graded", "vpl_script_refused", "vpl_script_failed", "vpl_script_missing")
+SCRIPT_SENTENCES = ("vpl_script_refused", "vpl_script_failed", "vpl_script_missing")
 
 
 def _source_dir() -> str:

@@ -5,6 +5,7 @@ grade, and print VPL's protocol (the grade, scaled, last)."""
 from __future__ import annotations
 
 import re
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -65,9 +66,19 @@ def find_submission(subfiles: tuple[str, ...], folder: Path) -> Path | None:
     return None
 
 
+@dataclass(frozen=True)
+class VplAnswer:
+    """What vpl_execution prints (VPL's comments and, last, the grade if one is proposed), and
+    whether kfgrade graded the file (a compile error is graded: 0, with the compiler's
+    words); else it refused or rejected it, and says why."""
+
+    text: str
+    graded: bool
+
+
 def evaluate(env: VplEnvironment, folder: Path, *, assignment: Assignment, sources: Sources, allow_unsafe: bool,
-             jobs: int) -> str:
-    """The text vpl_execution prints: VPL's comments and, last, the grade scaled to the activity's range."""
+             jobs: int) -> VplAnswer:
+    """The answer to one evaluation: VPL's comments and, last, the grade scaled to the activity's range."""
     grade_range = (env.grade_min, env.grade_max)
     lang = env.lang
     if secrets := submitted_secrets(env.subfiles):
@@ -75,12 +86,12 @@ def evaluate(env: VplEnvironment, folder: Path, *, assignment: Assignment, sourc
         # grade is proposed, and nothing of the submission is built or run.
         reason = catalogue.phrase("vpl_secret_submitted", lang, files=", ".join(secrets))
         report = Report(Status.REJECTED, empty_parts(assignment), reason=reason)
-        return vpl_report.render(report, lang, with_grade=False)
+        return VplAnswer(vpl_report.render(report, lang, with_grade=False), False)
     submission = find_submission(env.subfiles, folder)
     if submission is None:
         files = ", ".join(env.subfiles) or "-"
         report = Report(Status.REJECTED, empty_parts(assignment), reason=catalogue.phrase("vpl_no_file", lang, files=files))
-        return vpl_report.render(report, lang, grade_range)
+        return VplAnswer(vpl_report.render(report, lang, grade_range), False)
     limits = GradingLimits()
     if env.max_time_s is not None:
         fitted = limits.fit(env.max_time_s - JAIL_OVERHEAD_S, jobs)
@@ -88,36 +99,44 @@ def evaluate(env: VplEnvironment, folder: Path, *, assignment: Assignment, sourc
             needed = limits.minimum_budget_s(jobs) + JAIL_OVERHEAD_S
             reason = catalogue.phrase("vpl_too_short", lang, maxtime=env.max_time_s, needed=needed)
             report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), submission.name, reason=reason)
-            return vpl_report.render(report, lang, with_grade=False)
+            return VplAnswer(vpl_report.render(report, lang, with_grade=False), False)
         limits = fitted
     if shortfalls := hard_limit_shortfalls():
         reason = " ".join(catalogue.phrase("vpl_jail_limit", lang, setting=f.setting, found=f.found, needed=f.needed,
                                            unit=f.unit) for f in shortfalls)
         report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), submission.name, reason=reason)
-        return vpl_report.render(report, lang, with_grade=False)
+        return VplAnswer(vpl_report.render(report, lang, with_grade=False), False)
     try:
         sandbox = open_sandbox(allow_unsafe)
     except SandboxUnavailable as e:
         reason = catalogue.phrase("vpl_no_sandbox", lang, why=no_sandbox_cause(str(e), lang))
         report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), submission.name, reason=reason)
-        return vpl_report.render(report, lang, with_grade=False)  # no grade: it would be wrong
+        return VplAnswer(vpl_report.render(report, lang, with_grade=False), False)  # no grade: it would be wrong
     data, size = read_source_file(submission)
     report = grade_submission(data, assignment=assignment, toolchain=Toolchain(sources), sandbox=sandbox,
                               file_name=submission.name, lang=lang, jobs=jobs, limits=limits, size=size)
-    return vpl_report.render(report, lang, grade_range)
+    return VplAnswer(vpl_report.render(report, lang, grade_range), report.status in (Status.GRADED, Status.COMPILE_ERROR))
+
+
+# bubblewrap's words when the kernel refuses it a user namespace (EPERM): "No permissions to
+# creating new namespace" (0.7), "No permissions to create a new namespace" (0.8), Debian's too
+USER_NAMESPACE_REFUSED = re.compile(r"No permissions to creat\w* (?:a )?new namespace")
 
 
 def no_sandbox_cause(problem: str, lang: str) -> str:
-    """Why bubblewrap cannot run here, as the teacher's action: the sysctl that turns user
-    namespaces off, or, where none does and the kernel still refuses them, the jail's chroot
-    mode (USE_NAMESPACE=false); else bubblewrap's own words."""
-    if "namespace" not in problem:
-        return problem
-    setting = user_namespaces_turned_off()
-    if setting:
-        return catalogue.phrase("vpl_sandbox_userns_off", lang, setting=setting)
-    said = re.search(r"\((.*)\)$", problem)  # bubblewrap's own last line (probe_bubblewrap), quoted
-    return catalogue.phrase("vpl_sandbox_chroot", lang) + (f": {said[1]}" if said else "")
+    """Why bubblewrap cannot run here, as the teacher's action, in the student's language:
+    for a user namespace the kernel refused, the sysctl that turns them off or, where none
+    does, the jail's chroot mode (USE_NAMESPACE=false: the kernel refuses them to a chrooted
+    process whatever the settings); for anything else, bubblewrap's own words, quoted."""
+    if USER_NAMESPACE_REFUSED.search(problem):
+        setting = user_namespaces_turned_off()
+        if setting:
+            return catalogue.phrase("vpl_sandbox_userns_off", lang, setting=setting)
+        return catalogue.phrase("vpl_sandbox_chroot", lang)
+    if not shutil.which("bwrap"):
+        return catalogue.phrase("vpl_sandbox_missing", lang)
+    said = re.search(r"\((.*)\)$", problem)  # bubblewrap's own last line (probe_bubblewrap)
+    return catalogue.phrase("vpl_sandbox_other", lang, said=said[1] if said else problem)
 
 
 def submitted_secrets(subfiles: tuple[str, ...]) -> list[str]:

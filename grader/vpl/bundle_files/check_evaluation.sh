@@ -5,17 +5,32 @@
 # empty folder as a user that is not root (nobody), with the jail server's shipped hard
 # limits, and prints what Moodle would get. Nothing of it is uploaded to Moodle.
 set -eu
-# A jail that runs its tasks in chroot mode (USE_NAMESPACE other than true: the jail's last
-# such line, as it reads its configuration) cannot run bubblewrap in them: the kernel refuses
-# user namespaces to a chrooted process, which no check here, on the host, can see.
+# A jail that runs its tasks in chroot mode (USE_NAMESPACE anything but true) cannot run
+# bubblewrap in them: the kernel refuses user namespaces to a chrooted process, which no
+# check here, on the host, can see. Its configuration read as the jail reads it
+# (configurationFile.cpp and Util::trimAndRemoveQuotes at 1731d967): comment lines skipped,
+# KEY = VALUE up to a '#', spaces (not tabs) trimmed, one pair of quotes removed, the last
+# line wins, TRUE in any case; no line: true.
 conf=/etc/vpl/vpl-jail-system.conf
 chroot_mode=""
 if [ -r "$conf" ]; then
-  mode=$(grep -i -E '^[[:space:]]*USE_NAMESPACE[[:space:]]*=' "$conf" | tail -n 1 \
-         | sed -E 's/^[^=]*=[[:space:]]*([^#]*).*/\1/' | tr -d " \t\"'" | tr a-z A-Z)
-  if [ -n "$mode" ] && [ "$mode" != TRUE ]; then
+  mode=$(awk '
+    /^[ \t]*(#.*)?$/ { next }
+    match($0, /^[ \t]*[^ \t]+[ \t]*=[ \t]*/) {
+      key = substr($0, 1, RLENGTH); value = substr($0, RLENGTH + 1)
+      sub(/^[ \t]*/, "", key); sub(/[ \t]*=[ \t]*$/, "", key)
+      if (toupper(key) != "USE_NAMESPACE") next
+      sub(/#.*/, "", value)
+      while (substr(value, 1, 1) == " ") value = substr(value, 2)
+      while (length(value) > 0 && substr(value, length(value), 1) == " ") value = substr(value, 1, length(value) - 1)
+      first = substr(value, 1, 1); last = substr(value, length(value), 1)
+      if (length(value) > 1 && first == last && (first == "\047" || first == "\"")) value = substr(value, 2, length(value) - 2)
+      found = 1; mode = value
+    }
+    END { if (found && toupper(mode) != "TRUE") printf "[%s]", mode }' "$conf")
+  if [ -n "$mode" ]; then
     chroot_mode=1
-    echo "--- this jail server runs its tasks in chroot mode ($conf: USE_NAMESPACE=$mode):"
+    echo "--- this jail server runs its tasks in chroot mode ($conf: USE_NAMESPACE=$mode, not true):"
     echo "    bubblewrap cannot run in them, so kfgrade refuses every evaluation there. Set"
     echo "    USE_NAMESPACE=true in $conf and restart vpl-jail-system."
   fi
@@ -43,7 +58,7 @@ END
 chown -R 65534:65534 "$work"
 cd "$work"
 as_prisoner() {
-  prlimit --fsize=67108864 --nproc=500 --as=2097152000 --cpu=1800 -- \
+  prlimit --fsize=67108864 --nproc=500 --nofile=20000 --cpu=1800 -- \
     setpriv --reuid=65534 --regid=65534 --clear-groups --no-new-privs -- \
     env -i HOME="$work" TMPDIR=/tmp TERM=dumb PATH="${KFGRADE_BIN_DIR:-/usr/local/bin}:/usr/local/bin:/usr/bin:/bin" "$@"
 }

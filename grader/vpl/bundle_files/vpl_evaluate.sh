@@ -17,23 +17,22 @@ done
 args=(@KFGRADE_OPTIONS@)
 @SECRET_ARGS@
 
-# Its own sentences: the compile pane's line, and what to say when kfgrade cannot answer
-# at all (kfgrade's catalogue, filled in by `kfgrade vpl-bundle`).
+# What to say when kfgrade cannot answer at all (kfgrade's catalogue, filled in by
+# `kfgrade vpl-bundle`); when it answers, it writes the compile pane's line itself.
 case "${VPL_LANG:-}" in
   ja*) failed_words=@vpl_script_failed_ja@
        missing_words=@vpl_script_missing_ja@
-       graded_words=@vpl_script_graded_ja@
        refused_words=@vpl_script_refused_ja@ ;;
   *)   failed_words=@vpl_script_failed_en@
        missing_words=@vpl_script_missing_en@
-       graded_words=@vpl_script_graded_en@
        refused_words=@vpl_script_refused_en@ ;;
 esac
 
 result=$(mktemp)
 errors=$(mktemp)
+pane=$(mktemp)
 if command -v kfgrade >/dev/null 2>&1; then
-  kfgrade vpl-evaluate "${args[@]}" > "$result" 2> "$errors"
+  kfgrade vpl-evaluate "${args[@]}" --pane "$pane" > "$result" 2> "$errors"
   status=$?
   if [ $status -ne 0 ] && [ ! -s "$result" ]; then
     # The error's last line, for the teacher: printable characters only, quoted, short.
@@ -45,9 +44,9 @@ else
 fi
 rm -f "$errors"
 rm -f kfgrade_reference.cpp kfgrade_seed
-# What the compile pane says: graded only when a grade was proposed (VPL's last
-# "Grade :=>>" line, which only kfgrade's own report writes at the start of a line).
-if grep -q '^Grade :=>>' "$result"; then said=$graded_words; else said=$refused_words; fi
+# The compile pane's line: kfgrade's own (graded, or not and why), else that it did not grade.
+if [ -s "$pane" ]; then said=$(head -n 1 "$pane"); else said=$refused_words; fi
+rm -f "$pane"
 
 {
   echo '#!/bin/sh'
