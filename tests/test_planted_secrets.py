@@ -79,7 +79,7 @@ def homes():
 @pytest.fixture(params=list(USERS))
 def planted(request, homes):
     """Secrets planted for a grader running as root or as nobody, in a folder of this test's own."""
-    with own_folder("kfgrade-test-planted-") as folder:
+    with own_folder("kfgrade-test-planted-", "/var/lib") as folder:  # not /tmp: a VPL task has its own
         folder.chmod(0o711)  # prisoner uids pass through to the gradings' folders; nobody lists it
         uid = USERS[request.param]
         yield uid, plant(folder, uid, homes[request.param])

@@ -15,7 +15,7 @@ from corpus_entries import HOSTILE_DIR, corpus_entries
 from moodle_vpl_parser import (file_links, find_proposedcomment, find_proposedcomment_before_ccb4e484,
                                find_proposedgrade, read_like_moodle)
 from own_processes import own_folder
-from vpl_jail import run_like_vpl
+from vpl_jail import fresh_uid, prisoner_home, run_like_vpl
 
 SELF_TESTS = sorted((Path(__file__).parent / "vpl").iterdir())
 CORPUS = corpus_entries()
@@ -141,9 +141,11 @@ def test_secret_files_are_gone_before_anything_runs(bundles):
     """An own model answer and seed reach kfgrade, and no submitted program can read either
     (broken copy tried: with the sandbox binding the VPL folder, the seed's digits and the
     answer's marker show in the output, and this test fails)."""
-    folder = Path(tempfile.mkdtemp(prefix="vpl-jail-", dir="/tmp"))
-    out = folder.parent / (folder.name + "-bundle")
-    own = folder.parent / (folder.name + "-model.cpp")
+    uid = fresh_uid()
+    folder = prisoner_home(uid)
+    scratch = Path(tempfile.mkdtemp(prefix="vpl-secrets-", dir="/var/lib"))  # beside, not in, the task
+    out = scratch / "bundle"
+    own = scratch / "model.cpp"
     marker = "// KFGRADE-OWN-MODEL-ANSWER-" + uuid.uuid4().hex
     own.write_text(marker + "\n" + next(e for e in CORPUS if e.name == "correct_matrix_forms").source())
     seed = 918273645
@@ -152,10 +154,9 @@ def test_secret_files_are_gone_before_anything_runs(bundles):
         assert (out / "kfgrade_seed").read_text() == f"{seed}\n"
         peek = next(e for e in corpus_entries(HOSTILE_DIR) if e.name == "run_read_project").source(
             {"PROJECT": ".", "PORT": "1", "SECRETS": str(folder)})
-        run = run_like_vpl(out, {"keyframe_sample.cpp": peek.encode()}, grade_max=100, folder=folder)
+        run = run_like_vpl(out, {"keyframe_sample.cpp": peek.encode()}, grade_max=100, uid=uid)
     finally:
-        shutil.rmtree(out, ignore_errors=True)
-        own.unlink()
+        shutil.rmtree(scratch, ignore_errors=True)
     assert run.grade == "100"
     shown = "\n".join(run.preformatted)
     assert f"{folder}/kfgrade_reference.cpp: []" in shown and f"{folder}/kfgrade_seed: []" in shown
@@ -289,7 +290,7 @@ def test_a_jail_whose_limits_are_too_small_is_told_with_the_setting_to_change(bu
 def test_a_jail_where_bubblewrap_cannot_run_says_so_and_gives_no_grade(bundles):
     """As in a jail that chroots (the kernel refuses user namespaces there): the sandbox cannot
     be made, nothing is run, the student reads why in their language, and no grade is proposed."""
-    with own_folder("kfgrade-test-nobwrap-") as tools:
+    with own_folder("kfgrade-test-nobwrap-", "/var/lib") as tools:  # not /tmp: the task has its own
         fake = tools / "bwrap"
         fake.write_text("#!/bin/sh\necho 'bwrap: No permissions to create new namespace' >&2\nexit 1\n")
         fake.chmod(0o755)
@@ -306,7 +307,7 @@ def test_a_jail_where_bubblewrap_cannot_run_says_so_and_gives_no_grade(bundles):
 def test_a_bubblewrap_that_fails_otherwise_is_quoted_not_blamed_on_the_jail(bundles):
     """A refusal that is not the kernel's EPERM for a user namespace (here: /proc cannot be
     mounted, as in a container) is told with bubblewrap's words, not as chroot mode."""
-    with own_folder("kfgrade-test-nobwrap-") as tools:
+    with own_folder("kfgrade-test-nobwrap-", "/var/lib") as tools:  # not /tmp: the task has its own
         fake = tools / "bwrap"
         fake.write_text("#!/bin/sh\necho \"bwrap: Can't mount proc on /newroot/proc: Operation not permitted\" >&2\n"
                         "exit 1\n")

@@ -88,7 +88,7 @@ _KFGRADE_ONLY: list[Path] = []
 def _kfgrade_only_dir() -> Path:
     """A folder (this process's own, removed at its exit) with only `kfgrade` in it."""
     if not _KFGRADE_ONLY:
-        folder = Path(tempfile.mkdtemp(prefix="kfgrade-vpl-path-"))
+        folder = Path(tempfile.mkdtemp(prefix="kfgrade-vpl-path-", dir="/var/lib"))  # a task has its own /tmp
         folder.chmod(0o755)
         (folder / "kfgrade").symlink_to(PROJECT / ".venv" / "bin" / "kfgrade")
         atexit.register(shutil.rmtree, folder, True)
@@ -97,8 +97,8 @@ def _kfgrade_only_dir() -> Path:
 
 
 def _fresh_uid() -> int:
-    """A uid no process runs as and no file of /tmp belongs to: a new prisoner, as the jail takes."""
-    busy = set()
+    """A uid no process runs as and no home of /home is named for: a new prisoner, as the jail takes."""
+    busy = {int(p.name[1:]) for p in Path("/home").glob("p[0-9]*") if p.name[1:].isdigit()}
     for entry in os.scandir("/proc"):
         if entry.name.isdigit():
             try:
@@ -110,10 +110,38 @@ def _fresh_uid() -> int:
     return uid
 
 
+# What the jail gives a task of its own (a real task's mountinfo and /proc/1, tests/real_vpl_jail.py):
+# a PID namespace (the task's first process is pid 1), and a private /tmp, /var/tmp and /dev/shm.
+PRIVATE_PLACES = ("/tmp", "/var/tmp", "/dev/shm")
+_OWN_NAMESPACES = ["unshare", "--mount", "--propagation", "private", "--pid", "--fork", "--mount-proc", "--", "sh",
+                   "-c", "".join(f'mount -t tmpfs -o mode=1777,size=1g tmpfs {p} || exit 97; ' for p in PRIVATE_PLACES)
+                   + 'exec "$@"', "sh"]
+# The jail's own launcher of vpl_execution (it sources vpl_environment.sh, so the execution
+# stage has the VPL_ variables too), as ci/build-vpl-jail.sh installed it.
+BATCH_LAUNCHER = Path("/usr/sbin/vpl/vpl_batch_launcher.sh")
+
+
+def _write_like_the_jail(path: Path, data: bytes) -> None:
+    """A file of the task, as processMonitor::writeFile writes it: a name ending in .sh has
+    its carriage returns removed (its shipped launchers have CRLF lines)."""
+    path.write_bytes(data.replace(b"\r", b"") if path.name.endswith(".sh") and len(path.name) > 4 else data)
+
+
 def _as_prisoner(uid: int, argv: list[str], limits: tuple[str, ...] = JAIL_HARD_LIMITS) -> list[str]:
-    """argv as the jail runs it: its hard limits, a uid that is not root, no capabilities, NoNewPrivs."""
-    return ["prlimit", *limits, "--", "setpriv", f"--reuid={uid}", f"--regid={uid}", "--clear-groups",
-            "--inh-caps=-all", "--no-new-privs", "--", *argv]
+    """argv as the jail runs it: namespaces of its own, its hard limits, a uid that is not root,
+    no capabilities, NoNewPrivs."""
+    return [*_OWN_NAMESPACES, "prlimit", *limits, "--", "setpriv", f"--reuid={uid}", f"--regid={uid}",
+            "--clear-groups", "--inh-caps=-all", "--no-new-privs", "--", *argv]
+
+
+def prisoner_home(uid: int) -> Path:
+    """The task's HOME, as the jail names it: /home/pUID (made by run_like_vpl)."""
+    return Path("/home") / f"p{uid}"
+
+
+def fresh_uid() -> int:
+    """A prisoner uid for a run_like_vpl(uid=...) whose HOME (prisoner_home) a test must know first."""
+    return _fresh_uid()
 
 
 def _on_a_terminal(argv: list[str], cwd: Path, env: dict[str, str], timeout_s: float) -> tuple[str, bool]:
@@ -147,21 +175,28 @@ def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "ev
                  path_first: Path | None = None, extra_env: dict[str, str] | None = None,
                  uid: int | None = None) -> VplRun:
     """One VPL action (evaluate, run) of ``submitted`` with the activity ``bundle``, as the
-    jail runs it: a new uid that is not root, HOME the task's folder (fresh; ``folder`` if
-    given, an empty folder removed afterwards), only the jail's variables and mod_vpl's
+    jail runs it: a new uid that is not root, HOME the task's folder (fresh: /home/pUID,
+    or ``folder`` if given, an empty folder removed afterwards), a PID namespace and a
+    private /tmp, /var/tmp, /dev/shm, only the jail's variables and mod_vpl's
     vpl_environment.sh, the server's hard limits set before the script, the script on a
-    pseudo-terminal, and ``max_time`` over the script and vpl_execution together. An
+    pseudo-terminal, vpl_execution through the jail's own launcher, and ``max_time`` over
+    the script and vpl_execution together. An
     execution past max_time is None, as the monitor gives no result. ``path_first`` is a folder
     put first on PATH (a test's own stand-ins for system tools); ``extra_env`` is added to the
     task's environment, and ``uid`` replaces the fresh prisoner (0: a jail run as root)."""
-    folder = folder or Path(tempfile.mkdtemp(prefix="vpl-jail-", dir="/tmp"))
+    if path_first and any(path_first.is_relative_to(p) for p in PRIVATE_PLACES):
+        raise ValueError(f"{path_first} is in a place the task has its own of: it would not see it")
     uid = _fresh_uid() if uid is None else uid
+    if folder is None:
+        folder = prisoner_home(uid) if uid != 0 else Path(tempfile.mkdtemp(prefix="vpl-jail-root-", dir="/home"))
+        folder.mkdir(mode=0o700)  # fresh: a home left behind is not this task's
     try:
         execution_files = [p for p in bundle.iterdir() if p.name not in NOT_EXECUTION_FILES]
         for p in execution_files:
-            shutil.copy(p, folder / p.name)
+            _write_like_the_jail(folder / p.name, p.read_bytes())
+            shutil.copymode(p, folder / p.name)
         for name, data in submitted.items():
-            (folder / name).write_bytes(data)
+            _write_like_the_jail(folder / name, data)
         names = "\n".join(submitted)
         env_lines = {"VPL_SUBFILES": names, "VPL_GRADEMIN": grade_min, "VPL_GRADEMAX": grade_max, "VPL_LANG": lang,
                      "VPL_MAXTIME": max_time, "VPL_MAXMEMORY": 2 << 30, "VPL_MAXFILESIZE": 64 << 20,
@@ -190,9 +225,15 @@ def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "ev
             return VplRun(compiled, None)
         if action != "evaluate":
             return VplRun(compiled, "")
+        if not BATCH_LAUNCHER.is_file():
+            raise FileNotFoundError(f"the real jail's {BATCH_LAUNCHER} is not installed: run ci/setup.sh as root")
+        launcher = folder / ".vpl_launcher.sh"
+        _write_like_the_jail(launcher, BATCH_LAUNCHER.read_bytes())
+        launcher.chmod(0o700)
+        os.chown(launcher, uid, uid)
         left = max_time - (time.monotonic() - start)
         try:
-            executed = subprocess.run(_as_prisoner(uid, [str(program)], hard_limits), cwd=folder, env=env,
+            executed = subprocess.run(_as_prisoner(uid, ["./.vpl_launcher.sh"], hard_limits), cwd=folder, env=env,
                                       capture_output=True,
                                       timeout=max(0.1, left))
         except subprocess.TimeoutExpired:
