@@ -60,7 +60,7 @@ def write_bundle(out: Path, assignment: Assignment, *, reference: Path | None, s
         text = text.replace("@MAXTIME_TABLE_JA@", maxtime_table("ja"))
         for name in SCRIPT_SENTENCES:
             for lang in catalogue.LANGS:
-                text = text.replace(f"@{name}_{lang}@", shlex.quote(catalogue.PHRASES[name][catalogue.LANGS.index(lang)]))
+                text = text.replace(f"@{name}_{lang}@", shlex.quote(catalogue.phrase(name, lang)))
         target = out / template.name
         target.write_text(text, encoding="utf-8")
         if target.suffix == ".sh":
