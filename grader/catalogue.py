@@ -304,22 +304,29 @@ PHRASES: dict[str, tuple[str, str]] = {
                        "{why}. Please tell your teacher; no grade was given.",
                        "この採点サーバーでは提出プログラムを隔離して実行できないため、kfgrade は実行しません。"
                        "{why}。先生に知らせてください。今回の評価では点数は付きません。"),
-    "vpl_sandbox_chroot": ("Linux refuses this jail's tasks the namespaces bubblewrap needs, though no setting of "
-                           "the server turns them off: the VPL jail server most likely runs its tasks in chroot mode. "
-                           "The teacher sets USE_NAMESPACE=true in /etc/vpl/vpl-jail-system.conf and restarts "
-                           "vpl-jail-system (a jail in a container needs them allowed by the container too)",
-                           "サーバーの設定では無効になっていないのに、bubblewrap に必要な名前空間を Linux がこの採点の"
+    "vpl_sandbox_chroot": ("Linux does not allow this jail's tasks the namespaces bubblewrap needs, although no "
+                           "setting of the server turns them off: the VPL jail server most likely runs its tasks in "
+                           "chroot mode. The teacher needs to set USE_NAMESPACE=true in /etc/vpl/vpl-jail-system.conf "
+                           "and restart vpl-jail-system (a jail in a container needs them allowed by the container too)",
+                           "サーバーの設定では無効になっていないのに、bubblewrap に必要な名前空間を Linux がこの採点サーバーの"
                            "課題に許可しません。VPL 採点サーバーが課題を chroot モードで実行している可能性が高いです。"
                            "先生が /etc/vpl/vpl-jail-system.conf で USE_NAMESPACE=true と設定し、vpl-jail-system を"
-                           "再起動してください（コンテナー内の採点サーバーでは、コンテナー側の許可も必要です）"),
-    "vpl_sandbox_missing": ("bubblewrap (bwrap) is not installed on this server: the teacher installs it with "
+                           "再起動する必要があります（コンテナー内の採点サーバーでは、コンテナー側の許可も必要です）"),
+    "vpl_sandbox_missing": ("bubblewrap (bwrap) is not installed on this server: the teacher needs to install it with "
                             "kfgrade's install script for jail servers",
                             "このサーバーには bubblewrap（bwrap）がインストールされていません。先生が kfgrade の採点サーバー用"
                             "インストールスクリプトで入れる必要があります"),
+    "vpl_sandbox_seccomp": ("The system-call filter kfgrade confines programs with cannot be built on this server "
+                            "(libseccomp): the teacher needs to run kfgrade's install script for jail servers again",
+                            "kfgrade がプログラムを隔離するためのシステムコールフィルターをこのサーバーで作れません"
+                            "（libseccomp）。先生が kfgrade の採点サーバー用インストールスクリプトをもう一度実行する必要が"
+                            "あります"),
     "vpl_sandbox_other": ("bubblewrap could not start on this server; it said: {said}",
                           "このサーバーでは bubblewrap を起動できませんでした。bubblewrap のメッセージ：{said}"),
-    "vpl_sandbox_userns_off": ("unprivileged user namespaces are turned off on this server: the teacher allows them "
-                               "with sysctl {setting}",
+    "vpl_sandbox_silent": ("bubblewrap could not start on this server and said nothing about why",
+                           "このサーバーでは bubblewrap を起動できませんでした。理由は表示されませんでした"),
+    "vpl_sandbox_userns_off": ("Unprivileged user namespaces are turned off on this server: the teacher needs to allow "
+                               "them with sysctl {setting}",
                                "このサーバーでは一般ユーザーの名前空間が無効になっています。先生が sysctl {setting} "
                                "で有効にする必要があります"),
     "vpl_jail_limit": ("The jail server's limit {setting} ({found:g}{unit}) is too small for kfgrade, which needs at "
@@ -355,6 +362,10 @@ PHRASES: dict[str, tuple[str, str]] = {
                         "ファイルが送られていません。keyframe_sample.cpp を選んでください（フォームの 'file' 欄）。"),
     "service_rate_limited": ("You have submitted many times in a short while. Please try again in {seconds} s.",
                              "短い間に何度も提出されています。{seconds} 秒後にもう一度試してください。"),
+    "service_database_away": ("Grading is paused for a moment: the grader's database is not answering. Your file "
+                              "was not received; please send it again in {seconds} s.",
+                              "採点システムのデータベースが応答しないため、採点を一時停止しています。ファイルは受け付けられて"
+                              "いません。{seconds} 秒後にもう一度送ってください。"),
     "service_queue_full": ("The grader is busy: {queued} submissions are waiting. Please try again in {seconds} s.",
                            "採点が混み合っています（{queued} 件が待機中）。{seconds} 秒後にもう一度試してください。"),
     "service_not_found": ("There is no submission with this id.", "この ID の提出はありません。"),

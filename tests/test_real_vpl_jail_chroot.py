@@ -40,7 +40,7 @@ def chroot_jail(tmp_path_factory):
 @pytest.mark.slow
 def test_in_chroot_mode_the_student_reads_the_jail_setting_to_change(chroot_jail, bundle):
     template = (bundle / "requested" / "keyframe_sample.cpp").read_bytes()
-    for lang, words, pane in (("en_US.UTF-8", "sets USE_NAMESPACE=true in /etc/vpl/vpl-jail-system.conf",
+    for lang, words, pane in (("en_US.UTF-8", "set USE_NAMESPACE=true in /etc/vpl/vpl-jail-system.conf",
                                "did not grade"),
                               ("ja_JP.UTF-8", "/etc/vpl/vpl-jail-system.conf で USE_NAMESPACE=true", "採点していません")):
         result = evaluate(chroot_jail, bundle, {"keyframe_sample.cpp": template}, max_time=60, lang=lang)

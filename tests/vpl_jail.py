@@ -112,10 +112,11 @@ def _fresh_uid() -> int:
 
 # What the jail gives a task of its own (a real task's mountinfo and /proc/1, tests/real_vpl_jail.py):
 # a PID namespace (the task's first process is pid 1), and a private /tmp, /var/tmp and /dev/shm.
+# a PID namespace (the task's first process is pid 1), and HOME/.tmp bound over /tmp, /var/tmp and
+# /dev/shm (jail.cpp setupPrivateWritableDirs: on disk, in HOME, shared by the two stages).
 PRIVATE_PLACES = ("/tmp", "/var/tmp", "/dev/shm")
-_OWN_NAMESPACES = ["unshare", "--mount", "--propagation", "private", "--pid", "--fork", "--mount-proc", "--", "sh",
-                   "-c", "".join(f'mount -t tmpfs -o mode=1777,size=1g tmpfs {p} || exit 97; ' for p in PRIVATE_PLACES)
-                   + 'exec "$@"', "sh"]
+_BIND_PRIVATE = "".join(f'mount --bind "$0/.tmp" {p} || exit 97; ' for p in PRIVATE_PLACES) + 'exec "$@"'
+
 # The jail's own launcher of vpl_execution (it sources vpl_environment.sh, so the execution
 # stage has the VPL_ variables too), as ci/build-vpl-jail.sh installed it.
 BATCH_LAUNCHER = Path("/usr/sbin/vpl/vpl_batch_launcher.sh")
@@ -127,11 +128,12 @@ def _write_like_the_jail(path: Path, data: bytes) -> None:
     path.write_bytes(data.replace(b"\r", b"") if path.name.endswith(".sh") and len(path.name) > 4 else data)
 
 
-def _as_prisoner(uid: int, argv: list[str], limits: tuple[str, ...] = JAIL_HARD_LIMITS) -> list[str]:
-    """argv as the jail runs it: namespaces of its own, its hard limits, a uid that is not root,
-    no capabilities, NoNewPrivs."""
-    return [*_OWN_NAMESPACES, "prlimit", *limits, "--", "setpriv", f"--reuid={uid}", f"--regid={uid}",
-            "--clear-groups", "--inh-caps=-all", "--no-new-privs", "--", *argv]
+def _as_prisoner(uid: int, home: Path, argv: list[str], limits: tuple[str, ...] = JAIL_HARD_LIMITS) -> list[str]:
+    """argv as the jail runs it: namespaces of its own (killed with it), its private places,
+    its hard limits, a uid that is not root, no capabilities, NoNewPrivs."""
+    return ["unshare", "--mount", "--propagation", "private", "--pid", "--fork", "--kill-child", "--mount-proc", "--",
+            "sh", "-c", _BIND_PRIVATE, str(home), "prlimit", *limits, "--", "setpriv", f"--reuid={uid}",
+            f"--regid={uid}", "--clear-groups", "--inh-caps=-all", "--no-new-privs", "--", *argv]
 
 
 def prisoner_home(uid: int) -> Path:
@@ -187,8 +189,10 @@ def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "ev
     if path_first and any(path_first.is_relative_to(p) for p in PRIVATE_PLACES):
         raise ValueError(f"{path_first} is in a place the task has its own of: it would not see it")
     uid = _fresh_uid() if uid is None else uid
-    if folder is None:
-        folder = prisoner_home(uid) if uid != 0 else Path(tempfile.mkdtemp(prefix="vpl-jail-root-", dir="/home"))
+    if folder is None and uid == 0:
+        folder = Path(tempfile.mkdtemp(prefix="vpl-jail-root-", dir="/home"))
+    elif folder is None:
+        folder = prisoner_home(uid)
         folder.mkdir(mode=0o700)  # fresh: a home left behind is not this task's
     try:
         execution_files = [p for p in bundle.iterdir() if p.name not in NOT_EXECUTION_FILES]
@@ -205,6 +209,8 @@ def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "ev
             env_lines[f"VPL_SUBFILE{i}"] = name
         (folder / "vpl_environment.sh").write_text(
             "#!/bin/bash\n" + "".join(f"export {k}={shlex.quote(str(v))}\n" for k, v in env_lines.items()) + SET_LANG)
+        (folder / ".tmp").mkdir()
+        (folder / ".tmp").chmod(0o1777)
         for path in [folder, *folder.iterdir()]:
             os.chown(path, uid, uid)
         os.chmod(folder, 0o700)
@@ -213,8 +219,8 @@ def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "ev
                "TERM": "dumb", "UID": str(uid), "USER": f"p{uid}", "USERNAME": f"Prisoner {uid}", "VPL_LANG": lang,
                **(extra_env or {})}
         start = time.monotonic()
-        compiled, late = _on_a_terminal(_as_prisoner(uid, ["bash", f"vpl_{action}.sh"], hard_limits), folder, env,
-                                        max_time)
+        script = _as_prisoner(uid, folder, ["bash", f"vpl_{action}.sh"], hard_limits)
+        compiled, late = _on_a_terminal(script, folder, env, max_time)
         if late:
             return VplRun(compiled, None)
         for p in execution_files:  # VPL removes the execution files not to keep before running
@@ -233,7 +239,8 @@ def run_like_vpl(bundle: Path, submitted: dict[str, bytes], *, action: str = "ev
         os.chown(launcher, uid, uid)
         left = max_time - (time.monotonic() - start)
         try:
-            executed = subprocess.run(_as_prisoner(uid, ["./.vpl_launcher.sh"], hard_limits), cwd=folder, env=env,
+            executed = subprocess.run(_as_prisoner(uid, folder, ["./.vpl_launcher.sh"], hard_limits), cwd=folder,
+                                      env=env,
                                       capture_output=True,
                                       timeout=max(0.1, left))
         except subprocess.TimeoutExpired:

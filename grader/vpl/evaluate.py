@@ -125,18 +125,24 @@ USER_NAMESPACE_REFUSED = re.compile(r"No permissions to creat\w* (?:a )?new name
 
 def no_sandbox_cause(problem: str, lang: str) -> str:
     """Why bubblewrap cannot run here, as the teacher's action, in the student's language:
-    for a user namespace the kernel refused, the sysctl that turns them off or, where none
-    does, the jail's chroot mode (USE_NAMESPACE=false: the kernel refuses them to a chrooted
-    process whatever the settings); for anything else, bubblewrap's own words, quoted."""
-    if USER_NAMESPACE_REFUSED.search(problem):
-        setting = user_namespaces_turned_off()
-        if setting:
-            return catalogue.phrase("vpl_sandbox_userns_off", lang, setting=setting)
-        return catalogue.phrase("vpl_sandbox_chroot", lang)
+    the sysctl that turns user namespaces off, whatever bubblewrap said (EPERM, ENOSPC, an
+    AppArmor "Permission denied"); where none does, a kernel refusal (EPERM) is the jail's
+    chroot mode (USE_NAMESPACE=false: the kernel refuses them to a chrooted process
+    whatever the settings); the seccomp filter or bubblewrap missing, said so; anything
+    else in bubblewrap's own words, quoted (probe_bubblewrap keeps its last line)."""
     if not shutil.which("bwrap"):
         return catalogue.phrase("vpl_sandbox_missing", lang)
-    said = re.search(r"\((.*)\)$", problem)  # bubblewrap's own last line (probe_bubblewrap)
-    return catalogue.phrase("vpl_sandbox_other", lang, said=said[1] if said else problem)
+    if "seccomp" in problem:
+        return catalogue.phrase("vpl_sandbox_seccomp", lang)
+    setting = user_namespaces_turned_off()
+    if setting:
+        return catalogue.phrase("vpl_sandbox_userns_off", lang, setting=setting)
+    if USER_NAMESPACE_REFUSED.search(problem):
+        return catalogue.phrase("vpl_sandbox_chroot", lang)
+    said = re.search(r"\((.*)\)$", problem)
+    if said:
+        return catalogue.phrase("vpl_sandbox_other", lang, said=said[1])
+    return catalogue.phrase("vpl_sandbox_silent", lang)
 
 
 def submitted_secrets(subfiles: tuple[str, ...]) -> list[str]:

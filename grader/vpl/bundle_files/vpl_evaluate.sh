@@ -20,7 +20,7 @@ args=(@KFGRADE_OPTIONS@)
 # What to say when kfgrade cannot answer at all (kfgrade's catalogue, filled in by
 # `kfgrade vpl-bundle`); when it answers, it writes the compile pane's line itself.
 case "${VPL_LANG:-}" in
-  ja*) failed_words=@vpl_script_failed_ja@
+  [Jj][Aa]*) failed_words=@vpl_script_failed_ja@
        missing_words=@vpl_script_missing_ja@
        refused_words=@vpl_script_refused_ja@ ;;
   *)   failed_words=@vpl_script_failed_en@
@@ -34,7 +34,7 @@ pane=$(mktemp)
 if command -v kfgrade >/dev/null 2>&1; then
   kfgrade vpl-evaluate "${args[@]}" --pane "$pane" > "$result" 2> "$errors"
   status=$?
-  if [ $status -ne 0 ] && [ ! -s "$result" ]; then
+  if [ $status -ne 0 ]; then  # whatever it printed before it failed is not a result
     # The error's last line, for the teacher: printable characters only, quoted, short.
     reason=$(tail -n 1 "$errors" | LC_ALL=C tr -cd '[:print:]' | cut -c1-300)
     { printf '<|--\n-'; printf "$failed_words" "$status"; printf '\n>%s\n--|>\n' "$reason"; } > "$result"
