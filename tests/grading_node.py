@@ -25,7 +25,16 @@ class GradingNode:
         line = self.process.stderr.readline().decode(errors="replace")
         assert "from the shared queue" in line, line + self.process.stderr.read().decode(errors="replace")
         self.node = line.rsplit("node ", 1)[-1].strip()
-        threading.Thread(target=self.process.stderr.read, daemon=True).start()  # never let its pipe fill
+        self.lines: list[str] = [line]  # what it logged (its events: grader/service/events.py)
+        threading.Thread(target=self._read, daemon=True).start()  # never let its pipe fill
+
+    def _read(self) -> None:
+        for raw in self.process.stderr:
+            self.lines.append(raw.decode(errors="replace"))
+
+    def events(self, name: str) -> list[str]:
+        """Its logged lines of one event."""
+        return [line for line in self.lines if f" event={name} " in line or line.rstrip().endswith(f"event={name}")]
 
     def kill(self) -> None:
         os.killpg(self.process.pid, signal.SIGKILL)

@@ -13,13 +13,14 @@ from pathlib import Path
 
 from fastapi import FastAPI, File, Form, Header, Request, UploadFile
 from fastapi.responses import HTMLResponse, JSONResponse
+from starlette.concurrency import run_in_threadpool
 
 from .. import catalogue
 from ..reporters import html_report, viewer
 from .front_door import client_bucket
-from .guards import BodyLimit, RateLimiter, SubmissionRateLimit, retry_after
+from .guards import DATABASE_RETRY_AFTER_S, BodyLimit, RateLimiter, SubmissionRateLimit, retry_after
 from .instructor import SummaryMaker, class_summary, recent_rows
-from .jobs import Job, JobState, JobStore, NewJob, QueueFull
+from .jobs import Job, JobState, JobStore, NewJob, QueueFull, StoreUnavailable
 from .workers import WorkerPool
 
 SUBMISSIONS = "/api/submissions"
@@ -52,11 +53,19 @@ def _lang(form_lang: str | None, accept: str | None) -> str:
     return "ja" if (accept or "").lower().startswith("ja") else "en"
 
 
+# NUL, C0, C1, line and direction marks, and the lone surrogates undecodable bytes become
+CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f\u2028\u2029\u202a-\u202e\u2066-\u2069\ud800-\udfff]")
+
+
+def clean_text(text: str | None, limit: int) -> str:
+    """A name as the service stores it, on either queue: no control characters (NUL, terminal
+    escapes, line and direction marks), at most ``limit`` characters, trimmed."""
+    return CONTROL.sub("", text or "")[:limit].strip()
+
+
 def _file_name(uploaded: str | None) -> str:
     """The uploaded file's own name (no folders, no control characters), as `kfgrade grade` reports it."""
-    name = re.split(r"[\\/]", uploaded or "")[-1]
-    name = re.sub(r"[\x00-\x1f\x7f]", "", name)[:120].strip()
-    return name or "keyframe_sample.cpp"
+    return clean_text(re.split(r"[\\/]", uploaded or "")[-1], 120) or "keyframe_sample.cpp"
 
 
 def _refusal(status: int, error: str, lang: str, headers: dict | None = None, **facts) -> JSONResponse:
@@ -78,7 +87,10 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
                limiter: RateLimiter | None = None) -> FastAPI:
     """The application; it starts the pool when it starts and stops it when it stops."""
     limiter = limiter or RateLimiter(config.rate_per_minute, config.rate_burst)
-    summaries = SummaryMaker(lambda lang: class_summary(store, template, lang))
+    # a client's request waits a few seconds for the shared queue's database, then gets 503;
+    # the grading workers (pool) keep the patient store
+    front = store.impatient()
+    summaries = SummaryMaker(lambda lang: class_summary(front, template, lang))
 
     @contextlib.asynccontextmanager
     async def lifespan(_app):
@@ -91,15 +103,31 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
     app.add_middleware(BodyLimit, path=SUBMISSIONS, max_bytes=config.max_upload_bytes)
     app.add_middleware(SubmissionRateLimit, path=SUBMISSIONS, limiter=limiter)  # outermost: before the body
 
+    @app.exception_handler(StoreUnavailable)
+    async def database_away(request: Request, _error: StoreUnavailable):
+        lang = _lang(request.query_params.get("lang"), request.headers.get("accept-language"))
+        return _refusal(503, "database_away", lang, {"Retry-After": str(DATABASE_RETRY_AFTER_S)},
+                        seconds=DATABASE_RETRY_AFTER_S)
+
+    # the pages touch no database, and run on the event loop: they load while it is away
     @app.get("/", response_class=HTMLResponse)
-    def student_page():
+    async def student_page():
         # The page's words come from the catalogue, as JSON in a script of the page's own.
         words = json.dumps(catalogue.page_words(), ensure_ascii=False).replace("<", "\\u003c")
         return _page("student.html").replace("/*CATALOGUE_WORDS*/{}", words)
 
     @app.get("/instructor", response_class=HTMLResponse)
-    def instructor_page():
+    async def instructor_page():
         return _page("instructor.html")
+
+    def queue_wait() -> tuple[float, int]:
+        """How long the queue takes to drain, and how many wait: the queued jobs over the
+        graders now at work (the running jobs: every one is busy when the queue is full;
+        this server's own workers at least), at the recent mean grading time."""
+        counts = front.counts()
+        graders = max(config.workers, counts[JobState.RUNNING.value], 1)
+        queued = counts[JobState.QUEUED.value]
+        return queued * (front.mean_seconds() or 2.0) / graders, queued
 
     @app.post(SUBMISSIONS, status_code=202)
     async def submit(request: Request, file: UploadFile | None = File(None), lang: str | None = Form(None),
@@ -110,33 +138,36 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
             limiter.refund(client_bucket(client))  # (SubmissionRateLimit took it)
             return _refusal(400, "no_file", lang)
         source = await file.read()
+        job = NewJob(source, _file_name(file.filename), lang, client, clean_text(student, 100))
         try:
-            job_id = store.submit(NewJob(source, _file_name(file.filename), lang, client, student.strip()[:100]))
+            job_id = await run_in_threadpool(front.submit, job)  # never the event loop: the database may wait
         except QueueFull:
-            limiter.refund(client_bucket(client))
-            queued = store.counts()[JobState.QUEUED.value]
-            wait = queued * (store.mean_seconds() or 2.0) / max(1, config.workers)
+            await run_in_threadpool(limiter.refund, client_bucket(client))
+            wait, queued = await run_in_threadpool(queue_wait)
             return _refusal(429, "queue_full", lang, {"Retry-After": retry_after(wait)}, queued=queued,
                             seconds=retry_after(wait))
+        except StoreUnavailable:
+            await run_in_threadpool(limiter.refund, client_bucket(client))
+            raise
         pool.notify()
         return JSONResponse({"id": job_id}, status_code=202, headers={"Location": f"{SUBMISSIONS}/{job_id}"})
 
     @app.get(SUBMISSIONS + "/{job_id}")
     def status(job_id: str, accept_language: str | None = Header(None)):
-        job = store.get(job_id)
+        job = front.get(job_id)
         if job is None:
             return _refusal(404, "not_found", _lang(None, accept_language))
         return job_view(job)
 
     @app.get(SUBMISSIONS + "/{job_id}/report", response_class=HTMLResponse)
     def report(job_id: str, embedded: bool = False, accept_language: str | None = Header(None)):
-        job = store.get(job_id)
+        job = front.get(job_id)
         lang = _lang(None, accept_language)
         if job is None:
             return _refusal(404, "not_found", lang)
         if job.state is not JobState.DONE:
             return _refusal(409, "not_done", lang)
-        html = store.report_html(job_id)
+        html = front.report_html(job_id)
         if embedded:  # inside the student page, which shows the banner, the table and the diagnoses itself
             html = html.replace("</style>", ".summary,h1{display:none}</style>", 1)
         return HTMLResponse(html, headers={"Content-Security-Policy": REPORT_POLICY})
@@ -150,7 +181,7 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
                                accept_language: str | None = Header(None)):
         if not authorised(authorization):
             return _refusal(401, "token", _lang(None, accept_language))
-        return {"counts": store.counts(), "submissions": recent_rows(store.recent(max(1, min(limit, 1000))))}
+        return {"counts": front.counts(), "submissions": recent_rows(front.recent(max(1, min(limit, 1000))))}
 
     @app.get("/api/instructor/summary")
     async def instructor_summary(authorization: str | None = Header(None),
@@ -161,6 +192,6 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
 
     @app.get("/api/health")
     def health():
-        return {"ok": True, "workers": config.workers, "counts": store.counts()}
+        return {"ok": True, "workers": config.workers, "counts": front.counts()}
 
     return app

@@ -57,11 +57,14 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
     """Serve until stopped; exit 1 if submissions could not be confined."""
     import uvicorn  # the web stack, only for this command
 
-    sandbox = open_sandbox_or_refuse(allow_unsafe, "serve")
-    if sandbox is None:
+    shared = is_shared(args.queue)
+    workers = args.jobs if args.workers is None else args.workers
+    # a front end of the shared queue that grades nothing (--workers 0) runs no submission:
+    # it needs no sandbox (its container has none of the sandbox's security options)
+    sandbox = open_sandbox_or_refuse(allow_unsafe, "serve") if workers or not shared else None
+    if sandbox is None and (workers or not shared):
         return 1
     args.data.mkdir(parents=True, exist_ok=True)
-    shared = is_shared(args.queue)
     lock = open(args.data / "server.lock", "w")  # held while serving: resume() takes every running job
     if not shared:  # (the shared queue resumes nothing: a dead node's jobs come back by their leases)
         try:
@@ -70,7 +73,6 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
             print(f"kfgrade: another kfgrade serve uses {args.data}; give this one its own --data", file=sys.stderr)
             return 1
     token, token_from = instructor_token(args.data)
-    workers = args.jobs if args.workers is None else args.workers
     if workers:
         toolchain.reference_binary()  # build the shared parts once, before the workers race for them
     store = open_store(args)
@@ -79,11 +81,12 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
                            max_queued=args.queue_limit, max_upload_bytes=args.max_upload_kib * 1024,
                            rate_per_minute=args.rate_per_minute, rate_burst=args.rate_burst)
     pool = WorkerPool(store, Grading(assignment, toolchain, sandbox), config.workers)
-    limiter = SharedRateLimiter(store, args.rate_per_minute, args.rate_burst) if shared else None
+    limiter = SharedRateLimiter(store.impatient(), args.rate_per_minute, args.rate_burst) if shared else None
     app = create_app(config, store, pool, assignment.template.read_text(encoding="utf-8"), limiter)
     where = "the shared queue" if shared else f"{resumed} unfinished jobs resumed"
+    confined = sandbox.mode.value if sandbox else "no sandbox: grades nothing"
     print(f"kfgrade: serving {assignment.id} on http://{args.host}:{args.port}/ with {config.workers} workers "
-          f"({sandbox.mode.value}); {where}; instructor page /instructor, "
+          f"({confined}); {where}; instructor page /instructor, "
           f"token in {token_from}", file=sys.stderr, flush=True)
     try:
         # X-Forwarded-For is believed only from the proxies the operator names: by default
@@ -113,12 +116,18 @@ def run_worker(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe:
     store = open_store(args)
     pool = WorkerPool(store, Grading(assignment, toolchain, sandbox), args.jobs)
     stop = threading.Event()
+
+    def on_signal(signum, _frame):
+        if stop.is_set():  # a second signal: stop now (the leases give the jobs back)
+            os._exit(128 + signum)
+        stop.set()
+
     for sig in (signal.SIGTERM, signal.SIGINT):
-        signal.signal(sig, lambda *_: stop.set())
+        signal.signal(sig, on_signal)
     pool.start()
     print(f"kfgrade: grading {assignment.id} from the shared queue with {args.jobs} workers ({sandbox.mode.value}), "
           f"node {pool.node}", file=sys.stderr, flush=True)
     stop.wait()
-    pool.stop(wait_s=10.0)
+    pool.stop(wait_s=10.0)  # the running jobs given back before the store closes
     store.close()
     return 0

@@ -11,7 +11,9 @@ that took its grader down MAX_ATTEMPTS times is not tried again."""
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
+import os
 import signal
 from dataclasses import dataclass
 
@@ -32,6 +34,7 @@ MAX_RSS_BYTES = 1 << 30  # or as soon as it holds more than this (it starts at a
 # spawn, not fork: the server's threads (the web, the heartbeat, the other workers) may hold
 # locks at the moment of a fork, which the child would inherit held
 CONTEXT = multiprocessing.get_context("spawn")
+PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 
 
 @dataclass(frozen=True)
@@ -72,7 +75,7 @@ class GradingChild:
 
     def __init__(self, grading: Grading, max_rss_bytes: int = MAX_RSS_BYTES):
         self._conn, child_end = CONTEXT.Pipe()
-        self.process = CONTEXT.Process(target=_serve, args=(child_end, grading), name="kfgrade-grading",
+        self.process = CONTEXT.Process(target=_serve, args=(child_end, grading, os.getpid()), name="kfgrade-grading",
                                        daemon=True)
         self.process.start()
         child_end.close()
@@ -122,8 +125,20 @@ class GradingChild:
         self.process.join(10)
 
 
-def _serve(conn, grading: Grading) -> None:
+def _die_with(parent_pid: int) -> None:
+    """This process is killed when the thread that started it ends, its node's main process
+    killed included (PR_SET_PDEATHSIG: a pipe would only be noticed at the next job); if
+    the parent is already gone, now. Its sandboxes die with it (bubblewrap's --die-with-parent)."""
+    libc = ctypes.CDLL(None, use_errno=True)
+    if libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) != 0:
+        raise OSError(ctypes.get_errno(), "prctl(PR_SET_PDEATHSIG)")
+    if os.getppid() != parent_pid:
+        os._exit(1)
+
+
+def _serve(conn, grading: Grading, parent_pid: int) -> None:
     """The child: grade what comes until the parent closes its end (or dies)."""
+    _die_with(parent_pid)
     # A terminal's Ctrl-C or a service manager's SIGTERM reaches the whole process group; the
     # parent decides when a grading stops (it lets those running finish, then kills this).
     signal.signal(signal.SIGINT, signal.SIG_IGN)

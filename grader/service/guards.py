@@ -16,6 +16,7 @@ import anyio
 
 from .. import catalogue
 from .front_door import client_bucket
+from .jobs import StoreUnavailable
 
 
 class RateLimiter:
@@ -70,6 +71,9 @@ class SharedRateLimiter:
             self.store.refund_token(client, self.burst)
 
 
+DATABASE_RETRY_AFTER_S = 10  # what a client is told to wait while the shared queue's database is away
+
+
 def retry_after(seconds: float) -> str:
     """A Retry-After header value: whole seconds, at least 1."""
     return str(max(1, math.ceil(seconds)))
@@ -105,11 +109,16 @@ class SubmissionRateLimit:
         if scope["type"] != "http" or scope["method"] != "POST" or scope["path"] != self.path:
             return await self.app(scope, receive, send)
         client = client_bucket((scope.get("client") or (None,))[0])
-        wait = await anyio.to_thread.run_sync(self.limiter.take, client)  # the shared one asks its database
+        lang = _lang(dict(scope.get("headers") or []), scope.get("query_string", b""))
+        try:
+            wait = await anyio.to_thread.run_sync(self.limiter.take, client)  # the shared one asks its database
+        except StoreUnavailable:
+            return await _refuse(send, 503, "database_away", lang,
+                                 [(b"retry-after", str(DATABASE_RETRY_AFTER_S).encode())],
+                                 seconds=DATABASE_RETRY_AFTER_S)
         if wait:
-            return await _refuse(send, 429, "rate_limited",
-                                 _lang(dict(scope.get("headers") or []), scope.get("query_string", b"")),
-                                 [(b"retry-after", retry_after(wait).encode())], seconds=retry_after(wait))
+            return await _refuse(send, 429, "rate_limited", lang, [(b"retry-after", retry_after(wait).encode())],
+                                 seconds=retry_after(wait))
         return await self.app(scope, receive, send)
 
 

@@ -94,6 +94,11 @@ class Job:
     position: int | None = None  # how many queued jobs are ahead, when queued
 
 
+class StoreUnavailable(RuntimeError):
+    """The job store did not answer in the time a client's request may wait (the shared
+    queue's database is away): the service answers 503 with Retry-After."""
+
+
 @dataclass(frozen=True)
 class Claimed:
     """A job a worker took: what it needs to grade it."""
@@ -103,6 +108,7 @@ class Claimed:
     file_name: str
     lang: str
     attempts: int
+    taken_from: str | None = None  # the node whose lease on it ran out (the shared queue's takeover)
 
 
 JOB_COLUMNS = ("id, state, student, file_name, lang, client, attempts, submitted_at, started_at, finished_at, "
@@ -163,12 +169,14 @@ class JobStore:
                 "RETURNING id, source, file_name, lang, attempts", (time.time(),)).fetchone()
         return Claimed(*row) if row else None
 
-    def release(self, job_id: str, worker: str) -> bool:
+    def release(self, job_id: str, worker: str, counts: bool = True) -> bool:
         """Put a running job back in the queue, in its place: its grading stopped before it gave
-        a result (the attempt stays counted). False if it was not running."""
+        a result (the attempt stays counted, unless not ``counts``: the server stopped it).
+        False if it was not running."""
         with self._lock:
-            return bool(self._db.execute("UPDATE jobs SET state = 'queued', started_at = NULL "
-                                         "WHERE id = ? AND state = 'running'", (job_id,)).rowcount)
+            return bool(self._db.execute("UPDATE jobs SET state = 'queued', started_at = NULL, "
+                                         "attempts = attempts - ? WHERE id = ? AND state = 'running'",
+                                         (0 if counts else 1, job_id)).rowcount)
 
     def finish(self, job_id: str, worker: str, result: dict, report_html: str) -> bool:
         """Store a job's result; False (and the result discarded) if it was not running.
@@ -233,6 +241,10 @@ class JobStore:
                 "SELECT AVG(finished_at - started_at) FROM (SELECT finished_at, started_at FROM jobs "
                 "WHERE state = 'done' AND started_at IS NOT NULL ORDER BY seq DESC LIMIT ?)", (last,)).fetchone()
         return mean
+
+    def impatient(self) -> "JobStore":
+        """This store, for a request a client waits on (a local file: it never goes away)."""
+        return self
 
     def close(self) -> None:
         """Close the database."""

@@ -6,9 +6,11 @@ operations as the embedded SQLite queue (jobs.JobStore), for many machines.
   nodes never take the same one and none waits for another's lock, and holds it by a
   lease (LEASE_S) that its heartbeat renews while it grades. A node that stops renewing
   (killed, cut off, frozen) loses the job to the next claim once the lease runs out.
-- A result is written once: by the node that holds the job's lease, while it holds it. A
-  late finish from a node whose lease ran out is discarded; every attempt, taken or not,
-  is a row of `completions`, so "each job done exactly once" can be checked.
+- A result is written once: by the node that holds the job, while no other has taken it
+  (a lease that ran out while the database was away is still the node's, until another
+  claims the job). A late finish from a node whose job was taken over is discarded; every
+  attempt, taken or not, is a row of `completions`, so "each job done exactly once" can be
+  checked.
 - Times are the database's (clock_timestamp()), so nodes' clocks need not agree.
 - The schema is made, and migrated, by the program at start (under an advisory lock, so
   that nodes starting at once do not race); rate-limit buckets live here too, so every
@@ -17,18 +19,22 @@ operations as the embedded SQLite queue (jobs.JobStore), for many machines.
 
 from __future__ import annotations
 
+import copy
 import json
 import secrets
+import threading
 import time
 
 from psycopg.errors import OperationalError
-from psycopg_pool import ConnectionPool
+from psycopg_pool import ConnectionPool, PoolTimeout
 
-from .jobs import JOB_COLUMNS, Claimed, Job, JobState, NewJob, QueueFull, job_from_row
+from .events import log_event
+from .jobs import JOB_COLUMNS, Claimed, Job, JobState, NewJob, QueueFull, StoreUnavailable, job_from_row
 
 LEASE_S = 30.0  # how long a claim holds without a heartbeat
 POLL_S = 0.25  # how often an idle grading node asks for work (a front end elsewhere cannot wake it)
 SCHEMA_LOCK = 0x6B66677264  # pg_advisory_lock key: "kfgrd"
+QUEUE_LOCK = 0x6B66677271  # pg_advisory_xact_lock key of the queue limit: "kfgrq"
 NOW = "EXTRACT(EPOCH FROM clock_timestamp())"
 SCHEMA = [
     """CREATE TABLE IF NOT EXISTS jobs (
@@ -63,6 +69,31 @@ SCHEMA = [
 # Columns added since the first schema, added to an older database at start.
 MIGRATIONS: tuple[tuple[str, str, str], ...] = ()
 RETRIES = 30  # a statement is tried again this many times, a second apart, while the database is away
+REQUEST_WAIT_S = 4.0  # how long a client's request waits for the database before the answer is 503
+
+
+class DatabaseHealth:
+    """Whether the database answered last time, shared by the stores of one pool: its losses
+    and returns are logged once each."""
+
+    def __init__(self):
+        self._lock, self._away = threading.Lock(), False
+
+    def lost(self, error: Exception) -> None:
+        with self._lock:
+            if self._away:
+                return
+            self._away = True
+        log_event("database_lost", error=f"{type(error).__name__}: {str(error).strip()[:200]}")
+
+    def back(self) -> None:
+        if not self._away:
+            return
+        with self._lock:
+            if not self._away:
+                return
+            self._away = False
+        log_event("database_back")
 
 
 class PostgresJobStore:
@@ -75,22 +106,42 @@ class PostgresJobStore:
         self.url, self.max_queued, self.lease_s = url, max_queued, lease_s
         # no check on every checkout (a round trip each): a broken connection fails its statement,
         # which _run tries again on a new one
-        self._pool = ConnectionPool(url, min_size=2, max_size=16, kwargs={"autocommit": True}, open=True)
+        self._pool = ConnectionPool(url, min_size=2, max_size=16, kwargs={"autocommit": True, "connect_timeout": 5},
+                                    open=True)
+        self._patience_s: float | None = None  # None: as patient as RETRIES (the grading nodes' calls)
+        self._health = DatabaseHealth()
         self._run(self._create_schema)
 
     # -- plumbing -----------------------------------------------------------------------
 
     def _run(self, work):
-        """work(connection), tried again while the database is restarting or unreachable."""
+        """work(connection), tried again while the database is restarting or unreachable (a
+        second apart, RETRIES times; a store made by impatient() gives up after
+        REQUEST_WAIT_S with StoreUnavailable). The first failure and the first success after
+        it are logged (database_lost, database_back), once for every store sharing the pool."""
+        deadline = None if self._patience_s is None else time.monotonic() + self._patience_s
         for attempt in range(RETRIES):
             try:
-                with self._pool.connection() as conn:
-                    return work(conn)
-            except OperationalError:
+                wait = None if deadline is None else max(0.1, deadline - time.monotonic())
+                with self._pool.connection(timeout=wait) as conn:
+                    answer = work(conn)
+                self._health.back()
+                return answer
+            except (OperationalError, PoolTimeout) as e:
+                self._health.lost(e)
+                if deadline is not None and time.monotonic() + 0.5 >= deadline:
+                    raise StoreUnavailable(str(e)) from e
                 if attempt == RETRIES - 1:
                     raise
-                time.sleep(1.0)
+                time.sleep(1.0 if deadline is None else 0.5)
         return None
+
+    def impatient(self) -> "PostgresJobStore":
+        """This store (its pool shared) for a request a client waits on: it gives up after
+        REQUEST_WAIT_S (StoreUnavailable) rather than trying for half a minute."""
+        view = copy.copy(self)
+        view._patience_s = REQUEST_WAIT_S
+        return view
 
     def _create_schema(self, conn) -> None:
         with conn.transaction():
@@ -108,6 +159,8 @@ class PostgresJobStore:
 
         def work(conn):
             with conn.transaction():
+                # one submit counts and inserts at a time, whatever the front end: the limit holds
+                conn.execute("SELECT pg_advisory_xact_lock(%s)", (QUEUE_LOCK,))
                 (queued,) = conn.execute("SELECT COUNT(*) FROM jobs WHERE state = 'queued'").fetchone()
                 if queued >= self.max_queued:
                     raise QueueFull()
@@ -128,37 +181,42 @@ class PostgresJobStore:
         """Take the oldest job that is queued, or running on a lease that ran out, and hold it."""
         def work(conn):
             return conn.execute(
-                f"UPDATE jobs SET state = 'running', started_at = {NOW}, attempts = attempts + 1, "
-                f"lease_owner = %s, lease_until = {NOW} + %s "
-                "WHERE seq = (SELECT seq FROM jobs WHERE state = 'queued' "
+                "WITH picked AS (SELECT seq, lease_owner AS was_owner FROM jobs WHERE state = 'queued' "
                 f"OR (state = 'running' AND lease_until < {NOW}) ORDER BY seq LIMIT 1 FOR UPDATE SKIP LOCKED) "
-                "RETURNING id, source, file_name, lang, attempts", (worker, self.lease_s)).fetchone()
+                f"UPDATE jobs SET state = 'running', started_at = {NOW}, attempts = attempts + 1, "
+                f"lease_owner = %s, lease_until = {NOW} + %s FROM picked WHERE jobs.seq = picked.seq "
+                "RETURNING id, source, file_name, lang, attempts, picked.was_owner", (worker, self.lease_s)).fetchone()
         row = self._run(work)
-        return Claimed(row[0], bytes(row[1]), row[2], row[3], row[4]) if row else None
+        return Claimed(row[0], bytes(row[1]), row[2], row[3], row[4], row[5]) if row else None
 
     def renew(self, job_id: str, worker: str) -> bool:
-        """The heartbeat: extend this worker's lease on the job; False if it holds it no more."""
+        """The heartbeat: extend this worker's lease on the job; False if it holds it no more
+        (another node took it). A lease that ran out while no other node took the job (the
+        database was away) is this worker's still."""
         def work(conn):
             return conn.execute(
                 f"UPDATE jobs SET lease_until = {NOW} + %s WHERE id = %s AND state = 'running' "
-                f"AND lease_owner = %s AND lease_until >= {NOW}", (self.lease_s, job_id, worker)).rowcount
+                "AND lease_owner = %s", (self.lease_s, job_id, worker)).rowcount
         return bool(self._run(work))
 
-    def release(self, job_id: str, worker: str) -> bool:
+    def release(self, job_id: str, worker: str, counts: bool = True) -> bool:
         """Put a job this worker holds back in the queue, in its place: its grading stopped before
-        it gave a result (the attempt stays counted). False if the worker holds it no more."""
+        it gave a result (the attempt stays counted, unless not ``counts``: its node stopped it).
+        False if the worker holds it no more."""
         return bool(self._run(lambda conn: conn.execute(
-            "UPDATE jobs SET state = 'queued', started_at = NULL, lease_owner = NULL, lease_until = NULL "
-            "WHERE id = %s AND state = 'running' AND lease_owner = %s", (job_id, worker)).rowcount))
+            "UPDATE jobs SET state = 'queued', started_at = NULL, lease_owner = NULL, lease_until = NULL, "
+            "attempts = attempts - %s WHERE id = %s AND state = 'running' AND lease_owner = %s",
+            (0 if counts else 1, job_id, worker)).rowcount))
 
     def finish(self, job_id: str, worker: str, result: dict, report_html: str) -> bool:
-        """Store a job's result if this worker holds its lease; else discard it. Logged either way."""
+        """Store a job's result if this worker holds the job (its lease, or a lease that ran
+        out while no other node took the job); else discard it. Recorded either way."""
         def work(conn):
             with conn.transaction():
                 changed = conn.execute(
                     f"UPDATE jobs SET state = 'done', finished_at = {NOW}, result_json = %s, report_html = %s, "
                     "lease_owner = NULL, lease_until = NULL "
-                    f"WHERE id = %s AND state = 'running' AND lease_owner = %s AND lease_until >= {NOW}",
+                    "WHERE id = %s AND state = 'running' AND lease_owner = %s",
                     (json.dumps(result, ensure_ascii=False), report_html, job_id, worker)).rowcount
                 conn.execute(f"INSERT INTO completions (job_id, worker, at, accepted) VALUES (%s, %s, {NOW}, %s)",
                              (job_id, worker, bool(changed)))

@@ -7,9 +7,10 @@ from __future__ import annotations
 
 import os
 import socket
-import sys
 import threading
+import time
 
+from .events import log_event
 from .grading_child import MAX_ATTEMPTS, ChildDied, Grading, GradingChild
 from .jobs import JobStore
 
@@ -17,6 +18,7 @@ __all__ = ["Grading", "MAX_ATTEMPTS", "WorkerPool"]
 
 HEARTBEAT_S = 5.0  # how often the leases of the jobs being graded are renewed (pg_jobs.LEASE_S is 30 s)
 RESTART_WAIT_S = 5.0  # a worker whose grading process could not start waits this long to try again
+GIVE_BACK_WAIT_S = 10.0  # at a stop, how long the workers of killed gradings get to give their jobs back
 
 
 class WorkerPool:
@@ -72,8 +74,17 @@ class WorkerPool:
             thread.join(wait_s / max(1, len(self._threads)))
         with self._grading_lock:
             children = list(self._children.values())
+            still = dict(self._grading)
+        if still:
+            log_event("stopping", node=self.node, running=len(still), jobs=",".join(sorted(still.values())))
         for child in children:
             child.kill()  # its worker gives its job back and closes it
+        # the give-backs reach the store before the caller closes it and the process exits
+        deadline = time.monotonic() + GIVE_BACK_WAIT_S
+        for thread in self._threads:
+            thread.join(max(0.0, deadline - time.monotonic()))
+        if still:
+            log_event("stopped", node=self.node)
 
     def _work(self, name: str) -> None:
         child = self._start_child(name)
@@ -96,11 +107,16 @@ class WorkerPool:
                     continue
                 with self._grading_lock:
                     self._grading[name] = job.id
+                if job.taken_from:
+                    log_event("taken_over", job=job.id, worker=name, attempt=job.attempts, lease_lapsed_of=job.taken_from)
+                else:
+                    log_event("claimed", job=job.id, worker=name, attempt=job.attempts)
                 try:
                     self._grade_and_store(name, child, job)
                 except ChildDied as e:
-                    print(f"kfgrade: {name}: {e}; job {job.id} goes back to the queue", file=sys.stderr, flush=True)
-                    self._give_back(name, job.id)
+                    why = "stopping" if self._stopping.is_set() else "grading process ended"
+                    log_event("child_died", job=job.id, worker=name, detail=str(e))
+                    self._give_back(name, job.id, why)
                     child.close()
                     child = None
                 finally:
@@ -115,8 +131,7 @@ class WorkerPool:
         try:
             child = GradingChild(self.grading)
         except OSError as e:  # out of processes or memory: the worker waits and tries again
-            print(f"kfgrade: {name} could not start a grading process ({e}); trying again in {RESTART_WAIT_S:.0f} s",
-                  file=sys.stderr, flush=True)
+            log_event("child_not_started", worker=name, error=str(e), retry_s=RESTART_WAIT_S)
             return None
         with self._grading_lock:
             self._children[name] = child
@@ -129,13 +144,24 @@ class WorkerPool:
         else:
             result, page = child.result(job)
         try:
-            self.store.finish(job.id, name, result, page)
+            stored = self.store.finish(job.id, name, result, page)
         except Exception as e:  # not stored: the shared queue's lease runs out and another node takes
             # the job; the SQLite queue resumes it at the next start
-            print(f"kfgrade: {name} could not store job {job.id}: {type(e).__name__}: {e}", file=sys.stderr)
+            log_event("store_failed", job=job.id, worker=name, error=f"{type(e).__name__}: {e}")
+            return
+        if stored is False:
+            log_event("discarded", job=job.id, worker=name, why="another node took the job after this one's lease ran out")
+        else:
+            log_event("finished", job=job.id, worker=name, status=result.get("status"), score=result.get("score"))
 
-    def _give_back(self, name: str, job_id: str) -> None:
+    def _give_back(self, name: str, job_id: str, why: str) -> None:
         try:
-            self.store.release(job_id, name)
+            # a grading its own server stopped did not fail: that attempt is not counted
+            given = self.store.release(job_id, name, counts=why != "stopping")
         except Exception as e:  # the store closed, or away: resumed at the next start, or by its lease
-            print(f"kfgrade: {name} could not give back job {job_id}: {type(e).__name__}: {e}", file=sys.stderr)
+            log_event("give_back_failed", job=job_id, worker=name, error=f"{type(e).__name__}: {e}")
+            return
+        if given is False:
+            log_event("give_back_failed", job=job_id, worker=name, error="another node holds it now")
+        else:
+            log_event("given_back", job=job_id, worker=name, why=why)
