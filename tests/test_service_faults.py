@@ -12,11 +12,13 @@ _die_with without its prctl (the grading child outlives its node)."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import httpx
 import psycopg
@@ -135,13 +137,37 @@ def test_a_nodes_grading_process_dies_with_the_node(postgres, tmp_path):
         job_id = submit(front.url, corpus_source("bezier_timeout")).json()["id"]
         wait_for(lambda: job_row(postgres.url, job_id)[0] == "running", 60, "the job running")
         children = wait_for(lambda: grading_processes(node.process.pid), 10, "the grading process")
+        # grading (its compiler or sandbox started), not still importing what it grades with
+        wait_for(lambda: all(_has_children(pid) for pid in children), 60, "the grading process at work")
+        for child in children:
+            os.kill(child, signal.SIGSTOP)  # frozen: it would never notice its pipe close
         os.kill(node.process.pid, signal.SIGKILL)  # the main process only, not its group
         node.process.wait(10)
-        wait_for(lambda: not any(os.path.exists(f"/proc/{pid}") and _alive(pid) for pid in children), 5,
-                 "the grading process gone with its node")
+        try:
+            wait_for(lambda: not any(_alive(pid) for pid in children), 5,
+                     f"the grading process gone with its node ({[_state(pid) for pid in children]})")
+        finally:
+            for pid in children:  # (a broken copy's: not left behind)
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(pid, signal.SIGKILL)
     finally:
         node.kill() if node.process.poll() is None else None
         front.stop()
+
+
+def _has_children(pid: int) -> bool:
+    try:
+        return any(task.read_text().split() for task in Path(f"/proc/{pid}/task").glob("*/children"))
+    except OSError:
+        return False
+
+
+def _state(pid: int) -> str:
+    try:
+        with open(f"/proc/{pid}/status") as status:
+            return " ".join(line.strip() for line in status if line.startswith(("State", "PPid")))
+    except OSError:
+        return "gone"
 
 
 def _alive(pid: int) -> bool:
@@ -204,3 +230,34 @@ def test_names_lose_their_control_characters_at_the_door_on_either_queue(queue, 
         assert [(r["student"], r["file"]) for r in rows] == [("山田太郎[31m", "keyframe[2J_sample.cpp")], rows
     finally:
         server.stop()
+
+
+def test_the_queue_limit_holds_for_submits_released_at_one_instant(postgres):
+    """The same race at the store, 32 threads released by a barrier over two stores (two front
+    ends' pools), five rounds: never more than the limit queued."""
+    from grader.service.jobs import NewJob, QueueFull
+    from grader.service.pg_jobs import PostgresJobStore
+
+    stores = [PostgresJobStore(postgres.url, 5), PostgresJobStore(postgres.url, 5)]
+    try:
+        for _ in range(5):
+            with psycopg.connect(postgres.url, autocommit=True) as conn:
+                conn.execute("DELETE FROM jobs")
+            barrier = threading.Barrier(32)
+
+            def one(i: int) -> bool:
+                barrier.wait()
+                try:
+                    stores[i % 2].submit(NewJob(b"x", "keyframe_sample.cpp", "en", f"10.0.0.{i}"))
+                    return True
+                except QueueFull:
+                    return False
+
+            with ThreadPoolExecutor(32) as pool:
+                taken = sum(pool.map(one, range(32)))
+            with psycopg.connect(postgres.url) as conn:
+                (queued,) = conn.execute("SELECT COUNT(*) FROM jobs WHERE state = 'queued'").fetchone()
+            assert taken == queued == 5, (taken, queued)
+    finally:
+        for store in stores:
+            store.close()

@@ -152,8 +152,9 @@ def test_a_front_end_restarted_and_the_database_restarted_lose_nothing(postgres,
 
 
 def test_a_late_finish_from_an_expired_lease_is_discarded_and_logged(postgres):
-    """Broken copy tried: with finish() not checking the lease, the late node's result is
-    written over the job's and both attempts count as accepted."""
+    """Broken copy tried: with finish() not checking who holds the job, the late node's
+    result is written over the job's and both attempts count as accepted. (A lease that ran
+    out while no other node took the job is still its node's: test_service_faults.py.)"""
     from grader.service.jobs import NewJob
     from grader.service.pg_jobs import PostgresJobStore
 
@@ -162,9 +163,9 @@ def test_a_late_finish_from_an_expired_lease_is_discarded_and_logged(postgres):
         job_id = one.submit(NewJob(b"int main() {}", "keyframe_sample.cpp", "en", "127.0.0.1"))
         assert one.claim("slow-node").id == job_id
         assert two.claim("other-node") is None  # held: SKIP LOCKED and the lease keep it from a second node
-        time.sleep(1.5)
-        assert not one.renew(job_id, "slow-node")  # the lease ran out
+        time.sleep(1.5)  # the lease ran out: another node takes the job over
         assert two.claim("other-node").id == job_id
+        assert not one.renew(job_id, "slow-node")  # and the first holds it no more
         assert two.finish(job_id, "other-node", {"status": "graded", "score": 1}, "<p>other</p>")
         assert not one.finish(job_id, "slow-node", {"status": "graded", "score": 2}, "<p>slow</p>")
         assert one.get(job_id).result == {"status": "graded", "score": 1}
