@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 packages=(g++ make cmake binutils libglm-dev libosmesa6-dev libglu1-mesa-dev freeglut3-dev
           xvfb x11-apps bubblewrap libseccomp-dev python3 python3-venv chromium fonts-ipafont-gothic
           texlive-lang-japanese texlive-latex-recommended texlive-latex-extra texlive-luatex postgresql
-          autoconf automake libssl-dev)
+          autoconf automake libssl-dev nginx-light)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

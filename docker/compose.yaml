@@ -1,9 +1,10 @@
 # docker compose -f docker/compose.yaml up -d   (from the project's root)
 # The instructor token comes from the environment (or .env beside this file):
 #   KFGRADE_INSTRUCTOR_TOKEN=... docker compose -f docker/compose.yaml up -d
-# Past one machine (the "scale-out" profile): PostgreSQL, a front end, N grading nodes:
+# Past one machine (the "scale-out" profile): PostgreSQL, a load balancer (nginx, the one
+# published port), N front ends and M grading nodes:
 #   KFGRADE_INSTRUCTOR_TOKEN=... docker compose -f docker/compose.yaml --profile scale-out up -d \
-#       --scale worker=4 postgres frontend worker
+#       --scale frontend=2 --scale worker=4 postgres balancer frontend worker
 services:
   kfgrade:
     build:
@@ -46,7 +47,21 @@ services:
       retries: 30
     restart: unless-stopped
 
-  # The front end: the pages and the API, no grading; as many as the load balancer wants.
+  # The load balancer: the one published port, in front of every front end (docker/nginx.conf:
+  # header and body timeouts, 64 connections a client, the client's address passed on).
+  balancer:
+    profiles: ["scale-out"]
+    image: nginx:1.22
+    volumes:
+      - ./nginx.conf:/etc/nginx/nginx.conf:ro
+    ports:
+      - "8000:8000"
+    depends_on:
+      - frontend
+    restart: unless-stopped
+
+  # A front end: the pages and the API, no grading, so no sandbox (none of its security
+  # options); reached through the balancer only, whose X-Forwarded-For it believes.
   frontend:
     profiles: ["scale-out"]
     image: kfgrade:latest
@@ -55,9 +70,7 @@ services:
       dockerfile: docker/Dockerfile
     command: ["/opt/kfgrade/.venv/bin/kfgrade", "serve", "--host", "0.0.0.0", "--port", "8000",
               "--queue", "postgresql://kfgrade:${KFGRADE_DB_PASSWORD:-kfgrade}@postgres:5432/kfgrade",
-              "--workers", "0"]
-    ports:
-      - "8000:8000"
+              "--workers", "0", "--forwarded-allow-ips", "*"]
     environment:
       KFGRADE_INSTRUCTOR_TOKEN: ${KFGRADE_INSTRUCTOR_TOKEN:?set an instructor token}
     depends_on:
@@ -70,7 +83,15 @@ services:
     profiles: ["scale-out"]
     image: kfgrade:latest
     command: ["/opt/kfgrade/.venv/bin/kfgrade", "worker", "--jobs", "2",
-              "--queue", "postgresql://kfgrade:${KFGRADE_DB_PASSWORD:-kfgrade}@postgres:5432/kfgrade"]
+              "--queue", "postgresql://kfgrade:${KFGRADE_DB_PASSWORD:-kfgrade}@postgres:5432/kfgrade",
+              "--alive-file", "/tmp/kfgrade-node-alive"]
+    # a node serves no HTTP: healthy while its alive file is fresh (touched every 5 s)
+    healthcheck:
+      test: ["CMD", "/opt/kfgrade/.venv/bin/python", "-c",
+             "import os, sys, time; sys.exit(time.time() - os.stat('/tmp/kfgrade-node-alive').st_mtime > 30)"]
+      interval: 30s
+      timeout: 5s
+      start_period: 120s
     depends_on:
       postgres:
         condition: service_healthy

@@ -79,6 +79,8 @@ def _parser() -> argparse.ArgumentParser:
     worker.add_argument("--queue", required=True, metavar="URL", help="the shared queue's postgresql:// URL")
     worker.add_argument("--queue-limit", type=int, default=200, help=argparse.SUPPRESS)
     worker.add_argument("--unsafe-rlimits-only", action="store_true", help="as for grade")
+    worker.add_argument("--alive-file", type=Path, help="touch this file every 5 s while the node runs (a container's "
+                                                        "health check: the node serves no HTTP)")
     _common(worker)
     changes = sub.add_parser("changes", help="list the definitions a keyframe_sample.cpp changed or added against "
                                               "the template, as listings for the report")

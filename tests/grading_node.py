@@ -17,9 +17,10 @@ class GradingNode:
     """One grading node, in a process group of its own; ``lease_s`` its $KFGRADE_LEASE_S (None:
     the program's own)."""
 
-    def __init__(self, url: str, jobs: int = 1, lease_s: str | None = None):
+    def __init__(self, url: str, jobs: int = 1, lease_s: str | None = None, extra: tuple[str, ...] = ()):
         env = dict(os.environ, **({"KFGRADE_LEASE_S": lease_s} if lease_s else {}))
-        self.process = subprocess.Popen([sys.executable, "-m", "grader", "worker", "--queue", url, "--jobs", str(jobs)],
+        self.process = subprocess.Popen([sys.executable, "-m", "grader", "worker", "--queue", url, "--jobs", str(jobs),
+                                         *extra],
                                         cwd=PROJECT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                         start_new_session=True)
         line = self.process.stderr.readline().decode(errors="replace")

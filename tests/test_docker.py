@@ -89,7 +89,7 @@ def test_the_scale_out_profile_is_one_queue_a_front_end_and_grading_nodes():
     compose = yaml.safe_load(COMPOSE.read_text(encoding="utf-8"))
     services = compose["services"]
     scale_out = {name for name, s in services.items() if "scale-out" in s.get("profiles", [])}
-    assert scale_out == {"postgres", "frontend", "worker"} and "profiles" not in services["kfgrade"]
+    assert scale_out == {"postgres", "balancer", "frontend", "worker"} and "profiles" not in services["kfgrade"]
     front, worker = services["frontend"]["command"], services["worker"]["command"]
     cmd = json.loads([a for w, a in instructions() if w == "CMD"][-1])
     assert front[0] == worker[0] == cmd[0]  # the image's own kfgrade
@@ -102,3 +102,28 @@ def test_the_scale_out_profile_is_one_queue_a_front_end_and_grading_nodes():
     assert "ports" not in services["worker"]
     for name in ("frontend", "worker"):
         assert services[name]["depends_on"]["postgres"]["condition"] == "service_healthy"
+
+
+def test_in_the_scale_out_profile_one_balancer_publishes_the_port_and_front_ends_need_no_sandbox():
+    """The balancer (docker/nginx.conf, which tests/test_scale_out.py runs) is the only published
+    port of the profile; a front end grades nothing, so it has none of the sandbox's options
+    and believes X-Forwarded-For (the balancer's); a grading node serves no HTTP, and its
+    health check is its own: the file it touches."""
+    compose = yaml.safe_load(COMPOSE.read_text(encoding="utf-8"))
+    services = compose["services"]
+    scale_out = {name: s for name, s in services.items() if "scale-out" in s.get("profiles", [])}
+    assert [name for name, s in scale_out.items() if "ports" in s] == ["balancer"]
+    balancer = scale_out["balancer"]
+    assert balancer["image"].startswith("nginx:") and "./nginx.conf:/etc/nginx/nginx.conf:ro" in balancer["volumes"]
+    assert any(str(p).endswith(":8000") for p in balancer["ports"])
+    front = scale_out["frontend"]
+    assert "security_opt" not in front and front["command"][front["command"].index("--workers") + 1] == "0"
+    assert "--forwarded-allow-ips" in front["command"]
+    worker = scale_out["worker"]
+    check = " ".join(worker["healthcheck"]["test"])
+    alive = worker["command"][worker["command"].index("--alive-file") + 1]
+    assert alive in check and not any(w in check for w in ("http", "8000", "urlopen", "curl"))
+    nginx = (COMPOSE.parent / "nginx.conf").read_text(encoding="utf-8")
+    for directive in ("client_header_timeout 10s;", "client_body_timeout 60s;", "limit_conn per_client 64;",
+                      "proxy_set_header X-Forwarded-For $remote_addr;", "server frontend:8000"):
+        assert directive in nginx, directive

@@ -59,6 +59,10 @@ class WorkerPool:
                 except Exception:  # the database away for longer than its retries: the next beat tries again
                     continue
 
+    def alive(self) -> bool:
+        """Whether every worker thread still runs (what a node's health check tells)."""
+        return bool(self._threads) and all(thread.is_alive() for thread in self._threads)
+
     def notify(self) -> None:
         """A job was queued."""
         with self._wake:
