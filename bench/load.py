@@ -127,10 +127,28 @@ KINDS = (("embedded SQLite, 1 process of 2 workers", None),
          ("shared PostgreSQL, 1 node of 2 jobs", [2]))
 
 
+def claim_gaps(rows: list[tuple[str, float, float]]) -> tuple[list[float], list[float]]:
+    """The queue's own cost, from the database's own times: for each worker, the gap between a
+    job's completion and its next claim (claim-to-claim minus the grading), and the gradings
+    (claim to completion). ``rows``: (worker, claimed at, completed at) of accepted completions."""
+    by_worker: dict[str, list[tuple[float, float]]] = {}
+    for worker, claimed, completed in rows:
+        by_worker.setdefault(worker, []).append((claimed, completed))
+    gaps, gradings = [], []
+    for jobs in by_worker.values():
+        jobs.sort()
+        gradings += [done - claimed for claimed, done in jobs]
+        gaps += [nxt[0] - prev[1] for prev, nxt in zip(jobs, jobs[1:]) if nxt[0] >= prev[1]]
+    return gaps, gradings
+
+
 def _embedded_round(folder: Path, files, count: int, concurrency: int):
     with Server(folder, ("--jobs", "2", "--rate-per-minute", "0")) as server:
         wall, latencies, ids = _round(server.url, files, count, concurrency)
-    return wall, latencies, check(folder, ids)
+    with sqlite3.connect(folder / "jobs.sqlite") as db:
+        rows = db.execute("SELECT c.worker, j.started_at, c.at FROM completions c JOIN jobs j ON j.id = c.job_id "
+                          "WHERE c.accepted").fetchall()
+    return wall, latencies, check(folder, ids), claim_gaps(rows)
 
 
 def _shared_round(folder: Path, url: str, nodes: list[int], files, count: int, concurrency: int):
@@ -147,7 +165,10 @@ def _shared_round(folder: Path, url: str, nodes: list[int], files, count: int, c
         for w in workers:
             w.stop()
         front.stop()
-    return wall, latencies, shared_check(url, ids)
+    with psycopg.connect(url) as conn:
+        rows = conn.execute("SELECT c.worker, j.started_at, c.at FROM completions c JOIN jobs j ON j.id = c.job_id "
+                            "WHERE c.accepted").fetchall()
+    return wall, latencies, shared_check(url, ids), claim_gaps(rows)
 
 
 def compare_queues(args, files: list[bytes]) -> int:
@@ -161,6 +182,8 @@ def compare_queues(args, files: list[bytes]) -> int:
     concurrency = args.concurrency or args.count
     walls: dict[str, list[float]] = {label: [] for label, _ in KINDS}
     latencies: dict[str, list[float]] = {label: [] for label, _ in KINDS}
+    gaps: dict[str, list[float]] = {label: [] for label, _ in KINDS}
+    gradings: dict[str, list[float]] = {label: [] for label, _ in KINDS}
     problems = []
     try:
         with tempfile.TemporaryDirectory(prefix="kfgrade-load-") as tmp:
@@ -169,9 +192,12 @@ def compare_queues(args, files: list[bytes]) -> int:
                 for label, nodes in order:
                     folder = Path(tmp) / f"{turn}-{len(walls[label])}-{'embedded' if nodes is None else 'front'}"
                     if nodes is None:
-                        wall, lat, found = _embedded_round(folder, files, args.count, concurrency)
+                        wall, lat, found, (gap, graded) = _embedded_round(folder, files, args.count, concurrency)
                     else:
-                        wall, lat, found = _shared_round(folder, url, nodes, files, args.count, concurrency)
+                        wall, lat, found, (gap, graded) = _shared_round(folder, url, nodes, files, args.count,
+                                                                        concurrency)
+                    gaps[label] += gap
+                    gradings[label] += graded
                     walls[label].append(wall)
                     latencies[label] += lat
                     problems += found
@@ -186,6 +212,13 @@ def compare_queues(args, files: list[bytes]) -> int:
         print(f"  {label:42s} {args.count / wall * 60:6.1f} a minute  median latency "
               f"{statistics.median(lat):5.1f} s  p95 {p95(lat):5.1f} s  "
               f"cost {wall / base - 1:+6.1%}  (walls {', '.join(f'{w:.1f}' for w in walls[label])} s)")
+    print("the queue's own cost a job, in the database (a worker's completion to its next claim), "
+          "against a grading (claim to completion), medians:")
+    for label, _ in KINDS:
+        if gaps[label] and gradings[label]:
+            gap, graded = statistics.median(gaps[label]), statistics.median(gradings[label])
+            print(f"  {label:42s} gap {gap * 1000:6.1f} ms  grading {graded:5.2f} s  "
+                  f"gap/grading {gap / graded:6.2%} (target under 5%)")
     print_problems(problems)
     return 1 if problems else 0
 
