@@ -368,6 +368,12 @@ PHRASES: dict[str, tuple[str, str]] = {
                               "いません。{seconds} 秒後にもう一度送ってください。"),
     "service_queue_full": ("The grader is busy: {queued} submissions are waiting. Please try again in {seconds} s.",
                            "採点が混み合っています（{queued} 件が待機中）。{seconds} 秒後にもう一度試してください。"),
+    "service_bad_request": ("The request could not be read: send the file as a form upload (field 'file'; "
+                            "optional fields 'lang' and 'student').",
+                            "リクエストを読み取れませんでした。ファイルはフォームのアップロード（項目 file。"
+                            "lang と student は任意）で送ってください。"),
+    "service_http_error": ("This request cannot be answered here (HTTP {code}).",
+                           "このリクエストにはここでは応答できません（HTTP {code}）。"),
     "service_not_found": ("There is no submission with this id.", "この ID の提出はありません。"),
     "service_not_done": ("This submission has not been graded yet.", "この提出はまだ採点されていません。"),
     "service_token": ("The instructor token is missing or wrong.", "教員用トークンがないか、正しくありません。"),

@@ -196,3 +196,20 @@ def test_a_full_queue_answers_429_and_loses_no_accepted_job(tmp_path):
 def test_the_api_is_described_by_openapi(server):
     spec = json.loads(httpx.get(server.url + "/api/openapi.json").text)
     assert "/api/submissions" in spec["paths"] and "/api/submissions/{job_id}" in spec["paths"]
+
+
+def test_every_error_has_the_services_shape_in_the_clients_language(server):
+    """A form field of the wrong kind (FastAPI's 422), a body that is not multipart, an unknown
+    route: {"error", "message"}, the message from the catalogue (broken copy tried: without
+    the handlers, {"detail": ...} in English)."""
+    ja = {"Accept-Language": "ja"}
+    wrong_field = httpx.post(server.url + "/api/submissions", data={"file": "not a file"}, headers=ja, timeout=30)
+    no_boundary = httpx.post(server.url + "/api/submissions", content=b"x", timeout=30,
+                             headers={**ja, "Content-Type": "multipart/form-data"})
+    unknown = httpx.get(server.url + "/api/nothing-here", headers=ja, timeout=30)
+    for answer, status, error in ((wrong_field, 400, "bad_request"), (no_boundary, 400, "bad_request"),
+                                  (unknown, 404, "http_error")):
+        assert answer.status_code == status, (answer.status_code, answer.text)
+        body = answer.json()
+        assert set(body) == {"error", "message"} and body["error"] == error, body
+        assert "リクエスト" in body["message"], body

@@ -12,7 +12,9 @@ from importlib import resources
 from pathlib import Path
 
 from fastapi import FastAPI, File, Form, Header, Request, UploadFile
+from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse
+from starlette.exceptions import HTTPException
 from starlette.concurrency import run_in_threadpool
 
 from .. import catalogue
@@ -73,6 +75,11 @@ def _refusal(status: int, error: str, lang: str, headers: dict | None = None, **
                         status_code=status, headers=headers)
 
 
+def _request_lang(request: Request) -> str:
+    """The language of an answer made without the form: ?lang=, else Accept-Language."""
+    return _lang(request.query_params.get("lang"), request.headers.get("accept-language"))
+
+
 def job_view(job: Job) -> dict:
     """The API's view of a job: id, state and, when done, the contract's result."""
     view = {"id": job.id, "state": job.state.value, "result": job.result if job.state is JobState.DONE else None,
@@ -103,10 +110,21 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
     app.add_middleware(BodyLimit, path=SUBMISSIONS, max_bytes=config.max_upload_bytes)
     app.add_middleware(SubmissionRateLimit, path=SUBMISSIONS, limiter=limiter)  # outermost: before the body
 
+    # every error of every route has the service's shape: {"error", "message"} in the client's language
+    @app.exception_handler(RequestValidationError)
+    async def unreadable(request: Request, _error: RequestValidationError):
+        return _refusal(400, "bad_request", _request_lang(request))
+
+    @app.exception_handler(HTTPException)
+    async def http_error(request: Request, error: HTTPException):
+        if error.status_code == 400:  # e.g. a form whose multipart body does not parse
+            return _refusal(400, "bad_request", _request_lang(request))
+        return _refusal(error.status_code, "http_error", _request_lang(request), getattr(error, "headers", None),
+                        code=error.status_code)
+
     @app.exception_handler(StoreUnavailable)
     async def database_away(request: Request, _error: StoreUnavailable):
-        lang = _lang(request.query_params.get("lang"), request.headers.get("accept-language"))
-        return _refusal(503, "database_away", lang, {"Retry-After": str(DATABASE_RETRY_AFTER_S)},
+        return _refusal(503, "database_away", _request_lang(request), {"Retry-After": str(DATABASE_RETRY_AFTER_S)},
                         seconds=DATABASE_RETRY_AFTER_S)
 
     # the pages touch no database, and run on the event loop: they load while it is away
