@@ -18,18 +18,14 @@ no /dev/log: while it runs, a socket there collects them for the failure message
 from __future__ import annotations
 
 import asyncio
-import atexit
 import fcntl
-import functools
 import json
 import os
 import shlex
-import shutil
 import signal
 import socket
 import stat
 import subprocess
-import tempfile
 import threading
 import time
 import uuid
@@ -39,9 +35,8 @@ from pathlib import Path
 import httpx
 import websockets
 
-from conftest import PROJECT
 from service_server import free_port
-from vpl_jail import SET_LANG
+from vpl_jail import SET_LANG, kfgrade_installed_for_the_jail  # noqa: F401 (the tests take it from here)
 
 PROGRAMS = Path("/usr/sbin/vpl")
 SHIPPED_CONFIG = PROGRAMS / "vpl-jail-system.conf.shipped"
@@ -50,25 +45,6 @@ LOCK = Path("/run/lock/kfgrade-real-vpl-jail.lock")
 START_TIMEOUT_S = 150  # measured here: 26-60 s before `available` answers (it scans the disk)
 # The daemon's PATH, as a service manager gives it; the task's PATH is the daemon's.
 SYSTEM_PATH = "/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin"
-
-
-@functools.cache
-def kfgrade_installed_for_the_jail() -> Path:
-    """kfgrade installed as a jail server's teacher installs it (ci/install-jail-server.sh),
-    into a prefix of this test process's own (removed at its exit): a task sees the host's
-    disk but not its /tmp or /var/tmp, where the project (and its .venv) may be. The folder
-    holding only `kfgrade`, for the daemon's PATH."""
-    prefix = Path(tempfile.mkdtemp(prefix="kfgrade-jail-install-", dir="/var/lib"))
-    atexit.register(shutil.rmtree, prefix, True)
-    prefix.chmod(0o755)
-    bin_dir = prefix / "bin"
-    bin_dir.mkdir(mode=0o755)
-    done = subprocess.run([str(PROJECT / "ci" / "install-jail-server.sh")], capture_output=True, text=True,
-                          env={**os.environ, "KFGRADE_PREFIX": str(prefix / "opt"), "KFGRADE_BIN_DIR": str(bin_dir)},
-                          timeout=900)
-    if done.returncode != 0:
-        raise RuntimeError(f"ci/install-jail-server.sh failed:\n{done.stdout[-2000:]}{done.stderr[-2000:]}")
-    return bin_dir
 
 
 def installed() -> None:

@@ -50,7 +50,9 @@ def test_the_jail_server_install_gives_a_kfgrade_a_prisoner_can_run():
         assert "<kfgrade repository>" not in guide and f"{PROJECT}/ci/install-jail-server.sh" not in guide
         assert "ci/install-jail-server.sh" in guide and "| 2 | 30 s |" in guide
         checked = subprocess.run(["sh", str(bundle / "check_evaluation.sh")], capture_output=True, text=True,
-                                 env={"PATH": "/usr/sbin:/usr/bin:/sbin:/bin", "KFGRADE_BIN_DIR": str(bin_dir)},
+                                 env={"PATH": "/usr/sbin:/usr/bin:/sbin:/bin", "KFGRADE_BIN_DIR": str(bin_dir),
+                                      # not this machine's jail, which another test may be running
+                                      "VPL_JAIL_CONF": str(prefix / "no-jail-here.conf")},
                                  timeout=300)
         assert checked.returncode == 0, checked.stdout + checked.stderr
         assert checked.stdout.rstrip().endswith("Grade :=>>0"), checked.stdout

@@ -10,6 +10,7 @@ Moodle parses.
 from __future__ import annotations
 
 import atexit
+import functools
 import os
 import random
 import select
@@ -82,18 +83,29 @@ PRISONER_UIDS = range(10000, 12001)  # the shipped MIN_PRISONER_UGID..MAX_PRISON
 # A task's PATH is the daemon's, as a service manager gives it; kfgrade is found where an
 # install puts it (here: a folder holding only kfgrade, last), never the project's .venv/bin first.
 SYSTEM_PATH = "/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin"
-_KFGRADE_ONLY: list[Path] = []
+@functools.cache
+def kfgrade_installed_for_the_jail() -> Path:
+    """kfgrade installed as a jail server's teacher installs it (ci/install-jail-server.sh),
+    into a prefix of this test process's own (removed at its exit): a task sees the host's
+    disk but not its /tmp or /var/tmp, where the project (and its .venv) may be. The folder
+    holding only `kfgrade`, for the daemon's PATH."""
+    prefix = Path(tempfile.mkdtemp(prefix="kfgrade-jail-install-", dir="/var/lib"))
+    atexit.register(shutil.rmtree, prefix, True)
+    prefix.chmod(0o755)
+    bin_dir = prefix / "bin"
+    bin_dir.mkdir(mode=0o755)
+    done = subprocess.run([str(PROJECT / "ci" / "install-jail-server.sh")], capture_output=True, text=True,
+                          env={**os.environ, "KFGRADE_PREFIX": str(prefix / "opt"), "KFGRADE_BIN_DIR": str(bin_dir)},
+                          timeout=900)
+    if done.returncode != 0:
+        raise RuntimeError(f"ci/install-jail-server.sh failed:\n{done.stdout[-2000:]}{done.stderr[-2000:]}")
+    return bin_dir
 
 
 def _kfgrade_only_dir() -> Path:
-    """A folder (this process's own, removed at its exit) with only `kfgrade` in it."""
-    if not _KFGRADE_ONLY:
-        folder = Path(tempfile.mkdtemp(prefix="kfgrade-vpl-path-", dir="/var/lib"))  # a task has its own /tmp
-        folder.chmod(0o755)
-        (folder / "kfgrade").symlink_to(PROJECT / ".venv" / "bin" / "kfgrade")
-        atexit.register(shutil.rmtree, folder, True)
-        _KFGRADE_ONLY.append(folder)
-    return _KFGRADE_ONLY[0]
+    """Where a task finds kfgrade: installed as a jail server has it (the project itself may
+    be under /tmp, which a task does not see)."""
+    return kfgrade_installed_for_the_jail()
 
 
 def _fresh_uid() -> int:

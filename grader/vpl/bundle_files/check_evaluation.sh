@@ -11,7 +11,7 @@ set -eu
 # (configurationFile.cpp and Util::trimAndRemoveQuotes at 1731d967): comment lines skipped,
 # KEY = VALUE up to a '#', spaces (not tabs) trimmed, one pair of quotes removed, the last
 # line wins, TRUE in any case; no line: true.
-conf=/etc/vpl/vpl-jail-system.conf
+conf=${VPL_JAIL_CONF:-/etc/vpl/vpl-jail-system.conf}  # (another path: a test's own)
 chroot_mode=""
 if [ -r "$conf" ]; then
   mode=$(awk '
