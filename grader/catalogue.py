@@ -372,6 +372,12 @@ PHRASES: dict[str, tuple[str, str]] = {
                             "optional fields 'lang' and 'student').",
                             "リクエストを読み取れませんでした。ファイルはフォームのアップロード（項目 file。"
                             "lang と student は任意）で送ってください。"),
+    "service_bad_parameter": ("A parameter of this request is not valid: {names}.",
+                              "このリクエストのパラメーターが正しくありません：{names}。"),
+    "service_internal": ("The grader could not answer this request because of a fault of its own; please try again "
+                         "in a moment.",
+                         "採点システム側の不具合のため、このリクエストに応答できませんでした。少し待ってからもう一度"
+                         "試してください。"),
     "service_http_error": ("This request cannot be answered here (HTTP {code}).",
                            "このリクエストにはここでは応答できません（HTTP {code}）。"),
     "service_not_found": ("There is no submission with this id.", "この ID の提出はありません。"),

@@ -207,9 +207,15 @@ def test_every_error_has_the_services_shape_in_the_clients_language(server):
     no_boundary = httpx.post(server.url + "/api/submissions", content=b"x", timeout=30,
                              headers={**ja, "Content-Type": "multipart/form-data"})
     unknown = httpx.get(server.url + "/api/nothing-here", headers=ja, timeout=30)
+    bad_limit = httpx.get(server.url + "/api/instructor/submissions?limit=abc", headers=ja, timeout=30)
     for answer, status, error in ((wrong_field, 400, "bad_request"), (no_boundary, 400, "bad_request"),
-                                  (unknown, 404, "http_error")):
+                                  (unknown, 404, "http_error"), (bad_limit, 400, "bad_parameter")):
         assert answer.status_code == status, (answer.status_code, answer.text)
         body = answer.json()
         assert set(body) == {"error", "message"} and body["error"] == error, body
         assert "リクエスト" in body["message"], body
+    assert "limit" in bad_limit.json()["message"]
+    for path in ("/api/submissions/%00", "/api/submissions/%00/report", "/api/submissions/" + "x" * 300):
+        answer = httpx.get(server.url + path, headers=ja, timeout=30)  # no job can have such an id
+        assert answer.status_code == 404 and answer.json()["error"] == "not_found", (path, answer.text)
+    assert httpx.head(server.url + "/", timeout=30).status_code == 200

@@ -98,6 +98,38 @@ def test_with_the_database_stopped_pages_load_and_a_submission_gets_503(postgres
         front.stop()
 
 
+def test_a_database_that_accepts_and_never_answers_costs_a_request_4_s_not_forever(postgres, tmp_path):
+    """The postmaster and its backends stopped (SIGSTOP): connections are there, answers never
+    come. Every one of 20 requests at once gets 503 within seconds (broken copy tried: with
+    the impatient store waiting only for a pooled connection, the requests that hold one
+    hang until the database wakes)."""
+    front = front_end(tmp_path, "front", postgres.url)
+    pids = _postgres_processes(postgres)
+    try:
+        for pid in pids:
+            os.kill(pid, signal.SIGSTOP)
+        with ThreadPoolExecutor(20) as pool:
+            answers = list(pool.map(lambda _: _timed(lambda: httpx.get(front.url + "/api/health", timeout=30)),
+                                    range(20)))
+        assert all(a.status_code == 503 for _, a in answers), [a.status_code for _, a in answers]
+        assert max(s for s, _ in answers) < 10, sorted(s for s, _ in answers)
+        assert httpx.get(front.url + "/", timeout=5).status_code == 200
+    finally:
+        for pid in pids:
+            os.kill(pid, signal.SIGCONT)
+    wait_for(lambda: httpx.get(front.url + "/api/health", timeout=10).status_code == 200, 30, "health back")
+    front.stop()
+
+
+def _postgres_processes(postgres) -> list[int]:
+    """The cluster's postmaster (postmaster.pid's first line) and its children."""
+    main = int((postgres.data / "postmaster.pid").read_text().split()[0])
+    children = []
+    for task in Path(f"/proc/{main}/task").glob("*/children"):
+        children += [int(p) for p in task.read_text().split()]
+    return [main, *children]
+
+
 def _timed(call):
     start = time.monotonic()
     answer = call()
@@ -218,7 +250,7 @@ def test_names_lose_their_control_characters_at_the_door_on_either_queue(queue, 
         # by hand: a client library would percent-encode the file name's control characters
         boundary = "kfgrade-test-boundary"
         body = (f"--{boundary}\r\nContent-Disposition: form-data; name=\"student\"\r\n\r\n"
-                "山田\x00太郎\x1b[31m\u202e\r\n"
+                "山田\x00太郎\x1b[31m\u202e\u200e\u200b\ufeff\u061c\r\n"
                 f"--{boundary}\r\nContent-Disposition: form-data; name=\"file\"; "
                 "filename=\"key\x07frame\x1b[2J_sample.cpp\"\r\nContent-Type: text/x-c++src\r\n\r\n").encode()
         body += REFERENCE.read_bytes() + f"\r\n--{boundary}--\r\n".encode()

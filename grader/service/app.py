@@ -56,7 +56,9 @@ def _lang(form_lang: str | None, accept: str | None) -> str:
 
 
 # NUL, C0, C1, line and direction marks, and the lone surrogates undecodable bytes become
-CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f\u2028\u2029\u202a-\u202e\u2066-\u2069\ud800-\udfff]")
+# and the invisible ones (zero-width, direction marks, the Arabic letter mark, the BOM)
+CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f\u061c\u200b-\u200f\u2028-\u202e\u2060-\u2069\ufeff\ud800-\udfff]")
+JOB_ID = re.compile(r"[A-Za-z0-9_-]{1,64}")  # what secrets.token_urlsafe gives: anything else is no job
 
 
 def clean_text(text: str | None, limit: int) -> str:
@@ -112,7 +114,10 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
 
     # every error of every route has the service's shape: {"error", "message"} in the client's language
     @app.exception_handler(RequestValidationError)
-    async def unreadable(request: Request, _error: RequestValidationError):
+    async def unreadable(request: Request, error: RequestValidationError):
+        query = sorted({str(e["loc"][1]) for e in error.errors() if len(e.get("loc", ())) > 1 and e["loc"][0] == "query"})
+        if query:
+            return _refusal(400, "bad_parameter", _request_lang(request), names=", ".join(query))
         return _refusal(400, "bad_request", _request_lang(request))
 
     @app.exception_handler(HTTPException)
@@ -122,19 +127,23 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
         return _refusal(error.status_code, "http_error", _request_lang(request), getattr(error, "headers", None),
                         code=error.status_code)
 
+    @app.exception_handler(Exception)
+    async def unexpected(request: Request, _error: Exception):  # (logged by the server as well)
+        return _refusal(500, "internal", _request_lang(request))
+
     @app.exception_handler(StoreUnavailable)
     async def database_away(request: Request, _error: StoreUnavailable):
         return _refusal(503, "database_away", _request_lang(request), {"Retry-After": str(DATABASE_RETRY_AFTER_S)},
                         seconds=DATABASE_RETRY_AFTER_S)
 
     # the pages touch no database, and run on the event loop: they load while it is away
-    @app.get("/", response_class=HTMLResponse)
+    @app.api_route("/", methods=["GET", "HEAD"], response_class=HTMLResponse)
     async def student_page():
         # The page's words come from the catalogue, as JSON in a script of the page's own.
         words = json.dumps(catalogue.page_words(), ensure_ascii=False).replace("<", "\\u003c")
         return _page("student.html").replace("/*CATALOGUE_WORDS*/{}", words)
 
-    @app.get("/instructor", response_class=HTMLResponse)
+    @app.api_route("/instructor", methods=["GET", "HEAD"], response_class=HTMLResponse)
     async def instructor_page():
         return _page("instructor.html")
 
@@ -172,14 +181,14 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
 
     @app.get(SUBMISSIONS + "/{job_id}")
     def status(job_id: str, accept_language: str | None = Header(None)):
-        job = front.get(job_id)
+        job = front.get(job_id) if JOB_ID.fullmatch(job_id) else None
         if job is None:
             return _refusal(404, "not_found", _lang(None, accept_language))
         return job_view(job)
 
     @app.get(SUBMISSIONS + "/{job_id}/report", response_class=HTMLResponse)
     def report(job_id: str, embedded: bool = False, accept_language: str | None = Header(None)):
-        job = front.get(job_id)
+        job = front.get(job_id) if JOB_ID.fullmatch(job_id) else None
         lang = _lang(None, accept_language)
         if job is None:
             return _refusal(404, "not_found", lang)

@@ -14,6 +14,7 @@ from ..rubric import Assignment
 from ..sandbox import open_sandbox_or_refuse
 from .app import ServiceConfig, create_app
 from .front_door import BACKLOG, guarded_http
+from .events import log_event
 from .guards import SharedRateLimiter
 from .jobs import JobStore
 from .workers import Grading, WorkerPool
@@ -119,6 +120,8 @@ def run_worker(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe:
 
     def on_signal(signum, _frame):
         if stop.is_set():  # a second signal: stop now (the leases give the jobs back)
+            log_event("stopped_at_once", node=pool.node, signal=signal.Signals(signum).name,
+                      running=",".join(pool.running_jobs()) or "-")
             os._exit(128 + signum)
         stop.set()
 

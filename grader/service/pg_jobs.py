@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import copy
 import json
+from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import TimeoutError as FutureTimeout
 import secrets
 import threading
 import time
@@ -109,6 +111,9 @@ class PostgresJobStore:
         self._pool = ConnectionPool(url, min_size=2, max_size=16, kwargs={"autocommit": True, "connect_timeout": 5},
                                     open=True)
         self._patience_s: float | None = None  # None: as patient as RETRIES (the grading nodes' calls)
+        # the threads requests wait on (a statement to a database that never answers keeps
+        # its thread and its connection: at most the pool's size of them)
+        self._requests = ThreadPoolExecutor(max_workers=16, thread_name_prefix="kfgrade-db-request")
         self._health = DatabaseHealth()
         self._run(self._create_schema)
 
@@ -116,10 +121,25 @@ class PostgresJobStore:
 
     def _run(self, work):
         """work(connection), tried again while the database is restarting or unreachable (a
-        second apart, RETRIES times; a store made by impatient() gives up after
-        REQUEST_WAIT_S with StoreUnavailable). The first failure and the first success after
-        it are logged (database_lost, database_back), once for every store sharing the pool."""
-        deadline = None if self._patience_s is None else time.monotonic() + self._patience_s
+        second apart, RETRIES times). A store made by impatient() runs it in a thread of its
+        own and waits REQUEST_WAIT_S at most, whatever the database does (refuses, or accepts
+        and never answers), then raises StoreUnavailable. The first failure and the first
+        success after it are logged (database_lost, database_back), once for every store
+        sharing the pool."""
+        if self._patience_s is None:
+            return self._attempts(work, None)
+        deadline = time.monotonic() + self._patience_s
+        future = self._requests.submit(self._attempts, work, deadline)
+        try:
+            return future.result(timeout=self._patience_s + 0.5)
+        except FutureTimeout:
+            error = StoreUnavailable(f"the database gave no answer in {self._patience_s:g} s")
+            self._health.lost(error)
+            raise error from None
+
+    def _attempts(self, work, deadline: float | None):
+        if deadline is not None and time.monotonic() >= deadline:  # waited its turn too long: not started
+            raise StoreUnavailable("no request thread was free in time")
         for attempt in range(RETRIES):
             try:
                 wait = None if deadline is None else max(0.1, deadline - time.monotonic())
@@ -291,4 +311,5 @@ class PostgresJobStore:
                                             (float(burst), client)))
 
     def close(self) -> None:
+        self._requests.shutdown(wait=False, cancel_futures=True)
         self._pool.close()

@@ -34,6 +34,7 @@ class WorkerPool:
         self.node = f"{socket.gethostname()}-{os.getpid()}"
         self._wake = threading.Condition()
         self._stopping = threading.Event()
+        self._stopped = threading.Event()  # the stop is over: the heartbeat ends
         self._threads: list[threading.Thread] = []
         self._grading: dict[str, str] = {}  # worker -> the job it grades
         self._children: dict[str, GradingChild] = {}  # worker -> its grading process
@@ -50,7 +51,9 @@ class WorkerPool:
             threading.Thread(target=self._heartbeat, name="kfgrade-heartbeat", daemon=True).start()
 
     def _heartbeat(self) -> None:
-        while not self._stopping.wait(self.heartbeat_s):
+        # (it beats on while a stop waits for the gradings and their give-backs: the leases must
+        # not lapse under a node that still holds its jobs)
+        while not self._stopped.wait(self.heartbeat_s):
             with self._grading_lock:
                 held = list(self._grading.items())
             for worker, job_id in held:
@@ -58,6 +61,11 @@ class WorkerPool:
                     self.store.renew(job_id, worker)
                 except Exception:  # the database away for longer than its retries: the next beat tries again
                     continue
+
+    def running_jobs(self) -> list[str]:
+        """The ids of the jobs being graded now."""
+        with self._grading_lock:
+            return sorted(self._grading.values())
 
     def alive(self) -> bool:
         """Whether every worker thread still runs (what a node's health check tells)."""
@@ -87,6 +95,7 @@ class WorkerPool:
         deadline = time.monotonic() + GIVE_BACK_WAIT_S
         for thread in self._threads:
             thread.join(max(0.0, deadline - time.monotonic()))
+        self._stopped.set()
         if still:
             log_event("stopped", node=self.node)
 
