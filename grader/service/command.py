@@ -20,6 +20,7 @@ from .jobs import JobStore
 from .workers import Grading, WorkerPool
 
 POSTGRES_SCHEMES = ("postgresql://", "postgres://")
+ALIVE_EVERY_S = 5.0  # how often a node touches its --alive-file
 LEASE_ENV = "KFGRADE_LEASE_S"  # the shared queue's lease, in seconds (default pg_jobs.LEASE_S)
 
 
@@ -128,9 +129,13 @@ def run_worker(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe:
     for sig in (signal.SIGTERM, signal.SIGINT):
         signal.signal(sig, on_signal)
     pool.start()
+    if args.alive_file is not None:
+        args.alive_file.touch()
     print(f"kfgrade: grading {assignment.id} from the shared queue with {args.jobs} workers ({sandbox.mode.value}), "
           f"node {pool.node}", file=sys.stderr, flush=True)
-    stop.wait()
+    while not stop.wait(ALIVE_EVERY_S):
+        if args.alive_file is not None and pool.alive():
+            args.alive_file.touch()
     pool.stop(wait_s=10.0)  # the running jobs given back before the store closes
     store.close()
     return 0
