@@ -27,7 +27,7 @@ from pathlib import Path
 PROJECT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(PROJECT / "tests"))
 
-from real_vpl_jail import JailServer, evaluate, kfgrade_installed_for_the_jail  # noqa: E402
+from real_vpl_jail import evaluate, kfgrade_installed_for_the_jail, running_jail  # noqa: E402
 
 
 class TreeMemory:
@@ -75,12 +75,11 @@ def main(argv: list[str] | None = None) -> int:
         work = Path(tmp)
         work.chmod(0o755)
         subprocess.run([str(kfgrade), "vpl-bundle", "--out", str(work / "bundle")], check=True, capture_output=True)
-        server = JailServer(kfgrade_dir=kfgrade_installed_for_the_jail())
+        kfgrade_installed_for_the_jail()  # (once, before the clock: the jail's start is what is timed)
         started = time.monotonic()
-        server.start(work / "jail.log")
-        print(f"the jail answered `available` {time.monotonic() - started:.0f} s after its start")
         jail_s, grade_s, peaks = [], [], []
-        try:
+        with running_jail(work / "jail.log") as server:
+            print(f"the jail answered `available` {time.monotonic() - started:.0f} s after its start")
             evaluate(server, work / "bundle", {"keyframe_sample.cpp": source.read_bytes()})  # warm
             for _ in range(args.runs):
                 t = time.monotonic()
@@ -93,8 +92,6 @@ def main(argv: list[str] | None = None) -> int:
                 subprocess.run([str(kfgrade), "grade", str(source), "--format", "json"], check=True,
                                capture_output=True)
                 grade_s.append(time.monotonic() - t)
-        finally:
-            server.stop()
     jail, grade = statistics.median(jail_s), statistics.median(grade_s)
     print(f"real jail evaluation: {jail:.2f} s (median of {args.runs})")
     print(f"kfgrade grade:        {grade:.2f} s")

@@ -11,6 +11,7 @@ import threading
 from pathlib import Path
 
 PROJECT = Path(__file__).resolve().parent.parent
+SHORT_LEASE_S = "4"  # the fault tests' lease (KFGRADE_LEASE_S): a lapsed lease is seconds away, not 30
 
 
 class GradingNode:

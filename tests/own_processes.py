@@ -39,17 +39,22 @@ def own_folder(prefix: str, parent: str | None = None):
         shutil.rmtree(folder, ignore_errors=True)
 
 
-def grading_processes(parent_pid: int) -> list[int]:
-    """The grading processes a server or grading node started (multiprocessing's spawn
-    children of ``parent_pid``): this test's own, found through its process."""
+def children_of(parent_pid: int) -> list[int]:
+    """The processes ``parent_pid`` started that still run (any of its threads' children)."""
     children = []
     for task in Path(f"/proc/{parent_pid}/task").glob("*/children"):
         try:
             children += [int(pid) for pid in task.read_text().split()]
         except OSError:
             continue
+    return children
+
+
+def grading_processes(parent_pid: int) -> list[int]:
+    """The grading processes a server or grading node started (multiprocessing's spawn
+    children of ``parent_pid``): this test's own, found through its process."""
     found = []
-    for pid in children:
+    for pid in children_of(parent_pid):
         try:
             cmdline = Path(f"/proc/{pid}/cmdline").read_bytes()
         except OSError:

@@ -18,6 +18,7 @@ no /dev/log: while it runs, a socket there collects them for the failure message
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import fcntl
 import json
 import os
@@ -36,7 +37,7 @@ import httpx
 import websockets
 
 from service_server import free_port
-from vpl_jail import SET_LANG, kfgrade_installed_for_the_jail  # noqa: F401 (the tests take it from here)
+from vpl_jail import SET_LANG, kfgrade_installed_for_the_jail
 
 PROGRAMS = Path("/usr/sbin/vpl")
 SHIPPED_CONFIG = PROGRAMS / "vpl-jail-system.conf.shipped"
@@ -229,6 +230,17 @@ class JailServer:
         response = answer.json()
         assert response["id"] == request_id, "JSONRPC response mismatch ID"
         return response["result"]
+
+
+@contextlib.contextmanager
+def running_jail(log: Path, **options):
+    """A JailServer started (kfgrade installed for it first, ``options`` as JailServer's), stopped after."""
+    server = JailServer(kfgrade_dir=kfgrade_installed_for_the_jail(), **options)
+    try:
+        server.start(log)
+        yield server
+    finally:
+        server.stop()
 
 
 def environment_script(env: dict[str, object]) -> str:

@@ -21,7 +21,7 @@ import pytest
 from conftest import PROJECT, kfgrade
 from corpus_entries import HOSTILE_DIR, corpus_entries
 from moodle_vpl_parser import read_like_moodle
-from real_vpl_jail import JailResult, JailServer, evaluate, kfgrade_installed_for_the_jail, running_jail_servers
+from real_vpl_jail import JailResult, JailServer, evaluate, running_jail, running_jail_servers
 
 MODEL = (PROJECT / "reference" / "keyframe_sample.cpp").read_bytes()
 TEMPLATE = (PROJECT / "student_template" / "keyframe_sample.cpp").read_bytes()
@@ -46,13 +46,8 @@ def bundle(tmp_path_factory):
 @pytest.fixture(scope="module")
 def jail(tmp_path_factory):
     """The real jail, in its shipped (namespace) mode; kfgrade on its PATH as an install puts it there."""
-    path_dir = kfgrade_installed_for_the_jail()
-    server = JailServer(kfgrade_dir=path_dir, environment=PLANTED)
-    try:
-        server.start(tmp_path_factory.mktemp("jail-log") / "jail.log")
+    with running_jail(tmp_path_factory.mktemp("jail-log") / "jail.log", environment=PLANTED) as server:
         yield server
-    finally:
-        server.stop()
 
 
 def graded(jail: JailServer, bundle: Path, source: bytes, **options) -> tuple[JailResult, str]:

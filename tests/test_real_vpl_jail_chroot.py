@@ -16,7 +16,7 @@ import pytest
 
 from conftest import kfgrade
 from moodle_vpl_parser import read_like_moodle
-from real_vpl_jail import CONFIG, JailServer, evaluate, kfgrade_installed_for_the_jail
+from real_vpl_jail import CONFIG, evaluate, running_jail
 
 
 @pytest.fixture(scope="module")
@@ -28,13 +28,8 @@ def bundle(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def chroot_jail(tmp_path_factory):
-    path_dir = kfgrade_installed_for_the_jail()
-    server = JailServer(kfgrade_dir=path_dir, use_namespace=False)
-    try:
-        server.start(tmp_path_factory.mktemp("jail-log") / "jail.log")
+    with running_jail(tmp_path_factory.mktemp("jail-log") / "jail.log", use_namespace=False) as server:
         yield server
-    finally:
-        server.stop()
 
 
 @pytest.mark.slow

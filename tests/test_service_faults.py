@@ -18,27 +18,19 @@ import signal
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
-from pathlib import Path
 
 import httpx
 import psycopg
 import pytest
 
 from corpus_entries import REFERENCE
-from grading_node import GradingNode
-from own_processes import grading_processes
+from grading_node import SHORT_LEASE_S, GradingNode
+from own_processes import children_of, grading_processes
 from service_server import TOKEN, Server, submit, wait_done
 from test_service_api import corpus_source
-from throwaway_postgres import ThrowawayPostgres
+from throwaway_postgres import postgres  # noqa: F401 (a fixture)
 
 pytestmark = pytest.mark.slow
-LEASE_S = "4"
-
-
-@pytest.fixture
-def postgres():
-    with ThrowawayPostgres() as cluster:
-        yield cluster
 
 
 class Logged(Server):
@@ -124,10 +116,7 @@ def test_a_database_that_accepts_and_never_answers_costs_a_request_4_s_not_forev
 def _postgres_processes(postgres) -> list[int]:
     """The cluster's postmaster (postmaster.pid's first line) and its children."""
     main = int((postgres.data / "postmaster.pid").read_text().split()[0])
-    children = []
-    for task in Path(f"/proc/{main}/task").glob("*/children"):
-        children += [int(p) for p in task.read_text().split()]
-    return [main, *children]
+    return [main, *children_of(main)]
 
 
 def _timed(call):
@@ -138,7 +127,7 @@ def _timed(call):
 
 def test_sigterm_gives_a_frozen_grading_back_before_the_node_exits(postgres, tmp_path):
     front = front_end(tmp_path, "front", postgres.url)
-    node = GradingNode(postgres.url, 1, LEASE_S)
+    node = GradingNode(postgres.url, 1, SHORT_LEASE_S)
     try:
         job_id = submit(front.url, REFERENCE.read_bytes()).json()["id"]
         wait_for(lambda: job_row(postgres.url, job_id)[0] == "running", 60, "the job running")
@@ -152,7 +141,7 @@ def test_sigterm_gives_a_frozen_grading_back_before_the_node_exits(postgres, tmp
         assert time.monotonic() - exited < 10 and owner is None
         assert attempts == 0, "a grading its node stopped is not a failed attempt"
         assert node.events("given_back") and job_id in node.events("given_back")[0], node.lines[-10:]
-        other = GradingNode(postgres.url, 1, LEASE_S)
+        other = GradingNode(postgres.url, 1, SHORT_LEASE_S)
         try:
             assert wait_done(front.url, job_id, 120)["result"]["score"] == 100
         finally:
@@ -164,13 +153,13 @@ def test_sigterm_gives_a_frozen_grading_back_before_the_node_exits(postgres, tmp
 
 def test_a_nodes_grading_process_dies_with_the_node(postgres, tmp_path):
     front = front_end(tmp_path, "front", postgres.url)
-    node = GradingNode(postgres.url, 1, LEASE_S)
+    node = GradingNode(postgres.url, 1, SHORT_LEASE_S)
     try:
         job_id = submit(front.url, corpus_source("bezier_timeout")).json()["id"]
         wait_for(lambda: job_row(postgres.url, job_id)[0] == "running", 60, "the job running")
         children = wait_for(lambda: grading_processes(node.process.pid), 10, "the grading process")
         # grading (its compiler or sandbox started), not still importing what it grades with
-        wait_for(lambda: all(_has_children(pid) for pid in children), 60, "the grading process at work")
+        wait_for(lambda: all(children_of(pid) for pid in children), 60, "the grading process at work")
         for child in children:
             os.kill(child, signal.SIGSTOP)  # frozen: it would never notice its pipe close
         os.kill(node.process.pid, signal.SIGKILL)  # the main process only, not its group
@@ -185,13 +174,6 @@ def test_a_nodes_grading_process_dies_with_the_node(postgres, tmp_path):
     finally:
         node.kill() if node.process.poll() is None else None
         front.stop()
-
-
-def _has_children(pid: int) -> bool:
-    try:
-        return any(task.read_text().split() for task in Path(f"/proc/{pid}/task").glob("*/children"))
-    except OSError:
-        return False
 
 
 def _state(pid: int) -> str:

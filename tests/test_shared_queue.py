@@ -13,26 +13,19 @@ import pytest
 
 from conftest import kfgrade
 from corpus_entries import REFERENCE
-from grading_node import GradingNode
+from grading_node import SHORT_LEASE_S, GradingNode
 from own_processes import kill_grading_while_running
 from service_server import Server, submit, wait_done
 from test_service_api import corpus_source
-from throwaway_postgres import ThrowawayPostgres
+from throwaway_postgres import postgres  # noqa: F401 (a fixture)
 
 pytestmark = pytest.mark.slow
-LEASE_S = "4"
-
-
-@pytest.fixture
-def postgres():
-    with ThrowawayPostgres() as cluster:
-        yield cluster
 
 
 class Node(GradingNode):
     """A grading node with the tests' short lease."""
 
-    def __init__(self, url: str, jobs: int = 1, lease_s: str = LEASE_S):
+    def __init__(self, url: str, jobs: int = 1, lease_s: str = SHORT_LEASE_S):
         super().__init__(url, jobs, lease_s)
 
 
@@ -96,7 +89,7 @@ def test_a_node_killed_mid_job_loses_it_to_another_after_its_lease(postgres, tmp
         killed_at = time.monotonic()
         second = Node(postgres.url)
         view = wait_done(a.url, job_id, timeout_s=120)
-        assert time.monotonic() - killed_at >= float(LEASE_S) - 1  # not before the lease ran out
+        assert time.monotonic() - killed_at >= float(SHORT_LEASE_S) - 1  # not before the lease ran out
         assert view["result"]["status"] == "graded" and view["result"]["score"] == 100
         log = completions(postgres.url)
         assert [(w.rsplit("-worker-", 1)[0], ok) for j, w, ok in log if j == job_id] == [(second.node, True)]

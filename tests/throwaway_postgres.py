@@ -11,6 +11,8 @@ import subprocess
 import tempfile
 from pathlib import Path
 
+import pytest
+
 from service_server import free_port
 
 BIN = Path("/usr/lib/postgresql/15/bin")
@@ -80,3 +82,10 @@ class ThrowawayPostgres:
 
     def __exit__(self, *exc) -> None:
         self.remove()
+
+
+@pytest.fixture
+def postgres():
+    """A test's own cluster (import it into the test module)."""
+    with ThrowawayPostgres() as cluster:
+        yield cluster
