@@ -159,6 +159,23 @@ CATALOGUE: dict[str, Entry] = {
                              "モデルが転置された回転で描画されています（glMultMatrixf に行優先の行列を渡しています）。",
                              "OpenGL and GLM are both column-major: pass glm::value_ptr of the mat4 as it is.",
                              "OpenGL も GLM も列優先です。mat4 の glm::value_ptr をそのまま渡してください。"),
+    # the playback that stops: the program a student runs freezes or dies ({function}: words.stopped_function)
+    "playback.timeout": E("Run as a program, it freezes: {function} never returns ({detail}), so the animation "
+                          "never moves.",
+                          "プログラムとして実行すると止まります：{function}から処理が戻らず（{detail}）、アニメーションが"
+                          "動きません。",
+                          "Look in {function} for a loop that never ends: a while that waits for the clock to reach a "
+                          "time, or a loop whose variable never changes. A callback must return at once; GLUT calls it "
+                          "again for the next frame.",
+                          "{function}の中に終わらないループがないか確認してください（時計が進むのを待つ while や、"
+                          "変数が変わらないループなど）。コールバックはすぐに戻る必要があります。次のフレームでは GLUT が"
+                          "もう一度呼びます。"),
+    "playback.crashed": E("Run as a program, it stops in {function}: {detail}.",
+                          "プログラムとして実行すると、{function}で異常終了します（{detail}）。",
+                          "Run your program yourself: it stops the same way. Check the indices and divisions in "
+                          "{function} and in what it calls.",
+                          "手元でプログラムを実行すると同じように止まります。{function}とそこから呼ぶ処理の添字や除算を"
+                          "確認してください。"),
     "playback.wrong": E("The drawn pose is not the pose of the animation time the clock gives.",
                         "描画された姿勢が、時計から求まるアニメーション時刻の姿勢と一致しません。",
                         "Advance animation_time by the clamped elapsed time, find the segment containing it, and s = (t - t_i) / T.",
@@ -199,6 +216,8 @@ TITLES: dict[str, tuple[str, str]] = {
     "playback.not_drawn": ("Model not drawn", "モデルが描画されない"),
     "playback.transposed": ("Drawn with the transposed rotation", "転置した回転で描画"),
     "playback.wrong": ("Wrong pose for the clock's time", "時刻に対する姿勢の誤り"),
+    "playback.timeout": ("The program freezes when run", "実行すると止まる"),
+    "playback.crashed": ("The program crashes when run", "実行すると異常終了する"),
 }
 
 # How a grading ended, in words (result.Status values, and the service's queued/running).
@@ -212,6 +231,16 @@ STATUS_TITLES: dict[str, tuple[str, str]] = {
 }
 
 PHRASES: dict[str, tuple[str, str]] = {
+    # the first line of every surface when the program a student runs freezes or dies ({function}:
+    # words.stopped_function), whatever its points
+    "program_freezes": ("Your program freezes when run: {function} never returns.",
+                        "このプログラムは実行すると止まります：{function}から処理が戻りません。"),
+    "program_crashes": ("Your program crashes when run, in {function}.",
+                        "このプログラムは実行すると{function}で異常終了します。"),
+    "function_main": ("main", "main "),
+    "function_named": ("{function} (the function given to {registration})", "{function}（{registration} に登録した関数）"),
+    "function_unnamed": ("the function given to {registration}", "{registration} に登録した関数"),
+    "function_unknown": ("one of its functions", "いずれかの関数"),
     "where": ("In scenario '{scenario}', segment {seg}, s = {s:g}: expected {expected}, got {got}.",
               "シナリオ「{scenario}」の区間 {seg}、s = {s:g} で、期待値は {expected}、実際は {got} でした。"),
     "where_frame": ("In playback scenario '{scenario}', frame {frame} (clock {clock_ms} ms): expected {expected}, got {got}.",
@@ -220,6 +249,8 @@ PHRASES: dict[str, tuple[str, str]] = {
                     "モデルの頂点が、参照解の位置から最大 {model_error:.3g}（モデルの単位）ずれています。"),
     "scenarios": ("Scenarios affected: {scenarios}.", "該当するシナリオ：{scenarios}。"),
     "hint": ("Hint: {hint}", "ヒント：{hint}"),
+    "still_the_template": ("Still the template's stub (not implemented yet): {parts}.",
+                           "{count}つの課題がまだテンプレートのままです（未実装）：{parts}。"),
     "diagnosis_heading": ("{part}: {title}", "{part}：{title}"),
     "vpl_diagnosis": ("{title} [{code}]: {message}", "{title} [{code}]：{message}"),
     "feedback_comment": ("kfgrade {score:g}/{max_score:g} ({parts}){status}.{found} The whole report is in {report}.",
@@ -241,6 +272,14 @@ PHRASES: dict[str, tuple[str, str]] = {
                   "自分のプログラムで同じ値を確かめるには、次を main の最初に貼り付けてください（ファイルの先頭に "
                   "#include <cstdio> も）："),
     "reproduce_expected": ("expected", "期待値"),
+    "filmstrip_title": ("Your program, run", "あなたのプログラムを実行した画面"),
+    "filmstrip_caption": ("What your program itself draws when it plays {position} and {orientation} (keys {keys} "
+                          "pressed, as you would), above what the reference draws, at the same moments.",
+                          "あなたのプログラム自身が {position}・{orientation} で再生したときの画面（キー {keys} を押した"
+                          "状態）と、同じ時刻の参照解の画面です。"),
+    "filmstrip_yours": ("Your program", "あなたのプログラム"),
+    "filmstrip_reference": ("Reference", "参照解"),
+    "filmstrip_nothing": ("(nothing drawn: the program had stopped)", "（描画なし：プログラムが止まっていました）"),
     "picture_yours": ("yours", "あなたの関数"),
     "picture_reference": ("reference", "参照解"),
     "picture_top": ("top (x, z)", "上から（x, z）"),
@@ -251,13 +290,23 @@ PHRASES: dict[str, tuple[str, str]] = {
     "picture_angle_off": ("angle off (°)", "ずれの角度（°）"),
     "table_part": ("Part", "項目"),
     "table_points": ("Points", "得点"),
-    "table_passed": ("Passed", "正解"),
+    "table_passed": ("Scenarios passed", "合格シナリオ"),
     "viewer_title": ("Your functions in motion", "あなたの関数で動くモデル"),
     "viewer_play": ("Play", "再生"),
+    "viewer_largest": ("Go to the largest difference", "ずれが最大の時刻へ"),
+    "viewer_reset": ("Reset the camera", "視点を元に戻す"),
     "viewer_pause": ("Pause", "一時停止"),
     "viewer_time": ("Animation time", "アニメーション時刻"),
     "viewer_method": ("Method", "補間法"),
-    "viewer_legend": ("Red: your function. Blue, dashed: the reference.", "赤：あなたの関数。青（破線）：参照解。"),
+    "viewer_legend": ("Red: your function. Blue, dashed: the reference. Drag to turn the view; scroll or pinch to zoom.",
+                      "赤：あなたの関数。青（破線）：参照解。ドラッグで視点を回し、ホイールかピンチで拡大・縮小できます。"),
+    "chart_path": ("{method}: the path of your function (red) and the reference's (blue, dashed), seen from above, "
+                   "the front and the side; the keys are numbered. Where your path jumps at a key, its line breaks.",
+                   "{method}：あなたの関数の軌跡（赤）と参照解の軌跡（青・破線）を、上・前・横から見た図です。キーには"
+                   "番号を付けています。キーで軌跡が飛ぶところは線が切れています。"),
+    "chart_angle": ("{method}: how many degrees your orientation is off the reference's over the animation time; "
+                    "the dotted lines are the keys.",
+                    "{method}：アニメーション時刻ごとの、あなたの姿勢と参照解の姿勢のずれ（度）です。点線はキーの時刻です。"),
     "viewer_no_webgl": ("This browser cannot show the 3D view (it has no WebGL); the pictures below show the same.",
                         "このブラウザーでは 3D 表示ができません（WebGL がありません）。下の図で同じ内容を確認できます。"),
     "method_compared": ("{method}: the model where your function puts it (red) over the reference's (blue), "
@@ -269,11 +318,15 @@ PHRASES: dict[str, tuple[str, str]] = {
     "compile_error_line": ("Line {line}: ", "{line} 行目："),
     "compile_error_at": ("The file did not compile (line {line}).", "コンパイルできませんでした（{line} 行目）。"),
     "compile_error_rest": ("All the compiler's messages", "コンパイラのすべてのメッセージ"),
+    "no_score_yet": ("no score yet", "まだ得点はありません"),
+    "compile_error_meaning": ("What this usually means:", "このエラーのよくある原因："),
     "graded_lost": ("Points were lost in: {parts}. Each diagnosis below says what went wrong and what to try.",
                     "点が引かれた項目：{parts}。下の診断に、何が誤りで何を試すとよいかが書いてあります。"),
     "graded_notes": ("No points were lost; there are notes on: {parts}.",
                      "減点はありませんが、{parts} に指摘があります。"),
     "banner": ("{state}: {score:g} / {max_score:g}", "{state}：{score:g} / {max_score:g} 点"),
+    "banner_no_score": ("{state}: no score yet", "{state}：まだ得点はありません"),
+    "details": ("Details: the scenarios, and C++ to see the same numbers", "詳細：該当するシナリオと、同じ値を確かめる C++"),
     "rejected": ("The file was not graded: {reason}", "採点できませんでした：{reason}"),
     "not_the_assignment": ("This file is not the assignment's keyframe_sample.cpp: it does not define {functions}. "
                            "Submit the template's keyframe_sample.cpp with the four tasks done, keeping every "
@@ -291,6 +344,7 @@ PHRASES: dict[str, tuple[str, str]] = {
                         "このファイルの採点中に採点システムが {attempts} 回止まったため、これ以上は採点していません。"
                         "担当の先生に知らせてください。"),
     "total": ("Total", "合計"),
+    "vpl_total_title": ("Total: {score:g} / {max_score:g} points", "合計 {score:g} / {max_score:g} 点"),
     "vpl_total": ("Total: {score:g} / {max_score:g} points, which is {grade:g} / {grade_max:g} in this activity.",
                   "合計 {score:g} / {max_score:g} 点（この課題の評点では {grade:g} / {grade_max:g}）。"),
     "vpl_no_file": ("No keyframe_sample.cpp among the submitted files ({files}). Submit your keyframe_sample.cpp.",
@@ -399,7 +453,12 @@ PAGE_WORDS: dict[str, tuple[str, str]] = {
     "compiler": ("All the compiler's messages", "コンパイラのすべてのメッセージ"),
     "sending": ("Sending…", "送信中…"),
     "queued": ("Waiting in the queue ({n} ahead)…", "順番待ち（前に {n} 件）…"),
-    "running": ("Compiling and running your program…", "コンパイルして実行しています…"),
+    "running": ("Compiling and running your program… ({n} s)", "コンパイルして実行しています…（{n} 秒）"),
+    "no_score": ("no score yet", "まだ得点はありません"),
+    "other_language": ("This result was made in Japanese: press Check again to see it in English.",
+                       "この結果は英語で作られています。日本語で見るには、もう一度「チェックする」を押してください。"),
+    "details": ("Details: the scenarios, and C++ to see the same numbers", "詳細：該当するシナリオと、同じ値を確かめる C++"),
+    "meaning": ("What this usually means:", "このエラーのよくある原因："),
     "failed": ("Could not send: ", "送信できませんでした："),
     "lost": ("Lost contact with the grader; retrying…", "採点サーバーと通信できません。再試行しています…"),
     "unverified": ("The student number is not checked: your teacher sees it marked as unverified, and a check "
@@ -788,7 +847,7 @@ def what(code: str, lang: str, **facts) -> str:
     return fill(e.what_en if lang == "en" else e.what_ja, facts)
 
 
-def hint(code: str, lang: str) -> str:
-    """The hint of a diagnosis, or ''."""
+def hint(code: str, lang: str, **facts) -> str:
+    """The hint of a diagnosis, or '' (filled in with its facts)."""
     e = entry(code)
-    return e.hint_en if lang == "en" else e.hint_ja
+    return fill(e.hint_en if lang == "en" else e.hint_ja, facts)

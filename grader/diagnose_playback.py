@@ -12,6 +12,8 @@ timing mistake.
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from . import compare
@@ -36,12 +38,38 @@ def jumps(times: np.ndarray, end: float) -> np.ndarray:
     return np.diff(np.concatenate([[0.0], times])) % end
 
 
+# How the program gives GLUT each callback the harness names (run.CALLBACKS): the name of the
+# function is the registration's argument (glutTimerFunc's second).
+REGISTRATIONS = {"idle": "glutIdleFunc", "display": "glutDisplayFunc", "reshape": "glutReshapeFunc",
+                 "keyboard": "glutKeyboardFunc", "timer": "glutTimerFunc"}
+
+
+def registered_functions(source: str) -> dict[str, str]:
+    """Callback -> the name of the one function the source registers for it (``Idle`` from
+    ``glutIdleFunc(Idle)``), where it registers exactly one; main is main."""
+    names = {"main": "main"}
+    for callback, registration in REGISTRATIONS.items():
+        skip = r"[^,()]*,\s*" if callback == "timer" else ""
+        found = set(re.findall(rf"\b{registration}\s*\(\s*{skip}&?\s*([A-Za-z_]\w{{0,63}})\s*[,)]", source))
+        if len(found) == 1:
+            names[callback] = found.pop()
+    return names
+
+
 class PlaybackPartGrader:
     """Grades the playback part from the submission's frames."""
 
-    def __init__(self, part: PartRubric, student: PartRun, tol: Tolerance):
+    def __init__(self, part: PartRubric, student: PartRun, tol: Tolerance, functions: dict[str, str] | None = None):
         self.part, self.student, self.tol = part, student, tol
         self.scenarios = part.playback_scenarios
+        self.functions = functions or {}  # registered_functions of the source
+
+    def stopped(self, detail: str) -> tuple[tuple[str, object], ...]:
+        """A failed run's facts: why, and the program's function it stopped in (CALLBACKS's
+        name, the source's name for it, how it was registered)."""
+        callback = self.student.stuck_in
+        return (("detail", detail), ("stuck_in", callback), ("function", self.functions.get(callback, "")),
+                ("registration", REGISTRATIONS.get(callback, "")))
 
     def code(self, kind: str) -> str:
         """The diagnosis code of a kind in this part."""
@@ -55,7 +83,7 @@ class PlaybackPartGrader:
             kind = "timeout" if self.student.status is RunStatus.TIMEOUT else "crashed"
             verdicts = tuple(ScenarioVerdict(sc.name, False) for sc in self.scenarios)
             return PartResult(self.part.id, 0.0, self.part.max_score,
-                              (Diagnosis(self.code(kind), facts=(("detail", self.student.detail),)),), verdicts)
+                              (Diagnosis(self.code(kind), facts=self.stopped(self.student.detail)),), verdicts)
         verdicts, wrong = [], []
         for sc, frames in zip(self.scenarios, self.student.frames):
             if frames is None:
@@ -68,7 +96,7 @@ class PlaybackPartGrader:
             if not passed:
                 wrong.append((sc, frames, error))
         found = [Diagnosis(self.code("timeout" if failure[0] is RunStatus.TIMEOUT else "crashed"), scenarios=(sc.name,),
-                           facts=(("detail", failure[1]),))
+                           facts=self.stopped(failure[1]))
                  for sc, failure in zip(self.scenarios, self.student.failures) if failure is not None]
         explained = [self.explain(sc, frames, error, steady_per_frame=False) for sc, frames, error in wrong]
         if any(d.kind == "per_frame" for d in explained):

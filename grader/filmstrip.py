@@ -17,6 +17,26 @@ from .sandbox import Limits, Sandbox
 from .scenarios import PlaybackScenario
 
 SNAPSHOT_COUNT = 4
+# The template's keyboard callback: the key that makes the program play each method
+METHOD_KEYS = {"linear": "1", "hermite": "2", "bezier": "3", "bspline": "4", "euler": "e", "slerp": "q"}
+POSITION_METHODS, ORIENTATION_METHODS = ("hermite", "bezier", "bspline", "linear"), ("slerp", "euler")
+
+
+def filmed_methods(parts) -> tuple[str, ...]:
+    """The methods the filmstrip should play (a position method, an orientation method): those
+    that lost points or were diagnosed, the given ones (linear, Euler) otherwise; none when
+    nothing went wrong (there is nothing to show)."""
+    wrong = [p.id for p in parts if p.score < p.max_score or p.diagnoses]
+    if not wrong:
+        return ()
+    position = next((m for m in POSITION_METHODS if m in wrong), "linear")
+    orientation = next((m for m in ORIENTATION_METHODS if m in wrong), "euler")
+    return position, orientation
+
+
+def method_keys(methods: tuple[str, ...]) -> str:
+    """The keys a student presses to play these methods (the template's Keyboard)."""
+    return "".join(METHOD_KEYS[m] for m in methods)
 
 
 def snapshot_frames(scenario: PlaybackScenario) -> tuple[int, ...]:
@@ -41,33 +61,36 @@ def _pngs(pictures: dict[int, bytes], frames: tuple[int, ...]) -> list[bytes | N
 
 
 def filmstrip(binary: Path, scenario: PlaybackScenario, workdir: Path, sandbox: Sandbox, toolchain: Toolchain,
-              limits: Limits = RUN_LIMITS, taken: dict[int, bytes] | None = None
+              limits: Limits = RUN_LIMITS, taken: dict[int, bytes] | None = None, presses: str = ""
               ) -> list[tuple[float, bytes | None, bytes | None]]:
-    """(animation time, the submission's picture, the reference's) at each snapshot frame;
-    the submission's from ``taken`` if its snapshots were taken already (shared_start.py)."""
+    """(animation time, the submission's picture, the reference's) at each snapshot frame, the
+    program playing the methods the keys ``presses`` choose (as a student presses them; the
+    given methods if ""); the submission's from ``taken`` if its snapshots were taken already
+    (shared_start.py)."""
     frames = snapshot_frames(scenario)
     mine = taken
     if mine is None:
         folder = workdir / "filmstrip-student"
         folder.mkdir()
-        mine = run_playback(binary, scenario, folder, sandbox.run, limits, frames).pictures
+        mine = run_playback(binary, scenario, folder, sandbox.run, limits, frames, presses).pictures
     times = scenario.expected_times()
-    theirs = reference_pictures(toolchain, scenario, frames, workdir / "filmstrip-reference")
+    theirs = reference_pictures(toolchain, scenario, frames, workdir / "filmstrip-reference", presses)
     return [(times[f], a, b) for f, a, b in zip(frames, _pngs(mine, frames), theirs)]
 
 
 def reference_pictures(toolchain: Toolchain, scenario: PlaybackScenario, frames: tuple[int, ...],
-                       workdir: Path) -> list[bytes | None]:
+                       workdir: Path, presses: str = "") -> list[bytes | None]:
     """The reference's pictures of these frames: drawn once (in ``workdir``, made then), then
     kept beside its binary, keyed by the binary and the scenario (the same for every
     submission of a class)."""
     binary = toolchain.reference_binary()
-    key = hashlib.sha256(str(binary).encode() + playback_input(scenario, frames).encode()).hexdigest()[:24]
+    key = hashlib.sha256(str(binary).encode() + playback_input(scenario, frames, presses).encode()).hexdigest()[:24]
     cached = [binary.parent / "filmstrip" / f"{key}-{f}.png" for f in frames]
     if all(p.is_file() for p in cached):
         return [p.read_bytes() or None for p in cached]
     workdir.mkdir()
-    pictures = _pngs(run_playback(binary, scenario, workdir, trusted_runner, RUN_LIMITS, frames).pictures, frames)
+    pictures = _pngs(run_playback(binary, scenario, workdir, trusted_runner, RUN_LIMITS, frames, presses).pictures,
+                     frames)
     try:
         cached[0].parent.mkdir(exist_ok=True)
         for path, picture in zip(cached, pictures):

@@ -11,8 +11,8 @@ from pathlib import Path
 from . import catalogue, compare
 from .build import BuildError, Toolchain
 from .diagnose_functions import FunctionPartGrader
-from .diagnose_playback import PlaybackPartGrader
-from .filmstrip import filmstrip, snapshot_frames
+from .diagnose_playback import PlaybackPartGrader, registered_functions
+from .filmstrip import filmed_methods, filmstrip, method_keys
 from .head_start import HeadStart
 from .limits import GradingLimits, probe_again_limits
 from .motion import motion_traces
@@ -87,30 +87,33 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
         runs = workdir / "runs"
         runs.mkdir(mode=0o711)
         playbacks = assignment.part("playback").playback_scenarios
-        wanted = (playbacks[0], snapshot_frames(playbacks[0])) if pictures and playbacks else None
-        student = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings, jobs, wanted)
+        student = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings, jobs)
         student_runs = student.parts
         with timings.span("waiting for the reference"):
             reference = reference_future.result()
-    strip, motion = (), ()
-    if wanted and student.failed_start is None:
-        with timings.span("pictures"):
-            strip = tuple(filmstrip(built.output, playbacks[0], runs, sandbox, toolchain, limits.run, student.pictures))
-            with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-                motion = motion_traces(pool, built.output, assignment, playbacks[0].keys, references, runs, sandbox,
-                                       limits.run)
     parts = []
     with timings.span("compare and diagnose"):
         for part in assignment.parts:
             if part.id in FUNCTION_PARTS:
                 grader = FunctionPartGrader(part, student_runs[part.id], reference[part.id], assignment.tolerance)
             else:
-                grader = PlaybackPartGrader(part, student_runs[part.id], assignment.tolerance)
+                grader = PlaybackPartGrader(part, student_runs[part.id], assignment.tolerance,
+                                            registered_functions(started.decoded.text))
             parts.append(grader.grade())
+    strip, filmed, motion = (), (), ()
+    if pictures and playbacks and student.failed_start is None:
+        with timings.span("pictures"):
+            filmed = filmed_methods(parts)
+            if filmed:
+                strip = tuple(filmstrip(built.output, playbacks[0], runs, sandbox, toolchain, limits.run,
+                                        presses=method_keys(filmed)))
+            with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+                motion = motion_traces(pool, built.output, assignment, playbacks[0].keys, references, runs, sandbox,
+                                       limits.run)
     output = b"".join(run.stdout + run.stderr for run in {id(r): r for r in student_runs.values()}.values())
     return Report(Status.GRADED, tuple(parts), file_name,
                   program_output=output[:PROGRAM_OUTPUT_BYTES].decode("utf-8", "replace"),
-                  traces=_traces(assignment, student_runs, reference), filmstrip=strip, motion=motion)
+                  traces=_traces(assignment, student_runs, reference), filmstrip=strip, filmed=filmed, motion=motion)
 
 
 def _traces(assignment: Assignment, student: dict[str, PartRun], reference: dict[str, PartRun]) -> tuple[Trace, ...]:
@@ -139,12 +142,10 @@ class StudentRuns:
 
     parts: dict[str, PartRun]  # part id -> its run
     failed_start: PartRun | None = None  # the program failed before any part: every part is this run
-    pictures: dict[int, bytes] | None = None  # the filmstrip's snapshots, if taken in the one start
 
 
 def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, runs: Path, sandbox: Sandbox,
-               limits: Limits, timings: Timings, jobs: int,
-               pictures: tuple[PlaybackScenario, tuple[int, ...]] | None) -> StudentRuns:
+               limits: Limits, timings: Timings, jobs: int) -> StudentRuns:
     """Every part's run, by an explicit plan:
 
     1. every part from one start of the program (shared_start.py): what it settles is kept;
@@ -160,7 +161,7 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
     scenarios = tuple(sc for p in playback_parts for sc in p.playback_scenarios)
     with timings.span("shared start"):
         shared = run_shared_start(binary, function_parts, scenarios, _folder(runs, "shared-start"), sandbox.run, limits,
-                               parallel=jobs, pictures=pictures)
+                               parallel=jobs)
     if shared is None:
         with timings.span("probe"):
             failed_start = run_probe(binary, _folder(runs, "probe"), sandbox.run, limits)
@@ -184,7 +185,7 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
     for p in playback_parts:
         parts[p.id] = combine_playbacks([alone_playbacks[sc.name].result() if sc.name in alone_playbacks
                                          else shared.playbacks[sc.name] for sc in p.playback_scenarios])
-    return StudentRuns(parts, None, shared.pictures)
+    return StudentRuns(parts, None)
 
 
 def _folder(runs: Path, name: str) -> Path:

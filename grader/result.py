@@ -113,6 +113,8 @@ class Report:
     traces: tuple[Trace, ...] = field(default=(), compare=False, repr=False)  # for pictures, not serialised
     # (animation time, PNG of the submission's drawing, PNG of the reference's), when asked for
     filmstrip: tuple[tuple[float, bytes | None, bytes | None], ...] = field(default=(), compare=False, repr=False)
+    # the methods the filmstrip plays (a position part's id, an orientation part's), when it was drawn
+    filmed: tuple[str, ...] = field(default=(), compare=False, repr=False)
     # each function part's dense samples on the program's keys (motion.py), when pictures are asked for
     motion: tuple[Trace, ...] = field(default=(), compare=False, repr=False)
 

@@ -32,7 +32,7 @@ RUN_ENV = {"PATH": "/usr/bin:/bin", "GALLIUM_DRIVER": "softpipe", "LP_NUM_THREAD
 # the last argument is the descriptors the run inherits (its channels).
 Runner = Callable[[list[str], Path, Limits, dict[str, str], list[Mount], tuple[int, ...]], RunOutcome]
 
-PICTURE_SIZE = (160, 120)  # the harness's framebuffer (offscreen_glut.cpp): every snapshot is this size
+PICTURE_SIZE = (320, 240)  # the harness's framebuffer (offscreen_glut.cpp): every snapshot is this size
 NUMBER_CHARS = 17  # the most a " %.9g" takes
 # The harness's failure codes (harness_main.cpp's Fail) that the catalogue words
 # (failure_harness_CODE); any other is the harness's own failure.
@@ -123,6 +123,7 @@ class ScenarioRun:
     frames: Frames | None
     failure: str = ""
     pictures: dict[int, bytes] = field(default_factory=dict)
+    stuck_in: str = ""  # the program's function it was in when it failed (CALLBACKS), or ""
 
 
 @dataclass(frozen=True)
@@ -137,6 +138,7 @@ class PartRun:
     stdout: bytes = b""
     stderr: bytes = b""
     sample_text: str = ""  # the sample file as it came back (the reference's runs cache it)
+    stuck_in: str = ""  # playback: the program's function the first failed scenario stopped in (CALLBACKS)
 
 
 def _key_line(key: Key) -> str:
@@ -153,15 +155,37 @@ def function_input(scenarios: tuple[FunctionScenario, ...]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def playback_input(sc: PlaybackScenario, snapshots: tuple[int, ...] = ()) -> str:
-    """The harness's input for one playback scenario (and the frames to take pictures of)."""
+def playback_input(sc: PlaybackScenario, snapshots: tuple[int, ...] = (), presses: str = "",
+                   progress_fd: int | None = None) -> str:
+    """The harness's input for one playback scenario (and the frames to take pictures of): the
+    keys to press before the first frame, if not the given methods' ("1e"), and the descriptor
+    where the harness writes which of the program's functions is running (progress_channel)."""
     lines = [f"kfgrade-playback 1 keys {len(sc.keys)}", *(_key_line(k) for k in sc.keys),
              f"frames {len(sc.clock_ms)} {sc.start_ms}"]
     lines += [f"{ms} {t:.9g}" for ms, t in zip(sc.clock_ms, sc.expected_times())]
     lines.append(f"snapshots {len(snapshots)} " + " ".join(map(str, snapshots)))
     offsets = sc.start_offsets()
     lines.append(f"offsets {len(offsets)} " + " ".join(f"{o:.9g}" for o in offsets))
+    if presses:
+        lines.append(f"press {presses}")
+    if progress_fd is not None:
+        lines.append(f"progress {progress_fd}")
     return "\n".join(lines) + "\n"
+
+
+# The program's functions the harness calls in a playback, as it writes them on the progress
+# channel: main, then the callbacks it registered with GLUT.
+CALLBACKS = ("main", "reshape", "keyboard", "idle", "timer", "display")
+PROGRESS_BYTES = 8
+
+
+def stuck_in(progress: Channel, outcome: RunOutcome) -> str:
+    """Which of the program's functions a failed run was in (one of CALLBACKS), or "" (it
+    worked, or the channel holds anything else: it is the submission's to write)."""
+    if outcome.ok:
+        return ""
+    word = progress.head()[:PROGRESS_BYTES].rstrip(b"\0").decode("ascii", "replace")
+    return word if word in CALLBACKS else ""
 
 
 class SampleFileError(ValueError):
@@ -339,18 +363,20 @@ def run_functions(binary: Path, part: str, scenarios: tuple[FunctionScenario, ..
 
 
 def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path, runner: Runner,
-                 limits: Limits = RUN_LIMITS, snapshots: tuple[int, ...] = ()) -> ScenarioRun:
+                 limits: Limits = RUN_LIMITS, snapshots: tuple[int, ...] = (), presses: str = "") -> ScenarioRun:
     """Drive the program through one playback scenario (in a folder the grader has just made):
-    how it ended, its frames or why there are none, and the pictures of the ``snapshots`` frames."""
+    how it ended, its frames or why there are none, and the pictures of the ``snapshots`` frames
+    (of the methods the keys ``presses`` choose, if given)."""
     inp = workdir / f"playback-{scenario.name}.in"
-    inp.write_text(playback_input(scenario, snapshots))
     with Channels() as channels:
         out, pictures = channels.open(frame_bound(scenario)), channels.open(picture_bound(len(snapshots)))
+        progress = channels.open(PROGRESS_BYTES)
+        inp.write_text(playback_input(scenario, snapshots, presses, progress.fd))
         outcome = runner([str(binary), "playback", inp.name, str(out.fd), str(pictures.fd)], workdir, limits,
                          RUN_ENV, [Mount(binary), Mount(workdir, scratch=True)], channels.fds)
         taken = read_pictures(pictures, snapshots)
         if not outcome.ok:
-            return ScenarioRun(outcome, None, describe(outcome, limits, out), taken)
+            return ScenarioRun(outcome, None, describe(outcome, limits, out), taken, stuck_in(progress, outcome))
         try:
             return ScenarioRun(outcome, read_frames(out, scenario), "", taken)
         except SampleFileError as e:
@@ -372,10 +398,12 @@ def combine_playbacks(results: list[ScenarioRun]) -> PartRun:
                 (RunStatus.TIMEOUT if out_of_time(r.outcome) else RunStatus.CRASHED, r.failure) for r in results]
     stdout = b"".join(r.outcome.stdout for r in results)
     stderr = b"".join(r.outcome.stderr for r in results)
+    stopped = next((r.stuck_in for r in results if r.frames is None and r.stuck_in), "")
     if results and not any(f is not None for f in frames):
         status = RunStatus.TIMEOUT if all(out_of_time(r.outcome) for r in results) else RunStatus.CRASHED
-        return PartRun(status, frames=frames, failures=failures, detail=failures[0][1], stdout=stdout, stderr=stderr)
-    return PartRun(RunStatus.OK, frames=frames, failures=failures, stdout=stdout, stderr=stderr)
+        return PartRun(status, frames=frames, failures=failures, detail=failures[0][1], stdout=stdout, stderr=stderr,
+                       stuck_in=stopped)
+    return PartRun(RunStatus.OK, frames=frames, failures=failures, stdout=stdout, stderr=stderr, stuck_in=stopped)
 
 
 def run_playbacks(binary: Path, scenarios: tuple[PlaybackScenario, ...], workdir: Path, runner: Runner) -> PartRun:

@@ -1,7 +1,6 @@
 """Every part of a grading from one start of the program: the harness starts once in
 the sandbox (the libraries load once, the OSMesa context is made once) and forks a
-child for each job (each function part, each playback scenario, the filmstrip's
-snapshots), with fresh copies of the program's globals and a run's whole limits.
+child for each job (each function part, each playback scenario), with fresh copies of the program's globals and a run's whole limits.
 
 This is the fast way for a program that works. A job that ran out of time here
 would run out of time alone too (it had the same limit, without the program's
@@ -18,9 +17,9 @@ from pathlib import Path
 
 from .channels import Channel, ChannelOverflow, Channels
 from .limits import SHARED_START_MARGIN_S, SHARED_START_RUNS
-from .run import (RUN_ENV, PartRun, RunStatus, Runner, SampleFileError, ScenarioRun, describe, failed_run,
-                  frame_bound, function_input, out_of_time, picture_bound, playback_input, read_frames,
-                  read_function_samples, read_pictures, sample_bound)
+from .run import (PROGRESS_BYTES, RUN_ENV, PartRun, RunStatus, Runner, SampleFileError, ScenarioRun, describe, failed_run,
+                  frame_bound, function_input, out_of_time, playback_input, read_frames,
+                  read_function_samples, sample_bound, stuck_in)
 from .sandbox import Limits, Mount, RunOutcome
 from .scenarios import FunctionScenario, PlaybackScenario
 
@@ -37,7 +36,6 @@ class SharedStartRun:
     functions: dict[str, PartRun]
     playbacks: dict[str, ScenarioRun]
     job_seconds: dict[str, float] = field(default_factory=dict)  # each job's child, as the harness timed it
-    pictures: dict[int, bytes] | None = None  # the filmstrip's snapshots, if that job worked or ran out of time
 
 
 class StatusRecordError(ValueError):
@@ -75,36 +73,32 @@ class _Job:
     out: Channel
     stdout: Channel
     stderr: Channel
-    pictures: Channel | None = None
+    progress: Channel | None = None  # a playback's: the program's function running (run.stuck_in)
 
 
 def run_shared_start(binary: Path, functions: list[tuple[str, tuple[FunctionScenario, ...]]],
                  playbacks: tuple[PlaybackScenario, ...], workdir: Path, runner: Runner, limits: Limits,
-                 parallel: int, pictures: tuple[PlaybackScenario, tuple[int, ...]] | None = None) -> SharedStartRun | None:
+                 parallel: int) -> SharedStartRun | None:
     """Run every job from one start, ``parallel`` children at a time, each within
     ``limits``; None if the process itself failed (at start-up, or killed: it may take
-    SHARED_START_RUNS run limits). With ``pictures`` (a scenario and frames), one more job
-    takes the filmstrip's snapshots. ``workdir`` is a folder the grader has just made."""
+    SHARED_START_RUNS run limits). ``workdir`` is a folder the grader has just made."""
     with Channels() as channels:
         jobs, spec = [], []
 
-        def job(name: str, out_bound: int, line: str, playback: bool = False, picture_count: int = 0) -> None:
+        def job(name: str, out_bound: int, line: str, playback: bool = False) -> _Job:
             j = _Job(name, channels.open(out_bound), channels.open(limits.output_bytes),
-                     channels.open(limits.output_bytes), channels.open(picture_bound(picture_count)) if picture_count else None)
+                     channels.open(limits.output_bytes), channels.open(PROGRESS_BYTES) if playback else None)
             jobs.append(j)
-            pictures_fd = [str(j.pictures.fd if j.pictures else -1)] if playback else []
+            pictures_fd = ["-1"] if playback else []  # the filmstrip is drawn after the verdict (filmstrip.py)
             spec.append(" ".join([line, str(j.out.fd), *pictures_fd, str(j.stdout.fd), str(j.stderr.fd)]))
+            return j
 
         for part, scenarios in functions:
             (workdir / f"{part}.in").write_text(function_input(scenarios))
             job(f"functions {part}", sample_bound(part, scenarios), f"functions {part} {part}.in")
         for sc in playbacks:
-            (workdir / f"playback-{sc.name}.in").write_text(playback_input(sc))
-            job(f"playback {sc.name}", frame_bound(sc), f"playback playback-{sc.name}.in", playback=True)
-        if pictures:
-            (workdir / "filmstrip.in").write_text(playback_input(*pictures))
-            job("filmstrip", frame_bound(pictures[0]), "playback filmstrip.in", playback=True,
-                picture_count=len(pictures[1]))
+            j = job(f"playback {sc.name}", frame_bound(sc), f"playback playback-{sc.name}.in", playback=True)
+            (workdir / f"playback-{sc.name}.in").write_text(playback_input(sc, progress_fd=j.progress.fd))
         (workdir / "jobs").write_text("\n".join(spec) + "\n")
         status = channels.open(64 + 96 * len(jobs))
         parallel = max(1, parallel)
@@ -127,13 +121,10 @@ def run_shared_start(binary: Path, functions: list[tuple[str, tuple[FunctionScen
                 settled_functions[part] = run
         settled_playbacks = {}
         for i, sc in enumerate(playbacks, start=len(functions)):
-            if i in ended and (result := _playback_result(ended[i], sc, jobs[i].out, limits)) is not None:
+            if i in ended and (result := _playback_result(ended[i], sc, jobs[i], limits)) is not None:
                 settled_playbacks[sc.name] = result
-        taken = None
-        if pictures and len(jobs) - 1 in ended:
-            taken = read_pictures(jobs[-1].pictures, pictures[1])
         return SharedStartRun(settled_functions, settled_playbacks,
-                        {f"  job: {jobs[i].name}": o.wall_s for i, o in every.items()}, taken)
+                              {f"  job: {jobs[i].name}": o.wall_s for i, o in every.items()})
 
 
 def _function_run(outcome: RunOutcome, part: str, scenarios: tuple[FunctionScenario, ...], out: Channel,
@@ -148,12 +139,12 @@ def _function_run(outcome: RunOutcome, part: str, scenarios: tuple[FunctionScena
     return PartRun(RunStatus.OK, samples=samples, stdout=outcome.stdout, stderr=outcome.stderr, sample_text=text)
 
 
-def _playback_result(outcome: RunOutcome, scenario: PlaybackScenario, out: Channel,
+def _playback_result(outcome: RunOutcome, scenario: PlaybackScenario, job: _Job,
                      limits: Limits) -> ScenarioRun | None:
     """The scenario's run as run_playback tells it; None if its frames do not read (run it alone)."""
     if out_of_time(outcome):
-        return ScenarioRun(outcome, None, describe(outcome, limits))
+        return ScenarioRun(outcome, None, describe(outcome, limits), stuck_in=stuck_in(job.progress, outcome))
     try:
-        return ScenarioRun(outcome, read_frames(out, scenario))
+        return ScenarioRun(outcome, read_frames(job.out, scenario))
     except SampleFileError:
         return None

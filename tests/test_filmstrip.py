@@ -31,15 +31,34 @@ def model_pixels(png: bytes) -> int:
                if max(row[i:i + 3]) - min(row[i:i + 3]) > 80)
 
 
-def test_filmstrip_shows_the_model_and_tells_a_transposed_drawing(assignment, toolchain, sandbox):
+def test_nothing_to_film_when_nothing_went_wrong(assignment, toolchain, sandbox):
     reference = (PROJECT / "reference" / "keyframe_sample.cpp").read_bytes()
     good = grade_submission(reference, assignment=assignment, toolchain=toolchain, sandbox=sandbox, pictures=True)
-    assert len(good.filmstrip) == 4
-    for _, mine, theirs in good.filmstrip:
-        assert model_pixels(mine) > 5 and mine == theirs  # the same drawing, pixel for pixel
-    wrong = next(e for e in corpus_entries() if e.name == "playback_transposed").source().encode()
+    assert good.filmstrip == () and good.filmed == ()
+
+
+@pytest.mark.parametrize("name, filmed", [("slerp_long_path", ("linear", "slerp")),
+                                          ("hermite_unscaled_tangents", ("hermite", "euler")),
+                                          ("playback_transposed", ("linear", "euler"))])
+def test_the_filmstrip_plays_the_method_that_went_wrong(assignment, toolchain, sandbox, tmp_path, name, filmed):
+    """The program is driven to the method that lost points with its own keyboard callback, as a
+    student presses the keys, and so is the reference: a slerp mistake is filmed playing slerp,
+    a Hermite one playing Hermite (broken copy tried: the harness pressing '1' and 'e' whatever it
+    is asked draws the reference's slerp as its Euler, and the comparison below fails)."""
+    from grader.filmstrip import method_keys, reference_pictures, snapshot_frames
+
+    wrong = next(e for e in corpus_entries() if e.name == name).source().encode()
     bad = grade_submission(wrong, assignment=assignment, toolchain=toolchain, sandbox=sandbox, pictures=True)
-    assert any(mine != theirs for _, mine, theirs in bad.filmstrip)
+    assert bad.filmed == filmed
+    assert len(bad.filmstrip) == 4 and all(model_pixels(mine) > 5 for _, mine, _ in bad.filmstrip)
+    assert any(mine != theirs for _, mine, theirs in bad.filmstrip), "the mistake shows in the drawing"
+    scenario = assignment.part("playback").playback_scenarios[0]
+    frames = snapshot_frames(scenario)
+    theirs = [b for _, _, b in bad.filmstrip]
+    given = reference_pictures(toolchain, scenario, frames, tmp_path / "given")
+    assert theirs == reference_pictures(toolchain, scenario, frames, tmp_path / "asked", method_keys(filmed))
+    if filmed != ("linear", "euler"):
+        assert theirs != given, "the reference row plays the method asked for, not the given ones"
 
 
 def test_a_lying_picture_header_costs_nothing_it_claims(assignment, toolchain, sandbox):

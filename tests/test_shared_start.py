@@ -30,17 +30,6 @@ def test_a_working_program_is_run_once_for_every_part(assignment, toolchain, san
     assert not spans & set(ALONE) and not any(s.startswith("run steady") for s in spans), spans
 
 
-def test_the_filmstrip_is_taken_on_the_way(assignment, toolchain, sandbox):
-    source = CorpusEntry("correct_glm_slerp", CORPUS_DIR / "correct_glm_slerp.cpp").source().encode()
-    timings = Timings()
-    report = grade_submission(source, assignment=assignment, toolchain=toolchain, sandbox=sandbox, timings=timings,
-                              pictures=True)
-    assert "  job: filmstrip" in timings.seconds
-    assert not any(s.startswith("run ") and s != "shared start" for s in timings.seconds), timings.seconds
-    assert report.filmstrip and all(mine and mine.startswith(b"\x89PNG") for _, mine, _ in report.filmstrip)
-    assert all(mine == theirs for _, mine, theirs in report.filmstrip), "the model answer draws as the reference"
-
-
 def test_a_crashing_part_is_run_again_alone_and_told_as_before(assignment, toolchain, sandbox):
     report, spans = graded("bspline_crashed", CORPUS_DIR, assignment, toolchain, sandbox)
     assert {"shared start", "run bspline"} <= spans and "probe" not in spans

@@ -58,7 +58,7 @@ def test_the_view_plays_pauses_and_follows_the_slider(browser, report_html, tmp_
     start = float(view.get_attribute("data-time"))
     page.wait_for_timeout(600)
     assert float(view.get_attribute("data-time")) != start, "it plays"
-    view.locator("button").click()
+    view.locator("button").first.click()
     paused = view.get_attribute("data-time")
     page.wait_for_timeout(400)
     assert view.get_attribute("data-time") == paused, "it pauses"
@@ -70,6 +70,38 @@ def test_the_view_plays_pauses_and_follows_the_slider(browser, report_html, tmp_
     view.locator("select").select_option("hermite")
     page.wait_for_timeout(100)
     assert view.get_attribute("data-part") == "hermite"
+    page.close()
+
+
+def test_dragging_turns_the_camera_and_the_buttons_find_the_largest_difference_and_reset_it(
+        browser, report_html, tmp_path):
+    """three.js's OrbitControls on the canvas: a drag moves the camera (a broken copy without
+    the controls keeps data-camera where it was); "largest difference" pauses where the two
+    planes are furthest apart; "reset" brings the camera home; the slider has a mark a key."""
+    page = open_report(browser, report_html, tmp_path)
+    view = page.locator("[data-kf-viewer]")
+    page.wait_for_function("document.querySelector('[data-kf-viewer]').dataset.state === 'running'", timeout=20_000)
+    home = view.get_attribute("data-camera")
+    box = view.locator("canvas").bounding_box()
+    x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    page.mouse.move(x, y)
+    page.mouse.down()
+    for step in range(1, 11):
+        page.mouse.move(x + 20 * step, y + 4 * step)
+    page.mouse.up()
+    page.wait_for_timeout(100)
+    turned = view.get_attribute("data-camera")
+    assert turned != home, "dragging turned the camera"
+    view.locator('[data-kf="reset"]').click()
+    page.wait_for_timeout(100)
+    assert view.get_attribute("data-camera") == home
+    view.locator('[data-kf="largest"]').click()
+    page.wait_for_timeout(200)
+    at = float(view.get_attribute("data-time"))
+    page.wait_for_timeout(300)
+    assert float(view.get_attribute("data-time")) == at, "paused at the largest difference"
+    assert at > 0, "the largest difference of a Bézier without its thirds is inside a segment, not at t = 0"
+    assert view.locator("datalist option").count() >= 3, "a mark on the slider for each key"
     page.close()
 
 

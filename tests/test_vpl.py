@@ -46,7 +46,10 @@ def test_vpl_self_test_folders(folder, bundles):
     if folder.name.startswith("pass-"):
         expected = float(folder.name.rsplit("-", 1)[1])
         assert float(run.grade) == expected
-        assert any(t.startswith("Hermite position interpolation (") for t in run.titles)
+        assert run.titles[0].startswith(f"Total: {expected:g} / 100 points"), "the total is the first title"
+        assert any(re.match(r"[✓✗] Hermite position interpolation \(", t) for t in run.titles)
+        marked = [t for t in run.titles if t.startswith("✗ ")]
+        assert bool(marked) == (expected < 100), "a part that lost points is marked in its title"
     else:
         assert run.grade == "" or float(run.grade) < 100
         assert run.titles, run.execution
@@ -107,7 +110,8 @@ def test_japanese_feedback_and_grade_range(bundles):
     run = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": reference}, lang="ja_utf8", grade_min=1,
                        grade_max=5)
     assert run.grade == "5"
-    assert "エルミート補間（位置） (25 / 25)" in run.titles
+    assert run.titles[0] == "合計 100 / 100 点（この課題の評点では 5 / 5）。"
+    assert "✓ エルミート補間（位置） (25 / 25)" in run.titles
     template = (PROJECT / "student_template" / "keyframe_sample.cpp").read_bytes()
     assert run_like_vpl(bundles["report"], {"keyframe_sample.cpp": template}, grade_min=1, grade_max=5).grade == "1"
 
@@ -193,7 +197,8 @@ def test_forged_protocol_text_gains_nothing_under_either_parser(bundles, grade_j
     expected = grade_json(entry.source())
     run = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": entry.source().encode()}, grade_max=100)
     assert "\r" not in run.execution
-    ours = [f"{p['title']} ({p['score']:g} / {p['max_score']:g})" for p in expected["parts"]]
+    ours = [f"{'✓' if p['score'] >= p['max_score'] and not p['diagnoses'] else '✗'} {p['title']} "
+            f"({p['score']:g} / {p['max_score']:g})" for p in expected["parts"]]
     for older in (False, True):
         reading = run.reading(older)
         assert float(reading.grade) == expected["score"] and expected["score"] == 100

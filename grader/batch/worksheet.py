@@ -18,7 +18,8 @@ from .store import StoredResult
 
 def feedback_comment(r: StoredResult) -> str:
     """The short feedback text for the worksheet's comments column, in the result's language:
-    the score, each part's, and what went wrong by its titles (never the codes)."""
+    the score, each part's, and what went wrong by its titles (never the codes); first, a
+    program that freezes or crashes when run (the result's ``warning``)."""
     result = r.result
     lang = result.get("lang", "en") if result.get("lang") in catalogue.LANGS else "en"
     parts = [f"{p['title']} {p['score']:g}/{p['max_score']:g}" for p in result["parts"] if p["max_score"]]
@@ -28,12 +29,14 @@ def feedback_comment(r: StoredResult) -> str:
             title = catalogue.phrase("diagnosis_heading", lang, part=p["title"], title=d.get("title", d["code"]))
             if title not in found:
                 found.append(title)
-    return catalogue.phrase("feedback_comment", lang, score=r.score, max_score=r.max_score,
-                            parts=("、" if lang == "ja" else ", ").join(parts),
-                            status="" if r.status == "graded" else catalogue.phrase(
-                                "feedback_status", lang, status=catalogue.status_title(r.status, lang)),
-                            found="".join(catalogue.phrase("feedback_found", lang, title=f) for f in found),
-                            report=REPORT_NAME)
+    comment = catalogue.phrase("feedback_comment", lang, score=r.score, max_score=r.max_score,
+                               parts=("、" if lang == "ja" else ", ").join(parts),
+                               status="" if r.status == "graded" else catalogue.phrase(
+                                   "feedback_status", lang, status=catalogue.status_title(r.status, lang)),
+                               found="".join(catalogue.phrase("feedback_found", lang, title=f) for f in found),
+                               report=REPORT_NAME)
+    warning = str(result.get("warning") or "")
+    return f"{warning}{'' if lang == 'ja' else ' '}{comment}" if warning else comment
 
 
 WORKSHEET_SEPARATORS = (",", ";", "\t", ":")  # those Moodle's upload form offers (csv_import_reader)

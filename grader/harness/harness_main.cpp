@@ -248,6 +248,8 @@ struct PlaybackScenario {
     int start_ms = 0;                   // the clock while main runs
     std::vector<size_t> snapshots;      // frames whose picture is written to PICTURES
     std::vector<double> offsets{0.0};   // start offsets: the program's own pose is written at each
+    std::string presses = "1e";         // keys pressed before the first frame: the methods drawn
+    int progress_fd = -1;               // where the callback running now is written (or -1)
 };
 
 PlaybackScenario playback;
@@ -288,6 +290,13 @@ PlaybackScenario ReadPlaybackScenario(const char* path) {
         sc.offsets.assign(noffsets, 0.0);
         for (double& o : sc.offsets)
             if (!(in >> o)) Fail("malformed_input");
+    }
+    // Optional lines: "press KEYS" (the pictures of another method than the given ones) and
+    // "progress FD".
+    while (in >> word) {
+        if (word == "press" && in >> sc.presses && sc.presses.size() <= 8) continue;
+        if (word == "progress" && in >> sc.progress_fd) continue;
+        Fail("malformed_input");
     }
     return sc;
 }
@@ -354,6 +363,16 @@ extern "C" void kf_on_camera_applied() {
     camera_view = glm::make_mat4(m);
 }
 
+// The program's function running now ("idle", "display", ...), written over the last at the
+// start of a fixed-size record: after a run stopped by its time limit, the grader reads which
+// function never returned. One pwrite a callback; nothing when the grader did not ask.
+void Progress(const char* where) {
+    if (playback.progress_fd < 0) return;
+    char word[8] = {};
+    std::strncpy(word, where, sizeof word - 1);
+    if (pwrite(playback.progress_fd, word, sizeof word, 0) < 0) playback.progress_fd = -1;
+}
+
 extern "C" void kf_on_model_drawn() {
     GLfloat m[16];
     glGetFloatv(GL_MODELVIEW_MATRIX, m);
@@ -368,20 +387,23 @@ extern "C" void kf_on_model_drawn() {
     keyframes = playback.keys;
     int width, height;
     Framebuffer(width, height);
+    Progress("reshape");
     if (cb.reshape) cb.reshape(width, height);
-    if (cb.keyboard) {
-        cb.keyboard('1', 0, 0);  // linear positions, Euler orientations: the given parts
-        cb.keyboard('e', 0, 0);
-    }
+    Progress("keyboard");
+    if (cb.keyboard)  // by default '1' and 'e': linear positions, Euler orientations, the given parts
+        for (char key : playback.presses) cb.keyboard(static_cast<unsigned char>(key), 0, 0);
     FILE* out = OutputStream(playback_out_fd);
     for (size_t f = 0; f < playback.clock_ms.size(); ++f) {
         SetSimulatedClockMs(playback.clock_ms[f]);
+        Progress("idle");
         if (cb.idle) cb.idle();
+        Progress("timer");
         if (cb.timer) cb.timer(cb.timer_value);
         model_drawn = false;
         camera_view = glm::mat4(1.0f);
         glMatrixMode(GL_MODELVIEW);
         glLoadIdentity();
+        Progress("display");
         cb.display();
         for (size_t snap : playback.snapshots)
             if (snap == f) WriteSnapshot(f);
@@ -413,6 +435,7 @@ extern "C" void kf_on_model_drawn() {
         }
         std::fprintf(out, " %.9g\n", model_drawn ? EstimateAnimationTime(drawn_position) : -1.0);
     }
+    Progress("end");
     if (ScratchFull()) Fail("disk_full");
     std::fputs("end\n", out);
     std::fclose(out);
@@ -427,6 +450,7 @@ extern "C" void kf_on_model_drawn() {
     WantPictures(!playback.snapshots.empty());
     char name[] = "keyframe_sample";
     char* student_argv[] = {name, nullptr};
+    Progress("main");
     int (*main_with_args)(int, char**) = kf_student_main;
     int (*main_without_args)() = kf_student_main;
     if (main_with_args) main_with_args(1, student_argv);

@@ -13,7 +13,7 @@ namespace {
 GlutCallbacks callbacks;
 int clock_ms = 0;
 OSMesaContext context = nullptr;
-const int kWidth = 160, kHeight = 120;  // the window the program is told it has
+const int kWidth = 320, kHeight = 240;  // the window the program is told it has (and the filmstrip's frames)
 std::vector<unsigned char> framebuffer(kWidth * kHeight * 4);
 bool pictures = false;  // without pictures, draw into one pixel: rasterising is most of a frame's time
 

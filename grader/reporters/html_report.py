@@ -11,11 +11,13 @@ import html
 
 from .. import catalogue
 from ..result import Report, Status
+from ..filmstrip import METHOD_KEYS
 from .method_strip import method_strips
 from .plots import charts
 from .viewer import script_hash, viewer_html
-from .words import (compiler_errors, diagnosis_heading, first_error, message_parts, notices, printable, reproduction,
-                    status_message, table_heads)
+from ..catalogue_gcc import explanations
+from .words import (compiler_errors, diagnosis_words, explained, first_error, notices, partial_credit_applies,
+                    printable, status_message, stopped_program, stubs_sentence, table_heads)
 from .wrapping import phrases_html
 
 # The report holds the student's own compiler and program output: no script but the 3D view's
@@ -32,13 +34,21 @@ tr.none td:first-child{border-left:6px solid #c62828}tr.note td:first-child{bord
 .banner.graded.full{background:#e8f5e9;border:1px solid #2e7d32}.banner.graded{background:#fff8e1;border:1px solid #e69b00}
 .banner.compile_error{background:#ffebee;border:1px solid #c62828}.banner.rejected{background:#f3e5f5;border:1px solid #6a1b9a}
 .banner.internal_error{background:#eceff1;border:1px solid #455a64}
+.banner.graded.stopped{background:#fff3e0;border:2px solid #d84315}
+.d .hint{background:#fff8c4;border-left:4px solid #e0a800;padding:.3em .6em;margin:.4em 0;font-weight:bold}
+.d .numbers{color:#333}.d details{margin:.3em 0}.stubs{font-weight:bold}
+pre.first-error{white-space:pre;overflow-x:auto}.meaning{background:#fff8c4;padding:.3em .6em}
+.film h4{margin:.4em 0 .2em}.film-row{display:flex;gap:.5em;overflow-x:auto;scroll-snap-type:x mandatory}
+.film-row figure{margin:0;flex:0 0 auto;scroll-snap-align:start}.film-row img{width:320px;max-width:80vw;height:auto;display:block}
+.film-row figcaption{font-size:.85em;color:#555}.film .none{display:inline-block;width:320px;max-width:80vw;height:240px;
+background:#f4f4f4;color:#555;padding:1em;box-sizing:border-box}
+.film h3,.film h4,th{word-break:keep-all;overflow-wrap:normal}figcaption{overflow-wrap:anywhere}
 .bad{color:#b00}.ok{color:#2e7d32}
 .d{margin:.6em 0;padding:.5em .8em;border-left:4px solid #c62828;background:#fafafa}
 .d h3{margin:0 0 .3em;font-size:1em}h1,h2,h3,.banner b{word-break:keep-all;overflow-wrap:anywhere}.d code.id{font-size:.8em;color:#666;font-weight:normal;margin-left:.5em}
 .d p{margin:.2em 0}
 pre{background:#f4f4f4;padding:.6em;overflow-x:auto;max-width:100%}
 .pics svg,.film img{max-width:100%;height:auto}.pics svg{margin:.3em;border:1px solid #eee}
-.film{overflow-x:auto;display:block}
 .methods figure{margin:.6em 0}.methods img{max-width:100%;height:auto;border:1px solid #eee}
 figure.chart{margin:.6em 0}figure.chart svg{max-width:100%;height:auto}
 .kf-viewer{margin:.6em 0}.kf-controls{display:flex;flex-wrap:wrap;gap:.5em;align-items:center}
@@ -47,22 +57,33 @@ figure.chart{margin:.6em 0}figure.chart svg{max-width:100%;height:auto}
 
 def pictures(report: Report, lang: str) -> list[str]:
     """A chart for each part that went wrong (plots.py)."""
-    return [f'<figure class="chart" data-part="{part}">{svg}</figure>' for part, svg in charts(report.motion, wrong(report), lang)]
+    return [f'<figure class="chart" data-part="{part}">{svg}<figcaption>{html.escape(caption)}</figcaption></figure>'
+            for part, svg, caption in charts(report.motion, wrong(report), lang)]
 
 
 def filmstrip(report: Report, lang: str) -> str:
-    """The drawn model, the submission's above the reference's, at a few instants."""
+    """The program's own drawing (OSMesa) playing the methods that went wrong, the submission's
+    above the reference's, at a few instants, captioned with what it plays; a row that
+    scrolls sideways where the screen is narrow."""
     if not report.filmstrip:
         return ""
-    def img(png: bytes | None) -> str:
-        return (f'<img alt="" src="data:image/png;base64,{base64.b64encode(png).decode()}">' if png
-                else "<span>—</span>")
-    mine, ref = ("yours", "reference") if lang == "en" else ("あなた", "参照解")
-    cells = "".join(f"<th>t = {t:.2f} s</th>" for t, _, _ in report.filmstrip)
-    row_mine = "".join(f"<td>{img(a)}</td>" for _, a, _ in report.filmstrip)
-    row_ref = "".join(f"<td>{img(b)}</td>" for _, _, b in report.filmstrip)
-    return (f"<table class='film'><tr><th></th>{cells}</tr><tr><th>{mine}</th>{row_mine}</tr>"
-            f"<tr><th>{ref}</th>{row_ref}</tr></table>")
+    e = html.escape
+
+    def img(png: bytes | None, alt: str) -> str:
+        return (f'<img alt="{e(alt)}" width="320" height="240" src="data:image/png;base64,{base64.b64encode(png).decode()}">'
+                if png else f'<span class="none">{e(catalogue.phrase("filmstrip_nothing", lang))}</span>')
+
+    mine, ref = catalogue.phrase("filmstrip_yours", lang), catalogue.phrase("filmstrip_reference", lang)
+    position, orientation = (catalogue.part_title(m, lang) for m in (report.filmed or ("linear", "euler")))
+    caption = catalogue.phrase("filmstrip_caption", lang, position=position, orientation=orientation,
+                               keys=" ".join(METHOD_KEYS[m] for m in report.filmed or ("linear", "euler")))
+    rows = []
+    for label, index in ((mine, 1), (ref, 2)):
+        cells = "".join(f"<figure>{img(shot[index], f'{label} t = {shot[0]:.2f} s')}<figcaption>t = {shot[0]:.2f} s"
+                        f"</figcaption></figure>" for shot in report.filmstrip)
+        rows.append(f'<h4>{e(label)}</h4><div class="film-row">{cells}</div>')
+    return (f'<section class="film"><h3>{e(catalogue.phrase("filmstrip_title", lang))}</h3>'
+            f'<p class="caption">{e(caption)}</p>{"".join(rows)}</section>')
 
 
 def wrong(report: Report) -> set[str]:
@@ -91,37 +112,55 @@ def row_class(score: float, max_score: float, noted: bool) -> str:
     return "full" if score >= max_score else ("partial" if score > 0 else "none")
 
 
+def banner_state(report: Report) -> str:
+    """The banner's state: the status, "stopped" for a graded program that freezes or crashes
+    when run (never shown as success, whatever its points), "full" for all the points."""
+    if stopped_program(report) is not None:
+        return f"{report.status.value} stopped"
+    full = report.status is Status.GRADED and report.score >= report.max_score
+    return f"{report.status.value}{' full' if full else ''}"
+
+
 def banner(report: Report, lang: str) -> str:
     """The state of the grading, in its own colour, with the sentence every surface shows."""
     e = html.escape
-    full = report.status is Status.GRADED and report.score >= report.max_score
     state, max_score = catalogue.status_title(report.status.value, lang), report.max_score
-    return (f'<div class="banner {report.status.value}{" full" if full else ""}" role="status">'
-            f"<b>{phrases_html(catalogue.phrase('banner', lang, state=state, score=report.score, max_score=max_score))}</b>"
-            f"{e(status_message(report, lang))}</div>")
+    headline = (catalogue.phrase("banner_no_score", lang, state=state) if report.status is Status.COMPILE_ERROR
+                else catalogue.phrase("banner", lang, state=state, score=report.score, max_score=max_score))
+    return (f'<div class="banner {banner_state(report)}" role="status">'
+            f"<b>{phrases_html(headline)}</b>{e(status_message(report, lang))}</div>")
 
 
 def compile_error(report: Report, lang: str) -> str:
-    """The first error with its line of code, then all the compiler's messages, folded."""
+    """The first error with its line of code, gcc's caret and fix-it lines, what it usually
+    means, then all the compiler's messages, folded."""
     e = html.escape
     output = printable(report.compiler_output)
     first = first_error(output)
-    code = f"<pre>{first.line:>5} | {e(first.code)}</pre>" if first and first.code else ""
+    code = f'<pre class="first-error">{e(chr(10).join(first.quoted))}</pre>' if first and first.quoted else ""
+    meaning = "".join(f'<p class="meaning"><b>{e(catalogue.phrase("compile_error_meaning", lang))}</b> {e(x)}</p>'
+                      for x in explanations(output, lang)[:1])
     rest = e("\n".join(compiler_errors(output)))
-    return f"{code}<details><summary>{e(catalogue.phrase('compile_error_rest', lang))}</summary><pre>{rest}</pre></details>"
+    return (f"{code}{meaning}<details><summary>{e(catalogue.phrase('compile_error_rest', lang))}</summary>"
+            f"<pre>{rest}</pre></details>")
 
 
 def diagnosis(part: str, d, lang: str) -> str:
-    """A diagnosis: its title as the heading (the code a small identifier beside it), its sentences."""
+    """A diagnosis: its title as the heading (the code a small identifier beside it), what is
+    wrong, the numbers, the hint on its own highlighted line, then the details folded (the
+    scenarios it was seen in, the C++ that shows the same numbers)."""
     e = html.escape
-    heading = diagnosis_heading(part, d.code, lang)
-    sentences = "".join(f"<p>{e(s)}</p>" for s in message_parts(d, lang))
-    code = reproduction(part, d.location, lang) if d.location else []
-    if code:
-        sentences += (f"<details><summary>{e(catalogue.phrase('reproduce', lang))}</summary>"
-                      f"<pre>{e(chr(10).join(code))}</pre></details>")
-    return (f'<div class="d" data-code="{e(d.code)}"><h3>{phrases_html(heading)}<code class="id">{e(d.code)}</code></h3>'
-            f"{sentences}</div>")
+    words = diagnosis_words(part, d, lang)
+    body = f'<p class="what">{e(words.what)}</p>' + "".join(f'<p class="numbers">{e(x)}</p>' for x in words.numbers)
+    if words.hint:
+        body += f'<p class="hint">{e(words.hint)}</p>'
+    details = f"<p>{e(words.scenarios)}</p>" if words.scenarios else ""
+    if words.reproduce:
+        details += f"<p>{e(catalogue.phrase('reproduce', lang))}</p><pre>{e(chr(10).join(words.reproduce))}</pre>"
+    if details:
+        body += f"<details><summary>{e(catalogue.phrase('details', lang))}</summary>{details}</details>"
+    return (f'<div class="d" data-code="{e(d.code)}"><h3>{phrases_html(words.heading)}<code class="id">{e(d.code)}</code>'
+            f"</h3>{body}</div>")
 
 
 def render(report: Report, lang: str, student: str = "", with_viewer: bool = True) -> str:
@@ -142,9 +181,12 @@ def render(report: Report, lang: str, student: str = "", with_viewer: bool = Tru
             f'<td class="n">{p.score:g} / {p.max_score:g}</td>'
             f'<td class="n">{sum(s.passed for s in p.scenarios)} / {len(p.scenarios)}</td></tr>' for p in report.parts)
         summary.append(f"<table><tr>{''.join(f'<th>{e(h)}</th>' for h in head)}</tr>{rows}</table>")
-        if any(p.diagnoses and p.max_score for p in report.parts):
+        stubs = stubs_sentence(report, lang)
+        if stubs:
+            summary.append(f'<p class="stubs">{e(stubs)}</p>')
+        if partial_credit_applies(report):
             summary.append(f"<p>{e(catalogue.phrase('partial_credit', lang))}</p>")
-        summary += [diagnosis(p.id, d, lang) for p in report.parts for d in p.diagnoses]
+        summary += [diagnosis(part, d, lang) for part, d in explained(report)]
     body.append(f'<section class="summary">{"".join(summary)}</section>')
     if report.status is Status.GRADED:
         body.append(viewer_html(report, lang) if with_viewer else "")

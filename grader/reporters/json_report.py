@@ -5,19 +5,36 @@ from __future__ import annotations
 import json
 
 from .. import catalogue
-from ..result import Diagnosis, Report
-from .words import message, reproduction, status_message
+from ..catalogue_gcc import explanations
+from ..result import Diagnosis, Report, Status
+from .words import (diagnosis_words, first_error, message, printable, status_message, stopped_sentence, stub_parts,
+                    stubs_sentence)
 
 
 def diagnosis(part: str, d: Diagnosis, lang: str) -> dict:
-    """A diagnosis: the contract's code and message, its title, its scenarios, and, where it
-    was seen in a function's sample, the C++ that shows the same numbers (``reproduce``)."""
+    """A diagnosis: the contract's code and message, its title, its scenarios, the message's
+    pieces as every surface lays them out (``what``, ``numbers``, ``hint``, ``scenarios_text``),
+    and, where it was seen in a function's sample, the C++ that shows the same numbers
+    (``reproduce``)."""
+    words = diagnosis_words(part, d, lang)
     out = {"code": d.code, "title": catalogue.title(d.code, lang), "message": message(d, lang),
-           "scenarios": list(d.scenarios)}
-    code = reproduction(part, d.location, lang) if d.location else []
-    if code:
-        out["reproduce"] = "\n".join(code)
+           "scenarios": list(d.scenarios), "heading": words.heading, "what": words.what,
+           "numbers": list(words.numbers), "hint": words.hint, "scenarios_text": words.scenarios}
+    if words.reproduce:
+        out["reproduce"] = "\n".join(words.reproduce)
     return out
+
+
+def compile_error(report: Report, lang: str) -> dict | None:
+    """The compiler's first error as a student reads it: its line, gcc's message, the quoted
+    line with gcc's caret and fix-it lines, and what it usually means (or "")."""
+    output = printable(report.compiler_output)
+    first = first_error(output)
+    if first is None:
+        return None
+    meaning = explanations(output, lang)
+    return {"line": first.line, "message": first.message, "quoted": "\n".join(first.quoted),
+            "meaning": meaning[0] if meaning else ""}
 
 
 def to_dict(report: Report, lang: str) -> dict:
@@ -48,6 +65,14 @@ def to_dict(report: Report, lang: str) -> dict:
         out["reason"] = report.reason
     if report.compiler_output:
         out["compiler_output"] = report.compiler_output
+    if report.status is Status.COMPILE_ERROR and (first := compile_error(report, lang)):
+        out["compile_error"] = first
+    # said once for the whole file, first: the program that stops when run, the stubs
+    if (stopped := stopped_sentence(report, lang)):
+        out["warning"] = stopped
+    if (stubs := stub_parts(report)):
+        out["stub_parts"] = stubs
+        out["stubs_message"] = stubs_sentence(report, lang)
     if report.program_output:
         out["program_output"] = report.program_output
     return out

@@ -42,11 +42,15 @@ def shown(points: np.ndarray) -> np.ndarray:
     return points[..., [0, 2, 1]] * np.array([1.0, -1.0, 1.0])
 
 
-def moments(errors: np.ndarray, times: np.ndarray, count: int = MOMENTS) -> list[int]:
-    """The samples where the error is largest, at least a (2 count)-th of the animation apart."""
+def moments(errors: np.ndarray, times: np.ndarray, count: int = MOMENTS, least: float = 1e-3) -> list[int]:
+    """The samples where the error is largest (and more than ``least``: never a moment where the
+    two coincide), at least a (2 count)-th of the animation apart."""
     spacing = (times[-1] - times[0]) / (2 * count)
     chosen: list[int] = []
-    for i in np.argsort(-np.nan_to_num(errors, nan=np.inf), kind="stable"):
+    errors = np.nan_to_num(errors, nan=np.inf)
+    for i in np.argsort(-errors, kind="stable"):
+        if not errors[i] > least:
+            break
         if all(abs(times[i] - times[j]) > spacing for j in chosen):
             chosen.append(int(i))
         if len(chosen) == count:
@@ -70,7 +74,7 @@ def strip_png(trace: Trace, by_part: dict[str, Trace], lang: str) -> bytes:
     finite = np.isfinite(p_got).all(axis=1) & np.isfinite(r_got).all(axis=(1, 2))
     errors = np.array([np.linalg.norm(placed(vertices, r_got[i], p_got[i]) - placed(vertices, r_ref[i], p_ref[i]),
                                       axis=1).max() if finite[i] else np.inf for i in range(len(times))])
-    chosen = moments(errors, times)
+    chosen = moments(errors, times) or [int(np.argmax(np.nan_to_num(errors, nan=np.inf)))]
     method = catalogue.part_title(trace.part, lang)
     mine, reference = catalogue.phrase("picture_yours", lang), catalogue.phrase("picture_reference", lang)
     with matplotlib.rc_context({"font.family": FONTS, "font.size": 9}):

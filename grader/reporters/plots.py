@@ -27,6 +27,26 @@ def _svg(fig) -> str:
     return text[text.index("<svg"):]
 
 
+def broken_at_jumps(points: np.ndarray, times, keys) -> np.ndarray:
+    """The points with a row of NaN (where matplotlib breaks a line) between two segments
+    where the path jumps: a step across a key much longer than the steps on either side of
+    it (a function that holds a key within each segment must not look like straight lines
+    between keys)."""
+    points = np.asarray(points, dtype=float)
+    if not keys or len(points) < 3:
+        return points
+    times = np.asarray(times)
+    steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    rows = []
+    for k in keys[1:-1]:
+        i = int(np.searchsorted(times, k.time))  # the first sample of the segment that starts at this key
+        if 1 <= i < len(steps):
+            near = np.concatenate([steps[max(0, i - 4):i - 1], steps[i:i + 3]])
+            if steps[i - 1] > 1e-6 and steps[i - 1] > 3 * (near.max() if near.size else 0):
+                rows.append(i)
+    return np.insert(points, rows, np.nan, axis=0) if rows else points
+
+
 def trajectory_svg(trace: Trace, lang: str) -> str:
     """The three projections of a position task's trajectory, with the keys numbered."""
     matplotlib = matplotlib_agg()
@@ -35,11 +55,12 @@ def trajectory_svg(trace: Trace, lang: str) -> str:
     got, expected = np.asarray(trace.got), np.asarray(trace.expected)
     mine, reference = catalogue.phrase("picture_yours", lang), catalogue.phrase("picture_reference", lang)
     keys = np.array([k.pos for k in trace.keys]) if trace.keys else np.zeros((0, 3))
+    shown_got = broken_at_jumps(got, trace.times, trace.keys)
     with matplotlib.rc_context({"font.family": FONTS, "font.size": 9, "svg.fonttype": "none"}):
         fig, axes = plt.subplots(1, 3, figsize=(10, 3.6))
         for ax, ((h, v), title) in zip(axes, PROJECTIONS):
             ax.plot(expected[:, h], expected[:, v], "--", color=REFERENCE_COLOUR, label=reference, linewidth=1.5)
-            ax.plot(got[:, h], got[:, v], "-", color=STUDENT_COLOUR, label=mine, linewidth=1.5)
+            ax.plot(shown_got[:, h], shown_got[:, v], "-", color=STUDENT_COLOUR, label=mine, linewidth=1.5)
             ax.plot(keys[:, h], keys[:, v], "o", color="#333", markersize=4, label=catalogue.phrase("picture_keys", lang))
             for i, key in enumerate(keys):
                 ax.annotate(str(i), (key[h], key[v]), textcoords="offset points", xytext=(4, 4), fontsize=8)
@@ -69,7 +90,8 @@ def orientation_error_svg(trace: Trace, lang: str) -> str:
     label = catalogue.phrase("picture_angle_off", lang)
     with matplotlib.rc_context({"font.family": FONTS, "font.size": 9, "svg.fonttype": "none"}):
         fig, ax = plt.subplots(figsize=(8, 3.2))
-        ax.plot(trace.times, angles, color=STUDENT_COLOUR, label=label)
+        steps = broken_at_jumps(np.column_stack([trace.times, np.nan_to_num(angles)]), trace.times, trace.keys)
+        ax.plot(steps[:, 0], np.where(np.isnan(steps[:, 0]), np.nan, steps[:, 1]), color=STUDENT_COLOUR, label=label)
         for i, key in enumerate(trace.keys):
             ax.axvline(key.time, color="#999", linewidth=0.8, linestyle=":")
             ax.annotate(catalogue.phrase("picture_key", lang, n=i), (key.time, 1), xycoords=("data", "axes fraction"),
@@ -85,7 +107,13 @@ def orientation_error_svg(trace: Trace, lang: str) -> str:
     return svg
 
 
-def charts(motion: tuple[Trace, ...], wrong: set[str], lang: str) -> list[tuple[str, str]]:
-    """(part, SVG) for each part in ``wrong`` whose samples have values to draw."""
-    return [(t.part, trajectory_svg(t, lang) if t.part in POSITION_PARTS else orientation_error_svg(t, lang))
-            for t in motion if t.part in wrong and drawable(t)]
+def charts(motion: tuple[Trace, ...], wrong: set[str], lang: str) -> list[tuple[str, str, str]]:
+    """(part, SVG, caption) for each part in ``wrong`` whose samples have values to draw."""
+    out = []
+    for t in motion:
+        if t.part in wrong and drawable(t):
+            position = t.part in POSITION_PARTS
+            caption = catalogue.phrase("chart_path" if position else "chart_angle", lang,
+                                       method=catalogue.part_title(t.part, lang))
+            out.append((t.part, trajectory_svg(t, lang) if position else orientation_error_svg(t, lang), caption))
+    return out

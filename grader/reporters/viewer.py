@@ -22,7 +22,7 @@ from ..result import Report
 from .method_strip import PARTS_SHOWN, poses
 
 BUNDLE = Path(__file__).resolve().parents[2] / "viewer" / "dist" / "viewer.js"
-WORDS = ("play", "pause", "time", "method", "legend", "no_webgl", "title")
+WORDS = ("play", "pause", "time", "method", "legend", "no_webgl", "title", "largest", "reset")
 
 
 @lru_cache(maxsize=1)
@@ -78,7 +78,7 @@ def motion_data(report: Report, lang: str) -> dict | None:
     mesh = load_model()
     keys = by_part[shown[0]].keys
     return {"methods": methods, "duration": round(float(by_part[shown[0]].times[-1]), 5),
-            "keys": [list(k.pos) for k in keys],
+            "keys": [list(k.pos) for k in keys], "key_times": [round(float(k.time), 5) for k in keys],
             "model": {"vertices": _numbers(np.asarray(mesh.vertices)), "faces": np.asarray(mesh.faces).tolist()},
             "words": {w: catalogue.phrase(f"viewer_{w}", lang) for w in WORDS}}
 

@@ -13,8 +13,9 @@ import re
 
 from .. import catalogue
 from ..result import Report, Status
-from .words import (compiler_errors, first_error, message, notices, one_line, quoted,
-                    value_lines)
+from ..catalogue_gcc import explanations
+from .words import (compiler_errors, diagnosis_words, explained, first_error, notices, one_line,
+                    partial_credit_applies, quoted, stopped_sentence, stubs_sentence, value_lines)
 
 MARKER = re.compile(r"^[ \t]*(-|>|<\|--|--\|>|Comment :=>>|Grade :=>>)")
 SIMPLE_NAME = re.compile(r"[\w.-]{1,100}\.(cpp|cc|cxx|C)")
@@ -47,40 +48,67 @@ def scaled(report: Report, grade_range: tuple[float, float] | None) -> float:
     return round(low + (high - low) * report.score / report.max_score, 2)
 
 
+def _part_title(p, lang: str) -> str:
+    """A part's title, marked where it lost points (a collapsed list shows where they went)."""
+    mark = "✓" if p.score >= p.max_score and not p.diagnoses else "✗"
+    return _title(f"{mark} {catalogue.part_title(p.id, lang)} ({p.score:g} / {p.max_score:g})")
+
+
+def _total(report: Report, lang: str, grade_range: tuple[float, float] | None) -> str:
+    """The first title: the total, and the activity's grade where it is scaled."""
+    if grade_range is None:
+        return _title(catalogue.phrase("vpl_total_title", lang, score=report.score, max_score=report.max_score))
+    return _title(catalogue.phrase("vpl_total", lang, score=report.score, max_score=report.max_score,
+                                   grade=scaled(report, grade_range), grade_max=grade_range[1]))
+
+
 def render(report: Report, lang: str, grade_range: tuple[float, float] | None = None, with_grade: bool = True) -> str:
     """The VPL output; the grade is scaled into ``grade_range`` when given, and left out
-    where it would be wrong (the grader could not grade)."""
-    lines = ["<|--", *(_title(n) for n in notices(report, lang))]
+    where it would be wrong (the grader could not grade). A graded file's first title is the
+    total, then what holds for the whole file (a program that stops, the stubs, how points
+    are shared), then a title a part, marked where it lost points."""
+    lines = ["<|--"]
     if report.status is Status.COMPILE_ERROR:
+        lines += [_title(n) for n in notices(report, lang)]
         # A title is the grader's words only: the compiler's echo of the student's code is quoted.
         output = as_submitted(report.compiler_output, report.file)
         first = first_error(output)
         if first and first.line:  # FILE:LINE as VPL links it to its editor (vplutil.js genFileLinks)
             lines.append(_title(catalogue.phrase("compile_error_at", lang, line=first.line)))
-            lines += quoted(f"{report.file}:{first.line}: {first.message}\n{first.line:>5} | {first.code}")
+            lines += quoted(f"{report.file}:{first.line}: {first.message}\n" + "\n".join(first.quoted))
         else:
             lines.append(_title(catalogue.phrase("compile_error", lang)))
+        lines += [_own(sentence) for sentence in explanations(output, lang)[:1]]
         lines += [_title(catalogue.phrase("compile_error_rest", lang)), *quoted("\n".join(compiler_errors(output)))]
     elif report.status is Status.REJECTED:
+        lines += [_title(n) for n in notices(report, lang)]
         lines.append(_title(catalogue.phrase("rejected", lang, reason=report.reason)))
     elif report.status is Status.INTERNAL_ERROR:
+        lines += [_title(n) for n in notices(report, lang)]
         lines.append(_title(report.reason))
     else:
+        lines.append(_total(report, lang, grade_range))
+        lines += [_own(n) for n in notices(report, lang)]
+        for sentence in (stopped_sentence(report, lang), stubs_sentence(report, lang)):
+            if sentence:
+                lines.append(_own(sentence))
+        if partial_credit_applies(report):
+            lines.append(_own(catalogue.phrase("partial_credit", lang)))
+        shown = explained(report)
         for p in report.parts:
-            lines.append(_title(f"{catalogue.part_title(p.id, lang)} ({p.score:g} / {p.max_score:g})"))
-            for d in p.diagnoses:
-                # the title first, the code a small identifier beside it
+            lines.append(_part_title(p, lang))
+            for part, d in shown:
+                if part != p.id:
+                    continue
+                words = diagnosis_words(part, d, lang)
                 lines.append(_own(catalogue.phrase("vpl_diagnosis", lang, title=catalogue.title(d.code, lang),
-                                                   code=d.code, message=message(d, lang))))
+                                                   code=d.code, message=words.what)))
+                lines += [_own(sentence) for sentence in words.numbers]
                 lines += quoted("\n".join(value_lines(d, lang)))
+                lines += [_own(sentence) for sentence in (words.hint, words.scenarios) if sentence]
         if report.program_output:
             lines += [_title(catalogue.phrase("program_output", lang, size=len(report.program_output.encode()))),
                       *quoted(report.program_output)]
-    if report.status is Status.GRADED and any(p.diagnoses and p.max_score for p in report.parts):
-        lines.append(_own(catalogue.phrase("partial_credit", lang)))
-    if grade_range is not None:
-        lines.append(_own(catalogue.phrase("vpl_total", lang, score=report.score, max_score=report.max_score,
-                                           grade=scaled(report, grade_range), grade_max=grade_range[1])))
     lines.append("--|>")
     if with_grade:
         lines.append(f"Grade :=>>{scaled(report, grade_range):g}")

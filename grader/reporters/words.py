@@ -22,7 +22,8 @@ def show_value(sample: Sample, lang: str) -> str:
         return f"({v[0]:.4f}, {v[1]:.4f}, {v[2]:.4f})"
     if sample.kind is ValueKind.TIME:
         return f"t = {v[0]:.3f} s"
-    yaw, pitch, roll = (math.degrees(a) for a in geometry.matrix_to_euler(np.array(v).reshape(3, 3)))
+    # rounded as shown, + 0.0: never "-0.0°"
+    yaw, pitch, roll = (round(math.degrees(a), 1) + 0.0 for a in geometry.matrix_to_euler(np.array(v).reshape(3, 3)))
     return catalogue.phrase("rotation", lang, yaw=yaw, pitch=pitch, roll=roll)
 
 
@@ -61,8 +62,41 @@ def value_lines(d: Diagnosis, lang: str) -> list[str]:
     return [labels[0] + show_value(d.location.expected, lang), labels[1] + show_value(d.location.got, lang)]
 
 
+def stopped_function(facts: dict, lang: str) -> str:
+    """The program's function a playback stopped in, as a student knows it: 'Idle (the function
+    given to glutIdleFunc)', 'main', or 'one of its functions' where the harness could not tell."""
+    callback, name, registration = (str(facts.get(k) or "") for k in ("stuck_in", "function", "registration"))
+    if callback == "main":
+        return catalogue.phrase("function_main", lang)
+    if registration and name:
+        return catalogue.phrase("function_named", lang, function=name, registration=registration)
+    if registration:
+        return catalogue.phrase("function_unnamed", lang, registration=registration)
+    return catalogue.phrase("function_unknown", lang)
+
+
+def stopped_program(report: Report) -> Diagnosis | None:
+    """The diagnosis that says the program a student runs freezes or crashes (its playback did
+    not come through), whatever it costs: every surface says it first."""
+    if report.status is not Status.GRADED:
+        return None
+    return next((d for p in report.parts if p.id == "playback" for d in p.diagnoses
+                 if d.kind in ("timeout", "crashed")), None)
+
+
+def stopped_sentence(report: Report, lang: str) -> str:
+    """'Your program freezes when run: Idle (...) never returns.', or '' when it runs."""
+    d = stopped_program(report)
+    if d is None:
+        return ""
+    key = "program_freezes" if d.kind == "timeout" else "program_crashes"
+    return catalogue.phrase(key, lang, function=stopped_function(dict(d.facts), lang))
+
+
 def _facts(d: Diagnosis, lang: str) -> dict:
     facts = dict(d.facts)
+    if "stuck_in" in facts:
+        facts["function"] = stopped_function(facts, lang)
     if "detail" in facts:
         facts["detail"] = catalogue.failure_text(str(facts["detail"]), lang)
     if "direction" in facts:
@@ -98,16 +132,27 @@ class FirstError:
     line: int | None  # None: a linker's error, which has no line
     message: str
     code: str  # the source line as the compiler quoted it, or ""
+    quoted: tuple[str, ...] = ()  # that line as g++ quoted it, with its caret and fix-it lines under it
+
+
+GCC_QUOTED = re.compile(r"^ *\d* \|.*$")
 
 
 def first_error(output: str) -> FirstError | None:
     """The first error in the compiler's output (g++'s 'FILE:LINE:COL: error: ...', or the
-    linker's 'undefined reference'), with the line of code g++ quotes after it."""
+    linker's 'undefined reference'), with the line of code g++ quotes after it and its caret
+    line and fix-it suggestion."""
     match = GCC_ERROR.search(output)
     if match:
         line = int(match["line"])
         quoted_code = re.compile(rf"^\s*{line} \| (.*)$", re.M).search(output, match.end())
-        return FirstError(line, match["message"].strip(), quoted_code[1].rstrip() if quoted_code else "")
+        quoted: list[str] = []
+        for text in output[match.end():].lstrip("\n").splitlines()[:8]:
+            if not GCC_QUOTED.match(text) or (quoted and re.match(r"^ *\d+ \|", text)):
+                break  # a quote ends at the next message, or at another source line (a note's)
+            quoted.append(text.rstrip())
+        return FirstError(line, match["message"].strip(), quoted_code[1].rstrip() if quoted_code else "",
+                          tuple(quoted))
     match = LINKER_ERROR.search(output)
     if match:
         return FirstError(None, match[0].split(": ", 1)[-1].strip() if ": " in match[0] else match[0].strip(), "")
@@ -133,14 +178,17 @@ def status_message(report: Report, lang: str) -> str:
         return catalogue.phrase("rejected", lang, reason=report.reason)
     if report.status is Status.INTERNAL_ERROR:
         return catalogue.phrase("internal_error", lang, reason=report.reason)
+    stopped = stopped_sentence(report, lang)
     separator = "、" if lang == "ja" else ", "
     lost = [catalogue.part_title(p.id, lang) for p in report.parts if p.score < p.max_score]
     noted = [catalogue.part_title(p.id, lang) for p in report.parts if p.diagnoses]
     if lost:
-        return catalogue.phrase("graded_lost", lang, parts=separator.join(lost))
-    if noted:
-        return catalogue.phrase("graded_notes", lang, parts=separator.join(noted))
-    return catalogue.phrase("all_correct", lang)
+        said = catalogue.phrase("graded_lost", lang, parts=separator.join(lost))
+    elif noted and not stopped:
+        said = catalogue.phrase("graded_notes", lang, parts=separator.join(noted))
+    else:
+        said = "" if stopped else catalogue.phrase("all_correct", lang)
+    return ("" if lang == "ja" else " ").join(x for x in (stopped, said) if x)
 
 
 def table_heads(lang: str) -> tuple[str, str, str]:
@@ -154,6 +202,63 @@ def diagnosis_heading(part: str, code: str, lang: str) -> str:
                             title=catalogue.title(code, lang))
 
 
+@dataclass(frozen=True)
+class DiagnosisWords:
+    """A diagnosis as every surface lays it out: the heading, what is wrong in one sentence, the
+    numbers that show it, the hint on a line of its own, then the details (the scenarios it
+    was seen in, the C++ that shows the same numbers)."""
+
+    heading: str
+    what: str
+    numbers: tuple[str, ...]
+    hint: str  # "Hint: ..." or ""
+    scenarios: str  # "Scenarios affected: ..." or ""
+    reproduce: tuple[str, ...]  # lines of C++, or none
+
+
+def diagnosis_words(part: str, d: Diagnosis, lang: str) -> DiagnosisWords:
+    """The words of one diagnosis (message_parts, grouped)."""
+    facts = _facts(d, lang)
+    numbers = [where(d.location, lang)] if d.location is not None else []
+    pattern = facts.get("pattern")
+    if pattern in catalogue.PATTERNS:
+        numbers.append(catalogue.pattern_text(pattern, lang))
+    hint = catalogue.hint(d.code, lang, **facts)
+    return DiagnosisWords(
+        diagnosis_heading(part, d.code, lang), catalogue.what(d.code, lang, **facts), tuple(numbers),
+        catalogue.phrase("hint", lang, hint=hint) if hint else "",
+        catalogue.phrase("scenarios", lang, scenarios=", ".join(d.scenarios)) if len(d.scenarios) > 1 else "",
+        tuple(reproduction(part, d.location, lang)) if d.location else ())
+
+
+def stub_parts(report: Report) -> list[str]:
+    """The parts still the template's stub (their one diagnosis: not implemented): said once, in
+    one line, with no numbers, snippets or pictures."""
+    return [p.id for p in report.parts
+            if p.diagnoses and all(d.kind == "not_implemented" for d in p.diagnoses)]
+
+
+def stubs_sentence(report: Report, lang: str) -> str:
+    """'4 parts are still the template's: ...', or ''."""
+    stubs = stub_parts(report)
+    if not stubs:
+        return ""
+    separator = "、" if lang == "ja" else ", "
+    return catalogue.phrase("still_the_template", lang, count=len(stubs),
+                            parts=separator.join(catalogue.part_title(p, lang) for p in stubs))
+
+
+def explained(report: Report) -> list[tuple[str, Diagnosis]]:
+    """The diagnoses each surface shows in full: all but the stubs'."""
+    stubs = set(stub_parts(report))
+    return [(p.id, d) for p in report.parts if p.id not in stubs for d in p.diagnoses]
+
+
+def partial_credit_applies(report: Report) -> bool:
+    """Whether a part got some of its points but not all (the note on how points are shared)."""
+    return report.status is Status.GRADED and any(0 < p.score < p.max_score for p in report.parts)
+
+
 def message_parts(d: Diagnosis, lang: str) -> list[str]:
     """The sentences of a diagnosis, a group each: what, where, which scenarios, where the
     wrong values are (when that is a clue), the hint."""
@@ -165,7 +270,7 @@ def message_parts(d: Diagnosis, lang: str) -> list[str]:
     pattern = dict(d.facts).get("pattern")
     if pattern in catalogue.PATTERNS:
         parts.append(catalogue.pattern_text(pattern, lang))
-    hint = catalogue.hint(d.code, lang)
+    hint = catalogue.hint(d.code, lang, **_facts(d, lang))
     if hint:
         parts.append(catalogue.phrase("hint", lang, hint=hint))
     return parts

@@ -6,7 +6,8 @@
 // model's mesh, the keys, the words of the buttons); nothing of the submission's. Each
 // element with data-kf-viewer becomes a view. It says how it is doing in data
 // attributes (data-state: "running", or "no-webgl" where the browser has none; data-time:
-// the animation time shown; data-part: the method shown), which the browser test reads.
+// the animation time shown; data-part: the method shown; data-camera: where the camera is,
+// which dragging changes), which the browser test reads.
 import {
   AmbientLight,
   BufferAttribute,
@@ -28,6 +29,7 @@ import {
   Vector3,
   WebGLRenderer,
 } from "three";
+import {OrbitControls} from "three/examples/jsm/controls/OrbitControls.js";
 
 const STUDENT = 0xc0392b;
 const REFERENCE = 0x2c7bb6;
@@ -81,12 +83,17 @@ function view(container, data) {
   const select = element("select", {"aria-label": words.method});
   for (const m of data.methods) select.appendChild(element("option", {value: m.part}, m.title));
   const play = element("button", {type: "button"}, words.pause);
-  const slider = element("input", {type: "range", min: "0", max: String(data.duration), step: "0.01", value: "0"});
+  const marks = element("datalist", {id: `kf-keys-${Math.random().toString(36).slice(2)}`});
+  for (const k of data.key_times || []) marks.appendChild(element("option", {value: String(k)}));
+  const slider = element("input", {type: "range", min: "0", max: String(data.duration), step: "0.01", value: "0",
+                                   list: marks.id});
   slider.setAttribute("aria-label", words.time);
   const clock = element("span", {}, "t = 0.00 s");
+  const largest = element("button", {type: "button", "data-kf": "largest"}, words.largest);
+  const reset = element("button", {type: "button", "data-kf": "reset"}, words.reset);
   const legend = element("p", {}, words.legend);
   const controls = element("div", {class: "kf-controls"});
-  controls.append(select, play, slider, clock);
+  controls.append(select, play, slider, clock, largest, reset, marks);
   container.append(canvas, controls, legend);
 
   let renderer;
@@ -114,8 +121,21 @@ function view(container, data) {
   const centre = new Vector3(...box.min.map((v, i) => (v + box.max[i]) / 2));
   const size = Math.max(...box.max.map((v, i) => v - box.min[i]), 2);
   const camera = new PerspectiveCamera(40, 640 / 400, 0.1, 200);
-  camera.position.copy(centre).add(new Vector3(0, size * 0.45, size * 1.25));
+  const home = centre.clone().add(new Vector3(0, size * 0.45, size * 1.25));
+  camera.position.copy(home);
   camera.lookAt(centre);
+  // orbit, zoom and pan with the mouse or a finger (three.js's own controls)
+  const orbit = new OrbitControls(camera, canvas);
+  orbit.target.copy(centre);
+  orbit.update();
+  const said = () => { container.dataset.camera = camera.position.toArray().map((x) => x.toFixed(3)).join(","); };
+  orbit.addEventListener("change", said);
+  said();
+  reset.onclick = () => {
+    camera.position.copy(home);
+    orbit.target.copy(centre);
+    orbit.update();
+  };
 
   let method = data.methods[0];
   function choose(part) {
@@ -131,6 +151,19 @@ function view(container, data) {
   play.onclick = () => {
     playing = !playing;
     play.textContent = playing ? words.pause : words.play;
+  };
+  // the moment the two planes are furthest apart (position and turn), paused there
+  largest.onclick = () => {
+    let best = 0, at = 0;
+    method.times.forEach((time, i) => {
+      const a = poseAt(method.student, method.times, time), b = poseAt(method.reference, method.times, time);
+      if (!a || !b) return;
+      const apart = a.position.distanceTo(b.position) + a.quaternion.angleTo(b.quaternion);
+      if (apart > best) best = apart, at = time;
+    });
+    t = at;
+    playing = false;
+    play.textContent = words.play;
   };
   slider.oninput = () => {
     t = Number(slider.value);

@@ -1,0 +1,165 @@
+"""Feedback a student reads in one glance, on every surface but the page (tests/test_feedback_page.py):
+a program that freezes is never shown as success and its first lines name the function, the
+untouched template is one line, the terminal fits 40 columns, VPL's total comes first, and a
+compile error keeps gcc's caret with a Japanese explanation. Each test was run against a broken
+copy of what it guards (named in its docstring)."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import pytest
+from wcwidth import wcswidth
+
+from conftest import PROJECT
+from corpus_entries import CORPUS_DIR, REFERENCE, CorpusEntry
+from cpp_source import replace_functions
+from grader.batch.worksheet import feedback_comment
+from grader.pipeline import grade_submission
+from grader.reporters import html_report, json_report, text, vpl
+from grader.result import Status
+
+TEMPLATE = PROJECT / "student_template" / "keyframe_sample.cpp"
+
+
+def idle_that_never_returns() -> bytes:
+    """The model answer whose Idle spins for ever: every function right, the program frozen."""
+    source = REFERENCE.read_text(encoding="utf-8")
+    assert "void Idle() {\n" in source
+    return source.replace("void Idle() {\n", "void Idle() {\n    for (volatile int spin = 0;; spin = spin + 1) {}\n",
+                          1).encode()
+
+
+def display_that_crashes() -> bytes:
+    source = REFERENCE.read_text(encoding="utf-8")
+    return source.replace("void Display() {\n", "void Display() {\n    { volatile int* p = nullptr; *p = 1; }\n",
+                          1).encode()
+
+
+@pytest.fixture(scope="module")
+def graded(assignment, toolchain, sandbox):
+    cache = {}
+
+    def grade(name: str, data: bytes):
+        if name not in cache:
+            cache[name] = grade_submission(data, assignment=assignment, toolchain=toolchain, sandbox=sandbox)
+        return cache[name]
+    return grade
+
+
+@pytest.mark.parametrize("lang", ["en", "ja"])
+def test_a_frozen_idle_is_said_first_everywhere_and_never_as_success(graded, lang):
+    """Broken copies tried: without the harness's progress record the sentence names no function
+    ('one of its functions'), and without stopped_sentence the banner of 100 / 100 is 'full'."""
+    report = graded("idle", idle_that_never_returns())
+    assert report.status is Status.GRADED and report.score == report.max_score, "playback has no points to lose"
+    freezes = "実行すると止まります" if lang == "ja" else "freezes when run"
+    named = "Idle（glutIdleFunc に登録した関数）" if lang == "ja" else "Idle (the function given to glutIdleFunc)"
+    terminal = text.render(report, lang, 80).splitlines()
+    assert freezes in " ".join(terminal[:3]) and named in " ".join(terminal[:4]), terminal[:4]
+    comments = vpl.render(report, lang).splitlines()
+    assert freezes in comments[2] and named in comments[2], comments[:3]
+    result = json_report.to_dict(report, lang)
+    assert result["message"].startswith(result["warning"]) and named in result["warning"]
+    page = html_report.render(report, lang)
+    banner = re.search(r'<div class="banner ([^"]*)"[^>]*>(.*?)</div>', page)
+    assert "stopped" in banner[1] and "full" not in banner[1], banner[1]
+    assert freezes in banner[2]
+
+    class Stored:
+        status, score, max_score = "graded", report.score, report.max_score
+    Stored.result = json.loads(json_report.render(report, lang))
+    assert feedback_comment(Stored).startswith(result["warning"]), "the batch's comment says it first"
+
+
+def test_a_crash_in_display_names_display(graded):
+    report = graded("display", display_that_crashes())
+    sentence = " ".join(line.strip() for line in text.render(report, "en", 120).splitlines()[1:2])
+    assert "crashes when run, in Display (the function given to glutDisplayFunc)" in sentence, sentence
+
+
+@pytest.mark.parametrize("lang", ["en", "ja"])
+def test_the_untouched_template_is_said_in_one_line(graded, lang):
+    """At most 25 lines at 80 columns, no snippet, the stubs named once (broken copy tried: every
+    stub's diagnosis in full, as before, is about 100 lines)."""
+    report = graded("template", TEMPLATE.read_bytes())
+    lines = text.render(report, lang, 80).splitlines()
+    assert len(lines) <= 25, "\n".join(lines)
+    whole = "\n".join(lines)
+    assert "auto key =" not in whole and "not_implemented" not in whole
+    assert ("4つの課題がまだテンプレートのままです" if lang == "ja" else "Still the template's stub") in whole
+    comments = vpl.render(report, lang)
+    assert "auto key" not in comments and comments.count("not_implemented") == 0
+
+
+@pytest.mark.parametrize("lang", ["en", "ja"])
+@pytest.mark.parametrize("columns", [40, 43, 57, 80])
+def test_the_terminal_report_fits_any_width_from_40_columns(graded, lang, columns):
+    """Broken copies tried: the wide table at 40 columns is 64 wide; the snippet unbroken is 66."""
+    mistakes = (PROJECT / "examples" / "student_bezier_and_slerp_mistakes.cpp").read_bytes()
+    for name, data in (("mistakes", mistakes), ("idle", idle_that_never_returns()), ("template", TEMPLATE.read_bytes())):
+        out = text.render(graded(name, data), lang, columns)
+        wide = [line for line in out.splitlines() if wcswidth(line) > columns]
+        assert wide == [], f"{name}: {wide}"
+        assert not re.search(r"\d\n\s*/ \d|/\n\s*\d", out), "never a break inside 'N / M'"
+        assert not re.search(r"dot\n", out)
+
+
+def test_snippets_broken_at_40_columns_still_compile(graded, toolchain, tmp_path):
+    """A snippet line broken for the width ends in a backslash, which C++ splices back: pasted
+    as shown, it compiles (with g++ -fsyntax-only, inside a main of the student's template)."""
+    report = graded("mistakes", (PROJECT / "examples" / "student_bezier_and_slerp_mistakes.cpp").read_bytes())
+    out = text.render(report, "ja", 40).splitlines()
+    start = next(i for i, line in enumerate(out) if "auto key = [](" in line)
+    end = next(i for i in range(start, len(out)) if out[i].lstrip().startswith("// "))
+    while out[end].endswith("\\"):
+        end += 1
+    snippet = "\n".join(line[4:] for line in out[start:end + 1])
+    assert "\\\n" in snippet, "the snippet was broken at 40 columns"
+    source = TEMPLATE.read_text(encoding="utf-8")
+    main = re.search(r"int main\([^)]*\) \{\n", source)
+    program = tmp_path / "keyframe_sample.cpp"
+    program.write_text(source[:main.end()] + snippet + "\n" + source[main.end():], encoding="utf-8")
+    import subprocess
+    include = PROJECT / "student_template"
+    done = subprocess.run(["g++", "-std=c++17", "-fsyntax-only", "-I", str(include), "-include", "cstdio",
+                           str(program)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+
+
+@pytest.mark.parametrize("lang", ["en", "ja"])
+def test_a_compile_error_keeps_gccs_caret_and_says_what_it_means(graded, lang):
+    """The missing ';' of the corpus: gcc's caret line under the quoted line, a sentence in the
+    student's language on what it means, and no '0 / 100' (broken copy tried: the first error
+    without its caret lines, as before, fails the caret assertion)."""
+    source = replace_functions(REFERENCE.read_text(encoding="utf-8"),
+                               (CORPUS_DIR / "compile_error_missing_semicolon.cpp").read_text(encoding="utf-8"))
+    report = graded("compile_error", source.encode())
+    assert report.status is Status.COMPILE_ERROR
+    out = text.render(report, lang, 80)
+    head = out.split("\n\n")[1]
+    assert re.search(r"^\s+\d+ \| .*return keys\[seg\]\.pos.*\n\s+\| *\^", head, re.M), head
+    meaning = "「;」がありません" if lang == "ja" else "A ';' is missing"
+    assert meaning in out
+    assert "0 / 100" not in out.splitlines()[0] and ("まだ得点はありません" if lang == "ja" else "no score yet") in out
+    result = json_report.to_dict(report, lang)
+    assert "^" in result["compile_error"]["quoted"] and meaning in result["compile_error"]["meaning"]
+    comments = vpl.render(report, lang)
+    assert meaning in comments and re.search(r"^>\s+\| *\^", comments, re.M)
+
+
+def test_the_diagnosis_keeps_its_pieces_apart(graded):
+    """what / numbers / hint are separate in the JSON result (the page lays them out), and the
+    message of the contract is still their sum."""
+    report = graded("mistakes", (PROJECT / "examples" / "student_bezier_and_slerp_mistakes.cpp").read_bytes())
+    for part in json_report.to_dict(report, "ja")["parts"]:
+        for d in part["diagnoses"]:
+            assert d["hint"].startswith("ヒント：") and d["hint"] in d["message"] and d["what"] in d["message"]
+            assert all(n in d["message"] for n in d["numbers"])
+
+
+def test_no_angle_prints_as_minus_zero(graded):
+    report = graded("slerp", CorpusEntry("slerp_long_path", CORPUS_DIR / "slerp_long_path.cpp").source().encode())
+    for lang in ("en", "ja"):
+        assert "-0.0°" not in text.render(report, lang, 80) and "-0.0°" not in vpl.render(report, lang)
