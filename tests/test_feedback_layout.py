@@ -163,3 +163,22 @@ def test_no_angle_prints_as_minus_zero(graded):
     report = graded("slerp", CorpusEntry("slerp_long_path", CORPUS_DIR / "slerp_long_path.cpp").source().encode())
     for lang in ("en", "ja"):
         assert "-0.0°" not in text.render(report, lang, 80) and "-0.0°" not in vpl.render(report, lang)
+
+
+def test_a_path_that_holds_each_key_is_drawn_broken_not_as_lines_between_keys():
+    """A function that stays at keys[seg] within each segment: its chart and its 3D path break
+    at every inner key; a smooth path (the reference's linear one) never breaks (broken copy
+    tried: samples joined across segments, as before, draw the stub as the linear path)."""
+    import numpy as np
+
+    from grader.motion import MOTION_SAMPLES
+    from grader.reporters.plots import broken_at_jumps, jumps_at_keys
+    from grader.scenarios import Key
+
+    keys = [Key(float(t), (float(t), float(t % 2), 0.0), (1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0)) for t in range(5)]
+    times = [seg + i / MOTION_SAMPLES for seg in range(4) for i in range(MOTION_SAMPLES)] + [4.0]
+    held = np.array([keys[min(int(t), 3)].pos if t < 4 else keys[4].pos for t in times])
+    smooth = np.array([[t, 1 - abs((t % 2) - 1), 0.0] for t in times])
+    assert jumps_at_keys(held, times, keys) == [MOTION_SAMPLES * k for k in (1, 2, 3)]
+    assert jumps_at_keys(smooth, times, keys) == []
+    assert np.isnan(broken_at_jumps(held, times, keys)).any(axis=1).sum() == 3

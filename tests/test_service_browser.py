@@ -63,7 +63,7 @@ def test_a_student_uploads_on_the_page_and_sees_the_score_and_the_diagnosis(brow
     assert page.inner_text("#score") == f"graded: {result['score']:g} / 100"
     diagnosis = page.locator('#diagnoses [data-code="slerp.long_path"]')
     assert "long way" in diagnosis.inner_text() and "Turns the long way round" in diagnosis.locator("h3").inner_text()
-    assert page.inner_text("#state") == "graded"
+    assert page.inner_text("#state") == "", "the state is said once, in the banner"
     classes = page.eval_on_selector_all("#parts tbody tr", "rows => rows.map(r => r.className)")
     assert classes[:4] == ["full", "full", "full", "partial"], "slerp lost some of its points: " + str(classes)
     frame = page.frame_locator("#report")
@@ -84,7 +84,7 @@ def test_each_state_looks_like_what_it_is(browser, server, tmp_path, locale):
                                       (CORPUS_DIR / "compile_error_missing_semicolon.cpp").read_text(encoding="utf-8"))
     page = upload(browser, server, tmp_path, compile_error.encode("utf-8"), locale)
     assert "compile_error" in page.get_attribute("#banner", "class")
-    assert page.inner_text("#state") == ("コンパイルエラー" if ja else "compile error")
+    assert page.inner_text("#score") == ("コンパイルエラー：まだ得点はありません" if ja else "compile error: no score yet")
     line = next(i for i, text in enumerate(compile_error.splitlines(), 1) if "return keys[seg].pos + s * T;" in text)
     assert (f"{line} 行目" if ja else f"Line {line}") in page.inner_text("#message")
     assert "return keys[seg].pos" in page.inner_text("#first-error")

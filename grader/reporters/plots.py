@@ -27,14 +27,13 @@ def _svg(fig) -> str:
     return text[text.index("<svg"):]
 
 
-def broken_at_jumps(points: np.ndarray, times, keys) -> np.ndarray:
-    """The points with a row of NaN (where matplotlib breaks a line) between two segments
-    where the path jumps: a step across a key much longer than the steps on either side of
-    it (a function that holds a key within each segment must not look like straight lines
-    between keys)."""
+def jumps_at_keys(points: np.ndarray, times, keys) -> list[int]:
+    """The samples where the path jumps: the first sample of a segment whose step from the
+    last one is much longer than the steps on either side of it (a function that holds a
+    key within each segment must not look like straight lines between keys)."""
     points = np.asarray(points, dtype=float)
     if not keys or len(points) < 3:
-        return points
+        return []
     times = np.asarray(times)
     steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
     rows = []
@@ -44,6 +43,13 @@ def broken_at_jumps(points: np.ndarray, times, keys) -> np.ndarray:
             near = np.concatenate([steps[max(0, i - 4):i - 1], steps[i:i + 3]])
             if steps[i - 1] > 1e-6 and steps[i - 1] > 3 * (near.max() if near.size else 0):
                 rows.append(i)
+    return rows
+
+
+def broken_at_jumps(points: np.ndarray, times, keys) -> np.ndarray:
+    """The points with a row of NaN (where matplotlib breaks a line) before each jump."""
+    rows = jumps_at_keys(points, times, keys)
+    points = np.asarray(points, dtype=float)
     return np.insert(points, rows, np.nan, axis=0) if rows else points
 
 

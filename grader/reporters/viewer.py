@@ -20,6 +20,7 @@ from .. import catalogue, geometry
 from ..model_mesh import load_model
 from ..result import Report
 from .method_strip import PARTS_SHOWN, poses
+from .plots import jumps_at_keys
 
 BUNDLE = Path(__file__).resolve().parents[2] / "viewer" / "dist" / "viewer.js"
 WORDS = ("play", "pause", "time", "method", "legend", "no_webgl", "title", "largest", "reset")
@@ -73,7 +74,8 @@ def motion_data(report: Report, lang: str) -> dict | None:
         p_got, r_got, p_ref, r_ref = poses(by_part[part], by_part)
         methods.append({"part": part, "title": catalogue.part_title(part, lang),
                         "times": [round(float(t), 5) for t in by_part[part].times],
-            "student": {"positions": _numbers(p_got), "quaternions": _numbers(_quaternions(r_got))},
+            "student": {"positions": _numbers(p_got), "quaternions": _numbers(_quaternions(r_got)),
+                        "breaks": jumps_at_keys(p_got, by_part[part].times, by_part[part].keys)},
             "reference": {"positions": _numbers(p_ref), "quaternions": _numbers(_quaternions(r_ref))}})
     mesh = load_model()
     keys = by_part[shown[0]].keys

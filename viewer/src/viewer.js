@@ -50,13 +50,28 @@ function planeMesh(model, colour, opacity) {
   return new Mesh(geometry, material);
 }
 
-function pathLine(points, colour, dashed) {
-  const geometry = new BufferGeometry().setFromPoints(points.map((p) => new Vector3(...p)));
+// A path as lines, broken before each sample in breaks (where the path jumps at a key) and
+// where a sample is no number.
+function pathLine(points, colour, dashed, breaks = []) {
   const material = dashed ? new LineDashedMaterial({color: colour, dashSize: 0.2, gapSize: 0.12})
                           : new LineBasicMaterial({color: colour});
-  const line = new Line(geometry, material);
-  if (dashed) line.computeLineDistances();
-  return line;
+  const group = new Group();
+  let run = [];
+  const flush = () => {
+    if (run.length > 1) {
+      const line = new Line(new BufferGeometry().setFromPoints(run), material);
+      if (dashed) line.computeLineDistances();
+      group.add(line);
+    }
+    run = [];
+  };
+  points.forEach((p, i) => {
+    if (breaks.includes(i)) flush();
+    if (p.some((x) => x === null)) flush();
+    else run.push(new Vector3(...p));
+  });
+  flush();
+  return group;
 }
 
 // The pose at animation time t: positions interpolated linearly, rotations by slerp,
@@ -142,7 +157,8 @@ function view(container, data) {
     method = data.methods.find((m) => m.part === part) || data.methods[0];
     container.dataset.part = method.part;
     paths.clear();
-    paths.add(pathLine(method.reference.positions, REFERENCE, true), pathLine(method.student.positions, STUDENT, false));
+    paths.add(pathLine(method.reference.positions, REFERENCE, true),
+              pathLine(method.student.positions, STUDENT, false, method.student.breaks));
   }
   select.onchange = () => choose(select.value);
   choose(method.part);
