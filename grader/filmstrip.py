@@ -22,6 +22,51 @@ METHOD_KEYS = {"linear": "1", "hermite": "2", "bezier": "3", "bspline": "4", "eu
 POSITION_METHODS, ORIENTATION_METHODS = ("hermite", "bezier", "bspline", "linear"), ("slerp", "euler")
 
 
+FILM_STEP_MS = 50
+
+
+def film_scenario(keys) -> PlaybackScenario:
+    """One steady loop over the program's keys, a frame every 50 ms, so that the strip can
+    show any moment of the animation (a graded scenario may cover only its start)."""
+    start_ms = 1000
+    count = max(1, int(keys[-1].time * 1000) // FILM_STEP_MS)
+    return PlaybackScenario("filmstrip", "one steady loop over the program's keys, for the filmstrip", tuple(keys),
+                            start_ms, tuple(start_ms + FILM_STEP_MS * (i + 1) for i in range(count)))
+
+
+def frames_where_they_differ(scenario: PlaybackScenario, motion, methods: tuple[str, ...]) -> tuple[int, ...]:
+    """SNAPSHOT_COUNT frames of the scenario at the animation times where the filmed methods'
+    dense samples (motion.py, on the same keys) differ most from the reference's, the rest
+    spread over the scenario (a playback mistake, or one that shows at fewer moments)."""
+    import numpy as np
+
+    from . import geometry
+    from .reporters.method_strip import moments
+    from .rubric import POSITION_PARTS
+
+    traces = [t for t in motion if t.part in methods and t.part not in ("linear", "euler")]
+    chosen: list[int] = []
+    if traces:
+        times = np.asarray(traces[0].times)
+        error = np.zeros(len(times))
+        for t in traces:
+            got, expected = np.asarray(t.got, dtype=float), np.asarray(t.expected, dtype=float)
+            if t.part in POSITION_PARTS:
+                error += np.linalg.norm(got - expected, axis=1)
+            else:
+                finite = np.isfinite(got).all(axis=(1, 2))
+                angle = np.full(len(got), np.inf)
+                angle[finite] = geometry.rotation_angle_between(got[finite], expected[finite])
+                error += angle
+        expected_times = np.asarray(scenario.expected_times())
+        for i in moments(error, times, SNAPSHOT_COUNT):
+            frame = int(np.argmin(np.abs(expected_times - times[i])))
+            if frame not in chosen:
+                chosen.append(frame)
+    spread = [f for f in snapshot_frames(scenario) if f not in chosen]
+    return tuple(sorted(chosen + spread[:SNAPSHOT_COUNT - len(chosen)]))
+
+
 def filmed_methods(parts) -> tuple[str, ...]:
     """The methods the filmstrip should play (a position method, an orientation method): those
     that lost points or were diagnosed, the given ones (linear, Euler) otherwise; none when
@@ -61,18 +106,15 @@ def _pngs(pictures: dict[int, bytes], frames: tuple[int, ...]) -> list[bytes | N
 
 
 def filmstrip(binary: Path, scenario: PlaybackScenario, workdir: Path, sandbox: Sandbox, toolchain: Toolchain,
-              limits: Limits = RUN_LIMITS, taken: dict[int, bytes] | None = None, presses: str = ""
+              limits: Limits = RUN_LIMITS, presses: str = "", frames: tuple[int, ...] | None = None
               ) -> list[tuple[float, bytes | None, bytes | None]]:
-    """(animation time, the submission's picture, the reference's) at each snapshot frame, the
-    program playing the methods the keys ``presses`` choose (as a student presses them; the
-    given methods if ""); the submission's from ``taken`` if its snapshots were taken already
-    (shared_start.py)."""
-    frames = snapshot_frames(scenario)
-    mine = taken
-    if mine is None:
-        folder = workdir / "filmstrip-student"
-        folder.mkdir()
-        mine = run_playback(binary, scenario, folder, sandbox.run, limits, frames, presses).pictures
+    """(animation time, the submission's picture, the reference's) at each of ``frames``
+    (snapshot_frames by default), the program playing the methods the keys ``presses``
+    choose (as a student presses them; the given methods if "")."""
+    frames = frames or snapshot_frames(scenario)
+    folder = workdir / "filmstrip-student"
+    folder.mkdir()
+    mine = run_playback(binary, scenario, folder, sandbox.run, limits, frames, presses).pictures
     times = scenario.expected_times()
     theirs = reference_pictures(toolchain, scenario, frames, workdir / "filmstrip-reference", presses)
     return [(times[f], a, b) for f, a, b in zip(frames, _pngs(mine, frames), theirs)]

@@ -12,7 +12,7 @@ from . import catalogue, compare
 from .build import BuildError, Toolchain
 from .diagnose_functions import FunctionPartGrader
 from .diagnose_playback import PlaybackPartGrader, registered_functions
-from .filmstrip import filmed_methods, filmstrip, method_keys
+from .filmstrip import film_scenario, filmed_methods, filmstrip, frames_where_they_differ, method_keys
 from .head_start import HeadStart
 from .limits import GradingLimits, probe_again_limits
 from .motion import motion_traces
@@ -103,13 +103,14 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
     strip, filmed, motion = (), (), ()
     if pictures and playbacks and student.failed_start is None:
         with timings.span("pictures"):
-            filmed = filmed_methods(parts)
-            if filmed:
-                strip = tuple(filmstrip(built.output, playbacks[0], runs, sandbox, toolchain, limits.run,
-                                        presses=method_keys(filmed)))
             with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
                 motion = motion_traces(pool, built.output, assignment, playbacks[0].keys, references, runs, sandbox,
                                        limits.run)
+            filmed = filmed_methods(parts)
+            if filmed:
+                film = film_scenario(playbacks[0].keys)
+                strip = tuple(filmstrip(built.output, film, runs, sandbox, toolchain, limits.run,
+                                        method_keys(filmed), frames_where_they_differ(film, motion, filmed)))
     output = b"".join(run.stdout + run.stderr for run in {id(r): r for r in student_runs.values()}.values())
     return Report(Status.GRADED, tuple(parts), file_name,
                   program_output=output[:PROGRAM_OUTPUT_BYTES].decode("utf-8", "replace"),

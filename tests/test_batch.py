@@ -106,8 +106,9 @@ def test_feedback_zip_follows_moodles_naming(class_of_200):
     for pid, page in pages.items():
         result = json.loads((folder / "out" / "results" / f"{pid}.json").read_text())
         graded = result["status"] == "graded"
-        # a filmstrip (PNG, embedded) for every graded submission
-        assert ("data:image/png;base64,iVBORw0KGgo" in page) == graded, pid
+        # a filmstrip (PNG, embedded) for every graded submission where something went wrong
+        wrong = any(p["score"] < p["max_score"] or p["diagnoses"] for p in result["parts"])
+        assert ('<section class="film">' in page) == (graded and wrong), pid
         pictured = [d for p in result["parts"] if p["id"] != "playback" for d in p["diagnoses"]
                     if not d["code"].endswith((".crashed", ".timeout", ".non_finite"))]
         # a trajectory or error curve only where a function part went wrong with values to draw

@@ -42,18 +42,21 @@ def test_nothing_to_film_when_nothing_went_wrong(assignment, toolchain, sandbox)
                                           ("playback_transposed", ("linear", "euler"))])
 def test_the_filmstrip_plays_the_method_that_went_wrong(assignment, toolchain, sandbox, tmp_path, name, filmed):
     """The program is driven to the method that lost points with its own keyboard callback, as a
-    student presses the keys, and so is the reference: a slerp mistake is filmed playing slerp,
-    a Hermite one playing Hermite (broken copy tried: the harness pressing '1' and 'e' whatever it
-    is asked draws the reference's slerp as its Euler, and the comparison below fails)."""
-    from grader.filmstrip import method_keys, reference_pictures, snapshot_frames
+    student presses the keys, and so is the reference, at the moments that method differs most:
+    a slerp mistake is filmed playing slerp, a Hermite one playing Hermite (broken copies tried:
+    the harness pressing '1' and 'e' whatever it is asked films the given methods, alike in
+    both rows, and fails "the mistake shows"; frames spread over the first graded scenario,
+    as before, miss slerp's long turn at 3.75 s and fail it too)."""
+    from grader.filmstrip import film_scenario, frames_where_they_differ, method_keys, reference_pictures
 
     wrong = next(e for e in corpus_entries() if e.name == name).source().encode()
     bad = grade_submission(wrong, assignment=assignment, toolchain=toolchain, sandbox=sandbox, pictures=True)
     assert bad.filmed == filmed
     assert len(bad.filmstrip) == 4 and all(model_pixels(mine) > 5 for _, mine, _ in bad.filmstrip)
     assert any(mine != theirs for _, mine, theirs in bad.filmstrip), "the mistake shows in the drawing"
-    scenario = assignment.part("playback").playback_scenarios[0]
-    frames = snapshot_frames(scenario)
+    scenario = film_scenario(assignment.part("playback").playback_scenarios[0].keys)
+    frames = frames_where_they_differ(scenario, bad.motion, filmed)
+    assert [t for t, _, _ in bad.filmstrip] == [scenario.expected_times()[f] for f in frames]
     theirs = [b for _, _, b in bad.filmstrip]
     given = reference_pictures(toolchain, scenario, frames, tmp_path / "given")
     assert theirs == reference_pictures(toolchain, scenario, frames, tmp_path / "asked", method_keys(filmed))

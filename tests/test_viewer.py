@@ -82,6 +82,7 @@ def test_dragging_turns_the_camera_and_the_buttons_find_the_largest_difference_a
     view = page.locator("[data-kf-viewer]")
     page.wait_for_function("document.querySelector('[data-kf-viewer]').dataset.state === 'running'", timeout=20_000)
     home = view.get_attribute("data-camera")
+    view.locator("canvas").scroll_into_view_if_needed()
     box = view.locator("canvas").bounding_box()
     x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
     page.mouse.move(x, y)
