@@ -70,8 +70,9 @@ def frames_where_they_differ(scenario: PlaybackScenario, motion, methods: tuple[
 def filmed_methods(parts) -> tuple[str, ...]:
     """The methods the filmstrip should play (a position method, an orientation method): those
     that lost points or were diagnosed, the given ones (linear, Euler) otherwise; none when
-    nothing went wrong (there is nothing to show)."""
-    wrong = [p.id for p in parts if p.score < p.max_score or p.diagnoses]
+    nothing went wrong but the stubs (there is nothing to show)."""
+    stubs = {p.id for p in parts if p.diagnoses and all(d.kind == "not_implemented" for d in p.diagnoses)}
+    wrong = [p.id for p in parts if (p.score < p.max_score or p.diagnoses) and p.id not in stubs]
     if not wrong:
         return ()
     position = next((m for m in POSITION_METHODS if m in wrong), "linear")

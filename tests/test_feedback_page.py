@@ -66,7 +66,7 @@ def test_a_recheck_leaves_no_blank_space_under_the_result(browser, server, tmp_p
     check(page, path, REFERENCE.read_bytes())
     blank = page.evaluate(BLANK_UNDER_RESULT)
     assert blank < 300, f"{blank} px blank under the model answer's result (the template's frame was {first} px)"
-    assert page.locator("#stubs").inner_text() == "", "the model answer has no stubs"
+    assert "テンプレート" not in page.inner_text("#message"), "the model answer has no stubs"
     page.close()
 
 
@@ -80,8 +80,14 @@ def test_the_hint_is_its_own_element_and_the_stubs_one_line(browser, server, tmp
     assert "ヒント" not in box.locator(".what").inner_text()
     assert box.locator("details").get_attribute("open") is None, "the details are folded"
     check(page, path, TEMPLATE.read_bytes())
-    assert "4つの課題がまだテンプレートのままです" in page.inner_text("#stubs")
+    assert "4つの課題がまだテンプレートのままです" in page.inner_text("#message")
+    assert "下の診断" not in page.inner_text("#message"), "no diagnosis to point to"
     assert page.locator("#diagnoses .d").count() == 0, "no diagnosis for a stub"
+    frame = page.frame_locator("#report")
+    assert frame.locator("figure.chart, .methods figure, section.film").count() == 0, "no pictures of a stub"
+    frame.locator('[data-kf-viewer][data-state="running"]').wait_for(timeout=20_000)
+    methods = frame.locator("[data-kf-viewer] option").evaluate_all("options => options.map(o => o.value)")
+    assert methods and not {"hermite", "bezier", "bspline", "slerp"} & set(methods), methods
     page.close()
 
 

@@ -17,7 +17,7 @@ from .plots import charts
 from .viewer import script_hash, viewer_html
 from ..catalogue_gcc import explanations
 from .words import (compiler_errors, diagnosis_words, explained, first_error, notices, partial_credit_applies,
-                    printable, status_message, stopped_program, stubs_sentence, table_heads)
+                    printable, status_message, stopped_program, stub_parts, table_heads)
 from .wrapping import phrases_html
 
 # The report holds the student's own compiler and program output: no script but the 3D view's
@@ -26,7 +26,7 @@ POLICY = "default-src 'none'; style-src 'unsafe-inline'; img-src data:"
 STYLE = """body{font-family:sans-serif;margin:1em;color:#222;line-height:1.5}
 main{max-width:60em;margin:0 auto}h1{font-size:1.4em;overflow-wrap:anywhere}p,div{overflow-wrap:anywhere}
 table{border-collapse:collapse;max-width:100%}td,th{border:1px solid #ccc;padding:.3em .6em;text-align:left}
-td.n{text-align:right;white-space:nowrap}
+td.n{text-align:right;white-space:nowrap}td,th{word-break:auto-phrase}th{word-break:keep-all}
 tr.full td:first-child{border-left:6px solid #2e7d32}tr.partial td:first-child{border-left:6px solid #e69b00}
 tr.none td:first-child{border-left:6px solid #c62828}tr.note td:first-child{border-left:6px solid #7b8794}
 .banner{padding:.8em 1em;border-radius:6px;margin:.8em 0;font-size:1.05em}
@@ -87,8 +87,9 @@ def filmstrip(report: Report, lang: str) -> str:
 
 
 def wrong(report: Report) -> set[str]:
-    """The parts that lost points or were diagnosed (the given linear and Euler parts have none to lose)."""
-    return {p.id for p in report.parts if p.score < p.max_score or p.diagnoses}
+    """The parts that lost points or were diagnosed (the given linear and Euler parts have none
+    to lose), but for those still the template's stub: they have nothing to show."""
+    return {p.id for p in report.parts if p.score < p.max_score or p.diagnoses} - set(stub_parts(report))
 
 
 def methods(report: Report, lang: str) -> str:
@@ -181,9 +182,6 @@ def render(report: Report, lang: str, student: str = "", with_viewer: bool = Tru
             f'<td class="n">{p.score:g} / {p.max_score:g}</td>'
             f'<td class="n">{sum(s.passed for s in p.scenarios)} / {len(p.scenarios)}</td></tr>' for p in report.parts)
         summary.append(f"<table><tr>{''.join(f'<th>{e(h)}</th>' for h in head)}</tr>{rows}</table>")
-        stubs = stubs_sentence(report, lang)
-        if stubs:
-            summary.append(f'<p class="stubs">{e(stubs)}</p>')
         if partial_credit_applies(report):
             summary.append(f"<p>{e(catalogue.phrase('partial_credit', lang))}</p>")
         summary += [diagnosis(part, d, lang) for part, d in explained(report)]

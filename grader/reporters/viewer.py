@@ -21,6 +21,7 @@ from ..model_mesh import load_model
 from ..result import Report
 from .method_strip import PARTS_SHOWN, poses
 from .plots import jumps_at_keys
+from .words import stub_parts
 
 BUNDLE = Path(__file__).resolve().parents[2] / "viewer" / "dist" / "viewer.js"
 WORDS = ("play", "pause", "time", "method", "legend", "no_webgl", "title", "largest", "reset")
@@ -64,7 +65,8 @@ def motion_data(report: Report, lang: str) -> dict | None:
     """What the view shows: each graded method's samples (the student's and the reference's
     poses), the model, the keys, the words; None without samples."""
     by_part = {t.part: t for t in report.motion}
-    shown = [p for p in PARTS_SHOWN if p in by_part]
+    stubs = set(stub_parts(report))
+    shown = [p for p in PARTS_SHOWN if p in by_part and p not in stubs]
     if not shown:
         return None
     lost = [p.id for p in report.parts if p.score < p.max_score]

@@ -178,17 +178,18 @@ def status_message(report: Report, lang: str) -> str:
         return catalogue.phrase("rejected", lang, reason=report.reason)
     if report.status is Status.INTERNAL_ERROR:
         return catalogue.phrase("internal_error", lang, reason=report.reason)
-    stopped = stopped_sentence(report, lang)
+    stopped, stubs = stopped_sentence(report, lang), stubs_sentence(report, lang)
+    stub_ids = set(stub_parts(report))
     separator = "、" if lang == "ja" else ", "
-    lost = [catalogue.part_title(p.id, lang) for p in report.parts if p.score < p.max_score]
-    noted = [catalogue.part_title(p.id, lang) for p in report.parts if p.diagnoses]
+    lost = [catalogue.part_title(p.id, lang) for p in report.parts if p.score < p.max_score and p.id not in stub_ids]
+    noted = [catalogue.part_title(p.id, lang) for p in report.parts if p.diagnoses and p.id not in stub_ids]
     if lost:
         said = catalogue.phrase("graded_lost", lang, parts=separator.join(lost))
     elif noted and not stopped:
         said = catalogue.phrase("graded_notes", lang, parts=separator.join(noted))
     else:
-        said = "" if stopped else catalogue.phrase("all_correct", lang)
-    return ("" if lang == "ja" else " ").join(x for x in (stopped, said) if x)
+        said = "" if stopped or stubs else catalogue.phrase("all_correct", lang)
+    return ("" if lang == "ja" else " ").join(x for x in (stopped, stubs, said) if x)
 
 
 def table_heads(lang: str) -> tuple[str, str, str]:
