@@ -56,6 +56,22 @@ def registered_functions(source: str) -> dict[str, str]:
     return names
 
 
+# The kinds of failure detail (run.failure_detail) of a program that stops when run: out of
+# time, killed, exited, or the harness's word for a program that never got its loop going;
+# not the grader's own reading of what came back (samples_*), which a program writing over
+# its descriptors garbles without stopping.
+STOPPING_DETAILS = ("timeout", "signal", "exit", "ended_early", "harness_")
+
+
+def program_stops(d: Diagnosis) -> bool:
+    """Whether a diagnosis says the program a student runs freezes or dies (a playback that
+    timed out or crashed, by a cause of STOPPING_DETAILS)."""
+    if d.code not in ("playback.timeout", "playback.crashed"):
+        return False
+    kind = str(dict(d.facts).get("detail", "")).split("|")[0]
+    return kind.startswith(STOPPING_DETAILS) and kind != "harness_own"  # the harness's own failure is ours
+
+
 class PlaybackPartGrader:
     """Grades the playback part from the submission's frames."""
 

@@ -70,7 +70,12 @@ def frames_where_they_differ(scenario: PlaybackScenario, motion, methods: tuple[
 def filmed_methods(parts) -> tuple[str, ...]:
     """The methods the filmstrip should play (a position method, an orientation method): those
     that lost points or were diagnosed, the given ones (linear, Euler) otherwise; none when
-    nothing went wrong but the stubs (there is nothing to show)."""
+    nothing went wrong but the stubs (there is nothing to show), nor when the playback froze
+    or crashed (it would again, at the cost of another run's time; the report says so first)."""
+    from .diagnose_playback import program_stops
+
+    if any(program_stops(d) for p in parts for d in p.diagnoses):
+        return ()
     stubs = {p.id for p in parts if p.diagnoses and all(d.kind == "not_implemented" for d in p.diagnoses)}
     wrong = [p.id for p in parts if (p.score < p.max_score or p.diagnoses) and p.id not in stubs]
     if not wrong:

@@ -159,7 +159,7 @@ def playback_input(sc: PlaybackScenario, snapshots: tuple[int, ...] = (), presse
                    progress_fd: int | None = None) -> str:
     """The harness's input for one playback scenario (and the frames to take pictures of): the
     keys to press before the first frame, if not the given methods' ("1e"), and the descriptor
-    where the harness writes which of the program's functions is running (progress_channel)."""
+    where the harness writes which of the program's functions is running (stuck_in)."""
     lines = [f"kfgrade-playback 1 keys {len(sc.keys)}", *(_key_line(k) for k in sc.keys),
              f"frames {len(sc.clock_ms)} {sc.start_ms}"]
     lines += [f"{ms} {t:.9g}" for ms, t in zip(sc.clock_ms, sc.expected_times())]

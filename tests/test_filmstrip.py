@@ -10,7 +10,8 @@ import zlib
 import pytest
 
 from conftest import PROJECT
-from corpus_entries import corpus_entries
+from corpus_entries import CORPUS_DIR, corpus_entries
+from cpp_source import replace_functions
 from grader.pipeline import grade_submission
 
 
@@ -84,11 +85,26 @@ def test_a_lying_picture_header_costs_nothing_it_claims(assignment, toolchain, s
         with pytest.raises(ChannelOverflow):
             channel.read()
         entry = next(e for e in corpus_entries(HOSTILE_DIR) if e.name == "run_lying_picture_header")
-        report = grade_submission(entry.source().encode(), assignment=assignment, toolchain=toolchain,
+        # with a slerp mistake, so that the filmstrip is drawn (nothing is filmed of a right program);
+        # its playback's frames are garbled by the lie, which is no program that stops
+        liar = replace_functions(entry.source(), (CORPUS_DIR / "slerp_long_path.cpp").read_text(encoding="utf-8"))
+        report = grade_submission(liar.encode(), assignment=assignment, toolchain=toolchain,
                                   sandbox=sandbox, pictures=True)
         peak = tracemalloc.get_traced_memory()[1]
     finally:
         tracemalloc.stop()
         channel.file.close()
     assert peak < 32 << 20, f"{peak >> 20} MiB"
-    assert report.score == 100 and len(report.filmstrip) == 4
+    assert report.score < 100 and len(report.filmstrip) == 4
+
+
+def test_a_frozen_program_is_not_filmed_again(assignment, toolchain, sandbox):
+    """A playback that never returns would freeze the filmstrip's run too, another run's time
+    for a strip of nothing: the report says it froze instead (broken copy tried: filming the
+    given methods as for any playback mistake leaves four empty frames and costs 3 s)."""
+    from test_feedback_layout import idle_that_never_returns
+
+    report = grade_submission(idle_that_never_returns(), assignment=assignment, toolchain=toolchain, sandbox=sandbox,
+                              pictures=True)
+    assert report.filmstrip == () and report.filmed == ()
+    assert any(d.code == "playback.timeout" for p in report.parts for d in p.diagnoses)

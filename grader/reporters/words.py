@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import catalogue, geometry
+from ..diagnose_playback import program_stops
 from ..result import Diagnosis, Location, Report, Sample, Status, ValueKind
 from ..sandbox import SandboxMode
 
@@ -80,8 +81,7 @@ def stopped_program(report: Report) -> Diagnosis | None:
     not come through), whatever it costs: every surface says it first."""
     if report.status is not Status.GRADED:
         return None
-    return next((d for p in report.parts if p.id == "playback" for d in p.diagnoses
-                 if d.kind in ("timeout", "crashed")), None)
+    return next((d for p in report.parts for d in p.diagnoses if program_stops(d)), None)
 
 
 def stopped_sentence(report: Report, lang: str) -> str:
@@ -218,7 +218,7 @@ class DiagnosisWords:
 
 
 def diagnosis_words(part: str, d: Diagnosis, lang: str) -> DiagnosisWords:
-    """The words of one diagnosis (message_parts, grouped)."""
+    """The words of one diagnosis (message() joins them into the contract's one paragraph)."""
     facts = _facts(d, lang)
     numbers = [where(d.location, lang)] if d.location is not None else []
     pattern = facts.get("pattern")
@@ -261,20 +261,10 @@ def partial_credit_applies(report: Report) -> bool:
 
 
 def message_parts(d: Diagnosis, lang: str) -> list[str]:
-    """The sentences of a diagnosis, a group each: what, where, which scenarios, where the
-    wrong values are (when that is a clue), the hint."""
-    parts = [catalogue.what(d.code, lang, **_facts(d, lang))]
-    if d.location is not None:
-        parts.append(where(d.location, lang))
-    if len(d.scenarios) > 1:
-        parts.append(catalogue.phrase("scenarios", lang, scenarios=", ".join(d.scenarios)))
-    pattern = dict(d.facts).get("pattern")
-    if pattern in catalogue.PATTERNS:
-        parts.append(catalogue.pattern_text(pattern, lang))
-    hint = catalogue.hint(d.code, lang, **_facts(d, lang))
-    if hint:
-        parts.append(catalogue.phrase("hint", lang, hint=hint))
-    return parts
+    """The sentences of a diagnosis, a group each: what, where (and where the wrong values are,
+    when that is a clue), which scenarios, the hint."""
+    words = diagnosis_words(d.part, d, lang)
+    return [x for x in (words.what, *words.numbers, words.scenarios, words.hint) if x]
 
 
 def message(d: Diagnosis, lang: str) -> str:
