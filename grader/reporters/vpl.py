@@ -12,7 +12,7 @@ from __future__ import annotations
 import re
 
 from .. import catalogue
-from ..result import Report, Status
+from ..result import PartResult, Report, Status
 from ..catalogue_gcc import explanations
 from .words import (compiler_errors, diagnosis_words, explained, first_error, notices, one_line,
                     partial_credit_applies, quoted, stopped_sentence, stubs_sentence, value_lines)
@@ -48,7 +48,7 @@ def scaled(report: Report, grade_range: tuple[float, float] | None) -> float:
     return round(low + (high - low) * report.score / report.max_score, 2)
 
 
-def _part_title(p, lang: str) -> str:
+def _part_title(p: PartResult, lang: str) -> str:
     """A part's title, marked where it lost points (a collapsed list shows where they went)."""
     mark = "✓" if p.score >= p.max_score and not p.diagnoses else "✗"
     return _title(f"{mark} {catalogue.part_title(p.id, lang)} ({p.score:g} / {p.max_score:g})")
