@@ -160,16 +160,34 @@ CATALOGUE: dict[str, Entry] = {
                              "OpenGL and GLM are both column-major: pass glm::value_ptr of the mat4 as it is.",
                              "OpenGL も GLM も列優先です。mat4 の glm::value_ptr をそのまま渡してください。"),
     # the playback that stops: the program a student runs freezes or dies ({function}: words.stopped_function)
-    "playback.timeout": E("Run as a program, it freezes: {function} never returns ({detail}), so the animation "
+    "playback.timeout": E("Run as a program, it freezes: {function} does not return ({detail}), so the animation "
                           "never moves.",
                           "プログラムとして実行すると止まります：{function}から処理が戻らず（{detail}）、アニメーションが"
                           "動きません。",
-                          "Look in {function} for a loop that never ends: a while that waits for the clock to reach a "
-                          "time, or a loop whose variable never changes. A callback must return at once; GLUT calls it "
-                          "again for the next frame.",
-                          "{function}の中に終わらないループがないか確認してください（時計が進むのを待つ while や、"
-                          "変数が変わらないループなど）。コールバックはすぐに戻る必要があります。次のフレームでは GLUT が"
-                          "もう一度呼びます。"),
+                          "Look in {function}, and in what it calls, for a loop that never ends: a loop whose variable "
+                          "never changes, or a condition that is never false. A GLUT callback must return at once; GLUT "
+                          "calls it again for the next frame.",
+                          "{function}とそこから呼ぶ処理の中に、終わらないループがないか確認してください（変数が変わらない"
+                          "ループや、偽にならない条件など）。GLUT のコールバックはすぐに戻る必要があります。次のフレームでは"
+                          " GLUT がもう一度呼びます。"),
+    "playback.clock_wait": E("{function} waits in a loop for the clock to move within one call. The grader's clock "
+                             "moves only between frames, so here that loop never ends (on your PC it waits a few "
+                             "milliseconds each frame), and playback could not be checked ({detail}).",
+                             "{function}が、1 回の呼び出しの中で時計が進むのをループで待っています。採点の時計はフレームの"
+                             "間にしか進まないため、ここではそのループが終わらず（手元の PC では毎フレーム数ミリ秒待つだけ"
+                             "です）、再生を確かめられませんでした（{detail}）。",
+                             "Do not wait inside a callback: read the clock once, advance by the clamped elapsed time "
+                             "and return; GLUT calls Idle again at once, as often as it can.",
+                             "コールバックの中で待たないでください。時計を 1 回読み、クランプした経過時間だけ進めてすぐに"
+                             "戻ります。GLUT がすぐにまた Idle を呼びます。"),
+    "playback.too_slow": E("Playback did not finish in time ({detail}): {frames_done} frames went by, and the run was "
+                           "still in {function}. Here a frame may take a few milliseconds at most.",
+                           "再生が時間内に終わりませんでした（{detail}）。{frames_done} フレームまで進んだところで、まだ"
+                           "{function}の中でした。ここでは 1 フレームに数ミリ秒しか使えません。",
+                           "Look for work done every frame that need not be: a path of thousands of points, a loop "
+                           "over all the keys inside another, a sleep.",
+                           "毎フレーム繰り返す必要のない重い処理（数千点の軌跡の描画、キーのループの中のループ、sleep "
+                           "など）がないか確認してください。"),
     "playback.crashed": E("Run as a program, it stops in {function}: {detail}.",
                           "プログラムとして実行すると、{function}で異常終了します（{detail}）。",
                           "Run your program yourself: it stops the same way. Check the indices and divisions in "
@@ -217,7 +235,9 @@ TITLES: dict[str, tuple[str, str]] = {
     "playback.transposed": ("Drawn with the transposed rotation", "転置した回転で描画"),
     "playback.wrong": ("Wrong pose for the clock's time", "時刻に対する姿勢の誤り"),
     "playback.timeout": ("The program freezes when run", "実行すると止まる"),
-    "playback.crashed": ("The program crashes when run", "実行すると異常終了する"),
+    "playback.crashed": ("The program stops when run", "実行すると途中で終了する"),
+    "playback.clock_wait": ("Waits for the clock inside a callback", "コールバックの中で時計を待っている"),
+    "playback.too_slow": ("Too slow to play", "再生が遅すぎる"),
 }
 
 # How a grading ended, in words (result.Status values, and the service's queued/running).
@@ -233,10 +253,17 @@ STATUS_TITLES: dict[str, tuple[str, str]] = {
 PHRASES: dict[str, tuple[str, str]] = {
     # the first line of every surface when the program a student runs freezes or dies ({function}:
     # words.stopped_function), whatever its points
-    "program_freezes": ("Your program freezes when run: {function} never returns.",
+    "program_freezes": ("Your program freezes when run: {function} does not return.",
                         "このプログラムは実行すると止まります：{function}から処理が戻りません。"),
+    "program_freezes_main": ("Your program freezes when run: main does not reach glutMainLoop.",
+                             "このプログラムは実行すると止まります：main が glutMainLoop まで進みません。"),
+    "program_waits_for_clock": ("Your program's {function} waits for the clock inside one call: it could not be "
+                                "played here.",
+                                "{function}が 1 回の呼び出しの中で時計を待っているため、ここでは再生できませんでした。"),
     "program_crashes": ("Your program crashes when run, in {function}.",
-                        "このプログラムは実行すると{function}で異常終了します。"),
+                        "このプログラムは実行すると {function}で異常終了します。"),
+    "program_ends": ("Your program ends when run, in {function}.",
+                     "このプログラムは実行すると {function}で終了してしまいます。"),
     "function_main": ("main", "main "),
     "function_named": ("{function} (the function given to {registration})", "{function}（{registration} に登録した関数）"),
     "function_unnamed": ("the function given to {registration}", "{registration} に登録した関数"),
@@ -345,6 +372,7 @@ PHRASES: dict[str, tuple[str, str]] = {
                         "担当の先生に知らせてください。"),
     "total": ("Total", "合計"),
     "vpl_total_title": ("Total: {score:g} / {max_score:g} points", "合計 {score:g} / {max_score:g} 点"),
+    "vpl_total_stopped": (" (but your program stops when run: see below)", "（ただし、実行すると止まります。下を見てください）"),
     "vpl_total": ("Total: {score:g} / {max_score:g} points, which is {grade:g} / {grade_max:g} in this activity.",
                   "合計 {score:g} / {max_score:g} 点（この課題の評点では {grade:g} / {grade_max:g}）。"),
     "vpl_no_file": ("No keyframe_sample.cpp among the submitted files ({files}). Submit your keyframe_sample.cpp.",

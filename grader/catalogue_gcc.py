@@ -12,8 +12,8 @@ _Q = "['\u2018\u2019`]"  # a quote as gcc prints it (LC_ALL=C or UTF-8)
 # (pattern of the message after "error: ", English, Japanese); the first that matches is said
 COMPILER_MESSAGES: tuple[tuple[str, str, str], ...] = (
     (r"expected (?:'[,;]' or )?" + _Q + r";" + _Q + r"|expected " + _Q + r"," + _Q + r" or " + _Q + r";" + _Q,
-     "A ';' is missing at the end of the statement before this place (usually the line above).",
-     "この位置の直前の文（多くは一つ上の行）の末尾に「;」がありません。"),
+     "A ';' is missing where gcc points, or at the end of the line before it.",
+     "gcc が示す位置か、その一つ前の行の末尾に「;」がありません。"),
     (r"expected " + _Q + r"\}" + _Q + r" at end of input",
      "A '}' is missing: some '{' is never closed. Count the braces of the function you edited last.",
      "「}」が足りません。どこかの「{」が閉じられていません。最後に編集した関数の波かっこを数えてください。"),
@@ -23,7 +23,7 @@ COMPILER_MESSAGES: tuple[tuple[str, str, str], ...] = (
     (r"expected primary-expression",
      "Something is missing where a value should be: an operand left out (1 + ), or an extra symbol.",
      "値があるべき場所に何もありません（「1 + 」のように項が抜けている、余計な記号がある、など）。"),
-    (r"stray " + _Q + r"\\[0-9]+" + _Q + r"|extended character .* is not valid|\\U0000(?:3000|ff)",
+    (r"stray " + _Q + r"\\[0-9]+" + _Q + r"|extended character .* is not valid|\\U0000(?:3000|ff|201[89cd])",
      "A full-width (zenkaku) character, often a full-width space or bracket, is in the code: retype it in "
      "half-width.",
      "コードに全角文字（全角スペースや全角のかっこなど）が入っています。半角で打ち直してください。"),
@@ -54,12 +54,12 @@ COMPILER_MESSAGES: tuple[tuple[str, str, str], ...] = (
      "The same name is defined twice: a function copied without deleting the old one, or a variable declared "
      "twice in one block.",
      "同じ名前が二度定義されています。古い関数を消さずに貼り付けた、同じブロックで変数を二度宣言した、などです。"),
-    (r"cannot convert|conversion from .* to non-scalar type",
+    (r"cannot convert|could not convert|conversion from .* to non-scalar type",
      "A value of one type is used where another is needed (a glm::vec3 where a float is, a glm::quat where a "
      "glm::mat3 is): convert it (glm::mat3_cast) or use the right variable.",
      "ある型の値を、別の型が必要な場所で使っています（float に glm::vec3、glm::mat3 に glm::quat など）。"
      "変換する（glm::mat3_cast など）か、正しい変数を使ってください。"),
-    (r"discards qualifiers|assignment of read-only|read-only location",
+    (r"discards qualifiers|assignment of read-only|read-only location|read-only object|assignment of member .* in read-only",
      "The code changes something that is const: keys is passed as const, so its keyframes cannot be changed; "
      "copy the value into a local variable first.",
      "const のものを変更しようとしています。keys は const で渡されるのでキーフレームは変更できません。"
@@ -88,24 +88,13 @@ COMPILER_MESSAGES: tuple[tuple[str, str, str], ...] = (
 )
 
 _COMPILED = tuple((re.compile(p), en, ja) for p, en, ja in COMPILER_MESSAGES)
-_ERROR = re.compile(r"(?:(?:fatal )?error: |undefined reference to)(.*)")
 
 
 def explain(message: str, lang: str) -> str:
-    """What one of gcc's error messages usually means, or '' if it is none of the common ones."""
+    """What one of gcc's error messages (the words after "error: ") usually means, or '' if it
+    is none of the common ones. Only the first error is explained: a later one is often a
+    consequence of it."""
     for pattern, en, ja in _COMPILED:
         if pattern.search(message):
             return ja if lang == "ja" else en
     return ""
-
-
-def explanations(output: str, lang: str) -> list[str]:
-    """The explanations of the compiler's errors, in order, each once."""
-    said: list[str] = []
-    for line in output.splitlines():
-        match = _ERROR.search(line)
-        if match:
-            sentence = explain(match[0], lang)
-            if sentence and sentence not in said:
-                said.append(sentence)
-    return said

@@ -61,15 +61,20 @@ def registered_functions(source: str) -> dict[str, str]:
 # not the grader's own reading of what came back (samples_*), which a program writing over
 # its descriptors garbles without stopping.
 STOPPING_DETAILS = ("timeout", "signal", "exit", "ended_early", "harness_")
+STOPPED_CODES = ("playback.timeout", "playback.crashed", "playback.clock_wait")
 
 
 def program_stops(d: Diagnosis) -> bool:
-    """Whether a diagnosis says the program a student runs freezes or dies (a playback that
-    timed out or crashed, by a cause of STOPPING_DETAILS)."""
-    if d.code not in ("playback.timeout", "playback.crashed"):
+    """Whether a diagnosis says the program a student runs freezes or dies: a playback that
+    timed out or crashed by a cause of STOPPING_DETAILS, or that ended inside one of its
+    functions (the harness's progress record says which)."""
+    if d.code not in STOPPED_CODES:
         return False
-    kind = str(dict(d.facts).get("detail", "")).split("|")[0]
-    return kind.startswith(STOPPING_DETAILS) and kind != "harness_own"  # the harness's own failure is ours
+    facts = dict(d.facts)
+    kind = str(facts.get("detail", "")).split("|")[0]
+    if kind == "harness_own":  # the harness's own failure is ours, not the program's
+        return False
+    return kind.startswith(STOPPING_DETAILS) or bool(facts.get("stuck_in"))
 
 
 class PlaybackPartGrader:
@@ -80,12 +85,27 @@ class PlaybackPartGrader:
         self.scenarios = part.playback_scenarios
         self.functions = functions or {}  # registered_functions of the source
 
-    def stopped(self, detail: str) -> tuple[tuple[str, object], ...]:
-        """A failed run's facts: why, and the program's function it stopped in (CALLBACKS's
-        name, the source's name for it, how it was registered)."""
-        callback = self.student.stuck_in
+    def stopped(self, detail: str, scenario: int | None = None) -> tuple[tuple[str, object], ...]:
+        """A failed run's facts: why, and the program's function it stopped in (run.CALLBACKS's
+        name, the source's name for it, how it was registered, whether it was waiting for the
+        clock) in that scenario (or the first that says)."""
+        said = self.student.stuck_in
+        word = said[scenario] if scenario is not None and scenario < len(said) else next((w for w in said if w), "")
+        where, _, frame = word.partition(" ")
+        callback, _, suffix = where.partition(":")
         return (("detail", detail), ("stuck_in", callback), ("function", self.functions.get(callback, "")),
-                ("registration", REGISTRATIONS.get(callback, "")))
+                ("registration", REGISTRATIONS.get(callback, "")), ("waits_for_clock", suffix == "clock"),
+                ("frames_done", int(frame) if frame.isdigit() else 0))
+
+    def failure_code(self, status: RunStatus, facts: tuple[tuple[str, object], ...]) -> str:
+        """timeout, crashed, clock_wait (out of time in a loop waiting for the clock to move)
+        or too_slow (out of time after frames went by: slow, not stuck)."""
+        facts = dict(facts)
+        if status is not RunStatus.TIMEOUT:
+            return self.code("crashed")
+        if facts.get("waits_for_clock"):
+            return self.code("clock_wait")
+        return self.code("too_slow" if facts.get("frames_done", 0) >= 2 else "timeout")
 
     def code(self, kind: str) -> str:
         """The diagnosis code of a kind in this part."""
@@ -96,10 +116,10 @@ class PlaybackPartGrader:
         if not self.scenarios:
             return PartResult(self.part.id, 0.0, self.part.max_score)
         if self.student.status is not RunStatus.OK:
-            kind = "timeout" if self.student.status is RunStatus.TIMEOUT else "crashed"
+            facts = self.stopped(self.student.detail)
             verdicts = tuple(ScenarioVerdict(sc.name, False) for sc in self.scenarios)
             return PartResult(self.part.id, 0.0, self.part.max_score,
-                              (Diagnosis(self.code(kind), facts=self.stopped(self.student.detail)),), verdicts)
+                              (Diagnosis(self.failure_code(self.student.status, facts), facts=facts),), verdicts)
         verdicts, wrong = [], []
         for sc, frames in zip(self.scenarios, self.student.frames):
             if frames is None:
@@ -111,9 +131,9 @@ class PlaybackPartGrader:
             verdicts.append(ScenarioVerdict(sc.name, passed))
             if not passed:
                 wrong.append((sc, frames, error))
-        found = [Diagnosis(self.code("timeout" if failure[0] is RunStatus.TIMEOUT else "crashed"), scenarios=(sc.name,),
-                           facts=self.stopped(failure[1]))
-                 for sc, failure in zip(self.scenarios, self.student.failures) if failure is not None]
+        found = [Diagnosis(self.failure_code(failure[0], facts), scenarios=(sc.name,), facts=facts)
+                 for i, (sc, failure) in enumerate(zip(self.scenarios, self.student.failures)) if failure is not None
+                 for facts in [self.stopped(failure[1], i)]]
         explained = [self.explain(sc, frames, error, steady_per_frame=False) for sc, frames, error in wrong]
         if any(d.kind == "per_frame" for d in explained):
             # Seen where the clock's steps vary, a fixed step per frame also explains

@@ -10,6 +10,7 @@ list, worded here: no text of the run reaches a report as the grader's words.
 from __future__ import annotations
 
 import enum
+import re
 import signal
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -138,7 +139,7 @@ class PartRun:
     stdout: bytes = b""
     stderr: bytes = b""
     sample_text: str = ""  # the sample file as it came back (the reference's runs cache it)
-    stuck_in: str = ""  # playback: the program's function the first failed scenario stopped in (CALLBACKS)
+    stuck_in: tuple[str, ...] = ()  # playback: per scenario, the program's function it stopped in (run.stuck_in)
 
 
 def _key_line(key: Key) -> str:
@@ -176,16 +177,16 @@ def playback_input(sc: PlaybackScenario, snapshots: tuple[int, ...] = (), presse
 # The program's functions the harness calls in a playback, as it writes them on the progress
 # channel: main, then the callbacks it registered with GLUT.
 CALLBACKS = ("main", "reshape", "keyboard", "idle", "timer", "display")
-PROGRESS_BYTES = 8
+PROGRESS_BYTES = 24  # harness_main.cpp Progress: "idle 12" (or "idle:clock 12") and NULs
+PROGRESS = re.compile(rf"({'|'.join(CALLBACKS)})(:clock)? \d{{1,9}}")
 
 
 def stuck_in(progress: Channel, outcome: RunOutcome) -> str:
-    """Which of the program's functions a failed run was in (one of CALLBACKS), or "" (it
-    worked, or the channel holds anything else: it is the submission's to write)."""
-    if outcome.ok:
-        return ""
-    word = progress.head()[:PROGRESS_BYTES].rstrip(b"\0").decode("ascii", "replace")
-    return word if word in CALLBACKS else ""
+    """Which of the program's functions a failed run was in, at which frame ("idle 12": one of
+    CALLBACKS, with ":clock" if it was waiting in a loop for the clock to move), or "" (it worked, or the channel holds
+    anything else: it is the submission's to write; "end" when it came through)."""
+    word = progress.head()[:PROGRESS_BYTES].split(b"\0")[0].decode("ascii", "replace")
+    return word if PROGRESS.fullmatch(word) else ""
 
 
 class SampleFileError(ValueError):
@@ -380,7 +381,7 @@ def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path, runner
         try:
             return ScenarioRun(outcome, read_frames(out, scenario), "", taken)
         except SampleFileError as e:
-            return ScenarioRun(outcome, None, str(e), taken)
+            return ScenarioRun(outcome, None, str(e), taken, stuck_in(progress, outcome))
 
 
 def read_pictures(channel: Channel, frames: tuple[int, ...]) -> dict[int, bytes]:
@@ -398,7 +399,7 @@ def combine_playbacks(results: list[ScenarioRun]) -> PartRun:
                 (RunStatus.TIMEOUT if out_of_time(r.outcome) else RunStatus.CRASHED, r.failure) for r in results]
     stdout = b"".join(r.outcome.stdout for r in results)
     stderr = b"".join(r.outcome.stderr for r in results)
-    stopped = next((r.stuck_in for r in results if r.frames is None and r.stuck_in), "")
+    stopped = tuple(r.stuck_in if r.frames is None else "" for r in results)
     if results and not any(f is not None for f in frames):
         status = RunStatus.TIMEOUT if all(out_of_time(r.outcome) for r in results) else RunStatus.CRASHED
         return PartRun(status, frames=frames, failures=failures, detail=failures[0][1], stdout=stdout, stderr=stderr,

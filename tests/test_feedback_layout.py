@@ -92,6 +92,13 @@ def test_the_untouched_template_is_said_in_one_line(graded, lang):
     comments = vpl.render(report, lang)
     assert "auto key" not in comments and comments.count("not_implemented") == 0
 
+    class Stored:
+        status, score, max_score = "graded", report.score, report.max_score
+    Stored.result = json.loads(json_report.render(report, lang))
+    said = feedback_comment(Stored)
+    stub = "未実装" if lang == "ja" else "Not implemented yet"
+    assert said.count(stub) == (1 if lang == "ja" else 0), said  # the stubs once, not a title a stub
+
 
 @pytest.mark.parametrize("lang", ["en", "ja"])
 @pytest.mark.parametrize("columns", [40, 43, 57, 80])
@@ -141,7 +148,7 @@ def test_a_compile_error_keeps_gccs_caret_and_says_what_it_means(graded, lang):
     head = out.split("\n\n")[1]
     assert re.search(r"^\s+\d+ \| .*return keys\[seg\]\.pos.*\n\s+\| *\^", head, re.M), head
     meaning = "「;」がありません" if lang == "ja" else "A ';' is missing"
-    assert meaning in out
+    assert meaning in re.sub(r"\s*\n\s*", "" if lang == "ja" else " ", out)
     assert "0 / 100" not in out.splitlines()[0] and ("まだ得点はありません" if lang == "ja" else "no score yet") in out
     result = json_report.to_dict(report, lang)
     assert "^" in result["compile_error"]["quoted"] and meaning in result["compile_error"]["meaning"]
@@ -182,3 +189,81 @@ def test_a_path_that_holds_each_key_is_drawn_broken_not_as_lines_between_keys():
     assert jumps_at_keys(held, times, keys) == [MOTION_SAMPLES * k for k in (1, 2, 3)]
     assert jumps_at_keys(smooth, times, keys) == []
     assert np.isnan(broken_at_jumps(held, times, keys)).any(axis=1).sum() == 3
+
+
+def _model_answer_with(*changes: tuple[str, str]) -> bytes:
+    source = REFERENCE.read_text(encoding="utf-8")
+    for old, new in changes:
+        assert old in source, old
+        source = source.replace(old, new, 1)
+    return source.encode()
+
+
+IDLE, DISPLAY, KEYBOARD = "void Idle() {\n", "void Display() {\n", "void Keyboard(unsigned char key, int, int) {\n"
+SPIN = "    for (volatile int spin = 0;; spin = spin + 1) {}\n"
+
+
+@pytest.mark.parametrize("name, changes, code, said", [
+    # "keyboard" is eight letters: the record holds it whole (broken copy: an 8-byte record said "one of its functions")
+    ("hang_keyboard", ((KEYBOARD, KEYBOARD + SPIN),), "playback.timeout",
+     "freezes when run: Keyboard (the function given to glutKeyboardFunc) does not return"),
+    ("hang_main", (("    glutMainLoop();", SPIN + "    glutMainLoop();"),), "playback.timeout",
+     "freezes when run: main does not reach glutMainLoop"),
+    ("exit_in_idle", ((IDLE, IDLE + "    std::exit(1);\n"),), "playback.crashed",
+     "ends when run, in Idle (the function given to glutIdleFunc)"),
+    # a frame limiter: on a PC it waits a few ms a frame; the simulated clock moves only between frames
+    ("frame_limiter", ((IDLE, IDLE + "    while (GetElapsedSeconds() - previous_time < 1.0 / 60.0) {}\n"),),
+     "playback.clock_wait", "Idle (the function given to glutIdleFunc) waits for the clock inside one call"),
+])
+def test_how_a_program_stops_is_said_as_it_is(graded, name, changes, code, said):
+    report = graded(name, _model_answer_with(*changes))
+    playback = next(p for p in report.parts if p.id == "playback")
+    assert code in [d.code for d in playback.diagnoses], [d.code for d in playback.diagnoses]
+    head = " ".join(line.strip() for line in text.render(report, "en", 200).splitlines()[:2])
+    assert said in head, head
+
+
+def test_a_slow_display_is_slow_not_frozen(graded):
+    """A Display of some 50 ms a frame plays, slowly: frames went by before the time ran out, so
+    it is too_slow, and no surface says the program freezes."""
+    report = graded("slow_display", _model_answer_with(
+        (DISPLAY, DISPLAY + "    { volatile double a = 0; for (long i = 0; i < 40000000L; ++i) a = a + i * 1e-9; }\n")))
+    codes = [d.code for p in report.parts for d in p.diagnoses]
+    assert "playback.too_slow" in codes and "playback.timeout" not in codes, codes
+    assert "freezes" not in text.render(report, "en", 80) and json_report.to_dict(report, "en").get("warning") is None
+
+
+def test_each_failed_scenario_names_its_own_function(graded):
+    """A frame limiter that waits in Idle where the clock steps are short, and a Display that
+    crashes after 5 s: each scenario's diagnosis names its own function (broken copy: the
+    part's first function for all blamed the crash on Idle)."""
+    report = graded("two_failures", _model_answer_with(
+        (IDLE, IDLE + "    while (GetElapsedSeconds() - previous_time < 1.0 / 60.0) {}\n"),
+        (DISPLAY, DISPLAY + "    if (GetElapsedSeconds() > 5.0) { volatile int* p = nullptr; *p = 1; }\n")))
+    playback = next(p for p in report.parts if p.id == "playback")
+    by_code = {d.code: dict(d.facts) for d in playback.diagnoses}
+    if "playback.crashed" in by_code:
+        assert by_code["playback.crashed"]["stuck_in"] == "display", by_code
+    assert by_code.get("playback.clock_wait", {}).get("stuck_in") == "idle", by_code
+
+
+def test_an_error_inside_a_header_is_placed_on_the_students_line(graded):
+    """std::sort over keyframes: g++'s first error is in predefined_ops.h; the report names the
+    student's line ('required from here'), never the header's line number."""
+    source = REFERENCE.read_text(encoding="utf-8")
+    marker = "void InitKeyframes() {\n"
+    assert marker in source
+    source = source.replace(marker, marker + "    std::sort(keyframes.begin(), keyframes.end());\n", 1)
+    source = "#include <algorithm>\n" + source
+    report = graded("sort_keys", source.encode())
+    line = next(i for i, t in enumerate(source.splitlines(), 1) if "std::sort(keyframes" in t)
+    result = json_report.to_dict(report, "en")
+    assert result["compile_error"]["line"] == line and "__it1" not in result["compile_error"]["quoted"]
+    assert f"Line {line}:" in result["message"]
+
+
+@pytest.mark.parametrize("columns", range(40, 61))
+def test_no_japanese_line_starts_with_a_colon_or_a_comma(graded, columns):
+    for name, data in (("template", TEMPLATE.read_bytes()), ("idle", idle_that_never_returns())):
+        for line in text.render(graded(name, data), "ja", columns).splitlines():
+            assert not line.strip().startswith(("：", "、", "。", "）")), (columns, line)

@@ -60,7 +60,7 @@ def graded(jail: JailServer, bundle: Path, source: bytes, **options) -> tuple[Ja
     return result, read_like_moodle(result.execution).grade
 
 
-CASES = [("model", None, 100.0, "Hermite position interpolation (25 / 25)"), ("template", None, 0.0, "still behaves like the template's stub"),
+CASES = [("model", None, 100.0, "Hermite position interpolation (25 / 25)"), ("template", None, 0.0, "Still the template's stub (not implemented yet)"),
          ("corpus", "slerp_long_path", 87.5, "slerp.long_path"),
          ("hostile", "run_answer_then_hang", None, "slerp.timeout"),
          ("hostile", "run_fork_bomb", None, "hermite.timeout"),
@@ -89,11 +89,12 @@ def test_the_real_jail_grades_as_kfgrade_grade(kind, name, grade, said, max_time
 @pytest.mark.parametrize("max_time", [60, 30])
 def test_the_long_way_slerp_is_titled_in_both_languages(max_time, jail, bundle):
     source = entry_source("corpus", "slerp_long_path")
-    for lang, title in (("en_US.UTF-8", "Quaternion slerp orientation (12.5 / 25)"),
-                        ("ja_JP.UTF-8", "四元数の球面線形補間（姿勢） (12.5 / 25)")):
+    for lang, total, title in (("en_US.UTF-8", "Total: 87.5 / 100 points", "✗ Quaternion slerp orientation (12.5 / 25)"),
+                               ("ja_JP.UTF-8", "合計 87.5 / 100 点", "✗ 四元数の球面線形補間（姿勢） (12.5 / 25)")):
         result, grade = graded(jail, bundle, source, max_time=max_time, lang=lang)
         assert grade == "87.5"
-        assert title in read_like_moodle(result.execution).shown.titles, read_like_moodle(result.execution).shown.titles
+        titles = read_like_moodle(result.execution).shown.titles
+        assert titles[0].startswith(total) and title in titles, titles
 
 
 @pytest.mark.slow

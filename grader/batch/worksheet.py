@@ -23,9 +23,10 @@ def feedback_comment(r: StoredResult) -> str:
     result = r.result
     lang = result.get("lang", "en") if result.get("lang") in catalogue.LANGS else "en"
     parts = [f"{p['title']} {p['score']:g}/{p['max_score']:g}" for p in result["parts"] if p["max_score"]]
-    found = []
+    found = [str(result["stubs_message"]).rstrip("。.")] if result.get("stubs_message") else []  # the stubs, in one line
+    stubs = set(result.get("stub_parts") or ())
     for p in result["parts"]:
-        for d in p["diagnoses"]:
+        for d in p["diagnoses"] if p.get("id") not in stubs else ():
             title = catalogue.phrase("diagnosis_heading", lang, part=p["title"], title=d.get("title", d["code"]))
             if title not in found:
                 found.append(title)

@@ -363,15 +363,23 @@ extern "C" void kf_on_camera_applied() {
     camera_view = glm::make_mat4(m);
 }
 
-// The program's function running now ("idle", "display", ...), written over the last at the
-// start of a fixed-size record: after a run stopped by its time limit, the grader reads which
-// function never returned. One pwrite a callback; nothing when the grader did not ask.
-void Progress(const char* where) {
+// The program's function running now and the frame ("idle 12", "display 0", ...), written over
+// the last at the start of a fixed-size record: after a run stopped by its time limit, the
+// grader reads which function never returned, and whether frames had gone by. One pwrite a
+// callback; nothing when the grader did not ask.
+const char* progress_now = "";
+size_t progress_frame = 0;  // the frame the playback is at
+
+void Progress(const char* where, const char* suffix = "") {
+    progress_now = where;
     if (playback.progress_fd < 0) return;
-    char word[8] = {};
-    std::strncpy(word, where, sizeof word - 1);
+    char word[24] = {};
+    std::snprintf(word, sizeof word, "%s%s %zu", where, suffix, progress_frame);
     if (pwrite(playback.progress_fd, word, sizeof word, 0) < 0) playback.progress_fd = -1;
 }
+
+// The function running now waits for the clock ("idle:clock"): see offscreen_glut.cpp.
+void ClockSpinning() { Progress(progress_now, ":clock"); }
 
 extern "C" void kf_on_model_drawn() {
     GLfloat m[16];
@@ -395,6 +403,7 @@ extern "C" void kf_on_model_drawn() {
     FILE* out = OutputStream(playback_out_fd);
     for (size_t f = 0; f < playback.clock_ms.size(); ++f) {
         SetSimulatedClockMs(playback.clock_ms[f]);
+        progress_frame = f;
         Progress("idle");
         if (cb.idle) cb.idle();
         Progress("timer");

@@ -21,8 +21,19 @@ bool window_created = false;  // by the program (PrepareWindow's context does no
 }  // namespace
 
 GlutCallbacks& RegisteredCallbacks() { return callbacks; }
-void SetSimulatedClockMs(int ms) { clock_ms = ms; }
-int SimulatedClockMs() { return clock_ms; }
+// A program that waits in a loop for the clock to move within one callback reads it without
+// end (the simulated clock moves only between frames): the harness is told once, after
+// kClockSpin reads at one time, so that the grader can say so rather than "never returns".
+static const long kClockSpin = 1000000;
+static long clock_reads = 0;
+void SetSimulatedClockMs(int ms) {
+    clock_ms = ms;
+    clock_reads = 0;
+}
+int SimulatedClockMs() {
+    if (++clock_reads == kClockSpin) ClockSpinning();
+    return clock_ms;
+}
 // Draw into the whole buffer with pictures, else into its first pixel.
 static bool Bind() {
     return OSMesaMakeCurrent(context, framebuffer.data(), GL_UNSIGNED_BYTE, pictures ? kWidth : 1,
@@ -106,7 +117,7 @@ void glutFullScreen() {}
 void glutReshapeWindow(int, int) {}
 int glutGet(GLenum what) {
     switch (what) {
-        case GLUT_ELAPSED_TIME: return clock_ms;
+        case GLUT_ELAPSED_TIME: return SimulatedClockMs();
         case GLUT_WINDOW_WIDTH: return kWidth;
         case GLUT_WINDOW_HEIGHT: return kHeight;
         default: return 0;

@@ -15,8 +15,8 @@ from ..filmstrip import METHOD_KEYS
 from .method_strip import method_strips
 from .plots import charts
 from .viewer import script_hash, viewer_html
-from ..catalogue_gcc import explanations
-from .words import (compiler_errors, diagnosis_words, explained, first_error, notices, partial_credit_applies,
+from .words import (compiler_errors, diagnosis_words, explained, first_error, first_error_meaning, notices,
+                    partial_credit_applies,
                     printable, status_message, stopped_program, stub_parts, table_heads)
 from .wrapping import phrases_html
 
@@ -139,8 +139,9 @@ def compile_error(report: Report, lang: str) -> str:
     output = printable(report.compiler_output)
     first = first_error(output)
     code = f'<pre class="first-error">{e(chr(10).join(first.quoted))}</pre>' if first and first.quoted else ""
-    meaning = "".join(f'<p class="meaning"><b>{e(catalogue.phrase("compile_error_meaning", lang))}</b> {e(x)}</p>'
-                      for x in explanations(output, lang)[:1])
+    explained_first = first_error_meaning(output, lang)
+    meaning = (f'<p class="meaning"><b>{e(catalogue.phrase("compile_error_meaning", lang))}</b> {e(explained_first)}</p>'
+               if explained_first else "")
     rest = e("\n".join(compiler_errors(output)))
     return (f"{code}{meaning}<details><summary>{e(catalogue.phrase('compile_error_rest', lang))}</summary>"
             f"<pre>{rest}</pre></details>")

@@ -5,9 +5,8 @@ from __future__ import annotations
 import json
 
 from .. import catalogue
-from ..catalogue_gcc import explanations
 from ..result import Diagnosis, Report, Status
-from .words import (diagnosis_words, first_error, message, printable, status_message, stopped_sentence, stub_parts,
+from .words import (diagnosis_words, first_error, first_error_meaning, message, printable, status_message, stopped_sentence, stub_parts,
                     stubs_sentence)
 
 
@@ -32,9 +31,8 @@ def compile_error(report: Report, lang: str) -> dict | None:
     first = first_error(output)
     if first is None:
         return None
-    meaning = explanations(output, lang)
     return {"line": first.line, "message": first.message, "quoted": "\n".join(first.quoted),
-            "meaning": meaning[0] if meaning else ""}
+            "meaning": first_error_meaning(output, lang)}
 
 
 def to_dict(report: Report, lang: str) -> dict:

@@ -10,8 +10,8 @@ import re
 
 from .. import catalogue
 from ..result import Report, Status
-from ..catalogue_gcc import explanations
-from .words import (compile_error_summary, compiler_errors, diagnosis_words, explained, first_error, notices,
+from .words import (compile_error_summary, compiler_errors, diagnosis_words, explained, first_error,
+                    first_error_meaning, notices,
                     one_line, partial_credit_applies, printable, quoted, stopped_sentence, stubs_sentence,
                     table_heads)
 from .wrapping import NO_BREAK, terminal_width, width, wrap, wrap_code
@@ -28,21 +28,47 @@ def _pad(text: str, columns: int) -> str:
 
 
 CODE_LINE = re.compile(r"^\s*\d* \|")  # g++'s quoted source line and the caret line under it
+CARET = re.compile(r"^\s* \| *[~^]*\^")
+
+
+def _cut(line: str, columns: int) -> str:
+    while width(line) > columns:
+        line = line[:-1]
+    return line
 
 
 def _code_lines(lines: list[str], columns: int, indent: str = "") -> list[str]:
-    """Compiler lines: a quoted line of code (and its carets) is cut at the width, so that the
-    carets stay under what they point at; the compiler's sentences are wrapped."""
-    out = []
+    """Compiler lines: a quoted line of code and its caret and fix-it lines move left together
+    until the caret is on screen (… where the line was cut), then are cut at the width; the
+    compiler's sentences are wrapped."""
+    out, block = [], []
+
+    def flush() -> None:
+        caret = next((line.index("^") for line in block if CARET.match(line)), 0)
+        bar = block[0].index("|") + 2 if block and "|" in block[0] else 0
+        shift = max(0, caret - bar - (columns - len(indent) - bar) * 2 // 3)
+        for line in block:
+            if shift and len(line) > bar:
+                head, rest = line[:bar], line[bar + shift:]
+                line = head + ("…" if re.match(r"^\s*\d+ \|", line) else " ") + rest
+            out.append(_cut(indent + line, columns))
+        block.clear()
+
     for line in lines:
+        line = line.expandtabs()
         if CODE_LINE.match(line):
-            line = indent + line
-            while width(line) > columns:
-                line = line[:-1]
-            out.append(line)
-        else:
-            out += wrap(line, columns, indent, indent + "  ")
+            if block and re.match(r"^\s*\d+ \|", line):
+                flush()
+            block.append(line)
+            continue
+        flush()
+        out += wrap(line, columns, indent, indent + "  ")
+    flush()
     return out
+
+
+def _right(text: str, columns: int) -> str:
+    return " " * (columns - width(text)) + text
 
 
 def _table(report: Report, lang: str, columns: int) -> list[str]:
@@ -56,9 +82,9 @@ def _table(report: Report, lang: str, columns: int) -> list[str]:
     marks = ["ok" if not p.diagnoses and p.score == p.max_score else "!!" for p in report.parts]
     counts = [f"{sum(s.passed for s in p.scenarios)} / {len(p.scenarios)}" if p.scenarios else "" for p in report.parts]
     if 6 + title_columns + 2 + points_columns + 2 + max(width(head_scenarios), 7) <= columns:
-        rows = [f"      {_pad(head_part, title_columns)}  {head_points:>{points_columns}}  {head_scenarios}"]
+        rows = [f"      {_pad(head_part, title_columns)}  {_right(head_points, points_columns)}  {head_scenarios}"]
         for mark, title, score, count in zip(marks, titles, points, counts):
-            rows.append(f"  {mark}  {_pad(title, title_columns)}  {score:>{points_columns}}  {count}".rstrip())
+            rows.append(f"  {mark}  {_pad(title, title_columns)}  {_right(score, points_columns)}  {count}".rstrip())
         return rows
     rows = []
     for mark, title, score, count in zip(marks, titles, points, counts):
@@ -76,8 +102,10 @@ def _compile_error(report: Report, lang: str, columns: int) -> list[str]:
     first = first_error(output)
     if first and first.quoted:
         lines += _code_lines(list(first.quoted), columns, "  ")
-    for sentence in explanations(output, lang)[:1]:
-        lines += ["", *wrap(sentence, columns)]
+    meaning = first_error_meaning(output, lang)
+    if meaning:
+        lines += ["", *wrap(catalogue.phrase("compile_error_meaning", lang) + ("" if lang == "ja" else " ") + meaning,
+                            columns)]
     lines += ["", *wrap(catalogue.phrase("compile_error_rest", lang) + ("：" if lang == "ja" else ":"), columns)]
     return lines + _code_lines(compiler_errors(output), columns, "    ")
 
@@ -124,6 +152,6 @@ def render(report: Report, lang: str, columns: int | None = None) -> str:
         lines += ["", catalogue.phrase("all_correct", lang)]
     if report.program_output:
         lines += ["", *wrap(catalogue.phrase("program_output", lang, size=len(report.program_output.encode())), columns)]
-        for line in quoted(report.program_output)[:40]:
+        for line in quoted(report.program_output.expandtabs())[:40]:
             lines += wrap(line, columns, "  ", "  >")
     return "\n".join(lines) + "\n"

@@ -13,9 +13,8 @@ import re
 
 from .. import catalogue
 from ..result import PartResult, Report, Status
-from ..catalogue_gcc import explanations
-from .words import (compiler_errors, diagnosis_words, explained, first_error, notices, one_line,
-                    partial_credit_applies, quoted, stopped_sentence, stubs_sentence, value_lines)
+from .words import (compiler_errors, diagnosis_words, explained, first_error, first_error_meaning, notices, one_line,
+                    partial_credit_applies, quoted, stopped_program, stopped_sentence, stubs_sentence, value_lines)
 
 MARKER = re.compile(r"^[ \t]*(-|>|<\|--|--\|>|Comment :=>>|Grade :=>>)")
 SIMPLE_NAME = re.compile(r"[\w.-]{1,100}\.(cpp|cc|cxx|C)")
@@ -55,11 +54,14 @@ def _part_title(p: PartResult, lang: str) -> str:
 
 
 def _total(report: Report, lang: str, grade_range: tuple[float, float] | None) -> str:
-    """The first title: the total, and the activity's grade where it is scaled."""
+    """The first title: the total, and the activity's grade where it is scaled; a program that
+    stops when run says so here too (the collapsed list shows only titles)."""
     if grade_range is None:
-        return _title(catalogue.phrase("vpl_total_title", lang, score=report.score, max_score=report.max_score))
-    return _title(catalogue.phrase("vpl_total", lang, score=report.score, max_score=report.max_score,
-                                   grade=scaled(report, grade_range), grade_max=grade_range[1]))
+        total = catalogue.phrase("vpl_total_title", lang, score=report.score, max_score=report.max_score)
+    else:
+        total = catalogue.phrase("vpl_total", lang, score=report.score, max_score=report.max_score,
+                                 grade=scaled(report, grade_range), grade_max=grade_range[1])
+    return _title(total + (catalogue.phrase("vpl_total_stopped", lang) if stopped_program(report) else ""))
 
 
 def render(report: Report, lang: str, grade_range: tuple[float, float] | None = None, with_grade: bool = True) -> str:
@@ -78,7 +80,9 @@ def render(report: Report, lang: str, grade_range: tuple[float, float] | None = 
             lines += quoted(f"{report.file}:{first.line}: {first.message}\n" + "\n".join(first.quoted))
         else:
             lines.append(_title(catalogue.phrase("compile_error", lang)))
-        lines += [_own(sentence) for sentence in explanations(output, lang)[:1]]
+        meaning = first_error_meaning(output, lang)
+        if meaning:
+            lines.append(_own(catalogue.phrase("compile_error_meaning", lang) + ("" if lang == "ja" else " ") + meaning))
         lines += [_title(catalogue.phrase("compile_error_rest", lang)), *quoted("\n".join(compiler_errors(output)))]
     elif report.status is Status.REJECTED:
         lines += [_title(n) for n in notices(report, lang)]
@@ -88,7 +92,7 @@ def render(report: Report, lang: str, grade_range: tuple[float, float] | None = 
         lines.append(_title(report.reason))
     else:
         lines.append(_total(report, lang, grade_range))
-        lines += [_own(n) for n in notices(report, lang)]
+        lines += [_title(n) for n in notices(report, lang)]  # an unsafe sandbox: a title of its own
         for sentence in (stopped_sentence(report, lang), stubs_sentence(report, lang)):
             if sentence:
                 lines.append(_own(sentence))

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import catalogue, geometry
+from ..catalogue_gcc import explain
 from ..diagnose_playback import program_stops
 from ..result import Diagnosis, Location, Report, Sample, Status, ValueKind
 from ..sandbox import SandboxMode
@@ -89,8 +90,14 @@ def stopped_sentence(report: Report, lang: str) -> str:
     d = stopped_program(report)
     if d is None:
         return ""
-    key = "program_freezes" if d.kind == "timeout" else "program_crashes"
-    return catalogue.phrase(key, lang, function=stopped_function(dict(d.facts), lang))
+    facts = dict(d.facts)
+    if d.kind == "clock_wait":
+        key = "program_waits_for_clock"
+    elif d.kind == "timeout":
+        key = "program_freezes_main" if facts.get("stuck_in") == "main" else "program_freezes"
+    else:
+        key = "program_crashes" if str(facts.get("detail", "")).startswith("signal") else "program_ends"
+    return catalogue.phrase(key, lang, function=stopped_function(facts, lang))
 
 
 def _facts(d: Diagnosis, lang: str) -> dict:
@@ -138,25 +145,42 @@ class FirstError:
 GCC_QUOTED = re.compile(r"^ *\d* \|.*$")
 
 
+STUDENT_LINE = re.compile(r"^(?P<file>[^/:\n]+\.(?:cpp|cc|cxx|C)):(?P<line>\d+):\d+:\s+required from here", re.M)
+
+
+def _quoted_after(output: str, start: int) -> tuple[str, ...]:
+    """The lines g++ quotes after a message: the source line, its caret and fix-it lines."""
+    quoted: list[str] = []
+    for text in output[start:].lstrip("\n").splitlines()[:8]:
+        if not GCC_QUOTED.match(text) or (quoted and re.match(r"^ *\d+ \|", text)):
+            break  # a quote ends at the next message, or at another source line (a note's)
+        quoted.append(text.rstrip())
+    return tuple(quoted)
+
+
 def first_error(output: str) -> FirstError | None:
     """The first error in the compiler's output (g++'s 'FILE:LINE:COL: error: ...', or the
     linker's 'undefined reference'), with the line of code g++ quotes after it and its caret
-    line and fix-it suggestion."""
+    line and fix-it suggestion. An error inside a header (std::sort on keyframes: in
+    predefined_ops.h) is placed where the student's file asked for it ('required from here')."""
     match = GCC_ERROR.search(output)
     if match:
         line = int(match["line"])
+        if "/" in match["file"] and (student := STUDENT_LINE.search(output)):
+            return FirstError(int(student["line"]), match["message"].strip(), "")  # g++ quotes the header's line
         quoted_code = re.compile(rf"^\s*{line} \| (.*)$", re.M).search(output, match.end())
-        quoted: list[str] = []
-        for text in output[match.end():].lstrip("\n").splitlines()[:8]:
-            if not GCC_QUOTED.match(text) or (quoted and re.match(r"^ *\d+ \|", text)):
-                break  # a quote ends at the next message, or at another source line (a note's)
-            quoted.append(text.rstrip())
         return FirstError(line, match["message"].strip(), quoted_code[1].rstrip() if quoted_code else "",
-                          tuple(quoted))
+                          _quoted_after(output, match.end()))
     match = LINKER_ERROR.search(output)
     if match:
         return FirstError(None, match[0].split(": ", 1)[-1].strip() if ": " in match[0] else match[0].strip(), "")
     return None
+
+
+def first_error_meaning(output: str, lang: str) -> str:
+    """What the compiler's first error usually means (catalogue_gcc), or ''."""
+    first = first_error(output)
+    return explain(first.message, lang) if first else ""
 
 
 def compile_error_summary(output: str, lang: str) -> str:

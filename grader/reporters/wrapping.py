@@ -27,7 +27,7 @@ NO_BREAK = "\u00a0"
 # What a line must not break inside: "87.5 / 100", "s = 0.5", "p0 + m0/3", "dot(q0, q1)", "(1.0, 2.0, 3.0)"
 _OPERAND = r"[A-Za-z0-9_.()/^{}\[\]:-]+"
 _TOGETHER = re.compile(rf"{_OPERAND}(?: (?:[-+*/=<>]|==|<=|>=|!=) {_OPERAND})+"
-                       r"|\b[A-Za-z_:][A-Za-z0-9_:]{0,23} ?\([^()\n]{0,24}\)|\([-+\d., e]{1,48}\)")
+                       r"|\b[A-Za-z_:][A-Za-z0-9_:]{0,23} ?\([^()\n]{0,24}\)|\([-+\d., e]{1,48}\)|\d+ (?:行目|秒|点|件|名)")
 
 
 def keep_together(text: str) -> str:
@@ -36,12 +36,17 @@ def keep_together(text: str) -> str:
     return _TOGETHER.sub(lambda m: m[0].replace(" ", NO_BREAK) if len(m[0]) <= 40 else m[0], text)
 
 
+# What a Japanese line must not start with (kinsoku): closing brackets and punctuation
+_NO_LINE_START = "：、。，．）」』】〕・ー！？:;,.)]}"
+
+
 def _joined_inside_ascii(phrases: list[str]) -> list[str]:
     """BudouX's phrases, joined again where it split between two characters of other text
-    ("dot" | "(q0,"): a line breaks next to Japanese, or at a space."""
+    ("dot" | "(q0,"), and before punctuation no line may start with ("（未実装）" | "：…"):
+    a line breaks next to Japanese, or at a space."""
     out: list[str] = []
     for phrase in phrases:
-        if out and not _WIDE.match(phrase[0]) and not _WIDE.match(out[-1][-1]):
+        if out and ((not _WIDE.match(phrase[0]) and not _WIDE.match(out[-1][-1])) or phrase[0] in _NO_LINE_START):
             out[-1] += phrase
         else:
             out.append(phrase)
