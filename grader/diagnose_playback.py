@@ -62,6 +62,7 @@ def registered_functions(source: str) -> dict[str, str]:
 # its descriptors garbles without stopping.
 STOPPING_DETAILS = ("timeout", "signal", "exit", "ended_early", "harness_")
 STOPPED_CODES = ("playback.timeout", "playback.crashed", "playback.clock_wait")
+SLOW_NOT_STUCK_MS = 1000  # a call still running this long when the time ran out is stuck, not slow
 
 
 def program_stops(d: Diagnosis) -> bool:
@@ -91,21 +92,24 @@ class PlaybackPartGrader:
         clock) in that scenario (or the first that says)."""
         said = self.student.stuck_in
         word = said[scenario] if scenario is not None and scenario < len(said) else next((w for w in said if w), "")
-        where, _, frame = word.partition(" ")
+        where, frame, stuck_ms = (word.split(" ") + ["", ""])[:3]
         callback, _, suffix = where.partition(":")
         return (("detail", detail), ("stuck_in", callback), ("function", self.functions.get(callback, "")),
                 ("registration", REGISTRATIONS.get(callback, "")), ("waits_for_clock", suffix == "clock"),
-                ("frames_done", int(frame) if frame.isdigit() else 0))
+                ("frames_done", int(frame) if frame.isdigit() else 0),
+                ("stuck_ms", int(stuck_ms) if stuck_ms.isdigit() else 0))
 
     def failure_code(self, status: RunStatus, facts: tuple[tuple[str, object], ...]) -> str:
         """timeout, crashed, clock_wait (out of time in a loop waiting for the clock to move)
-        or too_slow (out of time after frames went by: slow, not stuck)."""
+        or too_slow (out of time after frames went by, in a call that had begun less than
+        SLOW_NOT_STUCK_MS before: slow, not stuck)."""
         facts = dict(facts)
         if status is not RunStatus.TIMEOUT:
             return self.code("crashed")
         if facts.get("waits_for_clock"):
             return self.code("clock_wait")
-        return self.code("too_slow" if facts.get("frames_done", 0) >= 2 else "timeout")
+        slow = facts.get("frames_done", 0) >= 2 and facts.get("stuck_ms", 0) < SLOW_NOT_STUCK_MS
+        return self.code("too_slow" if slow else "timeout")
 
     def code(self, kind: str) -> str:
         """The diagnosis code of a kind in this part."""

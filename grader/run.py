@@ -177,16 +177,20 @@ def playback_input(sc: PlaybackScenario, snapshots: tuple[int, ...] = (), presse
 # The program's functions the harness calls in a playback, as it writes them on the progress
 # channel: main, then the callbacks it registered with GLUT.
 CALLBACKS = ("main", "reshape", "keyboard", "idle", "timer", "display")
-PROGRESS_BYTES = 24  # harness_main.cpp Progress: "idle 12" (or "idle:clock 12") and NULs
-PROGRESS = re.compile(rf"({'|'.join(CALLBACKS)})(:clock)? \d{{1,9}}")
+PROGRESS_BYTES = 32  # harness_main.cpp Progress: "idle 12 840" (or "idle:clock 12 840") and NULs
+PROGRESS = re.compile(rf"(?P<where>({'|'.join(CALLBACKS)})(:clock)? \d{{1,9}}) (?P<called_ms>\d{{1,9}})")
 
 
 def stuck_in(progress: Channel, outcome: RunOutcome) -> str:
-    """Which of the program's functions a failed run was in, at which frame ("idle 12": one of
-    CALLBACKS, with ":clock" if it was waiting in a loop for the clock to move), or "" (it worked, or the channel holds
+    """Which of the program's functions a failed run was in, at which frame, and for how many
+    milliseconds it had been in it when the run ended ("idle 12 2150": one of CALLBACKS, with
+    ":clock" if it was waiting in a loop for the clock to move), or "" (it worked, or the channel holds
     anything else: it is the submission's to write; "end" when it came through)."""
     word = progress.head()[:PROGRESS_BYTES].split(b"\0")[0].decode("ascii", "replace")
-    return word if PROGRESS.fullmatch(word) else ""
+    match = PROGRESS.fullmatch(word)
+    if not match:
+        return ""
+    return f"{match['where']} {max(0, round(outcome.wall_s * 1000) - int(match['called_ms']))}"
 
 
 class SampleFileError(ValueError):

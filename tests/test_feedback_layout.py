@@ -267,3 +267,14 @@ def test_no_japanese_line_starts_with_a_colon_or_a_comma(graded, columns):
     for name, data in (("template", TEMPLATE.read_bytes()), ("idle", idle_that_never_returns())):
         for line in text.render(graded(name, data), "ja", columns).splitlines():
             assert not line.strip().startswith(("：", "、", "。", "）")), (columns, line)
+
+
+def test_a_program_that_freezes_after_a_while_is_frozen_not_slow(graded):
+    """Idle that spins once the animation has run a second: frames went by, but the call it
+    froze in had run for seconds when the time ran out (broken copy: frames alone made it
+    too_slow, and no surface said it freezes)."""
+    report = graded("hang_late", _model_answer_with(
+        (IDLE, IDLE + "    if (GetElapsedSeconds() > 1.5) for (volatile int spin = 0;; spin = spin + 1) {}\n")))
+    codes = [d.code for p in report.parts for d in p.diagnoses]
+    assert "playback.timeout" in codes and "playback.too_slow" not in codes, codes
+    assert "freezes when run: Idle" in text.render(report, "en", 200).splitlines()[1]

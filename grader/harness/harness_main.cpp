@@ -363,18 +363,22 @@ extern "C" void kf_on_camera_applied() {
     camera_view = glm::make_mat4(m);
 }
 
-// The program's function running now and the frame ("idle 12", "display 0", ...), written over
-// the last at the start of a fixed-size record: after a run stopped by its time limit, the
-// grader reads which function never returned, and whether frames had gone by. One pwrite a
-// callback; nothing when the grader did not ask.
+// The program's function running now, the frame, and when it was called, in milliseconds of
+// the run ("idle 12 840", "display 0 35"), written over the last at the start of a fixed-size
+// record: after a run stopped by its time limit, the grader reads which function never
+// returned, and whether it was stuck or only slow. One pwrite a callback; nothing when the
+// grader did not ask.
 const char* progress_now = "";
 size_t progress_frame = 0;  // the frame the playback is at
+double progress_start = -1;  // RealSeconds() when the playback began
 
 void Progress(const char* where, const char* suffix = "") {
     progress_now = where;
     if (playback.progress_fd < 0) return;
-    char word[24] = {};
-    std::snprintf(word, sizeof word, "%s%s %zu", where, suffix, progress_frame);
+    if (progress_start < 0) progress_start = RealSeconds();
+    char word[32] = {};
+    std::snprintf(word, sizeof word, "%s%s %zu %lld", where, suffix, progress_frame,
+                  static_cast<long long>((RealSeconds() - progress_start) * 1000));
     if (pwrite(playback.progress_fd, word, sizeof word, 0) < 0) playback.progress_fd = -1;
 }
 
