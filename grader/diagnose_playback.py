@@ -48,6 +48,7 @@ def registered_functions(source: str) -> dict[str, str]:
     """Callback -> the name of the one function the source registers for it (``Idle`` from
     ``glutIdleFunc(Idle)``), where it registers exactly one; main is main."""
     names = {"main": "main"}
+    source = re.sub(r"//[^\n]*|/\*.*?\*/", " ", source, flags=re.S)  # a registration in a comment is none
     for callback, registration in REGISTRATIONS.items():
         skip = r"[^,()]*,\s*" if callback == "timer" else ""
         found = set(re.findall(rf"\b{registration}\s*\(\s*{skip}&?\s*([A-Za-z_]\w{{0,63}})\s*[,)]", source))

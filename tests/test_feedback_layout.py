@@ -278,3 +278,14 @@ def test_a_program_that_freezes_after_a_while_is_frozen_not_slow(graded):
     codes = [d.code for p in report.parts for d in p.diagnoses]
     assert "playback.timeout" in codes and "playback.too_slow" not in codes, codes
     assert "freezes when run: Idle" in text.render(report, "en", 200).splitlines()[1]
+
+
+def test_the_function_named_is_the_one_registered_outside_comments():
+    """A registration in a comment names nothing; a lambda has no name to give; two different
+    functions for one callback name neither (broken copy: the comment's Idle was named)."""
+    from grader.diagnose_playback import registered_functions
+
+    names = registered_functions("// glutIdleFunc(Idle);\nglutIdleFunc([] { Spin(); });\n"
+                                 "glutDisplayFunc(Display); /* glutDisplayFunc(Old); */\nglutTimerFunc(16, &Tick, 0);\n"
+                                 "glutReshapeFunc(A);\nglutReshapeFunc(B);\n")
+    assert names == {"main": "main", "display": "Display", "timer": "Tick"}
