@@ -16,8 +16,8 @@ from .method_strip import method_strips
 from .plots import charts
 from .viewer import script_hash, viewer_html
 from .words import (compiler_errors, diagnosis_words, explained, first_error, first_error_meaning, notices,
-                    partial_credit_applies,
-                    printable, status_message, stopped_program, stub_parts, table_heads)
+                    partial_credit_applies, printable, status_message, stopped_program, stopped_sentence, stub_parts,
+                    table_heads)
 from .wrapping import phrases_html
 
 # The report holds the student's own compiler and program output: no script but the 3D view's
@@ -36,7 +36,7 @@ tr.none td:first-child{border-left:6px solid #c62828}tr.note td:first-child{bord
 .banner.internal_error{background:#eceff1;border:1px solid #455a64}
 .banner.graded.stopped{background:#fff3e0;border:2px solid #d84315}
 .d .hint{background:#fff8c4;border-left:4px solid #e0a800;padding:.3em .6em;margin:.4em 0;font-weight:bold}
-.d .numbers{color:#333}.d details{margin:.3em 0}.stubs{font-weight:bold}
+.d .numbers{color:#333}.d details{margin:.3em 0}.banner .warning{font-weight:bold;color:#bf360c;margin:.3em 0 0}
 pre.first-error{white-space:pre;overflow-x:auto}.meaning{background:#fff8c4;padding:.3em .6em}
 .film h4{margin:.4em 0 .2em}.film-row{display:flex;gap:.5em;overflow-x:auto;scroll-snap-type:x mandatory}
 .film-row figure{margin:0;flex:0 0 auto;scroll-snap-align:start}.film-row img{width:320px;max-width:80vw;height:auto;display:block}
@@ -128,8 +128,11 @@ def banner(report: Report, lang: str) -> str:
     state, max_score = catalogue.status_title(report.status.value, lang), report.max_score
     headline = (catalogue.phrase("banner_no_score", lang, state=state) if report.status is Status.COMPILE_ERROR
                 else catalogue.phrase("banner", lang, state=state, score=report.score, max_score=max_score))
+    said, stopped = status_message(report, lang), stopped_sentence(report, lang)
+    warning = f'<p class="warning">{e(stopped)}</p>' if stopped else ""
+    rest = said[len(stopped):].strip() if stopped and said.startswith(stopped) else said
     return (f'<div class="banner {banner_state(report)}" role="status">'
-            f"<b>{phrases_html(headline)}</b>{e(status_message(report, lang))}</div>")
+            f"<b>{phrases_html(headline)}</b>{warning}{e(rest)}</div>")
 
 
 def compile_error(report: Report, lang: str) -> str:
