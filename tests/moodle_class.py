@@ -69,13 +69,26 @@ def make_class(path: Path, count: int, awkward: bool = True) -> dict[str, str]:
     return given
 
 
-def make_worksheet(path: Path, participant_ids: list[str], maximum: float = 10.0) -> None:
-    """Moodle's grading worksheet for those participants (English site, UTF-8 with BOM)."""
+WORKSHEET_HEADERS = {  # as Moodle 4.1 writes them in the downloading teacher's language
+    "en": ["Identifier", "Full name", "Email address", "Status", "Grade", "Maximum Grade", "Grade can be changed",
+           "Last modified (submission)", "Last modified (grade)", "Feedback comments"],
+    "ja": ["ID", "フルネーム", "メールアドレス", "ステータス", "評点", "最大評点", "評点変更可", "最終更新日時 (提出)",
+           "最終更新日時 (評定)", "フィードバックコメント"],
+}
+WORKSHEET_CELLS = {  # hidden user, status, "yes", a submission's date
+    "en": ("Participant {pid}", "Submitted for grading", "Yes", "Monday, 30 November 2026, 10:00 AM"),
+    "ja": ("参加者{pid}", "評定のために提出済み", "はい", "2026年 11月 30日(月曜日) 10:00"),
+}
+
+
+def make_worksheet(path: Path, participant_ids: list[str], maximum: float = 10.0, lang: str = "en") -> None:
+    """Moodle's grading worksheet for those participants (UTF-8 with BOM), as a teacher whose
+    Moodle speaks ``lang`` downloads it."""
     out = io.StringIO()
     w = csv.writer(out, lineterminator="\r\n")
-    w.writerow(["Identifier", "Full name", "Email address", "Status", "Grade", "Maximum Grade", "Grade can be changed",
-                "Last modified (submission)", "Last modified (grade)", "Feedback comments"])
+    w.writerow(WORKSHEET_HEADERS[lang])
+    hidden, status, yes, submitted = WORKSHEET_CELLS[lang]
     for pid in participant_ids:
-        w.writerow([f"Participant {pid}", f"Student {pid}", f"s{pid}@example.ac.jp", "Submitted for grading", "",
-                    f"{maximum:.2f}", "Yes", "Monday, 30 November 2026, 10:00 AM", "-", ""])
+        w.writerow([hidden.format(pid=pid), f"Student {pid}", f"s{pid}@example.ac.jp", status, "",
+                    f"{maximum:.2f}", yes, submitted, "-", ""])
     path.write_bytes(b"\xef\xbb\xbf" + out.getvalue().encode("utf-8"))

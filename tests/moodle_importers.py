@@ -13,8 +13,10 @@ Ported (moodle/moodle, the commits the search index holds):
 What the model stands in for: the users and their groups (`list_participants`,
 `get_submission_group`, `get_uniqueid_for_user`), grade records (`get_user_grade`,
 `update_grade`, `notify_grade_modified`, which dates a record now) and the comments and
-feedback files kept per grade. The site is English: the headers are `Identifier`, `Grade`,
-`Last modified (grade)`, `Feedback comments`, and a hidden user reads `Participant `.
+feedback files kept per grade. get_string() is the site's language pack, English (`Identifier`,
+`Grade`, `Last modified (grade)`, `Feedback comments`, a hidden user `Participant `) or
+Japanese (lang/ja/assign.php and moodle.php of Moodle's language packs: `ID`, `評点`,
+`最終更新日時 (評定)`, `フィードバックコメント`, `参加者`), as the teacher's language decides.
 """
 
 from __future__ import annotations
@@ -27,11 +29,16 @@ from dataclasses import dataclass, field
 
 from dateutil import parser as date_parser
 
-STR_GRADE = "Grade"  # get_string('gradenoun')
-STR_ID = "Identifier"  # get_string('recordid', 'assign')
-STR_MODIFIED = "Last modified (grade)"  # get_string('lastmodifiedgrade', 'assign')
-STR_HIDDENUSER = "Participant "  # get_string('hiddenuser', 'assign')
-COMMENTS_FIELD = "Feedback comments"  # assignfeedback_comments' editor field description
+# get_string('gradenoun'), ('recordid', 'assign'), ('lastmodifiedgrade', 'assign'),
+# ('hiddenuser', 'assign') and assignfeedback_comments' editor field description, by language
+STRINGS = {
+    "en": {"grade": "Grade", "id": "Identifier", "modified": "Last modified (grade)", "hiddenuser": "Participant ",
+           "comments": "Feedback comments"},
+    "ja": {"grade": "評点", "id": "ID", "modified": "最終更新日時 (評定)", "hiddenuser": "参加者",
+           "comments": "フィードバックコメント"},
+}
+STR_GRADE, STR_ID, STR_MODIFIED, STR_HIDDENUSER, COMMENTS_FIELD = (
+    STRINGS["en"][k] for k in ("grade", "id", "modified", "hiddenuser", "comments"))
 
 
 class ImportError_(Exception):
@@ -134,27 +141,28 @@ class ImportCounts:
 
 
 def import_worksheet(assignment: Assignment, content: bytes, encoding: str = "utf-8",
-                     separator: str = "comma", ignoremodified: bool = False) -> ImportCounts:
-    """process_import_grades over the grade importer's init() and next()."""
+                     separator: str = "comma", ignoremodified: bool = False, lang: str = "en") -> ImportCounts:
+    """process_import_grades over the grade importer's init() and next(), get_string() in ``lang``."""
+    strings = STRINGS[lang]
     rows = load_csv_content(content, encoding, separator)
     columns = rows[0]
     gradeindex = idindex = modifiedindex = -1
     feedbackindex = None
     for index, column in enumerate(columns):
-        if column == COMMENTS_FIELD:
+        if column == strings["comments"]:
             feedbackindex = index
-        if column == STR_GRADE:
+        if column == strings["grade"]:
             gradeindex = index
-        if column == STR_ID:
+        if column == strings["id"]:
             idindex = index
-        if column == STR_MODIFIED:
+        if column == strings["modified"]:
             modifiedindex = index
     if idindex < 0 or gradeindex < 0 or modifiedindex < 0:
         raise ImportError_("invalidgradeimport")
     valid = {u.id: u for u in assignment.users}
     counts = ImportCounts()
     for record in rows[1:]:
-        unique = record[idindex][len(STR_HIDDENUSER):]
+        unique = record[idindex][len(strings["hiddenuser"]):]
         user_id = assignment.get_user_id_for_uniqueid(unique)
         if user_id is None or user_id not in valid:
             continue

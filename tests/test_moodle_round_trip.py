@@ -155,3 +155,30 @@ def test_a_team_download_is_graded_once_a_group_and_reaches_every_member(tmp_pat
     assert done["worksheet"].imported == [3001, 3002, 3003, 3004, 3005]
     assert sorted(done["zip"]) == [3001, 3002, 3003]  # a group's report reaches each of its members
     assert moodle.grades[3001].files["kfgrade_report.html"] == moodle.grades[3002].files["kfgrade_report.html"]
+
+
+@pytest.mark.slow
+def test_a_japanese_moodles_worksheet_is_filled_and_imported(tmp_path):
+    """A teacher whose Moodle is in Japanese downloads a worksheet with Japanese headers and
+    identifiers (参加者12345); the batch fills it, keeping its headers, and Moodle's importer, in
+    Japanese, takes every grade and comment (broken copy: the English headers only, as before,
+    leave it unfilled: 'not a Moodle grading worksheet')."""
+    from moodle_class import WORKSHEET_HEADERS, make_class, make_worksheet
+
+    given = make_class(tmp_path / "download.zip", 8)
+    make_worksheet(tmp_path / "worksheet.csv", list(given), lang="ja")
+    result = kfgrade("batch", tmp_path / "download.zip", "--out", tmp_path / "out", "--worksheet",
+                     tmp_path / "worksheet.csv", "--lang", "ja", "--jobs", "2")
+    assert result.status == 0, result.stderr
+    rows = list(csv.reader(io.StringIO((tmp_path / "out" / "worksheet.csv").read_bytes().decode("utf-8-sig"))))
+    assert rows[0] == WORKSHEET_HEADERS["ja"]
+    graded = [r for r in rows[1:] if r[4]]
+    assert len(graded) == sum(1 for e in given.values() if e != "missing") > 0
+    users = [User(id=1000 + i, unique_id=int(pid)) for i, pid in enumerate(given)]
+    moodle = Assignment(users, max_grade=10.0)
+    counts = import_worksheet(moodle, (tmp_path / "out" / "worksheet.csv").read_bytes(), "utf-8", "comma", lang="ja")
+    by_unique = {u.unique_id: u.id for u in users}
+    assert counts.imported == [by_unique[int(r[0].removeprefix("参加者"))] for r in graded]
+    for r in graded:
+        record = moodle.grades[by_unique[int(r[0].removeprefix("参加者"))]]
+        assert record.grade == pytest.approx(float(r[4])) and record.comment == r[9] and "kfgrade" in r[9]

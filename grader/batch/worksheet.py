@@ -41,7 +41,35 @@ def feedback_comment(r: StoredResult) -> str:
 
 
 WORKSHEET_SEPARATORS = (",", ";", "\t", ":")  # those Moodle's upload form offers (csv_import_reader)
-WORKSHEET_NEEDED = {"Identifier", "Grade", "Maximum Grade", "Last modified (grade)"}
+
+
+@dataclass(frozen=True)
+class WorksheetWords:
+    """A worksheet's headers and its hidden users' prefix, in the language of the teacher who
+    downloaded it: Moodle writes them, and matches them on upload, with get_string() in that
+    user's language (assign's recordid, gradenoun, maxgrade, lastmodifiedgrade, feedback
+    comments, editgrade-locked, hiddenuser; Moodle 4.1's en and ja language packs)."""
+
+    identifier: str
+    grade: str
+    maximum: str
+    modified: str
+    comments: str
+    changeable: str
+    participant: str
+
+    @property
+    def needed(self) -> set[str]:
+        """The headers a worksheet must have to be filled."""
+        return {self.identifier, self.grade, self.maximum, self.modified}
+
+
+MOODLE_WORDS = (
+    WorksheetWords("Identifier", "Grade", "Maximum Grade", "Last modified (grade)", "Feedback comments",
+                   "Grade can be changed", "Participant"),
+    WorksheetWords("ID", "評点", "最大評点", "最終更新日時 (評定)", "フィードバックコメント", "評点変更可", "参加者"),
+)
+WORKSHEET_NEEDED = MOODLE_WORDS[0].needed  # as the English notes name them
 
 
 @dataclass(frozen=True)
@@ -52,6 +80,7 @@ class Worksheet:
     encoding: str  # what it was read as: utf-8, utf-16 or cp932
     separator: str
     newline: str
+    words: WorksheetWords = MOODLE_WORDS[0]  # the language of its headers
 
 
 def _decoded(raw: bytes) -> tuple[str, str] | None:
@@ -81,11 +110,12 @@ def read_worksheet(raw: bytes) -> Worksheet | str:
     newline = "\r\n" if "\r\n" in text else "\n"
     first = text.split("\n", 1)[0]
     for separator in WORKSHEET_SEPARATORS:
-        header = next(csv.reader([first], delimiter=separator), [])
-        if WORKSHEET_NEEDED <= {h.strip() for h in header}:
+        header = {h.strip() for h in next(csv.reader([first], delimiter=separator), [])}
+        words = next((w for w in MOODLE_WORDS if w.needed <= header), None)
+        if words is not None:
             rows = [[cell for cell in row] for row in csv.reader(io.StringIO(text), delimiter=separator)]
             rows[0] = [h.strip() for h in rows[0]]
-            return Worksheet(rows, encoding, separator, newline)
+            return Worksheet(rows, encoding, separator, newline, words)
     if not text.strip():
         return "empty"
     return "not a Moodle grading worksheet (its first line lacks " + ", ".join(sorted(WORKSHEET_NEEDED)) + ")"
@@ -140,7 +170,7 @@ def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> l
     sheet = read_worksheet(source.read_bytes())
     if isinstance(sheet, str):
         return [f"{source.name}: {sheet}; not filled"]
-    rows, header = sheet.rows, sheet.rows[0]
+    rows, header, words = sheet.rows, sheet.rows[0], sheet.words
     col = {name: header.index(name) for name in header}
     by_id = {r.participant_id: r for r in results if not r.team}
     teams, team_column = _team_results(results), group_column(header)
@@ -157,8 +187,8 @@ def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> l
             notes.append(f"{source.name} line {number}: {len(row)} columns where the header has {len(header)}, "
                          "left as it was")
             continue
-        identifier = row[col["Identifier"]]
-        pid = identifier.replace("Participant", "").strip()
+        identifier = row[col[words.identifier]]
+        pid = identifier.replace(words.participant, "").strip()
         if teams:  # each member's row takes the group's result
             group = row[col[team_column]].strip()
             r = default_team if group in DEFAULT_TEAM_NAMES else teams.get(group_folder_name(group))
@@ -171,15 +201,15 @@ def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> l
             unmatched.append(identifier.strip() or f"line {number}")
             continue  # nothing was submitted to grade: the row stays as it was, for the marker
         try:
-            maximum = float(row[col["Maximum Grade"]].replace(",", "."))
+            maximum = float(row[col[words.maximum]].replace(",", "."))
         except ValueError:
             notes.append(f"{pid}: no usable Maximum Grade, left as it was")
             continue
         grade = round(r.score / r.max_score * maximum, 2) if r.max_score else 0.0
-        row[col["Grade"]] = f"{grade:.2f}"
-        if "Feedback comments" in col:
-            row[col["Feedback comments"]] = feedback_comment(r)
-        if col.get("Grade can be changed") is not None and row[col["Grade can be changed"]].strip().lower() == "no":
+        row[col[words.grade]] = f"{grade:.2f}"
+        if words.comments in col:
+            row[col[words.comments]] = feedback_comment(r)
+        if col.get(words.changeable) is not None and row[col[words.changeable]].strip().lower() in ("no", "いいえ"):
             notes.append(f"{pid}: the worksheet says the grade cannot be changed (locked or overridden)")
         filled += 1
     out = io.StringIO()
