@@ -182,3 +182,33 @@ def test_a_japanese_moodles_worksheet_is_filled_and_imported(tmp_path):
     for r in graded:
         record = moodle.grades[by_unique[int(r[0].removeprefix("参加者"))]]
         assert record.grade == pytest.approx(float(r[4])) and record.comment == r[9] and "kfgrade" in r[9]
+
+
+@pytest.mark.slow
+def test_a_file_that_is_not_the_assignment_gets_no_grade_anywhere(tmp_path):
+    """One rule for "not graded": a program that is not the assignment and a folder with only a
+    PDF get no grade in the worksheet (blank: Moodle keeps what it had), are "not graded" in
+    the results, and their feedback files show no score (broken copy: the worksheet's 0.00 for
+    the program that is not the assignment, as before)."""
+    from moodle_class import _member, make_worksheet
+
+    with zipfile.ZipFile(tmp_path / "download.zip", "w") as z:
+        _member(z, "Taro Yamada_20001_assignsubmission_file/keyframe_sample.cpp", (PROJECT / "reference" /
+                "keyframe_sample.cpp").read_bytes())
+        _member(z, "Ken Sato_20002_assignsubmission_file/keyframe_sample.cpp",
+                b'#include <cstdio>\nint main() { puts("hello"); }\n')
+        _member(z, "Aiko Suzuki_20003_assignsubmission_file/report.pdf", b"%PDF-1.4 only a report")
+    make_worksheet(tmp_path / "worksheet.csv", ["20001", "20002", "20003"])
+    result = kfgrade("batch", tmp_path / "download.zip", "--out", tmp_path / "out", "--worksheet",
+                     tmp_path / "worksheet.csv", "--jobs", "2")
+    assert result.status == 0, result.stderr
+    grades = {r["Identifier"]: r["Grade"] for r in worksheet_rows(tmp_path / "out")}
+    assert grades == {"Participant 20001": "10.00", "Participant 20002": "", "Participant 20003": ""}, grades
+    import json
+    for pid in ("20002", "20003"):
+        stored = json.loads((tmp_path / "out" / "results" / f"{pid}.json").read_text(encoding="utf-8"))
+        assert stored["status"] == "rejected", stored["status"]
+    with zipfile.ZipFile(tmp_path / "out" / "feedback.zip") as z:
+        page = next(z.read(n).decode("utf-8") for n in z.namelist() if "_20002_" in n)
+    banner = re.search(r'<div class="banner[^"]*"[^>]*><b>(.*?)</b>', page)[1]
+    assert "/ 100" not in banner and "no score" in banner.replace("<wbr>", ""), banner

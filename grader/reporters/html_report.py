@@ -126,8 +126,8 @@ def banner(report: Report, lang: str) -> str:
     """The state of the grading, in its own colour, with the sentence every surface shows."""
     e = html.escape
     state, max_score = catalogue.status_title(report.status.value, lang), report.max_score
-    headline = (catalogue.phrase("banner_no_score", lang, state=state) if report.status is Status.COMPILE_ERROR
-                else catalogue.phrase("banner", lang, state=state, score=report.score, max_score=max_score))
+    headline = (catalogue.phrase("banner", lang, state=state, score=report.score, max_score=max_score)
+                if report.status is Status.GRADED else catalogue.phrase("banner_no_score", lang, state=state))
     said, stopped = status_message(report, lang), stopped_sentence(report, lang)
     warning = f'<p class="warning">{e(stopped)}</p>' if stopped else ""
     rest = said[len(stopped):].strip() if stopped and said.startswith(stopped) else said

@@ -114,8 +114,8 @@ def render(report: Report, lang: str, columns: int | None = None) -> str:
     """The text report, wrapped to ``columns`` (default: the terminal's; never under 40)."""
     columns = max(NARROWEST, columns or terminal_width())
     status = catalogue.status_title(report.status.value, lang)
-    score = (catalogue.phrase("no_score_yet", lang) if report.status is Status.COMPILE_ERROR
-             else f"{_points(report.score)} / {_points(report.max_score)}")
+    score = (f"{_points(report.score)} / {_points(report.max_score)}" if report.status is Status.GRADED
+             else catalogue.phrase("no_score_yet", lang))
     lines = wrap(f"kfgrade: {one_line(report.file)}  {status}  {score.replace(' ', NO_BREAK)}", columns,
                  subsequent_indent="  ")
     for notice in notices(report, lang):
