@@ -96,8 +96,9 @@ def orientation_error_svg(trace: Trace, lang: str) -> str:
     label = catalogue.phrase("picture_angle_off", lang)
     with matplotlib.rc_context({"font.family": FONTS, "font.size": 9, "svg.fonttype": "none"}):
         fig, ax = plt.subplots(figsize=(8, 3.2))
-        steps = broken_at_jumps(np.column_stack([trace.times, np.nan_to_num(angles)]), trace.times, trace.keys)
-        ax.plot(steps[:, 0], np.where(np.isnan(steps[:, 0]), np.nan, steps[:, 1]), color=STUDENT_COLOUR, label=label)
+        jumps = jumps_at_keys(np.nan_to_num(angles)[:, None], trace.times, trace.keys)
+        ax.plot(np.insert(np.asarray(trace.times, dtype=float), jumps, np.nan), np.insert(angles, jumps, np.nan),
+                color=STUDENT_COLOUR, label=label)
         for i, key in enumerate(trace.keys):
             ax.axvline(key.time, color="#999", linewidth=0.8, linestyle=":")
             ax.annotate(catalogue.phrase("picture_key", lang, n=i), (key.time, 1), xycoords=("data", "axes fraction"),
