@@ -482,11 +482,8 @@ PAGE_WORDS: dict[str, tuple[str, str]] = {
     "sending": ("Sending…", "送信中…"),
     "queued": ("Waiting in the queue ({n} ahead)…", "順番待ち（前に {n} 件）…"),
     "running": ("Compiling and running your program… ({n} s)", "コンパイルして実行しています…（{n} 秒）"),
-    "no_score": ("no score yet", "まだ得点はありません"),
     "other_language": ("This result was made in Japanese: press Check again to see it in English.",
                        "この結果は英語で作られています。日本語で見るには、もう一度「チェックする」を押してください。"),
-    "details": ("Details: the scenarios, and C++ to see the same numbers", "詳細：該当するシナリオと、同じ値を確かめる C++"),
-    "meaning": ("What this usually means:", "このエラーのよくある原因："),
     "failed": ("Could not send: ", "送信できませんでした："),
     "lost": ("Lost contact with the grader; retrying…", "採点サーバーと通信できません。再試行しています…"),
     "unverified": ("The student number is not checked: your teacher sees it marked as unverified, and a check "
@@ -711,12 +708,15 @@ EXERCISE_WORDS: dict[str, tuple[str, str]] = {
 
 
 def page_words() -> dict[str, dict[str, str]]:
-    """The student page's words, by language (with the status titles, as 'status_<status>', the
-    sentence before a diagnosis's C++, and the score table's heads)."""
+    """The student page's words, by language (with the status titles, as 'status_<status>', and
+    the phrases it shares with the reports: the sentence before a diagnosis's C++, the details'
+    summary, "no score yet", what a compile error usually means, the score table's heads)."""
     words = {lang: {key: _pick(pair, lang) for key, pair in PAGE_WORDS.items()} for lang in LANGS}
     for lang in LANGS:
         words[lang].update({f"status_{key}": _pick(pair, lang) for key, pair in STATUS_TITLES.items()})
-        words[lang]["reproduce"] = _pick(PHRASES["reproduce"], lang)
+        words[lang].update(reproduce=_pick(PHRASES["reproduce"], lang), details=_pick(PHRASES["details"], lang),
+                           no_score=_pick(PHRASES["no_score_yet"], lang),
+                           meaning=_pick(PHRASES["compile_error_meaning"], lang))
         words[lang].update(part=_pick(PHRASES["table_part"], lang), points=_pick(PHRASES["table_points"], lang),
                            scenarios=_pick(PHRASES["table_passed"], lang))
     return words

@@ -41,7 +41,7 @@ def frames_where_they_differ(scenario: PlaybackScenario, motion, methods: tuple[
     import numpy as np
 
     from . import geometry
-    from .reporters.method_strip import moments
+    from .motion import moments
     from .rubric import POSITION_PARTS
 
     traces = [t for t in motion if t.part in methods and t.part not in ("linear", "euler")]
@@ -76,8 +76,7 @@ def filmed_methods(parts) -> tuple[str, ...]:
 
     if any(program_stops(d) for p in parts for d in p.diagnoses):
         return ()
-    stubs = {p.id for p in parts if p.diagnoses and all(d.kind == "not_implemented" for d in p.diagnoses)}
-    wrong = [p.id for p in parts if (p.score < p.max_score or p.diagnoses) and p.id not in stubs]
+    wrong = [p.id for p in parts if (p.score < p.max_score or p.diagnoses) and not p.is_stub]
     if not wrong:
         return ()
     position = next((m for m in POSITION_METHODS if m in wrong), "linear")

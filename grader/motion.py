@@ -9,6 +9,8 @@ import dataclasses
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+import numpy as np
+
 from .reference_runs import ReferenceRuns
 from .result import Trace
 from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
@@ -18,6 +20,23 @@ from .scenarios import FunctionScenario, Key
 from . import compare
 
 MOTION_SAMPLES = 32  # a segment
+
+
+def moments(errors: np.ndarray, times: np.ndarray, count: int, least: float = 1e-3) -> list[int]:
+    """The ``count`` samples where the error is largest (and more than ``least``: never a moment
+    where the two coincide), at least a (2 count)-th of the animation apart: the moments the
+    pictures show (the method strips, the filmstrip)."""
+    spacing = (times[-1] - times[0]) / (2 * count)
+    chosen: list[int] = []
+    errors = np.nan_to_num(errors, nan=np.inf)
+    for i in np.argsort(-errors, kind="stable"):
+        if not errors[i] > least:
+            break
+        if all(abs(times[i] - times[j]) > spacing for j in chosen):
+            chosen.append(int(i))
+        if len(chosen) == count:
+            break
+    return sorted(chosen)
 
 
 def motion_scenario(keys: tuple[Key, ...]) -> FunctionScenario:

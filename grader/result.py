@@ -85,6 +85,12 @@ class PartResult:
     diagnoses: tuple[Diagnosis, ...] = ()
     scenarios: tuple[ScenarioVerdict, ...] = ()
 
+    @property
+    def is_stub(self) -> bool:
+        """Whether the part is still the template's stub (its diagnoses: not implemented): said
+        once for the whole file, with no numbers, snippets or pictures of its own."""
+        return bool(self.diagnoses) and all(d.kind == "not_implemented" for d in self.diagnoses)
+
 
 @dataclass(frozen=True, eq=False)
 class Trace:

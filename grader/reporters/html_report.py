@@ -128,11 +128,10 @@ def banner(report: Report, lang: str) -> str:
     state, max_score = catalogue.status_title(report.status.value, lang), report.max_score
     headline = (catalogue.phrase("banner", lang, state=state, score=report.score, max_score=max_score)
                 if report.status is Status.GRADED else catalogue.phrase("banner_no_score", lang, state=state))
-    said, stopped = status_message(report, lang), stopped_sentence(report, lang)
+    stopped = stopped_sentence(report, lang)
     warning = f'<p class="warning">{e(stopped)}</p>' if stopped else ""
-    rest = said[len(stopped):].strip() if stopped and said.startswith(stopped) else said
     return (f'<div class="banner {banner_state(report)}" role="status">'
-            f"<b>{phrases_html(headline)}</b>{warning}{e(rest)}</div>")
+            f"<b>{phrases_html(headline)}</b>{warning}{e(status_message(report, lang, with_stop=False))}</div>")
 
 
 def compile_error(report: Report, lang: str) -> str:
@@ -142,7 +141,7 @@ def compile_error(report: Report, lang: str) -> str:
     output = printable(report.compiler_output)
     first = first_error(output)
     code = f'<pre class="first-error">{e(chr(10).join(first.quoted))}</pre>' if first and first.quoted else ""
-    explained_first = first_error_meaning(output, lang)
+    explained_first = first_error_meaning(first, lang)
     meaning = (f'<p class="meaning"><b>{e(catalogue.phrase("compile_error_meaning", lang))}</b> {e(explained_first)}</p>'
                if explained_first else "")
     rest = e("\n".join(compiler_errors(output)))

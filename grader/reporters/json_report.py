@@ -6,8 +6,8 @@ import json
 
 from .. import catalogue
 from ..result import Diagnosis, Report, Status
-from .words import (diagnosis_words, first_error, first_error_meaning, message, printable, status_message, stopped_sentence, stub_parts,
-                    stubs_sentence)
+from .words import (diagnosis_words, first_error, first_error_meaning, message, printable, status_message,
+                    stopped_sentence, stub_parts, stubs_sentence)
 
 
 def diagnosis(part: str, d: Diagnosis, lang: str) -> dict:
@@ -32,7 +32,7 @@ def compile_error(report: Report, lang: str) -> dict | None:
     if first is None:
         return None
     return {"line": first.line, "message": first.message, "quoted": "\n".join(first.quoted),
-            "meaning": first_error_meaning(output, lang)}
+            "meaning": first_error_meaning(first, lang)}
 
 
 def to_dict(report: Report, lang: str) -> dict:

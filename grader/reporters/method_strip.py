@@ -11,6 +11,7 @@ import numpy as np
 
 from .. import catalogue
 from ..model_mesh import load_model
+from ..motion import moments
 from ..result import Trace
 from ..rubric import POSITION_PARTS
 from .matplotlib_setup import matplotlib_agg
@@ -42,22 +43,6 @@ def shown(points: np.ndarray) -> np.ndarray:
     return points[..., [0, 2, 1]] * np.array([1.0, -1.0, 1.0])
 
 
-def moments(errors: np.ndarray, times: np.ndarray, count: int = MOMENTS, least: float = 1e-3) -> list[int]:
-    """The samples where the error is largest (and more than ``least``: never a moment where the
-    two coincide), at least a (2 count)-th of the animation apart."""
-    spacing = (times[-1] - times[0]) / (2 * count)
-    chosen: list[int] = []
-    errors = np.nan_to_num(errors, nan=np.inf)
-    for i in np.argsort(-errors, kind="stable"):
-        if not errors[i] > least:
-            break
-        if all(abs(times[i] - times[j]) > spacing for j in chosen):
-            chosen.append(int(i))
-        if len(chosen) == count:
-            break
-    return sorted(chosen)
-
-
 def strip_png(trace: Trace, by_part: dict[str, Trace], lang: str) -> bytes:
     """The part's strip: MOMENTS views (each about 330 x 280 px) where the submission and the
     reference differ most, titled with the method and the time."""
@@ -74,7 +59,7 @@ def strip_png(trace: Trace, by_part: dict[str, Trace], lang: str) -> bytes:
     finite = np.isfinite(p_got).all(axis=1) & np.isfinite(r_got).all(axis=(1, 2))
     errors = np.array([np.linalg.norm(placed(vertices, r_got[i], p_got[i]) - placed(vertices, r_ref[i], p_ref[i]),
                                       axis=1).max() if finite[i] else np.inf for i in range(len(times))])
-    chosen = moments(errors, times) or [int(np.argmax(np.nan_to_num(errors, nan=np.inf)))]
+    chosen = moments(errors, times, MOMENTS) or [int(np.argmax(np.nan_to_num(errors, nan=np.inf)))]
     method = catalogue.part_title(trace.part, lang)
     mine, reference = catalogue.phrase("picture_yours", lang), catalogue.phrase("picture_reference", lang)
     with matplotlib.rc_context({"font.family": FONTS, "font.size": 9}):

@@ -11,9 +11,8 @@ import re
 from .. import catalogue
 from ..result import Report, Status
 from .words import (compile_error_summary, compiler_errors, diagnosis_words, explained, first_error,
-                    first_error_meaning, notices,
-                    one_line, partial_credit_applies, printable, quoted, stopped_sentence, stubs_sentence,
-                    table_heads)
+                    first_error_meaning, notices, one_line, partial_credit_applies, printable, quoted,
+                    stopped_sentence, stubs_sentence, table_heads)
 from .wrapping import NO_BREAK, terminal_width, width, wrap, wrap_code
 
 NARROWEST = 40
@@ -28,6 +27,7 @@ def _pad(text: str, columns: int) -> str:
 
 
 CODE_LINE = re.compile(r"^\s*\d* \|")  # g++'s quoted source line and the caret line under it
+SOURCE_LINE = re.compile(r"^\s*\d+ \|")  # the quoted source line itself
 CARET = re.compile(r"^\s* \| *[~^]*\^")
 
 
@@ -50,14 +50,14 @@ def _code_lines(lines: list[str], columns: int, indent: str = "") -> list[str]:
         for line in block:
             if shift and len(line) > bar:
                 head, rest = line[:bar], line[bar + shift:]
-                line = head + ("…" if re.match(r"^\s*\d+ \|", line) else " ") + rest
+                line = head + ("…" if SOURCE_LINE.match(line) else " ") + rest
             out.append(_cut(indent + line, columns))
         block.clear()
 
     for line in lines:
         line = line.expandtabs()
         if CODE_LINE.match(line):
-            if block and re.match(r"^\s*\d+ \|", line):
+            if block and SOURCE_LINE.match(line):
                 flush()
             block.append(line)
             continue
@@ -102,7 +102,7 @@ def _compile_error(report: Report, lang: str, columns: int) -> list[str]:
     first = first_error(output)
     if first and first.quoted:
         lines += _code_lines(list(first.quoted), columns, "  ")
-    meaning = first_error_meaning(output, lang)
+    meaning = first_error_meaning(first, lang)
     if meaning:
         lines += ["", *wrap(catalogue.phrase("compile_error_meaning", lang) + ("" if lang == "ja" else " ") + meaning,
                             columns)]

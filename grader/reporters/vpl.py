@@ -13,8 +13,9 @@ import re
 
 from .. import catalogue
 from ..result import PartResult, Report, Status
-from .words import (compiler_errors, diagnosis_words, explained, first_error, first_error_meaning, notices, one_line,
-                    partial_credit_applies, quoted, stopped_program, stopped_sentence, stubs_sentence, value_lines)
+from .words import (compiler_errors, diagnosis_words, explained, first_error, first_error_meaning, notices,
+                    one_line, partial_credit_applies, quoted, stopped_program, stopped_sentence, stubs_sentence,
+                    value_lines)
 
 MARKER = re.compile(r"^[ \t]*(-|>|<\|--|--\|>|Comment :=>>|Grade :=>>)")
 SIMPLE_NAME = re.compile(r"[\w.-]{1,100}\.(cpp|cc|cxx|C)")
@@ -80,7 +81,7 @@ def render(report: Report, lang: str, grade_range: tuple[float, float] | None = 
             lines += quoted(f"{report.file}:{first.line}: {first.message}\n" + "\n".join(first.quoted))
         else:
             lines.append(_title(catalogue.phrase("compile_error", lang)))
-        meaning = first_error_meaning(output, lang)
+        meaning = first_error_meaning(first, lang)
         if meaning:
             lines.append(_own(catalogue.phrase("compile_error_meaning", lang) + ("" if lang == "ja" else " ") + meaning))
         lines += [_title(catalogue.phrase("compile_error_rest", lang)), *quoted("\n".join(compiler_errors(output)))]

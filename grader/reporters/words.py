@@ -177,9 +177,8 @@ def first_error(output: str) -> FirstError | None:
     return None
 
 
-def first_error_meaning(output: str, lang: str) -> str:
-    """What the compiler's first error usually means (catalogue_gcc), or ''."""
-    first = first_error(output)
+def first_error_meaning(first: FirstError | None, lang: str) -> str:
+    """What the compiler's first error (first_error) usually means (catalogue_gcc), or ''."""
     return explain(first.message, lang) if first else ""
 
 
@@ -192,10 +191,11 @@ def compile_error_summary(output: str, lang: str) -> str:
     return catalogue.phrase("compile_error_first", lang, where=where, message=first.message)
 
 
-def status_message(report: Report, lang: str) -> str:
+def status_message(report: Report, lang: str, with_stop: bool = True) -> str:
     """What the grading came to, in one or two sentences, the same on every surface (the JSON
     result's ``message``, the page's banner, beside the score): the parts that lost points, the
-    compiler's first error, or why the file was not graded."""
+    compiler's first error, or why the file was not graded; first, unless ``with_stop`` is
+    false (a banner that shows it on a line of its own), a program that stops when run."""
     if report.status is Status.COMPILE_ERROR:
         return compile_error_summary(printable(report.compiler_output), lang)
     if report.status is Status.REJECTED:
@@ -203,6 +203,7 @@ def status_message(report: Report, lang: str) -> str:
     if report.status is Status.INTERNAL_ERROR:
         return catalogue.phrase("internal_error", lang, reason=report.reason)
     stopped, stubs = stopped_sentence(report, lang), stubs_sentence(report, lang)
+    shown_stop = stopped if with_stop else ""
     stub_ids = set(stub_parts(report))
     separator = "、" if lang == "ja" else ", "
     lost = [catalogue.part_title(p.id, lang) for p in report.parts if p.score < p.max_score and p.id not in stub_ids]
@@ -213,7 +214,7 @@ def status_message(report: Report, lang: str) -> str:
         said = catalogue.phrase("graded_notes", lang, parts=separator.join(noted))
     else:
         said = "" if stopped or stubs else catalogue.phrase("all_correct", lang)
-    return ("" if lang == "ja" else " ").join(x for x in (stopped, stubs, said) if x)
+    return ("" if lang == "ja" else " ").join(x for x in (shown_stop, stubs, said) if x)
 
 
 def table_heads(lang: str) -> tuple[str, str, str]:
@@ -257,10 +258,8 @@ def diagnosis_words(part: str, d: Diagnosis, lang: str) -> DiagnosisWords:
 
 
 def stub_parts(report: Report) -> list[str]:
-    """The parts still the template's stub (their one diagnosis: not implemented): said once, in
-    one line, with no numbers, snippets or pictures."""
-    return [p.id for p in report.parts
-            if p.diagnoses and all(d.kind == "not_implemented" for d in p.diagnoses)]
+    """The parts still the template's stub (PartResult.is_stub), in the report's order."""
+    return [p.id for p in report.parts if p.is_stub]
 
 
 def stubs_sentence(report: Report, lang: str) -> str:
