@@ -341,7 +341,7 @@ PHRASES: dict[str, tuple[str, str]] = {
                         "{method}：あなたの関数が置いたモデル（赤）と参照解のモデル（青）を、ずれが最も大きい時刻で"
                         "重ねて表示しています。"),
     "compile_error": ("The file did not compile. The compiler said:", "コンパイルできませんでした。コンパイラの出力："),
-    "compile_error_first": ("The file did not compile. {where}{message}", "コンパイルできませんでした。{where}{message}"),
+    "compile_error_first": ("The file did not compile. {where}{message}", "コンパイルできませんでした。{where}「{message}」"),
     "compile_error_line": ("Line {line}: ", "{line} 行目："),
     "compile_error_at": ("The file did not compile (line {line}).", "コンパイルできませんでした（{line} 行目）。"),
     "compile_error_rest": ("All the compiler's messages", "コンパイラのすべてのメッセージ"),
@@ -467,6 +467,51 @@ PHRASES: dict[str, tuple[str, str]] = {
     "service_token": ("The instructor token is missing or wrong.", "教員用トークンがないか、正しくありません。"),
 }
 
+# The instructor's page (grader/service/pages/instructor.html), served with these words in it;
+# it speaks the browser's language (a choice on the page changes it).
+INSTRUCTOR_WORDS: dict[str, tuple[str, str]] = {
+    "title": ("kfgrade: instructor", "kfgrade：教員用"),
+    "heading": ("kfgrade — instructor", "kfgrade — 教員用"),
+    "language": ("Language", "表示言語"),
+    "token": ("Token", "トークン"),
+    "open": ("Open", "開く"),
+    "counts": ("Waiting {queued} · grading {running} · done {done}", "順番待ち {queued}・採点中 {running}・完了 {done}"),
+    "recent": ("Recent submissions", "最近の提出"),
+    "search": ("Search", "検索"),
+    "search_hint": ("name, file, mistake", "氏名・ファイル・誤り"),
+    "all": ("every submission, not only each student's latest", "最新以外の提出も表示"),
+    "export": ("Export CSV", "CSV で保存"),
+    "shown": ("{shown} of {total} shown", "{total} 件中 {shown} 件を表示"),
+    "typed_names": ("Names are typed by students and not checked: each is marked as unverified.",
+                    "氏名は学生が入力したもので、本人確認されていません（「未確認」と表示）。"),
+    "unverified": ("unverified", "未確認"),
+    "unverified_full": ("typed on the page, not checked", "ページで入力された氏名で、本人確認されていません"),
+    "anonymous": ("anonymous", "匿名"),
+    "col_time": ("Time", "日時"),
+    "col_student": ("Student", "氏名"),
+    "col_file": ("File", "ファイル"),
+    "col_status": ("Status", "状態"),
+    "col_score": ("Score", "得点"),
+    "col_found": ("Mistakes", "誤り"),
+    "col_report": ("Report", "レポート"),
+    "sort_hint": ("Click a column's head to sort by it.", "列の見出しをクリックすると並べ替えます。"),
+    "summary": ("Class summary", "クラスのまとめ"),
+    "summary_frame": ("the class summary", "クラスのまとめ"),
+    "state_queued": ("waiting", "順番待ち"),
+    "state_running": ("grading", "採点中"),
+    "state_done": ("done", "完了"),
+    "state_failed": ("failed", "失敗"),
+}
+
+
+def instructor_words() -> dict[str, dict[str, str]]:
+    """The instructor page's words, by language (with the status titles, as 'status_<status>')."""
+    words = {lang: {key: _pick(pair, lang) for key, pair in INSTRUCTOR_WORDS.items()} for lang in LANGS}
+    for lang in LANGS:
+        words[lang].update({f"status_{key}": _pick(pair, lang) for key, pair in STATUS_TITLES.items()})
+    return words
+
+
 # The student's web page (grader/service/pages/student.html), served with these words in it.
 PAGE_WORDS: dict[str, tuple[str, str]] = {
     "title": ("kfgrade: check your keyframe animation", "kfgrade：キーフレームアニメーションの自己チェック"),
@@ -506,16 +551,32 @@ SUMMARY_WORDS: dict[str, tuple[str, str]] = {
     "average": ("average {average:.1f} / {max_score:g}", "平均 {average:.1f} / {max_score:g}"),
     "checks": ("{passed} of {count} pass the check (no points)", "{count} 名中 {passed} 名が確認に合格（配点なし）"),
     "students": ("Students", "学生"),
-    "sort_hint": ("Click a column's head to sort by it.", "列の見出しをクリックすると並べ替えます。"),
+    "sort_hint": ("Click a column's head to sort by it; point at a short head for its full title.",
+                  "列の見出しをクリックすると並べ替えます。短い見出しにポインターを置くと正式な名前が出ます。"),
+    "col_score_full": ("Total score", "合計得点"),
+    "col_found_full": ("What went wrong (point at a cell for all of it)", "見つかった誤り（セルにポインターを置くと全文）"),
+    "col_pdf_full": ("The report PDF: does it quote the submitted code?", "レポート PDF：提出したコードを載せているか"),
+    "col_report_full": ("The student's report, as the student sees it", "学生が見るのと同じ採点レポート"),
+    "col_part_full": ("{title} ({max_score:g} points)", "{title}（{max_score:g} 点）"),
+    "col_check_full": ("{title} (a check, no points)", "{title}（確認のみ、配点なし）"),
+    "anonymous": ("anonymous", "匿名"),
     "col_name": ("Name", "氏名"),
     "col_id": ("ID", "番号"),
     "col_status": ("Status", "状態"),
     "col_score": ("Score", "得点"),
-    "col_found": ("What went wrong", "見つかった誤り"),
-    "col_pdf": ("Report PDF", "レポート PDF"),
+    "col_found": ("Mistakes", "誤り"),
+    "col_pdf": ("PDF", "PDF"),
     "col_report": ("Report", "レポート"),
     "open_report": ("open", "開く"),
     "check_ok": ("✓", "✓"),
+    "why_compile": ("compile error, line {line}: “{message}”", "コンパイルエラー（{line} 行目）：「{message}」"),
+    "why_other_language": ("{status} (the student was told, in Japanese: “{message}”)",
+                           "{status}（学生には英語で次のように表示：「{message}」）"),
+    "typed_unverified": ("The names are typed on the student page and not checked.",
+                         "氏名は学生ページで入力されたもので、本人確認されていません。"),
+    "many_addresses": ("{name}: submitted from {count} different addresses, each a line of its own",
+                       "{name}：{count} か所の異なるアドレスから提出されました（それぞれ別の行にしています）"),
+    "from_address": ("{name} (from {client})", "{name}（{client} から）"),
     "check_bad": ("✗", "✗"),
     "diagnoses": ("What went wrong, and who", "見つかった誤りと該当者"),
     "diagnosis_count": ("{count} students", "{count} 名"),
@@ -546,6 +607,106 @@ SUMMARY_WORDS: dict[str, tuple[str, str]] = {
     "pdf_not_compared": ("no program to compare", "比べるプログラムなし"),
 }
 
+
+# `kfgrade batch`: what it prints and the notes it writes (the summary's, the worksheet's, and a
+# submission's own, which reach the student in the feedback file when nothing could be graded).
+# Moodle's menus are named as a Moodle in that language names them: en and ja language packs
+# (mod_assign viewgrading, choosegradingaction; assignfeedback_offline uploadgrades,
+# ignoremodified; grades encoding, sepcomma...). assignfeedback_file's uploadzip was not found
+# in a ja pack: its Japanese name here is a translation, with Moodle's English name beside it.
+BATCH_WORDS: dict[str, tuple[str, str]] = {
+    # intake: the download and each submission's files
+    "no_such_input": ("{path} does not exist", "{path} がありません"),
+    "not_a_zip": ("{what} is not a readable zip file ({error})", "{what} は読み込める zip ファイルではありません"),
+    "skipped_bounds": ("{name}: skipped (the download is larger than kfgrade reads: {members} files, {mib} MiB "
+                       "of sources)",
+                       "{name}：読み込みませんでした（ダウンロードが kfgrade の読み込む上限、{members} ファイル・"
+                       "ソース {mib} MiB を超えています）"),
+    "skipped_more": ("more files skipped, for the same reason", "ほかにも同じ理由で読み込まなかったファイルがあります"),
+    "zip_too_large": ("{name}: not opened (larger than {mib} MiB)", "{name}：開きませんでした（{mib} MiB を超えています）"),
+    "zip_opened": ("{name}: opened the zip inside the submission", "{name}：提出物の中の zip を開きました"),
+    "zip_in_zip": ("{name}: a zip inside it was not opened ({names})", "{name}：その中の zip は開きませんでした（{names}）"),
+    "graded_case": ("graded {chosen} (the name's case differs from keyframe_sample.cpp)",
+                    "{chosen} を採点しました（名前の大文字・小文字が keyframe_sample.cpp と違います）"),
+    "graded_copy": ("graded {chosen} (not named keyframe_sample.cpp)",
+                    "{chosen} を採点しました（名前が keyframe_sample.cpp ではありません）"),
+    "graded_only": ("graded {chosen}, the only .cpp file (not named keyframe_sample.cpp)",
+                    "ただ一つの .cpp ファイル {chosen} を採点しました（名前が keyframe_sample.cpp ではありません）"),
+    "graded_several": ("several .cpp files ({names}); graded {chosen}",
+                       ".cpp ファイルが複数あります（{names}）。{chosen} を採点しました"),
+    "also_submitted": ("also submitted: {names}", "ほかに提出されたファイル：{names}"),
+    "no_cpp": ("no .cpp file in the submission ({names})", "提出物に .cpp ファイルがありません（{names}）"),
+    "no_files": ("empty", "ファイルなし"),
+    "no_submission_file": ("no keyframe_sample.cpp", "keyframe_sample.cpp がありません"),
+    # the command
+    "formats_usage": ("kfgrade: --formats takes {formats}", "kfgrade: --formats に指定できるのは {formats} です"),
+    "cannot_read": ("kfgrade: cannot read the submissions: {error}", "kfgrade: 提出物を読み込めません：{error}"),
+    "no_folders": ("kfgrade: {path} holds no Moodle submission folders or files (named "
+                   "'Full Name_12345_assignsubmission_file...')",
+                   "kfgrade: {path} に Moodle の提出フォルダーもファイル（「氏名_12345_assignsubmission_file…」"
+                   "という名前）もありません"),
+    "resuming": ("kfgrade: {count} already graded, resuming", "kfgrade: {count} 件は採点済みです。続きから採点します"),
+    "progress": ("{done}/{total}  {elapsed:5.0f} s  ETA {eta:4.0f} s", "{done}/{total}  {elapsed:5.0f} 秒  残り約 {eta:4.0f} 秒"),
+    "wrote": ("kfgrade: wrote {out}/grades.csv, feedback.zip, summary.html, reports/, results/{worksheet}",
+              "kfgrade: {out} に grades.csv、feedback.zip、summary.html、reports/、results/{worksheet} を書きました"),
+    "wrote_worksheet": (", worksheet.csv", "、worksheet.csv"),
+    "teams": ("team submissions: {count} groups, each graded once; every member's worksheet row takes the group's "
+              "grade",
+              "グループ提出です：{count} グループをそれぞれ一度ずつ採点しました。ワークシートではメンバー全員の行に"
+              "グループの評点を入れます"),
+    "stray": ("not a Moodle submission, ignored: {path}", "Moodle の提出物ではないため無視しました：{path}"),
+    "steps_heading": ("To put these into Moodle, in this order:", "Moodle への取り込みは次の順に行ってください："),
+    "step_worksheet": ("In the assignment, 'View all submissions' > 'Grading action' > 'Upload grading worksheet': "
+                       "{out}/worksheet.csv, with encoding UTF-8 and separator {separator}.",
+                       "課題の「すべての提出を表示する」→「評定操作」→「評定ワークシートをアップロードする」で "
+                       "{out}/worksheet.csv を選んでください（「エンコーディング」は UTF-8、区切りは「{separator}」）。"),
+    "step_zip_first": ("In the assignment, 'View all submissions' > 'Grading action' > 'Upload multiple feedback "
+                       "files in a zip': {out}/feedback.zip.",
+                       "課題の「すべての提出を表示する」→「評定操作」→「複数のフィードバックファイルを ZIP で"
+                       "アップロードする」（英語の画面では 'Upload multiple feedback files in a zip'）で "
+                       "{out}/feedback.zip を選んでください。"),
+    "step_zip_then": ("Then 'Grading action' > 'Upload multiple feedback files in a zip': {out}/feedback.zip.",
+                      "次に「評定操作」→「複数のフィードバックファイルを ZIP でアップロードする」（英語の画面では "
+                      "'Upload multiple feedback files in a zip'）で {out}/feedback.zip を選んでください。"),
+    "step_order": ("If the feedback zip went first, upload the worksheet again and tick 'Allow updating records that "
+                   "have been modified more recently in Moodle than in the spreadsheet.'",
+                   "先にフィードバックの ZIP を取り込んだ場合は、ワークシートをもう一度アップロードし、"
+                   "「スプレッドシートより最近にMoodle内のレコードが修正されている場合、更新を許可します。」に"
+                   "チェックを入れてください。"),
+    # the worksheet
+    "sep_comma": ("comma", "カンマ"),
+    "sep_semicolon": ("semicolon", "セミコロン"),
+    "sep_tab": ("tab", "タブ"),
+    "sep_colon": ("colon", "コロン"),
+    "sheet_not_text": ("neither UTF-8, UTF-16 nor CP932 text", "UTF-8・UTF-16・CP932 のどのテキストでもありません"),
+    "sheet_empty": ("empty", "空です"),
+    "sheet_not_moodle": ("not a Moodle grading worksheet (its first line lacks {columns})",
+                         "Moodle の評定ワークシートではありません（1 行目に {columns} がありません）"),
+    "sheet_not_filled": ("{name}: {why}; not filled", "{name}：{why}。記入していません"),
+    "sheet_no_group": ("{name}: the download holds team submissions but the worksheet has no Group column (download "
+                       "the worksheet of the same assignment); not filled",
+                       "{name}：ダウンロードはグループ提出ですが、ワークシートに「グループ」の列がありません（同じ課題の"
+                       "ワークシートをダウンロードしてください）。記入していません"),
+    "sheet_short_row": ("{name} line {number}: {count} columns where the header has {header}, left as it was",
+                        "{name} の {number} 行目：見出しは {header} 列なのに {count} 列しかありません。そのままにしました"),
+    "sheet_line": ("line {number}", "{number} 行目"),
+    "sheet_two_groups": ("{identifier}: two groups are named '{group}'; left as it was",
+                         "{identifier}：「{group}」という名前のグループが二つあります。そのままにしました"),
+    "sheet_no_maximum": ("{pid}: no usable Maximum Grade, left as it was",
+                         "{pid}：「{maximum}」が読み取れません。そのままにしました"),
+    "sheet_locked": ("{pid}: the worksheet says the grade cannot be changed (locked or overridden)",
+                     "{pid}：ワークシートでは評点を変更できません（ロックまたは上書きされています）"),
+    "sheet_written": ("{name}: read as {encoding}, written as UTF-8; upload it with encoding UTF-8 and separator "
+                      "{separator}",
+                      "{name}：{encoding} として読み、UTF-8 で書きました。アップロードではエンコーディングを UTF-8、"
+                      "区切りを「{separator}」にしてください"),
+    "sheet_unmatched": ("{count} worksheet row(s) without a graded submission were left as they were: {rows}",
+                        "採点できた提出のないワークシートの {count} 行はそのままにしました：{rows}"),
+    "zip_no_group": ("feedback.zip: no report for '{name}' (students in no group): Moodle's feedback zip cannot reach "
+                     "them, so give it to them by hand; the worksheet's comment does reach them",
+                     "feedback.zip：「{name}」（どのグループにも属さない学生）のレポートは入れていません。Moodle の"
+                     "フィードバック ZIP では届かないので、手で渡してください（ワークシートのコメントは届きます）"),
+}
 
 # `kfgrade changes`: the listing of what a student changed, for the report.
 CHANGES_WORDS: dict[str, tuple[str, str]] = {
@@ -732,6 +893,17 @@ PART_TITLES: dict[str, tuple[str, str]] = {
     "playback": ("Playback at constant speed (clock, clamp, loop)", "一定速度の再生（時計・クランプ・ループ）"),
 }
 
+# A part's name where a table's column head must be short (the full title shows on hover).
+PART_SHORT_TITLES: dict[str, tuple[str, str]] = {
+    "hermite": ("Hermite", "エルミート"),
+    "bezier": ("Bézier", "ベジェ"),
+    "bspline": ("B-spline", "Bスプライン"),
+    "slerp": ("Slerp", "slerp"),
+    "euler": ("Euler", "オイラー角"),
+    "linear": ("Linear", "線形"),
+    "playback": ("Playback", "再生"),
+}
+
 
 _FIELD = re.compile(r"\{(\w+)(:[^{}]*)?\}")
 
@@ -767,6 +939,11 @@ def exercise_word(key: str, lang: str, **facts) -> str:
 def changes_word(key: str, lang: str, **facts) -> str:
     """A word of `kfgrade changes`, filled in."""
     return fill(_pick(CHANGES_WORDS[key], lang), facts)
+
+
+def batch_word(key: str, lang: str, **facts) -> str:
+    """A word of `kfgrade batch` (its output, its notes), filled in."""
+    return fill(_pick(BATCH_WORDS[key], lang), facts)
 
 
 def summary_word(key: str, lang: str, **facts) -> str:
@@ -856,6 +1033,20 @@ def failure_text(detail: str, lang: str) -> str:
 def part_title(part_id: str, lang: str) -> str:
     """A part's title."""
     return _pick(PART_TITLES.get(part_id, (part_id, part_id)), lang)
+
+
+def part_short_title(part_id: str, lang: str) -> str:
+    """A part's name for a column head."""
+    return _pick(PART_SHORT_TITLES[part_id], lang) if part_id in PART_SHORT_TITLES else part_title(part_id, lang)
+
+
+def diagnosis_title(code: str, lang: str, given: str = "") -> str:
+    """A diagnosis's short title in ``lang``; for a code the catalogue does not know (an older
+    stored result), the title the result gave."""
+    try:
+        return title(code, lang)
+    except (KeyError, IndexError):
+        return given or code
 
 
 def title(code: str, lang: str) -> str:

@@ -157,31 +157,77 @@ def test_a_team_download_is_graded_once_a_group_and_reaches_every_member(tmp_pat
     assert moodle.grades[3001].files["kfgrade_report.html"] == moodle.grades[3002].files["kfgrade_report.html"]
 
 
-@pytest.mark.slow
-def test_a_japanese_moodles_worksheet_is_filled_and_imported(tmp_path):
-    """A teacher whose Moodle is in Japanese downloads a worksheet with Japanese headers and
-    identifiers (参加者12345); the batch fills it, keeping its headers, and Moodle's importer, in
-    Japanese, takes every grade and comment (broken copy: the English headers only, as before,
-    leave it unfilled: 'not a Moodle grading worksheet')."""
-    from moodle_class import WORKSHEET_HEADERS, make_class, make_worksheet
+@pytest.fixture(scope="module")
+def japanese_batch(tmp_path_factory):
+    """A batch with --lang ja of a class of 19 with every awkward case of tests/moodle_class.py
+    (a folder with only a PDF, a corrupt zip, a zip inside, several .cpp files, a stray
+    file...) and the worksheet of a teacher whose Moodle is in Japanese."""
+    from moodle_class import make_class, make_worksheet
 
-    given = make_class(tmp_path / "download.zip", 8)
-    make_worksheet(tmp_path / "worksheet.csv", list(given), lang="ja")
-    result = kfgrade("batch", tmp_path / "download.zip", "--out", tmp_path / "out", "--worksheet",
-                     tmp_path / "worksheet.csv", "--lang", "ja", "--jobs", "2")
+    folder = tmp_path_factory.mktemp("japanese_batch")
+    given = make_class(folder / "download.zip", 19)
+    with zipfile.ZipFile(folder / "download.zip", "a") as z:
+        z.writestr("メモ.txt", "not a submission")  # a stray file: the summary notes it
+    make_worksheet(folder / "worksheet.csv", list(given), lang="ja")
+    result = kfgrade("batch", folder / "download.zip", "--out", folder / "out", "--worksheet",
+                     folder / "worksheet.csv", "--lang", "ja", "--jobs", "2")
     assert result.status == 0, result.stderr
-    rows = list(csv.reader(io.StringIO((tmp_path / "out" / "worksheet.csv").read_bytes().decode("utf-8-sig"))))
+    return folder, given, result
+
+
+@pytest.mark.slow
+def test_a_japanese_moodles_worksheet_is_filled_and_imported(japanese_batch):
+    """A teacher whose Moodle is in Japanese downloads a worksheet with Japanese headers and
+    identifiers (参加者12345); the batch fills it, keeping its headers, and the Japanese steps it
+    prints, done through Moodle's importers in Japanese, take every grade and comment and
+    every feedback file (broken copy: the English headers only, as before, leave it
+    unfilled: 'not a Moodle grading worksheet')."""
+    from moodle_class import WORKSHEET_HEADERS
+
+    folder, given, result = japanese_batch
+    out = folder / "out"
+    rows = list(csv.reader(io.StringIO((out / "worksheet.csv").read_bytes().decode("utf-8-sig"))))
     assert rows[0] == WORKSHEET_HEADERS["ja"]
     graded = [r for r in rows[1:] if r[4]]
     assert len(graded) == sum(1 for e in given.values() if e != "missing") > 0
+    steps = re.findall(r"^\s+\d+\. (.*)$", result.stdout[result.stdout.index("Moodle への取り込みは"):], flags=re.M)
+    assert [("worksheet.csv" in s, "feedback.zip" in s) for s in steps] == [(True, False), (False, True)]
+    assert "「評定ワークシートをアップロードする」" in steps[0] and "「カンマ」" in steps[0] and "UTF-8" in steps[0]
     users = [User(id=1000 + i, unique_id=int(pid)) for i, pid in enumerate(given)]
     moodle = Assignment(users, max_grade=10.0)
-    counts = import_worksheet(moodle, (tmp_path / "out" / "worksheet.csv").read_bytes(), "utf-8", "comma", lang="ja")
+    counts = import_worksheet(moodle, (out / "worksheet.csv").read_bytes(), "utf-8", "comma", lang="ja")
     by_unique = {u.unique_id: u.id for u in users}
     assert counts.imported == [by_unique[int(r[0].removeprefix("参加者"))] for r in graded]
     for r in graded:
         record = moodle.grades[by_unique[int(r[0].removeprefix("参加者"))]]
         assert record.grade == pytest.approx(float(r[4])) and record.comment == r[9] and "kfgrade" in r[9]
+    assert sorted(import_feedback_zip(moodle, (out / "feedback.zip").read_bytes())) == sorted(u.id for u in users)
+
+
+@pytest.mark.slow
+def test_a_japanese_batch_says_nothing_in_english(japanese_batch):
+    """With --lang ja every sentence the batch prints or writes is Japanese: its output and
+    its progress, the summary's notes and not-graded reasons, the worksheet's comments and
+    grades.csv's notes, every feedback file a student opens (file names, codes and Moodle's
+    English menu names in quotes aside: tests/language_check.py). Broken copy tried: the
+    English upload steps and notes, as before, are found."""
+    from language_check import english_phrases, visible_text
+    from moodle_class import NAMES
+
+    folder, given, result = japanese_batch
+    out = folder / "out"
+    texts = {"stdout": result.stdout, "stderr": result.stderr,
+             "summary.html": visible_text((out / "summary.html").read_text(encoding="utf-8")),
+             "worksheet.csv": (out / "worksheet.csv").read_bytes().decode("utf-8-sig"),
+             "grades.csv": (out / "grades.csv").read_text(encoding="utf-8")}
+    with zipfile.ZipFile(out / "feedback.zip") as z:
+        texts.update({n: visible_text(z.read(n).decode("utf-8")) for n in z.namelist()})
+    assert len(texts) == 5 + len(given)
+    assert "注意" in texts["summary.html"] and "メモ.txt" in texts["summary.html"]
+    assert any("提出物に .cpp ファイルがありません" in t for t in texts.values())
+    names = re.compile("|".join(re.escape(n) for n in sorted(NAMES, key=len, reverse=True)))  # data, not sentences
+    english = {name: found for name, text in texts.items() if (found := english_phrases(names.sub(" ", text)))}
+    assert not english, english
 
 
 @pytest.mark.slow

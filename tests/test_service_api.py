@@ -176,7 +176,9 @@ def test_a_typed_name_is_unverified_and_never_replaces_another_client_s_line(tmp
         assert all(not r["verified"] and r["shown_as"] == "s1234567 (typed name, unverified)" for r in rows)
         summary = httpx.get(s.url + "/api/instructor/summary", headers=auth).json()
         assert summary["count"] == 2, "both lines are kept: the later one from elsewhere replaced nothing"
-        assert "s1234567 (typed name, unverified): submitted from 2 different addresses" in summary["text"]
+        assert "The names are typed on the student page and not checked." in summary["text"]
+        assert "s1234567: submitted from 2 different addresses" in summary["text"]
+        assert "s1234567 (from 10.9.9.9)" in summary["text"] or "s1234567 (from 10.9.9.9)" in summary["html"]
 
 
 def test_a_full_queue_answers_429_and_loses_no_accepted_job(tmp_path):

@@ -46,7 +46,7 @@ def test_a_worksheet_as_saved_is_filled(name, encoding, separator, bom, tmp_path
     source = tmp_path / f"{name}.csv"
     source.write_bytes(bom + text.encode(encoding))
     target = tmp_path / "out.csv"
-    notes = fill_worksheet(source, [result("101", 80.0), result("102", 45.5)], target)
+    notes = fill_worksheet(source, [result("101", 80.0), result("102", 45.5)], target).notes
     raw = target.read_bytes()
     assert raw.startswith(b"\xef\xbb\xbf")
     rows = list(csv.reader(io.StringIO(raw.decode("utf-8-sig")), delimiter=separator))
@@ -64,7 +64,7 @@ def test_what_is_no_worksheet_is_said_not_a_crash(tmp_path):
                        ("名前,点数\n山田,10\n".encode("cp932"), "not a Moodle grading worksheet")):
         source = tmp_path / "w.csv"
         source.write_bytes(data)
-        notes = fill_worksheet(source, [result("101", 80.0)], tmp_path / "out.csv")
+        notes = fill_worksheet(source, [result("101", 80.0)], tmp_path / "out.csv").notes
         assert len(notes) == 1 and says in notes[0] and "not filled" in notes[0], notes
 
 

@@ -6,6 +6,7 @@ import hashlib
 import sys
 from pathlib import Path
 
+from .. import catalogue
 from ..build import Toolchain
 from ..rubric import Assignment
 from ..sandbox import open_sandbox_or_refuse
@@ -14,7 +15,7 @@ from .intake import IntakeError, group_submissions, read_input
 from .outputs import write_feedback_zip, write_formats, write_grades_csv, write_reports, write_results_json
 from .store import ResultStore
 from .summary import summarise
-from .worksheet import fill_worksheet, worksheet_has_teams
+from .worksheet import SEPARATOR_WORDS, fill_worksheet, worksheet_has_teams
 
 FORMATS = ("gradescope", "prairielearn")
 
@@ -47,21 +48,25 @@ def grader_code_hash() -> str:
 
 def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) -> int:
     """The batch; exit 0 with every output written, 2 for unusable input, 1 for the grader's failure."""
+    lang = args.lang
+
+    def word(key: str, **facts) -> str:
+        return catalogue.batch_word(key, lang, **facts)
+
     formats = tuple(f for f in args.formats.split(",") if f)
     if any(f not in FORMATS for f in formats):
-        print(f"kfgrade: --formats takes {', '.join(FORMATS)}", file=sys.stderr)
+        print(word("formats_usage", formats=", ".join(FORMATS)), file=sys.stderr)
         return 2
     try:
-        download = read_input(args.input)
+        download = read_input(args.input, lang)
     except IntakeError as e:
-        print(f"kfgrade: cannot read the submissions: {e}", file=sys.stderr)
+        print(word("cannot_read", error=e), file=sys.stderr)
         return 2
     skipped = list(download.budget.skipped)  # the download's own; a submission's zips are in its notes
     teams = bool(args.worksheet) and args.worksheet.is_file() and worksheet_has_teams(args.worksheet)
-    students, stray = group_submissions(download.files, download.budget, teams=teams)
+    students, stray = group_submissions(download.files, download.budget, teams=teams, lang=lang)
     if not students:
-        print(f"kfgrade: {args.input} holds no Moodle submission folders or files "
-              "(named 'Full Name_12345_assignsubmission_file...')", file=sys.stderr)
+        print(word("no_folders", path=args.input), file=sys.stderr)
         return 2
     sandbox = open_sandbox_or_refuse(allow_unsafe, "run submitted code")
     if sandbox is None:
@@ -77,37 +82,38 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
     write_grades_csv(results, args.out / "grades.csv")
     write_results_json(results, args.out / "results")
     write_formats(results, args.out / "results", formats)
-    notes = write_feedback_zip(results, args.out / "feedback.zip")
+    notes = write_feedback_zip(results, args.out / "feedback.zip", lang)
     if students[0].team:
-        notes.append(f"team submissions: {len(students)} groups, each graded once; every member's worksheet row "
-                     "takes the group's grade")
-    notes += [f"not a Moodle submission, ignored: {p}" for p in stray[:50]]
+        notes.append(word("teams", count=len(students)))
+    notes += [word("stray", path=p) for p in stray[:50]]
     notes += skipped[:50]
+    separator = None
     if args.worksheet:
-        notes += fill_worksheet(args.worksheet, results, args.out / "worksheet.csv")
+        filled = fill_worksheet(args.worksheet, results, args.out / "worksheet.csv", lang)
+        notes += filled.notes
+        separator = filled.separator
     sources = {s.participant_id: s.source.decode("utf-8", "replace") for s in students if s.source}
     links = write_reports(results, args.out / "reports")
-    summary = summarise(results, sources, assignment.template.read_text(encoding="utf-8"), notes, args.lang, links)
+    summary = summarise(results, sources, assignment.template.read_text(encoding="utf-8"), notes, lang, links)
     (args.out / "summary.html").write_text(summary.html(), encoding="utf-8")
     print(summary.text(), end="")
-    print(f"kfgrade: wrote {args.out}/grades.csv, feedback.zip, summary.html, reports/, results/"
-          + (", worksheet.csv" if args.worksheet else ""))
-    print(upload_steps(args.out, bool(args.worksheet)), end="")
+    print(word("wrote", out=args.out, worksheet=word("wrote_worksheet") if args.worksheet else ""))
+    print(upload_steps(args.out, separator, lang), end="")
     return 0
 
 
-def upload_steps(out, with_worksheet: bool) -> str:
-    """How to take the outputs into Moodle, in the order that works: the worksheet first (the
-    feedback zip creates grade records dated now, which would make every worksheet row
-    stale), then the feedback files; and what to do if it was done the other way round."""
+def upload_steps(out, separator: str | None, lang: str = "en") -> str:
+    """How to take the outputs into Moodle, in the order that works, naming its menus as a
+    Moodle in ``lang`` does: the worksheet first (``separator``, the one it was written with,
+    if one was filled; the feedback zip creates grade records dated now, which would make
+    every worksheet row stale), then the feedback files; and what to do if it was done the
+    other way round."""
     steps = []
-    if with_worksheet:
-        steps.append(f"In the assignment, View all submissions > Grading action > Upload grading worksheet: "
-                     f"{out}/worksheet.csv (encoding UTF-8, the separator said above).")
-    steps.append(("Then " if steps else "In the assignment, View all submissions > ")
-                 + f"Grading action > Upload multiple feedback files in a zip: {out}/feedback.zip.")
-    lines = ["To put these into Moodle, in this order:"] + [f"  {i}. {s}" for i, s in enumerate(steps, 1)]
-    if with_worksheet:
-        lines.append("  If the feedback zip went first, upload the worksheet again and tick 'Allow updating "
-                     "records that have been modified more recently in Moodle than in the spreadsheet'.")
+    if separator is not None:
+        steps.append(catalogue.batch_word("step_worksheet", lang, out=out,
+                                          separator=catalogue.batch_word(SEPARATOR_WORDS[separator], lang)))
+    steps.append(catalogue.batch_word("step_zip_then" if steps else "step_zip_first", lang, out=out))
+    lines = [catalogue.batch_word("steps_heading", lang)] + [f"  {i}. {s}" for i, s in enumerate(steps, 1)]
+    if separator is not None:
+        lines.append("  " + catalogue.batch_word("step_order", lang))
     return "\n".join(lines) + "\n"

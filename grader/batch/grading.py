@@ -13,6 +13,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
+from .. import catalogue
 from ..build import Toolchain
 from ..ingest import Submission, decode_source
 from ..pipeline import empty_parts, grade_submission
@@ -25,20 +26,20 @@ from . import report_pdf
 from .intake import StudentSubmission
 from .store import ResultStore, StoredResult, content_hash
 
-def missing_report(student: StudentSubmission, assignment: Assignment) -> Report:
-    """The result of a participant with nothing to grade."""
-    reason = "; ".join(student.notes) or "no keyframe_sample.cpp"
+def missing_report(student: StudentSubmission, assignment: Assignment, lang: str = "en") -> Report:
+    """The result of a participant with nothing to grade (why, in ``lang``: the submission's notes)."""
+    reason = ("；" if lang == "ja" else "; ").join(student.notes) or catalogue.batch_word("no_submission_file", lang)
     return Report(Status.REJECTED, empty_parts(assignment), "keyframe_sample.cpp", reason=reason)
 
 
 class Progress:
     """A progress bar with an ETA on stderr (a line every tenth when stderr is not a terminal)."""
 
-    def __init__(self, total: int, skipped: int):
-        self.total, self.done, self.start = total, 0, time.monotonic()
+    def __init__(self, total: int, skipped: int, lang: str = "en"):
+        self.total, self.done, self.start, self.lang = total, 0, time.monotonic(), lang
         self.tty = sys.stderr.isatty()
         if skipped:
-            print(f"kfgrade: {skipped} already graded, resuming", file=sys.stderr)
+            print(catalogue.batch_word("resuming", lang, count=skipped), file=sys.stderr)
 
     def step(self) -> None:
         """One more submission done."""
@@ -46,7 +47,8 @@ class Progress:
         elapsed = time.monotonic() - self.start
         eta = elapsed / self.done * (self.total - self.done)
         bar = "#" * int(30 * self.done / self.total)
-        line = f"[{bar:<30}] {self.done}/{self.total}  {elapsed:5.0f} s  ETA {eta:4.0f} s"
+        line = f"[{bar:<30}] " + catalogue.batch_word("progress", self.lang, done=self.done, total=self.total,
+                                                       elapsed=elapsed, eta=eta)
         if self.tty:
             print("\r" + line, end="" if self.done < self.total else "\n", file=sys.stderr, flush=True)
         elif self.done == self.total or self.done % max(1, self.total // 10) == 0:
@@ -59,7 +61,7 @@ def grade_student(student: StudentSubmission, assignment: Assignment, toolchain:
     `report_pdf`, the HTML report, and the seconds it took (run in a worker process)."""
     start = time.monotonic()
     if student.source is None:
-        report = missing_report(student, assignment)
+        report = missing_report(student, assignment, lang)
     else:
         report = grade_submission(student.source, assignment=assignment, toolchain=toolchain, sandbox=sandbox,
                                   file_name=Path(student.chosen).name, lang=lang, jobs=1, pictures=True)
@@ -81,7 +83,7 @@ def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignme
         return 0
     toolchain.reference_binary()  # build the shared parts once, before the workers race for them
     toolchain.precompiled_header()
-    progress = Progress(len(todo), len(students) - len(todo))
+    progress = Progress(len(todo), len(students) - len(todo), lang)
     context = multiprocessing.get_context("fork")
     cpus = sorted(os.sched_getaffinity(0))
     # As many workers as cores, or more: each worker on a core of its own (its compiler and

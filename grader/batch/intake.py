@@ -22,6 +22,7 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
+from .. import catalogue
 from ..ingest import MAX_SOURCE_BYTES
 
 SUBMISSION = "keyframe_sample.cpp"
@@ -90,6 +91,7 @@ class IntakeBudget:
     members: int = field(default_factory=lambda: MAX_MEMBERS)
     kept_bytes: int = field(default_factory=lambda: MAX_KEPT_BYTES)
     skipped: list[str] = field(default_factory=list)
+    lang: str = "en"  # the language of the notes (the batch's)
 
     def take(self, name: str, data_size: int) -> bool:
         """Whether a member of ``data_size`` kept bytes still fits; if not, it is noted as skipped."""
@@ -103,14 +105,14 @@ class IntakeBudget:
     def skip(self, name: str) -> None:
         """Note a member left out for the download's bounds (the first MAX_SKIPPED_NOTES by name)."""
         if len(self.skipped) < MAX_SKIPPED_NOTES:
-            self.skipped.append(f"{name}: skipped (the download is larger than kfgrade reads: "
-                                f"{MAX_MEMBERS} files, {MAX_KEPT_BYTES >> 20} MiB of sources)")
+            self.skipped.append(catalogue.batch_word("skipped_bounds", self.lang, name=name, members=MAX_MEMBERS,
+                                                     mib=MAX_KEPT_BYTES >> 20))
         elif len(self.skipped) == MAX_SKIPPED_NOTES:
-            self.skipped.append("more files skipped, for the same reason")
+            self.skipped.append(catalogue.batch_word("skipped_more", self.lang))
 
     def share(self, kept_bytes: int) -> "IntakeBudget":
         """A part of this budget, of at most ``kept_bytes`` (settle() gives back what it did not use)."""
-        return IntakeBudget(self.members, min(self.kept_bytes, kept_bytes))
+        return IntakeBudget(self.members, min(self.kept_bytes, kept_bytes), lang=self.lang)
 
     def settle(self, part: "IntakeBudget", kept_bytes: int) -> None:
         """Charge this budget with what ``part`` (made by share(kept_bytes)) used."""
@@ -150,7 +152,7 @@ def _read_zip(source, what: str, budget: IntakeBudget, limit_of=None) -> dict[st
             return members
     except (zipfile.BadZipFile, zipfile.LargeZipFile, EOFError, OSError, NotImplementedError, RuntimeError,
             ValueError) as e:
-        raise IntakeError(f"{what} is not a readable zip file ({e})") from e
+        raise IntakeError(catalogue.batch_word("not_a_zip", budget.lang, what=what, error=e)) from e
 
 
 @dataclass(frozen=True)
@@ -161,10 +163,10 @@ class Download:
     budget: IntakeBudget
 
 
-def read_input(path: Path) -> Download:
+def read_input(path: Path, lang: str = "en") -> Download:
     """Every file of a Moodle download, zip or folder, by its path inside it (content only for
-    what can matter, within the bounds above)."""
-    budget = IntakeBudget()
+    what can matter, within the bounds above); what it says, in ``lang``."""
+    budget = IntakeBudget(lang=lang)
     limits = ReadLimits()
     if path.is_dir():
         files: dict[str, bytes] = {}
@@ -173,7 +175,7 @@ def read_input(path: Path) -> Download:
                 _add_member(files, p.relative_to(path).as_posix(), lambda p=p: open(p, "rb"), limits, budget)
         return Download(files, budget)
     if not path.is_file():
-        raise IntakeError(f"{path} does not exist")
+        raise IntakeError(catalogue.batch_word("no_such_input", lang, path=path))
     return Download(_read_zip(path, str(path), budget, limits), budget)
 
 
@@ -198,11 +200,12 @@ class ReadLimits:
         return MAX_MEMBER_BYTES
 
 
-def group_submissions(files: dict[str, bytes], budget: IntakeBudget | None = None, teams: bool = False
-                      ) -> tuple[list[StudentSubmission], list[str]]:
+def group_submissions(files: dict[str, bytes], budget: IntakeBudget | None = None, teams: bool = False,
+                      lang: str = "en") -> tuple[list[StudentSubmission], list[str]]:
     """Participants (or teams) and their files; and the paths that fit none (for the summary).
     ``budget`` is what the download may still cost (the zips inside submissions draw on it);
-    ``teams`` says the download is of team submissions (else it is so if a folder has no id)."""
+    ``teams`` says the download is of team submissions (else it is so if a folder has no id);
+    the notes are in ``lang`` (``budget``'s, when given)."""
     by_id: dict[str, dict] = {}
     stray = []
     for path, data in sorted(files.items()):
@@ -223,7 +226,7 @@ def group_submissions(files: dict[str, bytes], budget: IntakeBudget | None = Non
         entry["files"][inner] = data
     teams = teams or DEFAULT_TEAM_ID in by_id
     students = [choose_file(StudentSubmission(pid, e["name"], _folder_name(e["folder"]), e["files"], team=teams),
-                            budget)
+                            budget or IntakeBudget(lang=lang))
                 for pid, e in sorted(by_id.items(), key=lambda kv: int(kv[0]))]
     return students, stray
 
@@ -237,12 +240,18 @@ def _folder_name(first: str) -> str:
 
 def choose_file(student: StudentSubmission, budget: IntakeBudget | None = None) -> StudentSubmission:
     """Pick the file to grade: keyframe_sample.cpp, else a look-alike, else the only .cpp; open
-    the zips inside the submission (once: a zip in such a zip is not opened)."""
+    the zips inside the submission (once: a zip in such a zip is not opened). The notes are
+    in the budget's language."""
     budget = budget or IntakeBudget()
     files, notes = dict(student.files), []
+    lang = budget.lang
+
+    def note(key: str, **facts) -> None:
+        notes.append(catalogue.batch_word(key, lang, **facts))
+
     for name in [n for n in files if n.lower().endswith(".zip")]:
         if len(files[name]) > MAX_NESTED_ZIP_BYTES:
-            notes.append(f"{name}: not opened (larger than {MAX_NESTED_ZIP_BYTES >> 20} MiB)")
+            note("zip_too_large", name=name, mib=MAX_NESTED_ZIP_BYTES >> 20)
             continue
         part = budget.share(MAX_NESTED_KEPT_BYTES)
         try:
@@ -253,11 +262,11 @@ def choose_file(student: StudentSubmission, budget: IntakeBudget | None = None) 
         finally:
             skipped_before = len(budget.skipped)
             budget.settle(part, MAX_NESTED_KEPT_BYTES)
-        notes.append(f"{name}: opened the zip inside the submission")
+        note("zip_opened", name=name)
         notes += budget.skipped[skipped_before:]
         nested = [k for k in inner if k.lower().endswith(".zip")]
         if nested:
-            notes.append(f"{name}: a zip inside it was not opened ({', '.join(sorted(nested)[:5])})")
+            note("zip_in_zip", name=name, names=", ".join(sorted(nested)[:5]))
         files[name] = b""
         files.update({f"{name}/{k}": (b"" if k in nested else v) for k, v in inner.items()})
     cpp = [n for n in files if n.lower().endswith(".cpp") and "__MACOSX" not in n]
@@ -270,20 +279,20 @@ def choose_file(student: StudentSubmission, budget: IntakeBudget | None = None) 
         chosen = exact[0]
     elif same:
         chosen = same[0]
-        notes.append(f"graded {chosen} (the name's case differs from keyframe_sample.cpp)")
+        note("graded_case", chosen=chosen)
     elif copies:
         chosen = sorted(copies)[-1]
-        notes.append(f"graded {chosen} (not named keyframe_sample.cpp)")
+        note("graded_copy", chosen=chosen)
     elif len(cpp) == 1:
         chosen = cpp[0]
-        notes.append(f"graded {chosen}, the only .cpp file (not named keyframe_sample.cpp)")
+        note("graded_only", chosen=chosen)
     elif cpp:
         defining = [n for n in cpp if b"InterpolateOrientationSlerp" in files[n]]
         chosen = defining[0] if defining else sorted(cpp)[0]
-        notes.append(f"several .cpp files ({', '.join(sorted(cpp))}); graded {chosen}")
+        note("graded_several", names=", ".join(sorted(cpp)), chosen=chosen)
     else:
-        notes.append("no .cpp file in the submission (" + (", ".join(sorted(files)) or "empty") + ")")
-    if chosen and len(cpp) > 1 and not any("several" in n for n in notes):
-        notes.append(f"also submitted: {', '.join(sorted(set(cpp) - {chosen}))}")
+        note("no_cpp", names=", ".join(sorted(files)) or catalogue.batch_word("no_files", lang))
+    if chosen and len(cpp) > 1 and (exact or same or copies):  # else the note above names them all
+        note("also_submitted", names=", ".join(sorted(set(cpp) - {chosen})))
     return StudentSubmission(student.participant_id, student.name, student.folder, files, chosen, tuple(notes),
                              student.team)

@@ -9,6 +9,7 @@ import json
 import zipfile
 from pathlib import Path
 
+from .. import catalogue
 from .intake import DEFAULT_TEAM_ID
 from .store import StoredResult
 
@@ -54,12 +55,12 @@ def write_reports(results: list[StoredResult], folder: Path) -> dict[str, str]:
     return links
 
 
-def write_feedback_zip(results: list[StoredResult], path: Path) -> list[str]:
+def write_feedback_zip(results: list[StoredResult], path: Path, lang: str = "en") -> list[str]:
     """`Full Name_12345_assignsubmission_file/kfgrade_report.html` for each participant: the
     first part of each path, split on '_', gives Moodle the participant id (a team's: the
     group id, and every member gets the file) and the plugin. The default team is left out:
     its folder has no id, and Moodle's importer skips students in no group. Returns the
-    lines for the summary."""
+    lines for the summary (in ``lang``)."""
     left_out = []
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
         for r in results:
@@ -70,8 +71,7 @@ def write_feedback_zip(results: list[StoredResult], path: Path) -> list[str]:
             info.flag_bits |= 0x800  # UTF-8 names (Japanese names stay readable)
             info.compress_type = zipfile.ZIP_DEFLATED
             z.writestr(info, r.html.encode("utf-8"))
-    return [f"feedback.zip: no report for '{name}' (students in no group): Moodle's feedback zip cannot reach "
-            "them, so give it to them by hand; the worksheet's comment does reach them" for name in left_out]
+    return [catalogue.batch_word("zip_no_group", lang, name=name) for name in left_out]
 
 
 def gradescope_results(result: dict, seconds: float | None = None) -> dict:

@@ -13,13 +13,14 @@ from functools import cached_property
 
 from .. import catalogue
 from ..reporters.charts import bar_chart
-from ..reporters.words import one_line
+from ..reporters.words import one_line, shortened
 from .side_by_side import side_by_side
-from .similarity import COMPARE_SECONDS, near_identical
+from .similarity import COMPARE_SECONDS, Pairs, near_identical
 from .store import StoredResult
 
 SIDE_BY_SIDE = 20  # pairs shown with their files side by side; the others are listed
 NOT_GRADED_COLOUR, GRADED_COLOUR = "#b0b0b0", "#4a7ab5"
+NOT_GRADED_CHARS = 300  # of why a file was not graded, in the list (whole sentences or phrases)
 
 
 @dataclass(frozen=True)
@@ -73,6 +74,7 @@ class ClassSummary:
     sources: dict[str, str] = field(repr=False, default_factory=dict)
     template: str = field(repr=False, default="")
     report_links: dict[str, str] = field(default_factory=dict)  # participant id -> the report file, relative
+    links_open_apart: bool = False  # the reports open in a tab of their own (a page shown inside another)
 
     @property
     def part_averages(self) -> list[tuple[str, float, float]]:
@@ -142,22 +144,30 @@ class ClassSummary:
                 f"<style>{STYLE}</style></head><body>{''.join(body)}<script>{SORT_SCRIPT}</script></body></html>\n")
 
     def _table(self) -> str:
-        e, w = html.escape, self.word
-        part_heads = [(p["id"], p["title"], p["max_score"]) for p in (self.results[0].result["parts"]
-                                                                       if self.results else [])]
-        heads = [(w("col_name"), "text"), (w("col_id"), "number"), (w("col_status"), "text"),
-                 (w("col_score"), "number")]
-        heads += [(f"{title} ({mx:g})" if mx else title, "number") for _, title, mx in part_heads]
-        heads += [(w("col_found"), "text"), (w("col_pdf"), "text"), (w("col_report"), "text")]
-        head = "".join(f"<th data-type='{kind}' tabindex='0'>{e(label)}</th>" for label, kind in heads)
+        """The students, a line each (nothing in a row wraps: long cells are cut, whole on hover),
+        the name column kept in view while the table scrolls sideways, short heads with their
+        full titles on hover, sortable, each row linking to that student's report."""
+        e, w, lang = html.escape, self.word, self.lang
+        part_heads = [(p["id"], p["max_score"]) for p in (self.results[0].result["parts"] if self.results else [])]
+        heads = [(w("col_name"), w("col_name"), "text"), (w("col_id"), w("col_id"), "number"),
+                 (w("col_status"), w("col_status"), "text"), (w("col_score"), w("col_score_full"), "number")]
+        for pid, mx in part_heads:
+            title = catalogue.part_title(pid, lang)
+            heads.append((catalogue.part_short_title(pid, lang) + (f" {mx:g}" if mx else ""),
+                          w("col_part_full", title=title, max_score=mx) if mx else w("col_check_full", title=title),
+                          "number"))
+        heads += [(w("col_found"), w("col_found_full"), "text"), (w("col_pdf"), w("col_pdf_full"), "text"),
+                  (w("col_report"), w("col_report_full"), "text")]
+        head = "".join(f"<th data-type='{kind}' tabindex='0' title='{e(full)}' scope='col'>{e(short)}</th>"
+                       for short, full, kind in heads)
         rows = []
         for r in self.results:
             parts = {p["id"]: p for p in r.result["parts"]}
             graded = r.status == "graded"
             cells = [(r.name, r.name), (r.participant_id, _number(r.participant_id)),
-                     (r.result.get("status_title") or catalogue.status_title(r.status, self.lang), r.status),
+                     (catalogue.status_title(r.status, lang), r.status),
                      (f"{r.score:g}" if graded else "—", r.score if graded else -1)]
-            for pid, _, mx in part_heads:
+            for pid, mx in part_heads:
                 p = parts.get(pid)
                 if p is None or not graded:
                     cells.append(("—", -1))
@@ -166,17 +176,27 @@ class ClassSummary:
                 else:
                     ok = not p["diagnoses"]
                     cells.append((w("check_ok") if ok else w("check_bad"), 1 if ok else 0))
-            found = [catalogue.phrase("diagnosis_heading", self.lang, part=p["title"],
-                                      title=d.get("title") or catalogue.title(d["code"], self.lang))
-                     for p in r.result["parts"] for d in p["diagnoses"]]
-            cells.append(("; ".join(dict.fromkeys(found)), len(found)))
+            found = list(dict.fromkeys(self._heading(p, d) for p in r.result["parts"] for d in p["diagnoses"]))
+            cells.append(((" / " if lang == "en" else "／").join(found), len(found)))
             pdf = r.result.get("report_pdf", {}).get("status")
             cells.append((w(f"pdf_{pdf}") if pdf else "—", pdf or ""))
-            row = "".join(f"<td data-sort='{e(str(key))}'>{e(text)}</td>" for text, key in cells)
+            tds = [f"<th scope='row' data-sort='{e(str(cells[0][1]))}' title='{e(cells[0][0])}'>{e(cells[0][0])}</th>"]
+            tds += [f"<td data-sort='{e(str(key))}'>{e(text)}</td>" for text, key in cells[1:-2]]
+            tds += [f"<td class='long' data-sort='{e(str(key))}' title='{e(text)}'>{e(text)}</td>"
+                    for text, key in cells[-2:]]
             link = self.report_links.get(r.participant_id)
-            report = f"<a href='{e(link)}'>{e(w('open_report'))}</a>" if link else "—"
-            rows.append(f"<tr id='p-{e(r.participant_id)}' class='{e(r.status)}'>{row}<td data-sort=''>{report}</td></tr>")
-        return f"<table id='students-table' class='sortable'><thead><tr>{head}</tr></thead><tbody>{''.join(rows)}</tbody></table>"
+            apart = " target='_blank' rel='noopener'" if self.links_open_apart else ""
+            report = f"<a href='{e(link)}'{apart}>{e(w('open_report'))}</a>" if link else "—"
+            rows.append(f"<tr id='p-{e(r.participant_id)}' class='{e(r.status)}'>{''.join(tds)}"
+                        f"<td data-sort=''>{report}</td></tr>")
+        return (f"<div class='table-wrap'><table id='students-table' class='sortable students'><thead><tr>{head}</tr>"
+                f"</thead><tbody>{''.join(rows)}</tbody></table></div>")
+
+    def _heading(self, part: dict, diagnosis: dict) -> str:
+        """"part: title" of a diagnosis, in the summary's language (whatever a result's own)."""
+        return catalogue.phrase("diagnosis_heading", self.lang, part=catalogue.part_title(part["id"], self.lang),
+                                title=catalogue.diagnosis_title(diagnosis["code"], self.lang,
+                                                                diagnosis.get("title", "")))
 
     def _parts(self) -> str:
         e, w = html.escape, self.word
@@ -231,9 +251,28 @@ def _number(text: str):
     return int(text) if text.isdigit() else text
 
 
+def why_not_graded(r: StoredResult, lang: str) -> str:
+    """Why a file was not graded, in ``lang``: the result's message where it is in that language,
+    else what can be said anew (a compile error's line and gcc's words) or the message quoted as
+    the student was shown it (the service's students choose their language)."""
+    message = shortened(str(r.result.get("message") or r.status), NOT_GRADED_CHARS)
+    if r.result.get("lang", lang) == lang:
+        return message
+    error = r.result.get("compile_error")
+    if r.status == "compile_error" and isinstance(error, dict) and error.get("message"):
+        return catalogue.summary_word("why_compile", lang, line=error.get("line", "?"),
+                                      message=shortened(str(error["message"]), NOT_GRADED_CHARS))
+    return catalogue.summary_word("why_other_language", lang, status=catalogue.status_title(r.status, lang),
+                                  message=message)
+
+
 def summarise(results: list[StoredResult], sources: dict[str, str], template: str, extra_notes: list[str],
-              lang: str = "en", report_links: dict[str, str] | None = None) -> ClassSummary:
-    """The summary of a batch's (or the service's) results."""
+              lang: str = "en", report_links: dict[str, str] | None = None, authors: dict[str, str | None] | None = None,
+              links_open_apart: bool = False) -> ClassSummary:
+    """The summary of a batch's (or the service's) results, all in ``lang`` whatever language
+    each result was written in. ``authors`` (the service's) says who each participant id is
+    likely to be: an id whose author is None (anonymous) is in no pair, and two of one
+    author (the same browser, under two names) are no pair either."""
     lang = lang if lang in catalogue.LANGS else "en"
     graded = [r for r in results if r.status == "graded"]
     bins = Counter(min(9, int((r.score / r.max_score if r.max_score else 0.0) * 10)) for r in graded)
@@ -249,15 +288,16 @@ def summarise(results: list[StoredResult], sources: dict[str, str], template: st
             distribution = [(catalogue.summary_word("check_ok", lang), passed),
                             (catalogue.summary_word("check_bad", lang), len(rows) - passed)]
         average = sum(p["score"] for p in rows) / len(rows) if rows else 0.0
-        parts.append(PartFigures(first["id"], first["title"], first["max_score"], average, distribution, passed,
-                                 len(rows)))
+        parts.append(PartFigures(first["id"], catalogue.part_title(first["id"], lang), first["max_score"], average,
+                                 distribution, passed, len(rows)))
     who: dict[str, list[tuple[str, str]]] = defaultdict(list)
     headings: dict[str, str] = {}
     for r in results:
         for p in r.result["parts"]:
             for d in p["diagnoses"]:
                 headings.setdefault(d["code"], catalogue.phrase(
-                    "diagnosis_heading", lang, part=p["title"], title=d.get("title") or catalogue.title(d["code"], lang)))
+                    "diagnosis_heading", lang, part=catalogue.part_title(p["id"], lang),
+                    title=catalogue.diagnosis_title(d["code"], lang, d.get("title", ""))))
                 if (r.participant_id, r.name) not in who[d["code"]]:
                     who[d["code"]].append((r.participant_id, r.name))
     found = sorted((DiagnosisFigures(code, headings[code], people) for code, people in who.items()),
@@ -266,24 +306,36 @@ def summarise(results: list[StoredResult], sources: dict[str, str], template: st
     for r in graded:
         for p in r.result["parts"]:
             for sc in p.get("scenarios", []):
-                tally = failed.setdefault((p["title"], sc["name"]), [0, 0])
+                tally = failed.setdefault((p["id"], sc["name"]), [0, 0])  # one line whatever a result's language
                 tally[0] += not sc["passed"]
                 tally[1] += 1
-    scenarios = sorted(((part, name, f, n) for (part, name), (f, n) in failed.items()), key=lambda t: (-t[2], t[0], t[1]))
-    not_graded = [(r.participant_id, r.name, r.result.get("message", r.status)[:200]) for r in results
-                  if r.status != "graded"]
+    scenarios = sorted(((catalogue.part_title(part, lang), name, f, n) for (part, name), (f, n) in failed.items()),
+                       key=lambda t: (-t[2], t[0], t[1]))
+    not_graded = [(r.participant_id, r.name, why_not_graded(r, lang)) for r in results if r.status != "graded"]
     notes = extra_notes + [f"{r.participant_id} {r.name}: {n}" for r in results for n in r.notes]
+    compared = {r.participant_id: sources[r.participant_id] for r in graded if r.participant_id in sources
+                and (authors is None or authors.get(r.participant_id) is not None)}
+    pairs = near_identical(compared, template)
+    if authors is not None:
+        kept = Pairs(p for p in pairs if authors[p[0]] != authors[p[1]])
+        kept.complete, pairs = pairs.complete, kept
     return ClassSummary(lang, len(results), results, histogram, len(results) - len(graded), parts, found, scenarios,
-                        not_graded, notes, near_identical({r.participant_id: sources[r.participant_id] for r in graded
-                                                           if r.participant_id in sources}, template),
-                        sources, template, report_links or {})
+                        not_graded, notes, pairs, sources, template, report_links or {}, links_open_apart)
 
 
 STYLE = """body{font-family:sans-serif;max-width:80em;margin:2em auto;padding:0 1em}
 td,th{padding:.2em .5em;text-align:left;vertical-align:top}
-table.sortable th{cursor:pointer;background:#eef;position:sticky;top:0}
+table.sortable thead th{cursor:pointer;background:#eef;position:sticky;top:0;z-index:2}
+.table-wrap{overflow:auto;max-height:85vh;border:1px solid #ddd}
+table.students{border-collapse:separate;border-spacing:0}
+table.students th,table.students td{white-space:nowrap;line-height:1.4;border-bottom:1px solid #eee}
+table.students tbody th{position:sticky;left:0;background:#fff;z-index:1;font-weight:normal;max-width:14em;
+overflow:hidden;text-overflow:ellipsis}
+table.students thead th:first-child{left:0;z-index:3}
+table.students td.long{max-width:22em;overflow:hidden;text-overflow:ellipsis}
 table.sortable th[aria-sort=ascending]::after{content:" ▲"}table.sortable th[aria-sort=descending]::after{content:" ▼"}
 tr.compile_error,tr.rejected,tr.internal_error{background:#f3f3f3;color:#555}
+tr.compile_error th,tr.rejected th,tr.internal_error th{background:#f3f3f3}
 tr:target{outline:2px solid #d80}
 .hint{color:#555;font-size:.9em}
 section.part{display:inline-block;vertical-align:top;margin:0 1em 1em 0}

@@ -73,7 +73,6 @@ MOODLE_WORDS = (
                    "Grade can be changed", "Participant"),
     WorksheetWords("ID", "評点", "最大評点", "最終更新日時 (評定)", "フィードバックコメント", "評点変更可", "参加者"),
 )
-WORKSHEET_NEEDED = MOODLE_WORDS[0].needed  # as the English notes name them
 
 
 @dataclass(frozen=True)
@@ -103,13 +102,13 @@ def _decoded(raw: bytes) -> tuple[str, str] | None:
     return None
 
 
-def read_worksheet(raw: bytes) -> Worksheet | str:
-    """The worksheet, or why it cannot be one (a sentence for the summary): any encoding and
-    separator Moodle's upload form offers, CRLF or LF; its separator is the one whose header
-    has Moodle's columns."""
+def read_worksheet(raw: bytes, lang: str = "en") -> Worksheet | str:
+    """The worksheet, or why it cannot be one (a sentence for the summary, in ``lang``): any
+    encoding and separator Moodle's upload form offers, CRLF or LF; its separator is the one
+    whose header has Moodle's columns."""
     decoded = _decoded(raw)
     if decoded is None:
-        return "neither UTF-8, UTF-16 nor CP932 text"
+        return catalogue.batch_word("sheet_not_text", lang)
     text, encoding = decoded
     newline = "\r\n" if "\r\n" in text else "\n"
     first = text.split("\n", 1)[0]
@@ -121,11 +120,12 @@ def read_worksheet(raw: bytes) -> Worksheet | str:
             rows[0] = [h.strip() for h in rows[0]]
             return Worksheet(rows, encoding, separator, newline, words)
     if not text.strip():
-        return "empty"
-    return "not a Moodle grading worksheet (its first line lacks " + ", ".join(sorted(WORKSHEET_NEEDED)) + ")"
+        return catalogue.batch_word("sheet_empty", lang)
+    needed = MOODLE_WORDS[catalogue.LANGS.index(lang)].needed  # as a Moodle in the batch's language heads them
+    return catalogue.batch_word("sheet_not_moodle", lang, columns=", ".join(sorted(needed)))
 
 
-SEPARATOR_NAMES = {",": "comma", ";": "semicolon", "\t": "tab", ":": "colon"}
+SEPARATOR_WORDS = {",": "sep_comma", ";": "sep_semicolon", "\t": "sep_tab", ":": "sep_colon"}  # batch words
 # A team assignment's worksheet has the member's group in a column of its own (gradingtable.php,
 # col_team), headed by the site's 'submissionteam' string; a member in no group reads
 # 'defaultteam'. Both in the languages the course's Moodle is likely in.
@@ -160,7 +160,16 @@ def _team_results(results: list[StoredResult]) -> dict[str, StoredResult | None]
     return by_name
 
 
-def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> list[str]:
+@dataclass(frozen=True)
+class FilledWorksheet:
+    """What filling a worksheet did: the lines for the summary, and the separator the copy was
+    written with (None if none was written)."""
+
+    notes: list[str]
+    separator: str | None
+
+
+def fill_worksheet(source: Path, results: list[StoredResult], target: Path, lang: str = "en") -> FilledWorksheet:
     """A copy of Moodle's grading worksheet with Grade and Feedback comments filled.
 
     Read as it was saved (read_worksheet: any encoding and separator, never a crash: what
@@ -169,27 +178,27 @@ def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> l
     upload). Everything else is kept, notably `Last modified (grade)`: Moodle skips a row
     whose grade was changed in Moodle after that time (+60 s), which protects a later manual
     grade. The grade is scaled to the row's `Maximum Grade`. Rows that match no submission
-    are listed. Returns the lines for the summary.
+    are listed. The lines for the summary are in ``lang``.
     """
-    sheet = read_worksheet(source.read_bytes())
+    def word(key: str, **facts) -> str:
+        return catalogue.batch_word(key, lang, **facts)
+
+    sheet = read_worksheet(source.read_bytes(), lang)
     if isinstance(sheet, str):
-        return [f"{source.name}: {sheet}; not filled"]
+        return FilledWorksheet([word("sheet_not_filled", name=source.name, why=sheet)], None)
     rows, header, words = sheet.rows, sheet.rows[0], sheet.words
     col = {name: header.index(name) for name in header}
     by_id = {r.participant_id: r for r in results if not r.team}
     teams, team_column = _team_results(results), group_column(header)
     default_team = next((r for r in results if r.team and r.participant_id == DEFAULT_TEAM_ID), None)
     if teams and team_column is None:
-        notes = [f"{source.name}: the download holds team submissions but the worksheet has no Group column "
-                 "(download the worksheet of the same assignment); not filled"]
-        return notes
+        return FilledWorksheet([word("sheet_no_group", name=source.name)], None)
     notes, filled, unmatched = [], 0, []
     for number, row in enumerate(rows[1:], 2):
         if not any(cell.strip() for cell in row):
             continue
         if len(row) < len(header):
-            notes.append(f"{source.name} line {number}: {len(row)} columns where the header has {len(header)}, "
-                         "left as it was")
+            notes.append(word("sheet_short_row", name=source.name, number=number, count=len(row), header=len(header)))
             continue
         identifier = row[col[words.identifier]]
         pid = identifier.replace(words.participant, "").strip()
@@ -197,31 +206,31 @@ def fill_worksheet(source: Path, results: list[StoredResult], target: Path) -> l
             group = row[col[team_column]].strip()
             r = default_team if group in DEFAULT_TEAM_NAMES else teams.get(group_folder_name(group))
             if r is None and group_folder_name(group) in teams:
-                notes.append(f"{identifier.strip()}: two groups are named '{group}'; left as it was")
+                notes.append(word("sheet_two_groups", identifier=identifier.strip(), group=group))
                 continue
         else:
             r = by_id.get(pid)
         if r is None or r.status in NOT_GRADED:
-            unmatched.append(identifier.strip() or f"line {number}")
+            unmatched.append(identifier.strip() or word("sheet_line", number=number))
             continue  # nothing gradable was submitted: the row stays as it was (no grade), for the marker
         try:
             maximum = float(row[col[words.maximum]].replace(",", "."))
         except ValueError:
-            notes.append(f"{pid}: no usable Maximum Grade, left as it was")
+            notes.append(word("sheet_no_maximum", pid=pid, maximum=words.maximum))
             continue
         grade = round(r.score / r.max_score * maximum, 2) if r.max_score else 0.0
         row[col[words.grade]] = f"{grade:.2f}"
         if words.comments in col:
             row[col[words.comments]] = feedback_comment(r)
         if col.get(words.changeable) is not None and row[col[words.changeable]].strip().lower() in ("no", "いいえ"):
-            notes.append(f"{pid}: the worksheet says the grade cannot be changed (locked or overridden)")
+            notes.append(word("sheet_locked", pid=pid))
         filled += 1
     out = io.StringIO()
     csv.writer(out, delimiter=sheet.separator, lineterminator=sheet.newline).writerows(rows)
     target.write_bytes(b"\xef\xbb\xbf" + out.getvalue().encode("utf-8"))
-    notes.append(f"{target.name}: read as {sheet.encoding.upper()}, written as UTF-8; upload it with encoding UTF-8 "
-                 f"and separator {SEPARATOR_NAMES[sheet.separator]}")
+    notes.append(word("sheet_written", name=target.name, encoding=sheet.encoding.upper(),
+                      separator=word(SEPARATOR_WORDS[sheet.separator])))
     if unmatched:
-        notes.append(f"{len(unmatched)} worksheet row(s) without a graded submission were left as they were: "
-                     + ", ".join(unmatched[:20]) + (", ..." if len(unmatched) > 20 else ""))
-    return notes
+        notes.append(word("sheet_unmatched", count=len(unmatched),
+                          rows=", ".join(unmatched[:20]) + (", ..." if len(unmatched) > 20 else "")))
+    return FilledWorksheet(notes, sheet.separator)

@@ -317,6 +317,24 @@ def one_line(text: str) -> str:
     return printable(text).replace("\n", " ").replace("\t", " ")
 
 
+SENTENCE_ENDS = ("。", "．", ". ", "；", "; ")
+PHRASE_ENDS = ("、", "，", ", ", " ")
+
+
+def shortened(text: str, limit: int) -> str:
+    """``text`` in at most about ``limit`` characters, never cut inside a word: whole sentences
+    where one ends in the second half of the limit, else up to a phrase's end (a comma, a
+    space), with "…" where something was left out."""
+    if len(text) <= limit:
+        return text
+    head = text[:limit]
+    for ends in (SENTENCE_ENDS, PHRASE_ENDS):
+        cut = max(head.rfind(end) + len(end.rstrip()) for end in ends)
+        if cut > limit // 2:
+            return head[:cut].rstrip(" ,、，;；") + "…"
+    return head + "…"
+
+
 def quoted(text: str) -> list[str]:
     """Student-controlled text, each line behind '>' and without NULs or other control characters."""
     return [">" + line for line in printable(text).rstrip().split("\n")] if text.strip() else []

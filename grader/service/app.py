@@ -145,7 +145,8 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
 
     @app.api_route("/instructor", methods=["GET", "HEAD"], response_class=HTMLResponse)
     async def instructor_page():
-        return _page("instructor.html")
+        words = json.dumps(catalogue.instructor_words(), ensure_ascii=False).replace("<", "\\u003c")
+        return _page("instructor.html").replace("/*CATALOGUE_WORDS*/{}", words)
 
     def queue_wait() -> tuple[float, int]:
         """How long the queue takes to drain, and how many wait: the queued jobs over the
@@ -204,18 +205,19 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
         return bool(given) and hmac.compare_digest(given.encode(), config.instructor_token.encode())
 
     @app.get("/api/instructor/submissions")
-    def instructor_submissions(limit: int = 100, authorization: str | None = Header(None),
+    def instructor_submissions(limit: int = 100, lang: str | None = None, authorization: str | None = Header(None),
                                accept_language: str | None = Header(None)):
         if not authorised(authorization):
-            return _refusal(401, "token", _lang(None, accept_language))
-        return {"counts": front.counts(), "submissions": recent_rows(front.recent(max(1, min(limit, 1000))))}
+            return _refusal(401, "token", _lang(lang, accept_language))
+        return {"counts": front.counts(),
+                "submissions": recent_rows(front.recent(max(1, min(limit, 1000))), _lang(lang, accept_language))}
 
     @app.get("/api/instructor/summary")
-    async def instructor_summary(authorization: str | None = Header(None),
+    async def instructor_summary(lang: str | None = None, authorization: str | None = Header(None),
                                  accept_language: str | None = Header(None)):
         if not authorised(authorization):
-            return _refusal(401, "token", _lang(None, accept_language))
-        return await summaries.get(_lang(None, accept_language))
+            return _refusal(401, "token", _lang(lang, accept_language))
+        return await summaries.get(_lang(lang, accept_language))
 
     @app.get("/api/health")
     def health():

@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import asyncio
 import threading
+import unicodedata
 import time
 from concurrent.futures import Future, ThreadPoolExecutor
 
+from .. import catalogue
 from ..batch.similarity import MAX_SOURCE_CHARS
 from ..batch.store import StoredResult
 from ..batch.summary import summarise
@@ -23,8 +25,9 @@ SUMMARY_FRESH_S = 5.0  # a summary this young is answered again rather than made
 UNVERIFIED = "(typed name, unverified)"
 
 
-def recent_rows(jobs: list[Job]) -> list[dict]:
-    """One row a job: when, who, which file, where it is, its score and diagnosis codes."""
+def recent_rows(jobs: list[Job], lang: str = "en") -> list[dict]:
+    """One row a job: when, who, which file, where it is, its score and diagnosis codes (and
+    their titles, in ``lang``: the instructor's, whatever the student's)."""
     rows = []
     for job in jobs:
         result = job.result or {}
@@ -35,8 +38,9 @@ def recent_rows(jobs: list[Job]) -> list[dict]:
                      "max_score": result.get("max_score"), "status_title": result.get("status_title"),
                      "diagnoses": [d["code"] for p in result.get("parts", []) for d in p["diagnoses"]],
                      "diagnosis_titles": list(dict.fromkeys(
-                         f"{p['title']}: {d.get('title', d['code'])}" for p in result.get("parts", [])
-                         for d in p["diagnoses"]))})
+                         catalogue.phrase("diagnosis_heading", lang, part=catalogue.part_title(p["id"], lang),
+                                          title=catalogue.diagnosis_title(d["code"], lang, d.get("title", "")))
+                         for p in result.get("parts", []) for d in p["diagnoses"]))})
     return rows
 
 
@@ -57,6 +61,18 @@ def summary_key(job: Job) -> tuple:
     return ("anonymous", job.id)
 
 
+def author(job: Job) -> tuple | None:
+    """Who a job's program is taken to be by, for the near-identical pairs: no one known for an
+    anonymous job (it is in no pair); else the name, as typed at one address, with case,
+    width and spaces aside ("S0001 " and "ｓ0001" from one browser are one student's tries, not
+    a copy; the same name from another address, or another name from the same lab's
+    address, may be one)."""
+    if not job.student:
+        return None
+    name = "".join(unicodedata.normalize("NFKC", job.student).casefold().split())
+    return ("verified", name) if job.verified else ("typed", name, job.client)
+
+
 def class_summary(store: JobStore, template: str, lang: str = "en") -> dict:
     """The class summary (figures, text and a self-contained page) of the finished jobs."""
     latest: dict[tuple, tuple[Job, bytes]] = {}
@@ -67,24 +83,30 @@ def class_summary(store: JobStore, template: str, lang: str = "en") -> dict:
     for job, _ in chosen:
         if job.student and not job.verified:
             clients.setdefault(job.student, set()).add(job.client)
-    results = [StoredResult(job.id, _summary_name(job, clients), "", job.file_name, job.result["status"],
+    results = [StoredResult(job.id, _summary_name(job, clients, lang), "", job.file_name, job.result["status"],
                             job.result["score"], job.result["max_score"], (), job.result, "")
                for job, _ in chosen]
     sources = {job.id: source.decode("utf-8", "replace") for job, source in chosen}
-    notes = [f"{name} {UNVERIFIED}: submitted from {len(addresses)} different addresses"
-             for name, addresses in sorted(clients.items()) if len(addresses) > 1]
-    summary = summarise(results, sources, template, notes, lang)
+    notes = [catalogue.summary_word("typed_unverified", lang)] if clients else []
+    notes += [catalogue.summary_word("many_addresses", lang, name=name, count=len(addresses))
+              for name, addresses in sorted(clients.items()) if len(addresses) > 1]
+    authors = {job.id: author(job) for job, _ in chosen}
+    links = {job.id: f"/api/submissions/{job.id}/report" for job, _ in chosen}
+    summary = summarise(results, sources, template, notes, lang, links, authors=authors, links_open_apart=True)
     return {"count": summary.count, "histogram": summary.histogram,
             "part_averages": [{"part": p, "average": avg, "max_score": mx} for p, avg, mx in summary.part_averages],
             "diagnoses": summary.diagnoses, "near_identical": summary.pairs,
             "text": summary.text(), "html": summary.html()}
 
 
-def _summary_name(job: Job, clients: dict[str, set[str]]) -> str:
-    name = shown_name(job)
-    if job.student and not job.verified and len(clients.get(job.student, ())) > 1:
-        name += f" from {job.client}"
-    return name
+def _summary_name(job: Job, clients: dict[str, set[str]], lang: str) -> str:
+    """A job's name in the summary: the name (typed ones are said to be unverified once, in a
+    note), "anonymous", and the address where one typed name came from several."""
+    if not job.student:
+        return catalogue.summary_word("anonymous", lang)
+    if not job.verified and len(clients.get(job.student, ())) > 1:
+        return catalogue.summary_word("from_address", lang, name=job.student, client=job.client)
+    return job.student
 
 
 class SummaryMaker:
