@@ -738,6 +738,18 @@ EXERCISE_WORDS: dict[str, tuple[str, str]] = {
     "cat_quaternion": ("Rotation matrix to quaternion", "回転行列と四元数"),
     "cat_hermite": ("Hermite interpolation", "エルミート補間"),
     "cat_mistakes": ("Classic mistakes", "よくある誤り"),
+    # how every numerical answer is written: Moodle's qtype_numerical reads neither full-width digits,
+    # a decimal comma nor the minus sign "−" (tests/moodle_numerical_question.py shows each)
+    "answer_form": ("Write the answer in half-width digits, rounded to {places}, with a point (.) as the decimal "
+                    "point and a hyphen (-) as the minus sign: Moodle does not read full-width digits (１２．５), a "
+                    "decimal comma (12,5) or the sign − as a number. {unit}",
+                    "答えは半角数字で、{places}書いてください。小数点は半角の「.」、マイナスは半角の「-」です。"
+                    "全角数字（１２．５）、小数点のカンマ（12,5）、記号の「−」は、Moodle が数として読み取りません。{unit}"),
+    "places_one": ("1 decimal place", "小数第 1 位まで（小数第 2 位を四捨五入して）"),
+    "places": ("{n} decimal places", "小数第 {n} 位まで（小数第 {next} 位を四捨五入して）"),
+    "unit_degrees": ("You may write the unit ° (or 度) after the number, or leave it out.",
+                     "単位の「°」（または「度」）は、付けても付けなくてもかまいません。"),
+    "unit_none": ("Write the number alone, without a unit.", "単位は付けず、数だけを書いてください。"),
     "name_slerp": ("slerp angle {n:02d} (s = {s:g})", "slerp の回転角 {n:02d}（s = {s:g}）"),
     "q_slerp": ("Key 0 has the orientation q0 = {q0} and key 1 has q1 = {q1} (quaternions as (w, x, y, z)). "
                 "By how many degrees is the orientation slerp(q0, q1, s) at s = {s:g} turned from q0, when "
@@ -811,6 +823,10 @@ EXERCISE_WORDS: dict[str, tuple[str, str]] = {
                    "どう直せばよいですか。"),
     "mc_slerp_right": ("If q0·q1 < 0, replace q1 by −q1 before interpolating", "q0·q1 < 0 なら、補間の前に q1 を −q1 に置き換える"),
     "mc_slerp_conj": ("Replace q1 by its conjugate q1* (negate x, y and z)", "q1 を共役四元数 q1*（x, y, z の符号を反転）に置き換える"),
+    "mc_slerp_conj_f": ("This is the conjugate q1* (x, y and z negated), not −q1, the lecture's other solution (共役解). "
+                        "q1* is the inverse rotation, another orientation, while −q1 is the same rotation as q1.",
+                        "これは共役四元数 q1*（x, y, z の符号を反転）で、講義の共役解 −q1 ではありません。q1* は逆向きの"
+                        "回転で別の姿勢になりますが、−q1 は q1 と同じ回転を表すもう一方の解です。"),
     "mc_slerp_clamp": ("Clamp q0·q1 to [−1, 1] before acos", "acos の前に q0·q1 を [−1, 1] に収める"),
     "mc_slerp_norm": ("Normalise the result", "結果を正規化する"),
     "mc_slerp_f": ("q and −q are the same rotation, but slerp between q0 and q1 follows the arc between the two "

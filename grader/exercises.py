@@ -10,8 +10,18 @@ program itself, run once a part on every question's keys (the interpolated value
 the Bézier control points solved from two of its samples, or a basis weight as the
 curve of a single unit control point); only the quaternion of a matrix is computed
 here (geometry.quat_cast, glm::quat_cast's own algorithm). Multiple-choice questions
-(once each) cover the classic mistakes. Every question has general feedback that
-explains the answer. The same seed gives the same file; another seed, other numbers.
+(once each) cover the classic mistakes; the distractor "the conjugate q1*" has feedback of
+its own (it is not the 共役解 −q1). Every question has general feedback that explains the
+answer. The same seed gives the same file; another seed, other numbers.
+
+How an answer is typed (Moodle 4.1's qtype_numerical, read from its source; ported in
+tests/moodle_numerical_question.py): the number must be in ASCII digits, with "." as the
+decimal point and "-" as the minus sign. Full-width digits and the sign "−" are not a number
+to it (its regular expressions match [0-9] only), and a comma is refused whatever the
+question says (the site's thousands separator, "," in English and Japanese). A unit after
+the number is the one thing a question can allow: the angles list ° and 度 as optional
+units (each × 1), so "49.2°" counts as 49.2. Each numerical question says all this, and how
+many decimals to give, in its own text.
 """
 
 from __future__ import annotations
@@ -31,7 +41,23 @@ from .scenarios import FunctionScenario, make_key
 
 NUMERIC_TOPICS = ("slerp", "euler", "bezier", "bspline", "quaternion", "hermite")
 CHOICES = ("slerp", "tangent", "yaw", "clock")  # the multiple-choice questions, each once
+EXPLAINED_CHOICES = ("mc_slerp_conj",)  # distractors with feedback of their own (catalogue key + "_f")
 PENALTY = "0.3333333"
+DEGREES = ("°", "度")  # an angle's optional units; the first is the one Moodle shows in "the correct answer is"
+
+
+@dataclass(frozen=True)
+class AnswerForm:
+    """How a numerical answer is written and checked."""
+
+    tolerance: float  # Moodle's nominal tolerance around the answer
+    decimals: int  # the decimals the question asks for: a correct value rounded so is well inside the tolerance
+    units: tuple[str, ...] = ()  # optional units after the number, each × 1; none: Moodle refuses any unit
+
+
+ANSWER_FORMS = {"slerp": AnswerForm(0.5, 1, DEGREES), "euler": AnswerForm(0.1, 2, DEGREES),
+                "bezier": AnswerForm(0.01, 3), "bspline": AnswerForm(0.001, 4), "quaternion": AnswerForm(0.002, 3),
+                "hermite": AnswerForm(0.01, 3)}
 
 
 @dataclass
@@ -44,10 +70,16 @@ class Question:
     text: str
     feedback: str
     answer: float | None = None  # numerical
-    tolerance: float = 0.0
+    form: AnswerForm | None = None  # numerical: tolerance, decimals, units
+    instruction: str = ""  # numerical: how to type the answer, shown after the text
     choices: list[tuple[str, int, str]] = field(default_factory=list)  # multichoice: text, fraction %, feedback
     given: dict = field(default_factory=dict)  # the data shown, for an independent check
     pending: tuple | None = None  # (part, scenario index) of the reference's answer, until it is filled
+
+    @property
+    def tolerance(self) -> float:
+        """Moodle's tolerance of a numerical answer."""
+        return self.form.tolerance if self.form else 0.0
 
 
 def _round(x: float, places: int = 4) -> float:
@@ -90,6 +122,15 @@ class Bank:
         self.counter[topic] = self.counter.get(topic, 0) + 1
         return self.counter[topic]
 
+    def numerical(self, topic: str, name: str, text: str, **rest) -> Question:
+        """A numerical question of `topic`, with its answer form and the sentence on how to type it."""
+        form = ANSWER_FORMS[topic]
+        places = self.word("places_one" if form.decimals == 1 else "places", n=form.decimals, next=form.decimals + 1)
+        instruction = self.word("answer_form", places=places,
+                                unit=self.word("unit_degrees" if form.units else "unit_none"))
+        return Question(topic, "numerical", name, text, rest.pop("feedback", ""), form=form,
+                        instruction=instruction, **rest)
+
     # --- the numerical topics ------------------------------------------------------
 
     def slerp(self) -> Question:
@@ -103,10 +144,10 @@ class Bank:
             q1 = -q1  # shown on the other side: the check is needed
         s = float(rng.choice([0.25, 0.4, 0.5, 0.6, 0.75]))
         where = self._ask("slerp", [make_key(0.0, (0, 0, 0), m0), make_key(1.0, (0, 0, 0), m1)], [(0, s)])
-        return Question("slerp", "numerical", self.word("name_slerp", n=n, s=s),
-                        self.word("q_slerp", q0=_quat_text(q0), q1=_quat_text(q1), s=s), "", tolerance=0.5,
-                        given={"q0": q0.tolist(), "q1": q1.tolist(), "s": s, "dot": float(q0 @ q1)},
-                        pending=where)
+        return self.numerical("slerp", self.word("name_slerp", n=n, s=s),
+                              self.word("q_slerp", q0=_quat_text(q0), q1=_quat_text(q1), s=s),
+                              given={"q0": q0.tolist(), "q1": q1.tolist(), "s": s, "dot": float(q0 @ q1)},
+                              pending=where)
 
     def euler(self) -> Question:
         rng, n = self.rng, self.number("euler")
@@ -120,9 +161,8 @@ class Bank:
             a = min(a + 7.0, 80.0) if a < 180 else a
         keys = [make_key(0.0, (0, 0, 0), geometry.euler_to_matrix(math.radians(y), 0.0, 0.0)) for y in (a, b)]
         where = self._ask("euler", keys, [(0, s)])
-        return Question("euler", "numerical", self.word("name_yaw", n=n, a=a, b=b, s=s),
-                        self.word("q_yaw", a=a, b=b, s=s), "", tolerance=0.1,
-                        given={"a": a, "b": b, "s": s}, pending=where)
+        return self.numerical("euler", self.word("name_yaw", n=n, a=a, b=b, s=s), self.word("q_yaw", a=a, b=b, s=s),
+                              given={"a": a, "b": b, "s": s}, pending=where)
 
     def _line_keys(self, count: int) -> tuple[list[float], list[float]]:
         """Key times (uneven) and x positions (whole numbers), for a question on one coordinate."""
@@ -137,9 +177,9 @@ class Bank:
         seg, which = 1, int(self.rng.choice([1, 2]))
         keys = [make_key(t, (x, 0, 0), np.eye(3)) for t, x in zip(times, xs)]
         where = self._ask("bezier", keys, [(seg, 1 / 3), (seg, 2 / 3)])
-        return Question("bezier", "numerical", self.word("name_bezier", n=n, seg=seg, which=which),
-                        self.word("q_bezier", keys=_keys_text(times, xs), seg=seg, next=seg + 1, which=which), "",
-                        tolerance=0.01, given={"times": times, "xs": xs, "seg": seg, "which": which}, pending=where)
+        return self.numerical("bezier", self.word("name_bezier", n=n, seg=seg, which=which),
+                              self.word("q_bezier", keys=_keys_text(times, xs), seg=seg, next=seg + 1, which=which),
+                              given={"times": times, "xs": xs, "seg": seg, "which": which}, pending=where)
 
     def bspline(self) -> Question:
         n = self.number("bspline")
@@ -148,9 +188,8 @@ class Bank:
         unit = seg - 1 + k  # the control point whose weight is asked: all others are 0
         keys = [make_key(float(i), (1.0 if i == unit else 0.0, 0, 0), np.eye(3)) for i in range(6)]
         where = self._ask("bspline", keys, [(seg, s)])
-        return Question("bspline", "numerical", self.word("name_bspline", n=n, k=k, s=s),
-                        self.word("q_bspline", k=k, s=s), "", tolerance=0.001, given={"k": k, "s": s},
-                        pending=where)
+        return self.numerical("bspline", self.word("name_bspline", n=n, k=k, s=s), self.word("q_bspline", k=k, s=s),
+                              given={"k": k, "s": s}, pending=where)
 
     def quaternion(self) -> Question:
         n = self.number("quaternion")
@@ -166,11 +205,12 @@ class Bank:
         answer = -q[1] if other else q[0]
         matrix = "[" + "; ".join(", ".join(f"{v:.4f}" for v in row) for row in shown) + "]"
         feedback = self.word("f_quaternion", w=q[0], x=q[1], q=_quat_text(q), negq=_quat_text(-q), answer=answer)
-        return Question("quaternion", "numerical",
-                        self.word("name_quaternion", n=n, which=self.word("which_other" if other else "which_w")),
-                        self.word("q_quaternion", matrix=matrix, what=self.word("what_other" if other else "what_w")),
-                        feedback, answer=_round(answer), tolerance=0.002,
-                        given={"matrix": shown.tolist(), "other": other})
+        return self.numerical("quaternion",
+                              self.word("name_quaternion", n=n, which=self.word("which_other" if other else "which_w")),
+                              self.word("q_quaternion", matrix=matrix,
+                                        what=self.word("what_other" if other else "what_w")),
+                              feedback=feedback, answer=_round(answer),
+                              given={"matrix": shown.tolist(), "other": other})
 
     def hermite(self) -> Question:
         n = self.number("hermite")
@@ -178,9 +218,9 @@ class Bank:
         seg, s = int(self.rng.integers(0, 2)), float(self.rng.choice([0.25, 0.5, 0.75]))
         keys = [make_key(t, (x, 0, 0), np.eye(3)) for t, x in zip(times, xs)]
         where = self._ask("hermite", keys, [(seg, s)])
-        return Question("hermite", "numerical", self.word("name_hermite", n=n, seg=seg, s=s),
-                        self.word("q_hermite", keys=_keys_text(times, xs), seg=seg, s=s), "", tolerance=0.01,
-                        given={"times": times, "xs": xs, "seg": seg, "s": s}, pending=where)
+        return self.numerical("hermite", self.word("name_hermite", n=n, seg=seg, s=s),
+                              self.word("q_hermite", keys=_keys_text(times, xs), seg=seg, s=s),
+                              given={"times": times, "xs": xs, "seg": seg, "s": s}, pending=where)
 
     # --- the reference's answers ---------------------------------------------------
 
@@ -245,7 +285,8 @@ class Bank:
         w = self.word
         wrong = {"slerp": ("conj", "clamp", "norm"), "tangent": ("unit", "pass", "time"),
                  "yaw": ("long", "abs", "clamp"), "clock": ("frame", "total", "sleep")}[topic]
-        options = [(w(f"mc_{topic}_right"), 100, "")] + [(w(f"mc_{topic}_{k}"), 0, "") for k in wrong]
+        options = [(w(f"mc_{topic}_right"), 100, "")] + [(w(key), 0, w(key + "_f") if key in EXPLAINED_CHOICES else "")
+                                                         for key in (f"mc_{topic}_{k}" for k in wrong)]
         order = self.rng.permutation(len(options))
         return Question("mistakes", "multichoice", w(f"mc_{topic}_name"), w(f"mc_{topic}_q"), w(f"mc_{topic}_f"),
                         choices=[options[i] for i in order])
@@ -282,6 +323,22 @@ def _html(text: str) -> str:
     return "<p>" + text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;") + "</p>"
 
 
+def _units(question: ET.Element, units: tuple[str, ...]) -> None:
+    """Moodle's unit handling: with units, "units are optional" (showunits 0, the unit typed in the
+    answer box; unitgradingtype 0, no penalty), each unit × 1; without, "units are not used at all"
+    (showunits 3: Moodle refuses an answer with a unit)."""
+    ET.SubElement(question, "unitgradingtype").text = "0"
+    ET.SubElement(question, "unitpenalty").text = "0.1000000"
+    ET.SubElement(question, "showunits").text = "0" if units else "3"
+    ET.SubElement(question, "unitsleft").text = "0"
+    if units:
+        listed = ET.SubElement(question, "units")
+        for name in units:
+            unit = ET.SubElement(listed, "unit")
+            ET.SubElement(unit, "multiplier").text = "1"
+            ET.SubElement(unit, "unit_name").text = name
+
+
 def moodle_xml(questions: list[Question], lang: str) -> str:
     """The bank in Moodle's XML question format: a category question before each topic's
     questions (`$course$/top/<bank>/<topic>`), then the questions in their order."""
@@ -294,7 +351,7 @@ def moodle_xml(questions: list[Question], lang: str) -> str:
         for q in (q for q in questions if q.topic == topic):
             node = ET.SubElement(quiz, "question", {"type": q.kind})
             _text(node, "name", q.name)
-            _text(node, "questiontext", _html(q.text), format="html")
+            _text(node, "questiontext", _html(q.text) + (_html(q.instruction) if q.instruction else ""), format="html")
             _text(node, "generalfeedback", _html(q.feedback), format="html")
             ET.SubElement(node, "defaultgrade").text = "1.0000000"
             ET.SubElement(node, "penalty").text = PENALTY
@@ -303,10 +360,7 @@ def moodle_xml(questions: list[Question], lang: str) -> str:
                 answer = _text(node, "answer", f"{q.answer:.4f}", fraction="100", format="moodle_auto_format")
                 ET.SubElement(answer, "tolerance").text = f"{q.tolerance:g}"
                 _text(answer, "feedback", "", format="html")
-                ET.SubElement(node, "unitgradingtype").text = "0"
-                ET.SubElement(node, "unitpenalty").text = "0.1000000"
-                ET.SubElement(node, "showunits").text = "3"
-                ET.SubElement(node, "unitsleft").text = "0"
+                _units(node, q.form.units)
             else:
                 ET.SubElement(node, "single").text = "true"
                 ET.SubElement(node, "shuffleanswers").text = "true"

@@ -3,8 +3,8 @@ kfgrade's exercises as Moodle would and see every question, its answers and its 
 
 Ported (moodle/moodle):
 - `qformat_xml` (readquestions, import_question, import_headers, import_answer,
-  import_text_with_files, import_numerical, import_multichoice, import_category,
-  trans_single, getpath): question/format/xml/format.php @ ec6b8d5c5152
+  import_text_with_files, import_numerical with its units and unit options, import_multichoice,
+  import_category, trans_single, getpath): question/format/xml/format.php @ ec6b8d5c5152
 - `xmlize` (lib/xmlize.php): each element as ['@' => attributes, '#' => text or
   [tag => [element, ...]]], here from Python's own XML parser, as xmlize has PHP's.
 - the checks of `qformat_default::importprocess` (question/format.php) that the grade of
@@ -119,7 +119,19 @@ def import_numerical(question: dict) -> dict:
         qo["tolerance"].append(getpath(answer, ["#", "tolerance", 0, "#"], 0))
         fraction = float(getpath(answer, ["@", "fraction"], 0)) / 100
         qo["fraction"].append(float(getpath(answer, ["#", "fraction", 0, "#"], fraction)))
+    qo["unit"] = []
+    units = getpath(question, ["#", "units", 0, "#", "unit"], [])
+    if units:
+        qo["multiplier"] = []
+        for unit in units:
+            qo["multiplier"].append(getpath(unit, ["#", "multiplier", 0, "#"], 1))
+            qo["unit"].append(getpath(unit, ["#", "unit_name", 0, "#"], "", True))
+    qo["unitgradingtype"] = getpath(question, ["#", "unitgradingtype", 0, "#"], 0)
+    qo["unitpenalty"] = getpath(question, ["#", "unitpenalty", 0, "#"], 0.1)
     qo["showunits"] = getpath(question, ["#", "showunits", 0, "#"], None)
+    qo["unitsleft"] = getpath(question, ["#", "unitsleft", 0, "#"], 0)
+    if qo["showunits"] is None:  # format.php's default: units optional where there are units, else not used
+        qo["showunits"] = 3 if not qo["unit"] else 0
     return qo
 
 

@@ -1,6 +1,9 @@
 """`kfgrade exercises`: the question bank imports through Moodle's XML format (its PHP,
 ported in moodle_question_import.py), is the same for a seed and other for another, and
-every numerical answer (the reference's) is recomputed here independently with scipy."""
+every numerical answer (the reference's) is recomputed here independently with scipy.
+What a student types into each imported numerical question (half-width, full-width, a
+comma, a unit) is answered by Moodle's numerical question type, ported in
+moodle_numerical_question.py: the text says what Moodle accepts, and Moodle accepts it."""
 
 from __future__ import annotations
 
@@ -14,13 +17,24 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from conftest import kfgrade
 from grader import catalogue
-from grader.exercises import CATEGORY_OF, generate, moodle_xml
+from grader.exercises import ANSWER_FORMS, CATEGORY_OF, DEGREES, generate, moodle_xml
+from moodle_numerical_question import AnswerProcessor, saved_question
 from moodle_question_import import ImportError_, readquestions
 
 
 @pytest.fixture(scope="module")
 def questions(toolchain):
     return generate(50, 20261213, "ja", toolchain)
+
+
+@pytest.fixture(scope="module")
+def english(toolchain):
+    return generate(20, 20261214, "en", toolchain)
+
+
+def banks(questions, english):
+    """Each bank as made and as Moodle imports it: (language, made questions, imported questions)."""
+    return [(lang, made, readquestions(moodle_xml(made, lang))) for lang, made in (("ja", questions), ("en", english))]
 
 
 def velocities(times, xs):
@@ -119,3 +133,90 @@ def test_the_same_seed_gives_the_same_file_and_another_seed_other_numbers(tmp_pa
     english = kfgrade("exercises", "--out", tmp_path / "en.xml", "--count", "10", "--lang", "en")
     assert english.status == 0 and "Quaternions and slerp" in (tmp_path / "en.xml").read_text(encoding="utf-8")
     assert kfgrade("exercises", "--out", tmp_path / "x.xml", "--count", "0").status == 2
+
+
+FULL_WIDTH = str.maketrans("0123456789.-", "０１２３４５６７８９．－")
+
+# What Moodle 4.1's qtype_numerical_answer_processor::apply_units gives, with the units ° and 度
+# and English or Japanese separators: measured with PHP 8.2 on the function's statements
+# (questiontype.php of the 4.1.1+ mirror named in moodle_numerical_question.py)
+PHP_APPLY_UNITS = [("49.2", 49.2, ""), ("49.2°", 49.2, "°"), ("49.2 °", 49.2, "°"), ("49.2度", 49.2, "度"),
+                   ("49,2", 492.0, ""), ("12,5°", 125.0, "°"), ("1,234.5", 1234.5, ""), ("４９．２", None, None),
+                   ("４９.２", None, None), ("49．2", 49.0, "．2"), ("−0.25", None, None), ("ー0.25", None, None),
+                   ("-0.25", -0.25, ""), ("3×10^2", 300.0, ""), (".5", 0.5, ""), ("5.", 5.0, ""), ("e5", None, None),
+                   ("12.5\u3000", 12.5, "\u3000"), ("49.2rad", 49.2, "rad"), ("", None, None)]
+
+
+@pytest.mark.parametrize("typed,value,unit", PHP_APPLY_UNITS)
+def test_the_ported_answer_processor_reads_a_number_as_php_does(typed, value, unit):
+    """Broken copy tried: the port reading the number with Python's Unicode \\d (４９．２ became 49)."""
+    got_value, got_unit, multiplier = AnswerProcessor({"°": 1.0, "度": 1.0}, False, ".", ",").apply_units(typed)
+    assert (got_value, got_unit) == (value, unit)
+    assert multiplier == (1.0 if unit in ("°", "度") else None)
+
+
+def test_every_numerical_question_says_how_to_type_its_answer(questions, english):
+    """Broken copies tried: the sentence left out of the question text; slerp asking for no
+    decimals (0.5 × 10⁰ is as wide as its tolerance)."""
+    for lang, made, imported in banks(questions, english):
+        by_name = {q.name: q for q in made}
+        for got in (q for q in imported if q["qtype"] == "numerical"):
+            q = by_name[got["name"]]
+            assert q.instruction and q.instruction in got["questiontext"]
+            assert ("半角数字" if lang == "ja" else "half-width digits") in q.instruction
+            d = q.form.decimals
+            assert (f"小数第 {d} 位まで" if lang == "ja" else f"{d} decimal place") in q.instruction
+            assert all(unit in q.instruction for unit in q.form.units)
+            # the decimals asked for are enough: the exact value so rounded is inside the tolerance, with room
+            assert abs(round(recomputed(q), d) - q.answer) <= q.tolerance / 2, (q.name, d)
+
+
+def test_what_moodle_makes_of_what_a_student_types(questions, english):
+    """Each imported numerical question through Moodle's own numerical question type (the
+    port names the files and commits). Broken copies tried: showunits 3 on the angles (Moodle
+    then refuses "49.2°"); the units left out (Moodle still takes "49.2°", as an unknown
+    optional unit, but the fields say what is missing); the port reading the number with
+    Python's Unicode \\d (it then takes full-width digits)."""
+    negative = 0
+    for lang, made, imported in banks(questions, english):
+        by_name = {q.name: q for q in made}
+        for got in (q for q in imported if q["qtype"] == "numerical"):
+            q = by_name[got["name"]]
+            for student in ("ja", "en"):
+                moodle = saved_question(got, teacher=lang, student=student)
+                stated = f"{round(recomputed(q), q.form.decimals):.{q.form.decimals}f}"
+                assert moodle.respond(stated) == ("", 1.0), (q.name, stated)
+                assert moodle.respond(f"{q.answer:.4f}") == ("", 1.0)
+                assert moodle.respond(f"{q.answer + 3 * q.tolerance:.4f}") == ("", 0.0)
+                for unit in q.form.units:
+                    assert moodle.respond(stated + unit) == ("", 1.0), (q.name, unit)
+                    assert moodle.respond(f"{stated} {unit}") == ("", 1.0)
+                if not q.form.units:
+                    assert moodle.respond(stated + "°")[0] == "invalidnumbernounit"
+                # what the text says Moodle does not read as a number
+                assert moodle.respond(stated.translate(FULL_WIDTH))[0] == "invalidnumber", (q.name, stated)
+                assert moodle.respond(stated.replace(".", ","))[0] == "pleaseenteranswerwithoutthousandssep"
+                if stated.startswith("-"):
+                    negative += 1
+                    assert moodle.respond("−" + stated[1:])[0] == "invalidnumber"
+            # the XML fields that make it so: optional units (showunits 0, no penalty) for the angles,
+            # each × 1 (Moodle's editing form, edit_numerical_form.php, also wants a unit 1 wherever
+            # units are used); no units (showunits 3) for the rest
+            if q.form.units:
+                assert q.form.units == DEGREES and q.topic in ("slerp", "euler")
+                assert (got["unit"], got.get("multiplier"), got["showunits"], got["unitgradingtype"]) == \
+                    (list(DEGREES), ["1"] * len(DEGREES), "0", "0")
+            else:
+                assert (got["unit"], got["showunits"]) == ([], "3")
+    assert negative > 0  # the sign "−" was tried on some answer
+
+
+def test_the_conjugate_distractor_says_it_is_not_the_other_solution(questions, english):
+    """Broken copy tried: the distractor's feedback left empty."""
+    for lang, _, imported in banks(questions, english):
+        slerp = next(q for q in imported if q.get("name") == catalogue.exercise_word("mc_slerp_name", lang))
+        feedback = {a["text"]: f["text"] for a, f in zip(slerp["answer"], slerp["feedback"])}
+        conjugate = feedback[f"<p>{catalogue.exercise_word('mc_slerp_conj', lang)}</p>"]
+        assert "q1*" in conjugate and "−q1" in conjugate and "共役解" in conjugate
+        assert ("共役四元数" if lang == "ja" else "conjugate") in conjugate
+        assert sum(1 for text in feedback.values() if text) == 1  # the other choices keep the general feedback
