@@ -283,6 +283,11 @@ PHRASES: dict[str, tuple[str, str]] = {
     "feedback_comment": ("kfgrade {score:g}/{max_score:g} ({parts}){status}.{found} The whole report is in {report}.",
                          "kfgrade {score:g}/{max_score:g} 点（{parts}）{status}。{found}詳しくは {report} を見てください。"),
     "feedback_status": ("; {status}", "：{status}"),
+    "feedback_compile": ("kfgrade {score:g}/{max_score:g}: the file did not compile{where}, so none of it could be run "
+                         "or graded. The compiler's message, and what it usually means, are in {report}.",
+                         "kfgrade {score:g}/{max_score:g} 点：ファイルがコンパイルできなかった{where}ため、実行も採点も"
+                         "できませんでした。コンパイラのメッセージとよくある原因は {report} にあります。"),
+    "feedback_compile_line": (" (line {line})", "（{line} 行目）"),
     "feedback_found": (" {title}.", "{title}。"),
     "direction_up": (" (going up across +180: wrapped only one way)", "（+180° を越えて増える向き：片方向しか処理していません）"),
     "direction_down": (" (going down across -180: wrapped only one way)", "（-180° を越えて減る向き：片方向しか処理していません）"),

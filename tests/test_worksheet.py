@@ -82,3 +82,20 @@ def test_the_feedback_comment_speaks_the_results_language_by_titles(grade_json):
                                                 r["status"], r["score"], r["max_score"], (), r, ""))
         assert all(w in comment for w in words), comment
         assert "bezier.no_third" not in comment and "graded" not in comment
+
+
+def test_a_compile_errors_comment_says_it_did_not_compile_not_seven_zeros(grade_json):
+    """A file that does not compile: its worksheet comment says so, with the line, in the
+    batch's language, without a row of parts at 0 (broken copy tried: the graded comment,
+    'エルミート補間（位置） 0/25、…', is refused)."""
+    from corpus_entries import CORPUS_DIR, CorpusEntry
+    from grader.batch.worksheet import feedback_comment
+
+    source = CorpusEntry("compile_error_missing_semicolon", CORPUS_DIR / "compile_error_missing_semicolon.cpp").source()
+    for lang, words in (("ja", ["コンパイルできなかった（", "行目）", "kfgrade_report.html"]),
+                        ("en", ["did not compile (line ", "kfgrade_report.html"])):
+        r = grade_json(source, lang)
+        comment = feedback_comment(StoredResult("101", "x", "x_101_assignsubmission_file", "keyframe_sample.cpp",
+                                                r["status"], r["score"], r["max_score"], (), r, ""))
+        assert all(w in comment for w in words), comment
+        assert "0/25" not in comment and "Hermite" not in comment and "エルミート" not in comment, comment

@@ -22,6 +22,10 @@ def feedback_comment(r: StoredResult) -> str:
     program that freezes or crashes when run (the result's ``warning``)."""
     result = r.result
     lang = result.get("lang", "en") if result.get("lang") in catalogue.LANGS else "en"
+    if r.status == "compile_error":  # every part is 0 for one reason: say it, not seven zeros
+        line = (result.get("compile_error") or {}).get("line") if isinstance(result.get("compile_error"), dict) else None
+        return catalogue.phrase("feedback_compile", lang, score=r.score, max_score=r.max_score, report=REPORT_NAME,
+                                where=catalogue.phrase("feedback_compile_line", lang, line=line) if line else "")
     parts = [f"{p['title']} {p['score']:g}/{p['max_score']:g}" for p in result["parts"] if p["max_score"]]
     found = [str(result["stubs_message"]).rstrip("。.")] if result.get("stubs_message") else []  # the stubs, in one line
     stubs = set(result.get("stub_parts") or ())
