@@ -68,18 +68,22 @@ def test_what_is_no_worksheet_is_said_not_a_crash(tmp_path):
         assert len(notes) == 1 and says in notes[0] and "not filled" in notes[0], notes
 
 
-def test_the_feedback_comment_speaks_the_results_language_by_titles(grade_json):
-    """What students read in Moodle: the parts and the mistakes by their titles, in the batch's
-    language, never 'bezier.no_third' (broken copy tried: the old comment with codes fails)."""
+def corpus_comment(grade_json, entry: str, lang: str) -> str:
+    """The worksheet comment of a corpus entry graded in ``lang``."""
     from corpus_entries import CORPUS_DIR, CorpusEntry
     from grader.batch.worksheet import feedback_comment
 
-    source = CorpusEntry("bezier_no_third", CORPUS_DIR / "bezier_no_third.cpp").source()
+    r = grade_json(CorpusEntry(entry, CORPUS_DIR / f"{entry}.cpp").source(), lang)
+    return feedback_comment(StoredResult("101", "x", "x_101_assignsubmission_file", "keyframe_sample.cpp",
+                                         r["status"], r["score"], r["max_score"], (), r, ""))
+
+
+def test_the_feedback_comment_speaks_the_results_language_by_titles(grade_json):
+    """What students read in Moodle: the parts and the mistakes by their titles, in the batch's
+    language, never 'bezier.no_third' (broken copy tried: the old comment with codes fails)."""
     for lang, words in (("ja", ["ベジェ曲線補間（位置）：制御点に 1/3 がない", "点（", "kfgrade_report.html を見て"]),
                         ("en", ["Bézier position interpolation: Control points lack the 1/3", "kfgrade 75/100"])):
-        r = grade_json(source, lang)
-        comment = feedback_comment(StoredResult("101", "x", "x_101_assignsubmission_file", "keyframe_sample.cpp",
-                                                r["status"], r["score"], r["max_score"], (), r, ""))
+        comment = corpus_comment(grade_json, "bezier_no_third", lang)
         assert all(w in comment for w in words), comment
         assert "bezier.no_third" not in comment and "graded" not in comment
 
@@ -88,14 +92,8 @@ def test_a_compile_errors_comment_says_it_did_not_compile_not_seven_zeros(grade_
     """A file that does not compile: its worksheet comment says so, with the line, in the
     batch's language, without a row of parts at 0 (broken copy tried: the graded comment,
     'エルミート補間（位置） 0/25、…', is refused)."""
-    from corpus_entries import CORPUS_DIR, CorpusEntry
-    from grader.batch.worksheet import feedback_comment
-
-    source = CorpusEntry("compile_error_missing_semicolon", CORPUS_DIR / "compile_error_missing_semicolon.cpp").source()
     for lang, words in (("ja", ["コンパイルできなかった（", "行目）", "kfgrade_report.html"]),
                         ("en", ["did not compile (line ", "kfgrade_report.html"])):
-        r = grade_json(source, lang)
-        comment = feedback_comment(StoredResult("101", "x", "x_101_assignsubmission_file", "keyframe_sample.cpp",
-                                                r["status"], r["score"], r["max_score"], (), r, ""))
+        comment = corpus_comment(grade_json, "compile_error_missing_semicolon", lang)
         assert all(w in comment for w in words), comment
         assert "0/25" not in comment and "Hermite" not in comment and "エルミート" not in comment, comment
