@@ -610,6 +610,16 @@ SUMMARY_WORDS: dict[str, tuple[str, str]] = {
     "pdf_differs": ("quotes other code", "提出と異なるコード"),
     "pdf_incomplete": ("quotes part of the changes", "変更の一部のみ"),
     "pdf_not_compared": ("no program to compare", "比べるプログラムなし"),
+    "pdf_file": ("in {file}", "{file}"),
+    "pdf_difference": ("{function}: line {line} of the program, “{submitted}”, reads “{quoted}” on page {page} of "
+                       "{file}",
+                       "{function}：プログラムの {line} 行目「{submitted}」が、{file} の {page} ページでは"
+                       "「{quoted}」となっています"),
+    "pdf_other": ("{file}: {status}", "{file}：{status}"),
+    "pdf_section": ("Report PDFs that say more than their status", "レポート PDF の詳細（相違点・複数のファイル）"),
+    "pdf_line": ("report PDF with other code: {who}: {difference}", "提出と異なるレポート PDF：{who}：{difference}"),
+    "pdf_lines_more": ("report PDF with other code: {count} more in summary.html",
+                       "提出と異なるレポート PDF：ほかに {count} 件（summary.html）"),
 }
 
 

@@ -109,3 +109,21 @@ def test_the_latex_compiles_into_a_report_whose_pdf_quotes_the_submission(engine
         assert "キー i での速度" in pdf_text(pdf)
     # the same PDF handed in with another program: what that one changed is not quoted
     assert check({"report.pdf": pdf}, with_changed_idle(), TEMPLATE)["status"] == "incomplete"
+
+
+def test_a_typeset_report_of_a_program_without_the_tangents_times_t_differs(tmp_path):
+    """The issue's case typeset for real: the listings of a Hermite whose tangents lack
+    "* T", compiled by upLaTeX (a listing's line numbers, its Japanese comments as the
+    PDF's garbled text), handed in with the model answer: `differs`, with the program's
+    line and the PDF's (without the listing's line number)."""
+    without_t = tmp_path / "keyframe_sample.cpp"
+    without_t.write_text(MODEL.replace(") * T;", ");"), encoding="utf-8")
+    fragment = kfgrade("changes", without_t, "--format", "latex").stdout
+    pdf = compile_report(tmp_path, "uplatex", fragment)
+    result = check({"report.pdf": pdf}, MODEL, TEMPLATE)
+    assert result["status"] == "differs", result
+    submitted = "const glm::vec3 m0 = KeyVelocity(keys, seg) * T;"
+    assert result["differences"] == [{
+        "function": "InterpolatePositionHermite", "submitted_line": submitted,
+        "submitted_line_number": MODEL[:MODEL.index(submitted)].count("\n") + 1,
+        "quoted_line": "const glm::vec3 m0 = KeyVelocity(keys, seg);", "quoted_page": 1, "file": "report.pdf"}]

@@ -140,7 +140,7 @@ def test_a_zip_bomb_inside_a_submission_costs_little(suffix, tmp_path):
     assert taro.chosen == "keyframe_sample.cpp" and taro.source == SOURCE
     assert any("a zip inside it was not opened" in n for n in taro.notes), taro.notes
     kept = sum(len(v) for v in hanako.files.values())
-    assert kept <= max(48 * ((1 << 20) + 1), (16 << 20) + 1)  # sources to 1 MiB each; of PDFs, one
+    assert kept <= max(48 * ((1 << 20) + 1), (16 << 20) + 1)  # sources to 1 MiB each; PDFs to the zip's share
     assert hanako.source is None or len(hanako.source) == (1 << 20) + 1  # read as far as ingest needs to refuse it
 
 

@@ -4,6 +4,7 @@ read back by pypdf; and the batch recording the check in results/<id>.json."""
 
 from __future__ import annotations
 
+import html
 import io
 import json
 import zipfile
@@ -15,6 +16,8 @@ from PIL import Image, ImageDraw
 from conftest import PROJECT, kfgrade
 from corpus_entries import corpus_entries
 from grader.batch.report_pdf import check, compare, pdf_text
+from grader.batch.store import StoredResult
+from grader.batch.summary import summarise
 from grader.changes import changed_definitions, definitions
 
 FONT = "/usr/share/fonts/opentype/ipafont-gothic/ipag.ttf"  # fonts-ipafont-gothic, from ci/setup.sh
@@ -80,7 +83,8 @@ def test_a_pdf_that_quotes_the_submitted_functions_matches():
 
 def test_a_pdf_that_quotes_other_code_differs():
     """The student submitted a Hermite with s reversed but the report shows the right one:
-    the PDF is not of this program. Broken copy tried: with SAME_CODE at 0.5, it matches."""
+    the PDF is not of this program. Broken copy tried: counting any quoted body of the
+    function's name as found, it matches."""
     mistaken = ENTRIES["hermite_reversed_s"].source()
     result = check({"report.pdf": report(changed_texts(MODEL))}, mistaken, TEMPLATE)
     assert result["status"] == "differs", result
@@ -94,6 +98,136 @@ def test_a_pdf_that_quotes_part_of_the_changes_is_incomplete():
     assert result["functions_found"] == ["KeyVelocity", "InterpolatePositionHermite"]
     assert result["functions_missing"] == ["InterpolatePositionBezier", "InterpolatePositionBSpline",
                                            "InterpolateOrientationSlerp"]
+
+
+def line_of(source: str, text: str) -> int:
+    """The line (from 1) of ``source`` where ``text`` is."""
+    return source[:source.index(text)].count("\n") + 1
+
+
+TANGENT_M0 = "const glm::vec3 m0 = KeyVelocity(keys, seg) * T;"
+
+
+@pytest.mark.parametrize("change, submitted, quoted", [
+    # the issue's PDF: Hermite's two tangents quoted without "* T", four characters each
+    ((") * T;", ");"), TANGENT_M0, "const glm::vec3 m0 = KeyVelocity(keys, seg);"),
+    # one operator: s3 - s2 made s3 + s2
+    (("(s3 - s2) * m1", "(s3 + s2) * m1"), "(s3 - s2) * m1;", "(s3 + s2) * m1;"),
+], ids=["without_times_T", "changed_operator"])
+def test_a_pdf_quoting_a_function_a_few_characters_off_differs_and_shows_both_lines(change, submitted, quoted):
+    """The submission has Hermite as the model answer writes it; the PDF quotes it with a
+    few characters changed. That is other code: `differs`, naming Hermite, with the
+    program's line (and its number) and the PDF's line, and the summary says so in the
+    batch's language. Broken copy tried: the comparison before this change (bodies 90%
+    alike count as the same) calls both PDFs `matches`."""
+    quoting = [t.replace(*change) for t in changed_texts(MODEL)]
+    assert quoting != changed_texts(MODEL)
+    result = check({"report.pdf": report(quoting)}, MODEL, TEMPLATE)
+    assert result["status"] == "differs", result
+    assert result["functions_differing"] == ["InterpolatePositionHermite"]
+    assert result["functions_found"] == ["KeyVelocity", "InterpolatePositionBezier", "InterpolatePositionBSpline",
+                                         "InterpolateOrientationSlerp"]
+    assert result["differences"] == [{"function": "InterpolatePositionHermite", "submitted_line": submitted,
+                                      "submitted_line_number": line_of(MODEL, submitted), "quoted_line": quoted,
+                                      "quoted_page": 1, "file": "report.pdf"}]
+    stored = StoredResult("12001", "佐藤 健", "x_12001_assignsubmission_file", "keyframe_sample.cpp", "graded", 100,
+                          100, (), {"status": "graded", "score": 100, "max_score": 100, "parts": [],
+                                    "report_pdf": result}, "")
+    number = line_of(MODEL, submitted)
+    for lang, words in (("en", [f"line {number} of the program, “{submitted}”, reads “{quoted}” on page 1 of report.pdf",
+                                "quotes other code"]),
+                        ("ja", [f"プログラムの {number} 行目「{submitted}」が、report.pdf の 1 ページでは「{quoted}」",
+                                "提出と異なるコード"])):
+        summary = summarise([stored], {}, TEMPLATE, [], lang)
+        text, page = summary.text(), summary.html()
+        assert "InterpolatePositionHermite" in text and words[0] in text
+        assert html.escape(words[0]) in page and words[1] in page
+
+
+def aes_256(pdf: bytes, user_password: str) -> bytes:
+    """The PDF encrypted with AES-256 the way "restrict editing" does it: an owner password,
+    and ``user_password`` to open it ("" for none)."""
+    from pypdf import PdfReader, PdfWriter
+
+    writer = PdfWriter(clone_from=io.BytesIO(pdf))
+    writer.encrypt(user_password=user_password, owner_password="先生だけ-teacher", algorithm="AES-256")
+    out = io.BytesIO()
+    writer.write(out)
+    encrypted = out.getvalue()
+    encryption = PdfReader(io.BytesIO(encrypted)).trailer["/Encrypt"]
+    assert (encryption["/V"], encryption["/R"], encryption["/CF"]["/StdCF"]["/CFM"]) == (5, 6, "/AESV3")
+    return encrypted
+
+
+def test_an_aes_256_pdf_with_only_an_owner_password_opens_and_matches():
+    """Word's and Acrobat's "restrict editing" make an AES-256 PDF with an owner password
+    only: it opens without a password, and so it is read (pypdf needs `cryptography` for AES:
+    pypdf[crypto]). One with a password to open it is `unreadable`, and says it is locked.
+    Broken copy tried: with `cryptography` uninstalled, the first is `unreadable`."""
+    restricted = aes_256(report(changed_texts(MODEL)), user_password="")
+    result = check({"report.pdf": restricted}, MODEL, TEMPLATE)
+    assert result["status"] == "matches", result
+    assert len(result["functions_found"]) == 5
+    locked = check({"report.pdf": aes_256(report(changed_texts(MODEL)), user_password="yamada")}, MODEL, TEMPLATE)
+    assert locked["status"] == "unreadable" and "password" in locked["reason"]
+
+
+def big_scan(pages: int) -> bytes:
+    """A scanned appendix: pages of noise pictures (a photograph compresses no better), far
+    larger than a report of text."""
+    import random
+
+    rng = random.Random(7)
+    pdf = FPDF()
+    for _ in range(pages):
+        page = Image.frombytes("L", (500, 700), bytes(rng.getrandbits(8) for _ in range(500 * 700)))
+        png = io.BytesIO()
+        page.save(png, format="PNG")
+        pdf.add_page()
+        pdf.image(png, x=10, y=10, w=180)
+    return bytes(pdf.output())
+
+
+def test_every_pdf_is_read_and_the_one_holding_the_code_is_named():
+    """A small report and a scanned appendix several times its size: the check reads both
+    and judges by the report (`file` names it; the appendix is listed as unreadable). Code
+    split over two PDFs is found in both. Broken copy tried: judging only the largest PDF
+    (as before), the first is `unreadable`."""
+    texts = changed_texts(MODEL)
+    small, appendix = report(texts), big_scan(2)
+    assert len(appendix) > 3 * len(small)
+    result = check({"report.pdf": small, "appendix.pdf": appendix}, MODEL, TEMPLATE)
+    assert result["status"] == "matches", result
+    assert result["file"] == "report.pdf" and result["also_submitted"] == ["appendix.pdf"]
+    assert result["pdfs"] == [{"file": "appendix.pdf", "status": "unreadable",
+                               "reason": "no text in it (a scan or a picture of the pages)"},
+                              {"file": "report.pdf", "status": "matches"}]
+    split = check({"report.pdf": report(texts[:2]), "listings.pdf": report(texts[2:] + [texts[0]])}, MODEL, TEMPLATE)
+    assert split["status"] == "matches" and split["file"] == "listings.pdf", split
+    assert [p["status"] for p in split["pdfs"]] == ["incomplete", "incomplete"]
+    other = [t.replace(") * T;", ");") for t in texts[:2]]
+    both = check({"old.pdf": report(other), "final.pdf": report(texts[2:])}, MODEL, TEMPLATE)
+    assert both["status"] == "differs" and both["functions_differing"] == ["InterpolatePositionHermite"]
+    assert both["differences"][0]["file"] == "old.pdf" and both["file"] == "final.pdf"
+
+
+def test_listing_and_page_numbers_go_and_code_that_starts_with_a_number_stays():
+    """A listing's line numbers and the page numbers around a page break are not code; a
+    line of code that starts with a number is (a wrapped expression's second line, in a
+    report without line numbers). Broken copy tried: dropping every leading number (as
+    before) makes the second `differs`."""
+    changed_model = changed_definitions(MODEL, TEMPLATE)
+    hermite = changed_texts(MODEL)[1]
+    numbered = [f"{i:3d}  {line}" for i, line in enumerate(hermite.splitlines(), 54)]
+    pages = ["\n".join(["課題レポート", *numbered[:4], "- 3 -"]), "\n".join(["4", *numbered[4:]])]
+    assert compare(changed_model, pages)["functions_found"] == ["InterpolatePositionHermite"]
+    wrapped = MODEL.replace("(-2 * s3 + 3 * s2) * keys[seg + 1].pos +\n           (s3 - s2) * m1;",
+                            "(s3 - s2) * m1 +\n           2 * keys[seg + 1].pos * (1.5f * s2 - s3);")
+    assert wrapped != MODEL
+    changed = changed_definitions(wrapped, TEMPLATE)
+    plain = "\n".join(d.text for d in changed)
+    assert compare(changed, plain)["functions_differing"] == []
+    assert compare(changed, plain)["functions_found"] == [d.name for d in changed]
 
 
 def test_a_scan_a_damaged_file_and_no_pdf():
@@ -134,12 +268,20 @@ def test_the_batch_records_the_check_for_each_participant(tmp_path):
         z.writestr("Ken Sato_12001_assignsubmission_file/keyframe_sample.cpp", mistaken)
         z.writestr("Ken Sato_12001_assignsubmission_file/report.pdf", report(changed_texts(MODEL)))
         z.writestr("Aiko Suzuki_12002_assignsubmission_file/keyframe_sample.cpp", MODEL)
+        # three PDFs, the report last in the zip: the intake keeps the content of each
+        for name, pdf in (("scan1.pdf", scanned()), ("scan2.pdf", scanned()), ("レポート.pdf", report(changed_texts(MODEL)))):
+            z.writestr(f"Mai Ito_12003_assignsubmission_file/{name}", pdf)
+        z.writestr("Mai Ito_12003_assignsubmission_file/keyframe_sample.cpp", MODEL)
     result = kfgrade("batch", tmp_path / "download.zip", "--out", tmp_path / "out")
     assert result.status == 0, result.stderr
-    checks = {pid: json.loads((tmp_path / "out" / "results" / f"{pid}.json").read_text())["report_pdf"]
-              for pid in ("12000", "12001", "12002")}
-    assert [checks[p]["status"] for p in ("12000", "12001", "12002")] == ["matches", "differs", "missing"]
-    assert checks["12000"]["file"] == "report.pdf"
+    ids = ("12000", "12001", "12002", "12003")
+    checks = {pid: json.loads((tmp_path / "out" / "results" / f"{pid}.json").read_text())["report_pdf"] for pid in ids}
+    assert [checks[p]["status"] for p in ids] == ["matches", "differs", "missing", "matches"]
+    assert checks["12000"]["file"] == "report.pdf" and checks["12003"]["file"] == "レポート.pdf"
+    assert {p["file"]: p["status"] for p in checks["12003"]["pdfs"]} == {
+        "scan1.pdf": "unreadable", "scan2.pdf": "unreadable", "レポート.pdf": "matches"}
+    summary = (tmp_path / "out" / "summary.html").read_text(encoding="utf-8")
+    assert "レポート.pdf" in summary and "InterpolatePositionHermite: line" in summary
 
 
 def text_pdf(lines: list[str]) -> bytes:
@@ -209,3 +351,19 @@ def test_a_huge_function_quoted_shuffled_is_compared_within_the_childs_time():
         quoted += ["int Huge(const int* table) {", "    int total = 0;", *shuffled, "    return total;", "}"]
     result = check({"report.pdf": text_pdf(quoted)}, source, TEMPLATE)
     assert result["status"] == "differs" and "Huge" in result["functions_differing"], result
+
+
+def test_a_pdf_of_two_million_brackets_is_compared_in_a_moment():
+    """An 8 KB PDF whose text is 2,000,000 braces (or parentheses): Pygments' lexer, given the
+    whole text, takes 15 s of the child's 30 (and longer on a busy machine); only the parts
+    near a changed definition's name are lexed, so this text costs next to nothing (measured:
+    2 s with the PDF's reading, against 36 s; broken copy tried: lexing the whole text)."""
+    import time
+
+    for line in ("{" * 100, "()" * 50):
+        pdf = text_pdf([line] * 20_000)
+        assert len(pdf) < 10_000
+        start = time.monotonic()
+        result = check({"report.pdf": pdf}, MODEL, TEMPLATE)
+        assert time.monotonic() - start < 12
+        assert result["status"] == "incomplete" and len(result["functions_missing"]) == 5, result

@@ -40,7 +40,7 @@ KEPT_SUFFIXES = (".cpp", ".zip", ".pdf")
 MAX_NESTED_ZIP_BYTES = 16 << 20  # a zip inside a submission, as packed (its directory is parsed whole)
 MAX_PDF_BYTES = 16 << 20  # the report PDF (report_pdf.MAX_PDF_BYTES): one byte more says it is bigger
 MAX_MEMBERS = 50_000  # of the whole download, nested zips included
-MAX_PDFS_READ = 2  # a participant's PDFs whose content is kept (the largest is taken for the report)
+MAX_PDFS_READ = 6  # a participant's PDFs whose content is kept (report_pdf reads each: a report, an appendix...)
 MAX_KEPT_BYTES = 512 << 20  # all content kept from one download (200 reports of a few MiB fit)
 MAX_SKIPPED_NOTES = 20  # files skipped for the bounds, named in the summary; the rest counted as one
 MAX_NESTED_KEPT_BYTES = 24 << 20  # kept from a zip inside one submission (its program and its report)
@@ -142,7 +142,7 @@ def _add_member(members: dict[str, bytes], name: str, open_member, limit_of, bud
 def _read_zip(source, what: str, budget: IntakeBudget, limit_of=None) -> dict[str, bytes]:
     """The members of a zip (a path or bytes), streamed: each kept member read only as far
     as its bound, the others by name (b"")."""
-    limit_of = limit_of or ReadLimits(pdfs=1, by_folder=False)
+    limit_of = limit_of or ReadLimits(by_folder=False)
     try:
         with zipfile.ZipFile(io.BytesIO(source) if isinstance(source, bytes) else source) as archive:
             members: dict[str, bytes] = {}
@@ -183,7 +183,7 @@ class ReadLimits:
     """How far each kept member is read: a source as far as ingest needs, a zip or a PDF one
     byte past the size that is opened (so that a bigger one is seen to be bigger); and of
     PDFs only the first MAX_PDFS_READ of each participant's folder (``pdfs`` of a zip inside
-    a submission), so that a folder of many large PDFs costs no more than two."""
+    a submission), so that a folder of many large PDFs costs no more than a few."""
 
     def __init__(self, pdfs: int = MAX_PDFS_READ, by_folder: bool = True):
         self.pdfs, self.by_folder = pdfs, by_folder

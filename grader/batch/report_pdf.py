@@ -1,19 +1,22 @@
 """The report PDF, the submission's second file (a report of only the changed parts): does
 it quote the code of the functions the student changed, as submitted?
 
-The PDF is read by pypdf, and compared, in a child process with its own limits (the PDF
-and the program are untrusted data: a decompression bomb, a parse that never ends or a
-text made to make the comparison slow costs that child only, and the comparison itself is
-bounded: MAX_QUOTES places a function, bodies no longer than the submitted one can match).
-The text is normalised (Unicode compatibility forms, the look-alike characters typesetting
-makes of ASCII, listing line numbers), and both it and the code are compared without
-comments and whitespace (extraction drops and adds spaces); each changed definition is
-looked for whole, and a function also by its name, its parameters and its braced body,
-compared character by character (SAME_CODE, _likeness).
+Every PDF of the submission is read (the first MAX_PDFS, largest first: a report, an
+appendix of scans, an older draft), each by pypdf and compared in a child process of its
+own with its own limits (the PDF and the program are untrusted data: a decompression bomb,
+a parse that never ends or a text made to make the comparison slow costs that child only).
+pypdf opens AES-encrypted PDFs through `cryptography` (its `crypto` extra): a PDF with only
+an owner password, which Word's and Acrobat's "restrict editing" make, opens like any other.
+The comparison is quoted_code's: code against code, comments and whitespace aside.
+
+The PDFs are judged together: a definition quoted as submitted in any of them is found; one
+quoted only with other code differs, and `differences` shows where (the function, the
+program's line and the PDF's); `file` names the PDF that holds the code (the one quoting
+most), so that a report beside a scanned appendix is judged by the report.
 
 `status` is one of:
 - `missing`: no PDF in the submission;
-- `unreadable`: a PDF without text (a scan), or one that cannot be read;
+- `unreadable`: no PDF with text (a scan), or none that can be read;
 - `matches`: every changed definition is quoted as submitted;
 - `differs`: some function is quoted with other code than was submitted;
 - `incomplete`: what is quoted matches, but some changed definitions are not quoted;
@@ -22,31 +25,26 @@ compared character by character (SAME_CODE, _likeness).
 
 from __future__ import annotations
 
-import itertools
 import json
 import re
 import resource
 import signal
 import subprocess
 import sys
-import unicodedata
 
-from diff_match_patch import diff_match_patch
+from ..changes import Definition, changed_definitions
+from .quoted_code import MAX_DEFINITIONS, MAX_LINE_CHARS
+from .quoted_code import compare as compare_code
 
-from ..changes import Definition, changed_definitions, without_comments
-
+MISSING, UNREADABLE, MATCHES, DIFFERS, INCOMPLETE, NOT_COMPARED = (
+    "missing", "unreadable", "matches", "differs", "incomplete", "not_compared")
 MAX_PDF_BYTES = 16 << 20  # a report of a few pages is far less; intake reads no more
+MAX_PDFS = 8  # PDFs of one submission checked (intake keeps the content of fewer: MAX_PDFS_READ)
 MAX_TEXT_CHARS = 2_000_000
+MIN_TEXT_CHARS = 20  # fewer, and the PDF has no text: a scan or a picture of the pages
 CHILD_SECONDS = 30
 CHILD_MEMORY = 1 << 30
-SAME_CODE = 0.9  # the share of characters a quoted body has in common with the submitted one (_likeness)
-MAX_QUOTES = 8  # places a function's name is looked at as a quoted definition (a report quotes it once or twice)
-MAX_DEFINITIONS = 64  # changed definitions looked for (the assignment changes five)
-LIKENESS_SECONDS = 0.05  # the most one body's alignment may take (diff-match-patch's deadline)
-LOOK_ALIKES = str.maketrans({"\u2212": "-", "\u2013": "-", "\u2014": "-", "\u2217": "*", "\u2018": "'", "\u2019": "'",
-                             "\u201c": '"', "\u201d": '"', "\u02c6": "^", "\u02dc": "~", "\u223c": "~", "\u00a0": " ",
-                             "\u2032": "'", "\u2010": "-", "\u2011": "-", "\u2423": " "})
-LINE_NUMBER = re.compile(r"^[ \t]*\d{1,4}(?:[ \t]+|$)", re.M)
+COMPARISON_KEYS = ("functions_found", "functions_differing", "functions_missing")
 
 
 def pdf_files(files: dict[str, bytes]) -> list[str]:
@@ -87,8 +85,12 @@ def pdf_text(data: bytes) -> str | None:
     return text[:MAX_TEXT_CHARS] if isinstance(text, str) else None
 
 
-def _extract(data: bytes) -> str:
-    """In the child: every page's text, through pypdf."""
+class LockedPdf(Exception):
+    """The PDF opens only with a password (a user password: not one of restricted editing)."""
+
+
+def _extract(data: bytes) -> list[str]:
+    """In the child: each page's text, through pypdf, no more than MAX_TEXT_CHARS in all."""
     import io
     import logging
 
@@ -96,134 +98,137 @@ def _extract(data: bytes) -> str:
 
     logging.disable(logging.WARNING)  # pypdf warns about every odd object of a PDF made by hand
     reader = PdfReader(io.BytesIO(data))
-    if reader.is_encrypted:
-        reader.decrypt("")  # a PDF "protected" without a password opens; one with a password raises
-    return "\n".join(page.extract_text() or "" for page in reader.pages)
+    # A PDF "protected" with an owner password only (restricted editing) opens with the empty
+    # user password; AES needs the `cryptography` package (pypdf[crypto]).
+    if reader.is_encrypted and not reader.decrypt(""):
+        raise LockedPdf
+    pages, left = [], MAX_TEXT_CHARS
+    for page in reader.pages:
+        text = (page.extract_text() or "")[:left]
+        pages.append(text)
+        left -= len(text)
+        if left <= 0:
+            break
+    return pages
 
 
-def normalised_text(text: str) -> str:
-    """PDF text as source text: compatibility forms folded (full-width, ligatures), the
-    look-alikes a typesetter makes of ASCII undone, listing line numbers dropped."""
-    text = unicodedata.normalize("NFKC", text).translate(LOOK_ALIKES)
-    return LINE_NUMBER.sub("", text)
+def compare(definitions: list[Definition], text: str | list[str]) -> dict:
+    """The comparison's fields of `report_pdf` for a PDF's text (one string, or its pages)."""
+    return compare_code(definitions, [text] if isinstance(text, str) else text).to_dict()
 
 
-def compact(code: str) -> str:
-    """Code without its comments and without any whitespace: what survives a PDF's text
-    extraction, which may drop or add spaces between words but keeps the characters."""
-    return re.sub(r"\s+", "", without_comments(code))
+def _names(value, limit: int = MAX_DEFINITIONS) -> list[str]:
+    """A list of names from the child's answer, as strings, bounded."""
+    return [str(v)[:MAX_LINE_CHARS] for v in value[:limit]] if isinstance(value, list) else []
 
 
-def _braced(text: str, start: int, longest: int) -> int | None:
-    """The index just past the brace closing the one at start, if it closes within ``longest``
-    characters."""
-    depth = 0
-    for i in range(start, min(len(text), start + longest)):
-        depth += {"{": 1, "}": -1}.get(text[i], 0)
-        if depth == 0:
-            return i + 1
-    return None
+def _differences(value) -> list[dict]:
+    """The child's differences, each field of the type it should be, bounded."""
+    out = []
+    for d in value[:MAX_DEFINITIONS] if isinstance(value, list) else []:
+        if isinstance(d, dict):
+            out.append({"function": str(d.get("function", ""))[:MAX_LINE_CHARS],
+                        "submitted_line": str(d.get("submitted_line", ""))[:MAX_LINE_CHARS],
+                        "submitted_line_number": d.get("submitted_line_number") if isinstance(
+                            d.get("submitted_line_number"), int) else 0,
+                        "quoted_line": str(d.get("quoted_line", ""))[:MAX_LINE_CHARS],
+                        "quoted_page": d.get("quoted_page") if isinstance(d.get("quoted_page"), int) else 0})
+    return out
 
 
-def _quoted_bodies(pdf: str, name: str, longest: int) -> list[str]:
-    """Each place (the first MAX_QUOTES) the PDF's compact text defines a function of this
-    name: its braced body, "" where that is longer than ``longest`` (a call or a prototype
-    has a ';' or nothing braced after its parameters)."""
-    bodies = []
-    for m in itertools.islice(re.finditer(re.escape(name) + r"\(", pdf), MAX_QUOTES):
-        depth, j = 0, m.end() - 1
-        while j < len(pdf) and j < m.end() + 600:  # the parameter list
-            depth += {"(": 1, ")": -1}.get(pdf[j], 0)
-            j += 1
-            if depth == 0:
-                break
-        brace = pdf.find("{", j, j + 40)  # const, noexcept, ...
-        if brace < 0 or ";" in pdf[j:brace]:
-            continue
-        end = _braced(pdf, brace, longest)
-        bodies.append("" if end is None else pdf[brace:end])
-    return bodies
+def _status(differing: list[str], missing: list[str]) -> str:
+    """The status of a comparison by what differs and what is not quoted."""
+    return DIFFERS if differing else INCOMPLETE if missing else MATCHES
 
 
-def compare(definitions: list[Definition], text: str) -> dict:
-    """Which changed definitions the PDF's text quotes as submitted, which it quotes with
-    other code, and which it does not quote."""
-    pdf = compact(normalised_text(text))
-    found, differing, missing = [], [], []
-    for d in definitions[:MAX_DEFINITIONS]:
-        mine = compact(d.text)
-        if mine and mine in pdf:
-            found.append(d.name)
-            continue
-        body = mine[mine.find("{"):] if "{" in mine else mine
-        # A body more than 2/SAME_CODE - 1 times as long as the submitted one cannot reach SAME_CODE.
-        longest = int(len(body) * (2 / SAME_CODE - 1)) + 2
-        bodies = _quoted_bodies(pdf, d.name, longest) if d.kind == "function" else []
-        best = max((_likeness(body, b) for b in bodies), default=None)
-        if best is not None and best >= SAME_CODE:
-            found.append(d.name)
-        elif best is not None:
-            differing.append(d.name)
-        else:
-            missing.append(d.name)
-    return {"functions_found": found, "functions_differing": differing, "functions_missing": missing}
-
-
-def _likeness(mine: str, quoted: str) -> float:
-    """The share of the two texts' characters that an alignment matches (difflib's ratio,
-    2M / (len + len)), aligned by diff-match-patch within LIKENESS_SECONDS: a huge body's
-    alignment is coarser, never slow (difflib's took minutes on a 4,000-line function)."""
-    if not quoted or 2 * min(len(mine), len(quoted)) / (len(mine) + len(quoted)) < SAME_CODE:
-        return 0.0
-    dmp = diff_match_patch()
-    dmp.Diff_Timeout = LIKENESS_SECONDS
-    matched = sum(len(text) for op, text in dmp.diff_main(mine, quoted, False) if op == 0)
-    return 2 * matched / (len(mine) + len(quoted))
-
-
-def check(files: dict[str, bytes], source: str | None, template: str) -> dict:
-    """The `report_pdf` object of a participant's result."""
-    pdfs = pdf_files(files)
-    if not pdfs:
-        return {"status": "missing"}
-    name = pdfs[0]
+def read_pdf(name: str, data: bytes, source: str | None, template: str) -> dict:
+    """One PDF's own check: its `file` and `status` (and `reason` if unreadable); with
+    ``source``, its comparison (the fields of COMPARISON_KEYS, `differences`, and
+    `definitions`, the changed definitions' names in the file's order)."""
     base = {"file": name}
-    if len(pdfs) > 1:
-        base["also_submitted"] = pdfs[1:]
-    data = files[name]
+    if not data:
+        return {**base, "status": UNREADABLE, "reason": "empty (or past the PDFs a submission is read for)"}
     if len(data) > MAX_PDF_BYTES:
-        return {**base, "status": "unreadable", "reason": f"larger than {MAX_PDF_BYTES >> 20} MiB"}
+        return {**base, "status": UNREADABLE, "reason": f"larger than {MAX_PDF_BYTES >> 20} MiB"}
     answer = _in_child({"source": source, "template": template}, data) \
         if data.startswith(b"%PDF") or b"%PDF" in data[:1024] else None
     if answer is not None and answer.get("timed_out"):
-        return {**base, "status": "unreadable", "reason": f"too long to read and compare (over {CHILD_SECONDS} s)"}
+        return {**base, "status": UNREADABLE, "reason": f"too long to read and compare (over {CHILD_SECONDS} s)"}
+    if answer is not None and answer.get("locked"):
+        return {**base, "status": UNREADABLE, "reason": "locked with a password (it does not open without one)"}
     if answer is None or not isinstance(answer.get("text_chars"), int):
-        return {**base, "status": "unreadable", "reason": "not a PDF that can be read (damaged, or locked)"}
-    if answer["text_chars"] < 20:
-        return {**base, "status": "unreadable", "reason": "no text in it (a scan or a picture of the pages)"}
+        return {**base, "status": UNREADABLE, "reason": "not a PDF that can be read (damaged)"}
+    if answer["text_chars"] < MIN_TEXT_CHARS:
+        return {**base, "status": UNREADABLE, "reason": "no text in it (a scan or a picture of the pages)"}
     result = answer.get("comparison")
     if source is None or not isinstance(result, dict):
-        return {**base, "status": "not_compared"}
-    result = {key: [str(name) for name in result.get(key, [])][:100]
-              for key in ("functions_found", "functions_differing", "functions_missing")}
-    if result["functions_differing"]:
-        status = "differs"
-    elif result["functions_missing"]:
-        status = "incomplete"
+        return {**base, "status": NOT_COMPARED}
+    fields = {key: _names(result.get(key)) for key in COMPARISON_KEYS}
+    status = _status(fields["functions_differing"], fields["functions_missing"])
+    return {**base, "status": status, **fields, "differences": _differences(result.get("differences")),
+            "definitions": _names(answer.get("definitions"))}
+
+
+def check(files: dict[str, bytes], source: str | None, template: str) -> dict:
+    """The `report_pdf` object of a participant's result: every PDF read, judged together."""
+    pdfs = pdf_files(files)
+    if not pdfs:
+        return {"status": MISSING}
+    readings = [read_pdf(name, files[name], source, template) for name in pdfs[:MAX_PDFS]]
+    readings += [{"file": name, "status": UNREADABLE, "reason": f"not read (more than {MAX_PDFS} PDFs)"}
+                 for name in pdfs[MAX_PDFS:]]
+    compared = [r for r in readings if "definitions" in r]
+    with_text = [r for r in readings if r["status"] != UNREADABLE]
+    if compared:
+        result = _judged_together(compared)
+    elif with_text:
+        result = {"file": with_text[0]["file"], "status": NOT_COMPARED}
     else:
-        status = "matches"
-    return {**base, "status": status, **result}
+        result = {key: readings[0][key] for key in ("file", "status", "reason")}
+    if len(pdfs) > 1:
+        result["also_submitted"] = [n for n in pdfs if n != result["file"]]
+        result["pdfs"] = [{key: r[key] for key in ("file", "status", "reason") if key in r} for r in readings]
+    return result
+
+
+def _judged_together(compared: list[dict]) -> dict:
+    """The check of PDFs that were each compared: a definition quoted as submitted in any of
+    them is found; one quoted with other code in some and as submitted in none differs (the
+    difference shown is that of the PDF holding the most code). `file` is the PDF that quotes
+    the most changed definitions (the largest of those that quote as many)."""
+    def quoting(r: dict) -> int:
+        return len(r["functions_found"]) + len(r["functions_differing"])
+
+    ordered = sorted(compared, key=lambda r: -quoting(r))  # stable: the larger PDF first among equals
+    found, differing, missing, differences = [], [], [], []
+    for name in ordered[0]["definitions"]:
+        quoting_with_other = [r for r in ordered if name in r["functions_differing"]]
+        if any(name in r["functions_found"] for r in ordered):
+            found.append(name)
+        elif quoting_with_other:
+            differing.append(name)
+            first = quoting_with_other[0]
+            differences += [{**d, "file": first["file"]} for d in first["differences"] if d["function"] == name][:1]
+        else:
+            missing.append(name)
+    return {"file": ordered[0]["file"], "status": _status(differing, missing), "functions_found": found,
+            "functions_differing": differing, "functions_missing": missing, "differences": differences}
 
 
 def _answer(request: dict, data: bytes) -> dict:
     """In the child: the PDF's text, or how much text it has and its comparison with the
     definitions ``request["source"]`` changed against ``request["template"]``."""
-    text = _extract(data)[:MAX_TEXT_CHARS]
+    try:
+        pages = _extract(data)
+    except LockedPdf:
+        return {"locked": True}
     if request.get("text"):
-        return {"text": text}
-    answer = {"text_chars": len(re.sub(r"\s", "", text))}
-    if request.get("source") is not None and answer["text_chars"] >= 20:
-        answer["comparison"] = compare(changed_definitions(request["source"], request["template"]), text)
+        return {"text": "\n".join(pages)}
+    answer = {"text_chars": sum(len(re.sub(r"\s", "", page)) for page in pages)}
+    if request.get("source") is not None and answer["text_chars"] >= MIN_TEXT_CHARS:
+        definitions = changed_definitions(request["source"], request["template"])
+        answer["comparison"] = compare(definitions, pages)
+        answer["definitions"] = [d.name for d in definitions[:MAX_DEFINITIONS]]
     return answer
 
 

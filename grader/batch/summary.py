@@ -19,6 +19,7 @@ from .similarity import COMPARE_SECONDS, Pairs, near_identical
 from .store import StoredResult
 
 SIDE_BY_SIDE = 20  # pairs shown with their files side by side; the others are listed
+PDF_LINES = 20  # report PDFs' differences printed at a batch's end; the others are in summary.html
 NOT_GRADED_COLOUR, GRADED_COLOUR = "#b0b0b0", "#4a7ab5"
 NOT_GRADED_CHARS = 300  # of why a file was not graded, in the list (whole sentences or phrases)
 
@@ -110,6 +111,11 @@ class ClassSummary:
             lines.append(w("most_common", found=", ".join(f"{d.heading} ×{len(d.who)}" for d in self.found[:8])))
         lines += [w("not_graded_line", id=pid, name=name, why=why) for pid, name, why in self.not_graded]
         lines += [w("note_line", note=n) for n in self.notes]
+        differing = [(r, d) for r in self.results for d in r.result.get("report_pdf", {}).get("differences", [])]
+        lines += [w("pdf_line", who=self._label(r.participant_id), difference=self._pdf_difference(d))
+                  for r, d in differing[:PDF_LINES]]
+        if len(differing) > PDF_LINES:
+            lines.append(w("pdf_lines_more", count=len(differing) - PDF_LINES))
         lines += [w("pair_line", a=self._label(a), b=self._label(b), similarity=s) for a, b, s in self.pairs[:20]]
         if len(self.pairs) > 20:
             lines.append(w("pairs_more", count=len(self.pairs) - 20))
@@ -134,6 +140,7 @@ class ClassSummary:
                 self._table(), f"<h2>{e(w('per_part'))}</h2>", self._parts(),
                 f"<h2>{e(w('diagnoses'))}</h2>", self._found(),
                 f"<h2>{e(w('scenarios'))}</h2>", self._scenarios(),
+                f"<h2 id='pdfs'>{e(w('pdf_section'))}</h2>", self._pdfs(),
                 f"<h2>{e(w('not_graded'))}</h2><ul>"
                 + ("".join(f"<li>{e(pid)} {e(name)}: {e(why)}</li>" for pid, name, why in self.not_graded)
                    or f"<li>{e(w('none'))}</li>") + "</ul>",
@@ -178,12 +185,14 @@ class ClassSummary:
                     cells.append((w("check_ok") if ok else w("check_bad"), 1 if ok else 0))
             found = list(dict.fromkeys(self._heading(p, d) for p in r.result["parts"] for d in p["diagnoses"]))
             cells.append(((" / " if lang == "en" else "／").join(found), len(found)))
-            pdf = r.result.get("report_pdf", {}).get("status")
-            cells.append((w(f"pdf_{pdf}") if pdf else "—", pdf or ""))
+            pdf = r.result.get("report_pdf", {})
+            cells.append((w(f"pdf_{pdf['status']}") if pdf.get("status") else "—", pdf.get("status", "")))
             tds = [f"<th scope='row' data-sort='{e(str(cells[0][1]))}' title='{e(cells[0][0])}'>{e(cells[0][0])}</th>"]
             tds += [f"<td data-sort='{e(str(key))}'>{e(text)}</td>" for text, key in cells[1:-2]]
             tds += [f"<td class='long' data-sort='{e(str(key))}' title='{e(text)}'>{e(text)}</td>"
-                    for text, key in cells[-2:]]
+                    for text, key in cells[-2:-1]]
+            tds.append(f"<td class='long' data-sort='{e(str(cells[-1][1]))}' title='{e(self._pdf_text(pdf))}'>"
+                       f"{self._pdf_link(r.participant_id, pdf, cells[-1][0])}</td>")
             link = self.report_links.get(r.participant_id)
             apart = " target='_blank' rel='noopener'" if self.links_open_apart else ""
             report = f"<a href='{e(link)}'{apart}>{e(w('open_report'))}</a>" if link else "—"
@@ -197,6 +206,54 @@ class ClassSummary:
         return catalogue.phrase("diagnosis_heading", self.lang, part=catalogue.part_title(part["id"], self.lang),
                                 title=catalogue.diagnosis_title(diagnosis["code"], self.lang,
                                                                 diagnosis.get("title", "")))
+
+    def _pdf_difference(self, d: dict) -> str:
+        """Where a report PDF quotes a function with other code: the program's line and the PDF's."""
+        return self.word("pdf_difference", function=d["function"], line=d["submitted_line_number"],
+                         submitted=d["submitted_line"], quoted=d["quoted_line"], page=d["quoted_page"], file=d["file"])
+
+    def _pdf_text(self, pdf: dict) -> str:
+        """The report PDF's check in plain words (the table cell's hover): its status, the PDF
+        that holds the code, the differences, the other PDFs."""
+        w = self.word
+        if not pdf.get("status"):
+            return ""
+        lines = [w(f"pdf_{pdf['status']}")] + ([w("pdf_file", file=pdf["file"])] if pdf.get("file") else [])
+        lines += [self._pdf_difference(d) for d in pdf.get("differences", [])]
+        lines += [w("pdf_other", file=o["file"], status=w("pdf_" + o["status"])) for o in pdf.get("pdfs", [])
+                  if o["file"] != pdf.get("file")]
+        return "\n".join(lines)
+
+    def _pdf_link(self, participant_id: str, pdf: dict, status: str) -> str:
+        """The table cell's words: the status, linking to the student's line of the report PDFs'
+        section when there is more to say than the status."""
+        e = html.escape
+        if pdf.get("differences") or len(pdf.get("pdfs", [])) > 1:
+            return f"<a href='#pdf-{e(participant_id)}'>{e(status)}</a>"
+        return e(status)
+
+    def _pdfs(self) -> str:
+        """The report PDFs' section: each student whose PDFs say more than a status (a function
+        quoted with other code, several PDFs), with all of it."""
+        e, w = html.escape, self.word
+        items = [f"<li id='pdf-{e(r.participant_id)}'>{e(self._label(r.participant_id))}: {self._pdf_cell(pdf)}</li>"
+                 for r in self.results if (pdf := r.result.get("report_pdf", {}))
+                 and (pdf.get("differences") or len(pdf.get("pdfs", [])) > 1)]
+        return "<ul class='pdfs'>" + ("".join(items) or f"<li>{e(w('none'))}</li>") + "</ul>"
+
+    def _pdf_cell(self, pdf: dict) -> str:
+        """The report PDF's check in the students' table: its status, the PDF that holds the
+        code, where a function is quoted with other code, and each other PDF's status."""
+        e, w = html.escape, self.word
+        if not pdf.get("status"):
+            return "—"
+        cell = [e(w(f"pdf_{pdf['status']}"))]
+        if pdf.get("file"):
+            cell.append(f"<div class='hint'>{e(w('pdf_file', file=pdf['file']))}</div>")
+        cell += [f"<div class='pdf-difference'>{e(self._pdf_difference(d))}</div>" for d in pdf.get("differences", [])]
+        cell += [f"<div class='hint'>{e(w('pdf_other', file=other['file'], status=w('pdf_' + other['status'])))}</div>"
+                 for other in pdf.get("pdfs", []) if other["file"] != pdf.get("file")]
+        return "".join(cell)
 
     def _parts(self) -> str:
         e, w = html.escape, self.word
@@ -338,6 +395,7 @@ tr.compile_error,tr.rejected,tr.internal_error{background:#f3f3f3;color:#555}
 tr.compile_error th,tr.rejected th,tr.internal_error th{background:#f3f3f3}
 tr:target{outline:2px solid #d80}
 .hint{color:#555;font-size:.9em}
+.pdf-difference{font-size:.9em;max-width:40em}
 section.part{display:inline-block;vertical-align:top;margin:0 1em 1em 0}
 table.side-by-side{border-collapse:collapse;font-size:.8em;width:100%}
 table.side-by-side pre{margin:0;white-space:pre-wrap}
