@@ -2,16 +2,17 @@
 # Everything kfgrade needs on a fresh Debian 12 machine: the C++ toolchain, GLM,
 # OSMesa, freeglut, Xvfb, bubblewrap, chromium and a Japanese font (the browser test and
 # its screenshots), TeX with Japanese (upLaTeX and LuaLaTeX: the test that compiles a report
-# with `kfgrade changes`' listings), PostgreSQL (the shared queue's tests start throwaway
-# clusters of their own), npm (the report's 3D view), the real VPL jail (built from ci/vendor/ with
-# autotools and OpenSSL; the tests start it), and a .venv with the package and its tests.
+# with `kfgrade changes`' listings) and poppler-utils (its pdftotext reads that report back),
+# PostgreSQL (the shared queue's tests start throwaway clusters of their own), npm (the
+# report's 3D view), the real VPL jail (built from ci/vendor/ with autotools and OpenSSL; the
+# tests start it), and a .venv with the package and its tests.
 # Safe to run again. The Dockerfile runs this same script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ make cmake binutils libglm-dev libosmesa6-dev libglu1-mesa-dev freeglut3-dev
           xvfb x11-apps bubblewrap libseccomp-dev python3 python3-venv chromium fonts-ipafont-gothic
-          texlive-lang-japanese texlive-latex-recommended texlive-latex-extra texlive-luatex postgresql
+          texlive-lang-japanese texlive-latex-recommended texlive-latex-extra texlive-luatex poppler-utils postgresql
           autoconf automake libssl-dev nginx-light)
 missing=()
 for p in "${packages[@]}"; do

@@ -733,13 +733,14 @@ CHANGES_WORDS: dict[str, tuple[str, str]] = {
                 "変更箇所はありません。ファイルの定義はすべて配布されたテンプレートのままです（コメントと空白は"
                 "比べていません）。"),
     "count": ("{count} definitions changed or added.", "変更または追加した定義：{count} 個。"),
-    "latex_preamble": ("In the report's preamble put \\usepackage{listings}: it works with upLaTeX "
-                       "(\\documentclass[uplatex,dvipdfmx]{jsarticle}) and with LuaLaTeX "
-                       "(\\documentclass{ltjsarticle}), Japanese comments included. Then \\input this file where "
-                       "the listings go.",
-                       "レポートのプリアンブルに \\usepackage{listings} を書いてください。upLaTeX"
-                       "（\\documentclass[uplatex,dvipdfmx]{jsarticle}）でも LuaLaTeX（\\documentclass{ltjsarticle}）で"
-                       "も、日本語のコメントを含めて組めます。リストを置く場所でこのファイルを \\input してください。"),
+    "latex_preamble": ("In the report's preamble put \\usepackage{listings}; nothing else is needed, as this file "
+                       "defines the style and the commands its listings use. It compiles with upLaTeX "
+                       "(\\documentclass[uplatex,dvipdfmx]{jsarticle}) and with LuaLaTeX (\\documentclass{ltjsarticle}), "
+                       "Japanese comments included. Then \\input this file where the listings go.",
+                       "レポートのプリアンブルには \\usepackage{listings} だけを書いてください。リストが使うスタイルと"
+                       "コマンドはこのファイルが定義します。upLaTeX（\\documentclass[uplatex,dvipdfmx]{jsarticle}）"
+                       "でも LuaLaTeX（\\documentclass{ltjsarticle}）でも、日本語のコメントを含めて組めます。リストを置く"
+                       "場所でこのファイルを \\input してください。"),
 }
 
 

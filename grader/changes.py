@@ -3,6 +3,9 @@ function, and any other definition: a global, a struct, an array's initialiser),
 as code, that is as tokens with comments and whitespace left out. The report PDF's check
 reads it (which functions the PDF should quote), and so can a listing of the changes.
 
+A definition's text begins with the comment lines right above it, but for the lines that
+the template has above a later definition: those stay that definition's (_comments_home).
+
 A small scanner, not a C++ parser: it knows comments, string and character literals,
 raw strings, preprocessor lines and braces, which is all it takes to find where each
 top-level definition begins and ends in the files of this assignment.
@@ -10,8 +13,9 @@ top-level definition begins and ends in the files of this assignment.
 
 from __future__ import annotations
 
+import bisect
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 TOKEN = re.compile(r"""R"(?P<delim>[^()\s]{0,16})\(.*?\)(?P=delim)"|"(?:\\.|[^"\\\n])*"|'(?:\\.|[^'\\\n])*'"""
                    r"""|[A-Za-z_]\w*|\d[\w.]*(?:[eE][-+]?\d+)?\w*|::|->|[-+*/%&|^!=<>]=|&&|\|\||<<|>>|\+\+|--|\S""",
@@ -38,9 +42,11 @@ class Definition:
 
     name: str
     kind: str  # "function", "type" or "variable"
-    text: str  # as it stands in the file, its leading comments left out
-    line: int  # its first line, from 1
+    text: str  # as it stands in the file, with the comment lines right above it
+    line: int  # its text's first line, from 1
     tokens: tuple[str, ...]
+    comment: str = ""  # its own comment where that stands apart, other definitions put between (_comments_home)
+    comment_line: int = 0  # that comment's first line
 
     @property
     def body(self) -> tuple[str, ...]:
@@ -96,12 +102,13 @@ def _name(header: str) -> tuple[str, str] | None:
     return None
 
 
-def definitions(source: str) -> list[Definition]:
-    """Every top-level definition, in the file's order (inside a namespace too)."""
+def definitions(source: str, template: str | None = None) -> list[Definition]:
+    """Every top-level definition, in the file's order (inside a namespace too); with the
+    template, a comment the template has above a definition stays that definition's."""
     masked = _mask(source)
     found: list[Definition] = []
     _scan(source, masked, 0, len(masked), found)
-    return found
+    return found if template is None else _comments_home(found, definitions(template))
 
 
 def _scan(source: str, masked: str, start: int, end: int, found: list[Definition]) -> None:
@@ -137,11 +144,55 @@ def _with_leading_comment(source: str, begin: int) -> int:
         return begin  # the definition does not begin its line
     while line_start > 0:
         previous = source.rfind("\n", 0, line_start - 1) + 1
-        line = source[previous:line_start - 1].strip()
-        if not (line.startswith("//") or (line.startswith("/*") and line.endswith("*/"))):
+        if not _is_comment_line(source[previous:line_start - 1]):
             break
         line_start = previous
     return line_start if source[line_start:begin].strip() else begin
+
+
+def _is_comment_line(line: str) -> bool:
+    line = line.strip()
+    return line.startswith("//") or (line.startswith("/*") and line.endswith("*/"))
+
+
+def _leading_comment(d: Definition) -> list[str]:
+    """The comment lines a definition's text begins with."""
+    lines = d.text.split("\n")
+    count = next((i for i, line in enumerate(lines) if not _is_comment_line(line)), len(lines))
+    return lines[:count]
+
+
+def _comments_home(found: list[Definition], given: list[Definition]) -> list[Definition]:
+    """The definitions with their own comments: a student who puts a helper between a task's
+    comment and its signature has not made the comment the helper's. The lines a definition's
+    comment begins with that the template has above a later definition (and not above this
+    one) are the nearest such definition's comment."""
+    theirs: dict[str, set[str]] = {}
+    for d in given:
+        theirs.setdefault(d.name, {line.strip() for line in _leading_comment(d)})
+    found = list(found)
+    where: dict[str, list[int]] = {}
+    for j, d in enumerate(found):
+        where.setdefault(d.name, []).append(j)
+    for i, d in enumerate(found):
+        lines = _leading_comment(d)
+        own = theirs.get(d.name, set())
+        homes = []  # (index, lines moved) of each later definition whose template comment this begins with
+        for name, wanted in theirs.items():  # the template's few definitions, however long the file
+            count = next((k for k, line in enumerate(lines) if line.strip() not in wanted - own), len(lines))
+            places = where.get(name, [])
+            after = bisect.bisect_right(places, i)
+            if name != d.name and after < len(places) and any(re.search(r"\w", line) for line in lines[:count]):
+                homes.append((places[after], count))
+        if not homes:
+            continue
+        j, count = min(homes)
+        home, moved = found[j], lines[:count]
+        if home.comment or {line.strip() for line in moved} <= {line.strip() for line in _leading_comment(home)}:
+            continue  # it was given one already, or has this one right above it too (a copy)
+        found[i] = replace(d, text="\n".join(d.text.split("\n")[count:]), line=d.line + count)
+        found[j] = replace(home, comment="\n".join(moved), comment_line=d.line)
+    return found
 
 
 def _add(source: str, masked: str, start: int, stop: int, found: list[Definition], block: bool) -> None:
@@ -175,7 +226,7 @@ def changes(source: str, template: str) -> list[Change]:
         counts[d.name] = counts.get(d.name, 0) + 1
         given[(d.name, counts[d.name])] = d.tokens
     found, seen = [], {}
-    for d in definitions(source):
+    for d in definitions(source, template):
         seen[d.name] = seen.get(d.name, 0) + 1
         key = (d.name, seen[d.name])
         if given.get(key) != d.tokens:

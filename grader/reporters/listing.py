@@ -7,14 +7,12 @@ from __future__ import annotations
 import re
 
 from .. import catalogue
-from ..changes import Change
+from ..changes import Change, Definition
+from .listing_tex import AS_TYPED_DEFINITION, KANA_DEFINITION, LETTER_DEFINITION, STYLE, STYLE_DEFINITION, listing
 
 FORMATS = ("latex", "markdown", "text")
 LATEX_SPECIAL = {"\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "_": r"\_", "^": r"\^{}", "#": r"\#",
                  "&": r"\&", "$": r"\$", "%": r"\%", "~": r"\~{}"}
-# The listings style of the fragment: C++ with the file's own line numbers, long lines broken.
-LATEX_STYLE = (r"\lstset{language=C++,basicstyle=\ttfamily\small,numbers=left,numberstyle=\tiny,"
-               r"breaklines=true,columns=fullflexible,keepspaces=true,frame=single,showstringspaces=false}")
 
 
 def latex_text(text: str) -> str:
@@ -26,6 +24,11 @@ def _caption(change: Change, lang: str) -> str:
     d = change.definition
     last = d.line + d.text.count("\n")
     return catalogue.changes_word("added" if change.added else "changed", lang, name=d.name, first=d.line, last=last)
+
+
+def _quoted(d: Definition) -> str:
+    """A definition's code, its own comment that stands apart first."""
+    return f"{d.comment}\n{d.text}" if d.comment else d.text
 
 
 def _label(name: str) -> str:
@@ -40,15 +43,14 @@ def render(found: list[Change], fmt: str, lang: str, file_name: str) -> str:
 def _latex(found: list[Change], lang: str, file_name: str) -> str:
     words = catalogue.changes_word
     lines = [f"% {words('heading', lang, file=file_name)}",
-             f"% {words('latex_preamble', lang)}", LATEX_STYLE]
+             f"% {words('latex_preamble', lang)}", AS_TYPED_DEFINITION, LETTER_DEFINITION,
+             KANA_DEFINITION, STYLE_DEFINITION]
     if not found:
         return "\n".join(lines + [latex_text(words("nothing", lang))]) + "\n"
     for change in found:
-        d = change.definition
-        # a listing ends at the first \end{lstlisting}: a line of the code that holds it is broken
-        code = d.text.replace("\\end{lstlisting}", "\\end {lstlisting}")
-        lines += ["", f"\\begin{{lstlisting}}[caption={{{latex_text(_caption(change, lang))}}},"
-                      f"label={{{_label(d.name)}}},firstnumber={d.line}]", code, "\\end{lstlisting}"]
+        first, body = listing(change.definition)
+        lines += ["", f"\\begin{{lstlisting}}[style={STYLE},caption={{{latex_text(_caption(change, lang))}}},"
+                      f"label={{{_label(change.definition.name)}}},firstnumber={first}]", body, "\\end{lstlisting}"]
     return "\n".join(lines) + "\n"
 
 
@@ -65,8 +67,9 @@ def _markdown(found: list[Change], lang: str, file_name: str) -> str:
         return "\n".join(lines + [words("nothing", lang)]) + "\n"
     lines += [words("count", lang, count=len(found)), ""]
     for change in found:
-        fence = _fence(change.definition.text)
-        lines += [f"## {_caption(change, lang)}", "", f"{fence}cpp", change.definition.text, fence, ""]
+        code = _quoted(change.definition)
+        fence = _fence(code)
+        lines += [f"## {_caption(change, lang)}", "", f"{fence}cpp", code, fence, ""]
     return "\n".join(lines)
 
 
@@ -77,5 +80,5 @@ def _text(found: list[Change], lang: str, file_name: str) -> str:
         return "\n".join(lines + [words("nothing", lang)]) + "\n"
     lines += [words("count", lang, count=len(found)), ""]
     for change in found:
-        lines += [f"== {_caption(change, lang)} ==", change.definition.text, ""]
+        lines += [f"== {_caption(change, lang)} ==", _quoted(change.definition), ""]
     return "\n".join(lines)
