@@ -358,6 +358,7 @@ PHRASES: dict[str, tuple[str, str]] = {
                      "減点はありませんが、{parts} に指摘があります。"),
     "banner": ("{state}: {score:g} / {max_score:g}", "{state}：{score:g} / {max_score:g} 点"),
     "banner_no_score": ("{state}: no score yet", "{state}：まだ得点はありません"),
+    "banner_not_graded": ("{state}: no grade", "{state}：評点はありません"),
     "details": ("Details: the scenarios, and C++ to see the same numbers", "詳細：該当するシナリオと、同じ値を確かめる C++"),
     "rejected": ("The file was not graded: {reason}", "採点できませんでした：{reason}"),
     "not_the_assignment": ("This file is not the assignment's keyframe_sample.cpp: it does not define {functions}. "
@@ -548,9 +549,11 @@ SUMMARY_WORDS: dict[str, tuple[str, str]] = {
     "title": ("kfgrade class summary", "kfgrade クラスのまとめ"),
     "heading": ("Class summary: {count} participants", "クラスのまとめ：{count} 名"),
     "participants": ("{count} participants", "{count} 名"),
-    "scores": ("Scores of the graded files", "採点できたファイルの得点"),
+    "scores": ("Scores (apart: not graded, and compile errors at 0)", "得点の分布（未採点とコンパイルエラー（0 点）は別）"),
     "not_graded_bar": ("not graded", "未採点"),
-    "scores_line": ("scores: {bins}; not graded: {not_graded}", "得点：{bins}；未採点：{not_graded}"),
+    "compile_error_bar": ("compile error", "コンパイルエラー"),
+    "scores_line": ("scores: {bins}; not graded: {not_graded}; compile errors (0 points): {compile_errors}",
+                    "得点：{bins}；未採点：{not_graded}；コンパイルエラー（0 点）：{compile_errors}"),
     "per_part": ("Per part", "課題ごと"),
     "per_part_line": ("per part: {parts}", "課題ごと：{parts}"),
     "average": ("average {average:.1f} / {max_score:g}", "平均 {average:.1f} / {max_score:g}"),
@@ -588,7 +591,9 @@ SUMMARY_WORDS: dict[str, tuple[str, str]] = {
     "most_common": ("most common: {found}", "多かった誤り：{found}"),
     "scenarios": ("Scenarios failed (which keys are hard)", "不合格の多いシナリオ（難しいキー）"),
     "scenario_failed": ("failed by {failed} of {count}", "{count} 名中 {failed} 名が不合格"),
-    "not_graded": ("Not graded", "採点できなかった提出"),
+    "not_graded": ("Not graded (no grade)", "採点できなかった提出（評点なし）"),
+    "compile_errors": ("Did not compile (0 points)", "コンパイルできなかった提出（0 点）"),
+    "compile_error_line": ("compile error (0 points): {id} {name}: {why}", "コンパイルエラー（0 点）：{id} {name}：{why}"),
     "not_graded_line": ("not graded: {id} {name}: {why}", "未採点：{id} {name}：{why}"),
     "notes": ("Notes", "注意"),
     "note_line": ("note: {note}", "注意：{note}"),
@@ -641,14 +646,14 @@ BATCH_WORDS: dict[str, tuple[str, str]] = {
     "zip_too_large": ("{name}: not opened (larger than {mib} MiB)", "{name}：開きませんでした（{mib} MiB を超えています）"),
     "zip_opened": ("{name}: opened the zip inside the submission", "{name}：提出物の中の zip を開きました"),
     "zip_in_zip": ("{name}: a zip inside it was not opened ({names})", "{name}：その中の zip は開きませんでした（{names}）"),
-    "graded_case": ("graded {chosen} (the name's case differs from keyframe_sample.cpp)",
-                    "{chosen} を採点しました（名前の大文字・小文字が keyframe_sample.cpp と違います）"),
-    "graded_copy": ("graded {chosen} (not named keyframe_sample.cpp)",
-                    "{chosen} を採点しました（名前が keyframe_sample.cpp ではありません）"),
-    "graded_only": ("graded {chosen}, the only .cpp file (not named keyframe_sample.cpp)",
-                    "ただ一つの .cpp ファイル {chosen} を採点しました（名前が keyframe_sample.cpp ではありません）"),
-    "graded_several": ("several .cpp files ({names}); graded {chosen}",
-                       ".cpp ファイルが複数あります（{names}）。{chosen} を採点しました"),
+    "graded_case": ("took {chosen} as the file to grade (the name's case differs from keyframe_sample.cpp)",
+                    "{chosen} を採点の対象にしました（名前の大文字・小文字が keyframe_sample.cpp と違います）"),
+    "graded_copy": ("took {chosen} as the file to grade (not named keyframe_sample.cpp)",
+                    "{chosen} を採点の対象にしました（名前が keyframe_sample.cpp ではありません）"),
+    "graded_only": ("took {chosen}, the only .cpp file, as the file to grade (not named keyframe_sample.cpp)",
+                    "ただ一つの .cpp ファイル {chosen} を採点の対象にしました（名前が keyframe_sample.cpp ではありません）"),
+    "graded_several": ("several .cpp files ({names}); took {chosen} as the file to grade",
+                       ".cpp ファイルが複数あります（{names}）。{chosen} を採点の対象にしました"),
     "also_submitted": ("also submitted: {names}", "ほかに提出されたファイル：{names}"),
     "no_cpp": ("no .cpp file in the submission ({names})", "提出物に .cpp ファイルがありません（{names}）"),
     "no_files": ("empty", "ファイルなし"),
@@ -660,6 +665,12 @@ BATCH_WORDS: dict[str, tuple[str, str]] = {
                    "'Full Name_12345_assignsubmission_file...')",
                    "kfgrade: {path} に Moodle の提出フォルダーもファイル（「氏名_12345_assignsubmission_file…」"
                    "という名前）もありません"),
+    "no_worksheet": ("kfgrade: the worksheet {path} is not a file (download it from Moodle: 'View all submissions' > "
+                     "'Grading action' > 'Download grading worksheet')",
+                     "kfgrade: ワークシート {path} がファイルではありません（Moodle の「すべての提出を表示する」→"
+                     "「評定操作」→「評定ワークシートをダウンロードする」でダウンロードしてください）"),
+    "interrupted": ("kfgrade: stopped. {done} results are stored; the same command goes on from there.",
+                    "kfgrade: 中断しました。{done} 件の結果は保存済みです。同じコマンドで続きから採点できます。"),
     "resuming": ("kfgrade: {count} already graded, resuming", "kfgrade: {count} 件は採点済みです。続きから採点します"),
     "progress": ("{done}/{total}  {elapsed:5.0f} s  ETA {eta:4.0f} s", "{done}/{total}  {elapsed:5.0f} 秒  残り約 {eta:4.0f} 秒"),
     "wrote": ("kfgrade: wrote {out}/grades.csv, feedback.zip, summary.html, reports/, results/{worksheet}",
@@ -925,6 +936,27 @@ PART_TITLES: dict[str, tuple[str, str]] = {
     "playback": ("Playback at constant speed (clock, clamp, loop)", "一定速度の再生（時計・クランプ・ループ）"),
 }
 
+# The public scenarios (grader/assignments/scenarios.toml), in words, where a list names them.
+SCENARIO_TITLES: dict[str, tuple[str, str]] = {
+    "uniform_times": ("five keys one second apart", "1 秒おきの 5 つのキー"),
+    "nonuniform_times": ("keys at uneven times", "時刻が不等間隔のキー"),
+    "two_keys": ("one segment only (first and last at once)", "区間が 1 つだけ（最初の区間が最後の区間）"),
+    "held_position": ("two keys at the same place", "同じ位置の 2 つのキーが続く"),
+    "small_turns": ("turns under 60° between keys", "キー間の回転が 60° 未満"),
+    "big_turns": ("turns of 125° to 140° between keys", "キー間の回転が 125〜140°"),
+    "negative_dot": ("quaternions with a negative dot product (共役解 −q)", "内積が負の四元数（共役解 −q）"),
+    "held_pose": ("two keys with the same orientation", "同じ姿勢の 2 つのキーが続く"),
+    "half_turn": ("keys turned 180°", "180° 回転したキー"),
+    "yaw_through_zero": ("yaw 20° to 340°, through 0°", "ヨー角 20° → 340°（0° を通る）"),
+    "yaw_cross_up": ("yaw across +180°, growing", "ヨー角が増えながら +180° を越える"),
+    "yaw_cross_down": ("yaw across −180°, shrinking", "ヨー角が減りながら −180° を越える"),
+    "yaw_cross_both": ("yaw across ±180° one way, then back", "ヨー角が ±180° を越えて戻る"),
+    "steady_60fps": ("a steady 60 frames a second", "毎秒 60 フレームで一定"),
+    "irregular_steps": ("frames at uneven intervals (5 to 90 ms)", "フレーム間隔が不規則（5〜90 ms）"),
+    "stall": ("a stall of 0.6 s between frames (clamp to 0.1 s)", "フレーム間が 0.6 秒止まる（0.1 秒で頭打ち）"),
+    "loop": ("running past the last key (starts over)", "最後のキーを過ぎる（最初から再生）"),
+}
+
 # A part's name where a table's column head must be short (the full title shows on hover).
 PART_SHORT_TITLES: dict[str, tuple[str, str]] = {
     "hermite": ("Hermite", "エルミート"),
@@ -1065,6 +1097,13 @@ def failure_text(detail: str, lang: str) -> str:
 def part_title(part_id: str, lang: str) -> str:
     """A part's title."""
     return _pick(PART_TITLES.get(part_id, (part_id, part_id)), lang)
+
+
+def scenario_title(name: str, lang: str) -> str:
+    """A scenario in words, with its name; a scenario the catalogue does not know (a random
+    or an instructor's own) by its name alone."""
+    return f"{name}（{_pick(SCENARIO_TITLES[name], lang)}）" if lang == "ja" and name in SCENARIO_TITLES else (
+        f"{name} ({_pick(SCENARIO_TITLES[name], lang)})" if name in SCENARIO_TITLES else name)
 
 
 def part_short_title(part_id: str, lang: str) -> str:

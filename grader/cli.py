@@ -106,6 +106,17 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def positive_int(text: str) -> int:
+    """A count of at least 1 (argparse refuses anything else with its usage line)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be 1 or more: {text}")
+    return value
+
+
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--assignment", default="report",
                    help="the rubric: an assignment TOML file, or the name of one that comes with kfgrade "
@@ -113,7 +124,7 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=None,
                    help="seed of the random scenarios (default: $KFGRADE_SEED, else the assignment's)")
     p.add_argument("--reference", type=Path, default=None, help="an instructor's own model answer")
-    p.add_argument("--jobs", type=int, default=len(os.sched_getaffinity(0)) or 2,  # the CPUs this process may use
+    p.add_argument("--jobs", type=positive_int, default=len(os.sched_getaffinity(0)) or 2,  # the CPUs it may use
                    help="parallel processes (for serve: workers, each grading one submission)")
 
 

@@ -42,7 +42,9 @@ def test_a_class_of_200_grades_end_to_end(class_of_200):
     for row in rows:
         entry = given[row["participant_id"]]
         if entry == "missing":
-            assert row["status"] == "rejected" and row["notes"]
+            assert row["status"] == "rejected" and row["notes"] and row["score"] == ""  # no grade, not 0
+        elif EXPECTED[entry]["status"] in ("rejected", "internal_error"):
+            assert row["status"] == EXPECTED[entry]["status"] and row["score"] == "" and row["notes"]
         else:
             assert (row["status"], float(row["score"])) == (EXPECTED[entry]["status"], EXPECTED[entry]["score"]), entry
     assert "200 participants" in result.stdout and "not graded:" in result.stdout
@@ -153,6 +155,43 @@ def test_killed_halfway_and_rerun_ends_with_the_same_grades(tmp_path):
                            timeout=900)
     assert again.returncode == 0 and b"[" not in again.stderr  # nothing left to grade: no progress bar
     assert (out / "grades.csv").read_bytes() == (tmp_path / "whole" / "grades.csv").read_bytes()
+
+
+def test_a_worksheet_that_is_not_there_is_said_before_anything_is_graded(tmp_path):
+    """A mistyped --worksheet: a usage error at once, in the batch's language, nothing graded
+    or written (broken copy tried: checked only when filling, after the whole class, which
+    ended in a traceback beside a half-written output)."""
+    make_class(tmp_path / "download.zip", 2, awkward=False)
+    for lang, says in (("en", "is not a file"), ("ja", "ファイルではありません")):
+        result = kfgrade("batch", tmp_path / "download.zip", "--out", tmp_path / "out", "--worksheet",
+                         tmp_path / "nosuch.csv", "--lang", lang)
+        assert result.status == 2 and says in result.stderr and "Traceback" not in result.stderr, result.stderr
+        assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_at_once_and_says_how_to_go_on(tmp_path):
+    """Ctrl-C (SIGINT to the batch's process group, as a terminal sends it): it stops, keeps
+    what is stored, and says, in the batch's language, that the same command goes on; no
+    traceback (broken copy tried: without the handler, a KeyboardInterrupt traceback)."""
+    make_class(tmp_path / "download.zip", 12, awkward=False)
+    out = tmp_path / "out"
+    proc = subprocess.Popen([KFGRADE, "batch", tmp_path / "download.zip", "--out", out, "--lang", "ja", "--jobs", "1"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.5)
+        try:
+            with sqlite3.connect(out / "results.sqlite") as db:
+                if db.execute("SELECT COUNT(*) FROM results").fetchone()[0] >= 2:
+                    break
+        except sqlite3.Error:
+            continue
+    os.killpg(proc.pid, signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    text = stderr.decode("utf-8")
+    assert proc.returncode == 130 and "同じコマンドで続きから採点できます" in text, text
+    assert "Traceback" not in text, text
 
 
 def test_near_identical_pairs_are_exactly_those_of_comparing_every_pair():

@@ -34,3 +34,16 @@ def test_japanese_words():
         assert not re.search(r"[。、：]\s", text), text
     for e in catalogue.CATALOGUE.values():
         assert re.search(r"[ぁ-んァ-ン一-龯]", e.what_ja), e.what_ja
+
+
+def test_every_public_scenario_has_words_in_both_languages():
+    """A list of the hardest scenarios names each in words, not by its identifier alone
+    (broken copy tried: a scenario added to scenarios.toml without its title)."""
+    from grader.rubric import ASSIGNMENTS_DIR
+    from grader.scenarios import load_scenarios
+
+    book = load_scenarios(ASSIGNMENTS_DIR / "scenarios.toml")
+    names = set(book.functions) | set(book.playbacks)
+    assert names == set(catalogue.SCENARIO_TITLES)
+    assert catalogue.scenario_title("big_turns", "ja") == "big_turns（キー間の回転が 125〜140°）"
+    assert catalogue.scenario_title("random_7", "en") == "random_7"

@@ -24,15 +24,17 @@ def stored(pid: str, result: dict, name: str | None = None) -> StoredResult:
 
 
 def test_not_graded_stays_apart_and_parts_of_no_points_are_checks(grade_json):
-    """A compile error is not a low score: the histogram's 0-10% bar holds only graded files;
-    a part of no points reads as a check, never "0.00 / 0"; who has each diagnosis is listed;
-    the scenarios failed are counted. Broken copy tried: counting every result in the
-    histogram puts the compile error into 0-10%."""
+    """A compile error is a 0 of its own, not a low score: the histogram has a bar of its own
+    for it, the 0-10% bar holds only graded files, and it is not "not graded"; a part of no
+    points reads as a check, never "0.00 / 0"; who has each diagnosis is listed; the
+    scenarios failed are counted. Broken copy tried: counting every result in the histogram
+    puts the compile error into 0-10%."""
     graded = grade_json(SOURCES["hermite_reversed_s"], "en")
     full = grade_json(SOURCES["correct_matrix_forms"], "en")
     broken = grade_json(SOURCES["compile_error_missing_semicolon"], "en")
     summary = summarise([stored("1", graded), stored("2", full), stored("3", broken)], {}, TEMPLATE, [], "en")
-    assert summary.not_graded_count == 1 and dict(summary.histogram)["0-10%"] == 0
+    assert summary.not_graded_count == 0 and summary.compile_error_count == 1
+    assert dict(summary.histogram)["0-10%"] == 0
     assert sum(n for _, n in summary.histogram) == 2
     page = summary.html()
     assert "0.00 / 0" not in page and "pass the check (no points)" in page
@@ -45,7 +47,7 @@ def test_the_summary_speaks_the_batch_language(grade_json):
     results = [stored("1", grade_json(SOURCES["hermite_reversed_s"], "ja")), stored("2", grade_json(SOURCES["compile_error_missing_semicolon"], "ja"))]
     summary = summarise(results, {}, TEMPLATE, [], "ja")
     text, page = summary.text(), summary.html()
-    assert text.startswith("2 名\n") and "未採点：2 学生 2" in text
+    assert text.startswith("2 名\n") and "コンパイルエラー（0 点）：2 学生 2" in text
     assert "エルミート補間（位置）" in text and "hermite." not in text  # titles, not codes
     assert "クラスのまとめ" in page and "<html lang='ja'>" in page and "Class summary" not in page
 
@@ -201,7 +203,7 @@ def test_the_services_class_view_is_the_instructors_language_and_links_every_rep
         page.goto((tmp_path / "summary.html").as_uri())
         hrefs = assert_a_line_a_student(page, view["count"])
         assert all(store.report_html(h.rsplit("/", 2)[-2]) for h in hrefs)
-        statuses = set(page.locator("#students-table tbody tr > :nth-child(3)").all_inner_texts())
+        statuses = set(page.locator("#students-table tbody tr > :nth-child(4)").all_inner_texts())
         assert statuses == {"採点済み", "コンパイルエラー", "採点できません"}, statuses  # not "graded" for some
         scenario_parts = page.locator("table.scenarios tr td:first-child").all_inner_texts()
         assert scenario_parts and all(not t.isascii() for t in scenario_parts)  # one language: the instructor's

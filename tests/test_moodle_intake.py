@@ -60,6 +60,8 @@ def test_naming_modes(member, name, tmp_path):
 @pytest.mark.parametrize("files, chosen, note", [
     ({"KeyFrame_Sample.cpp": SOURCE}, "KeyFrame_Sample.cpp", "case differs"),
     ({"keyframe_sample (1).cpp": SOURCE}, "keyframe_sample (1).cpp", "not named"),
+    ({"keyframe_sample (2).cpp": b"int a;", "keyframe_sample (10).cpp": SOURCE}, "keyframe_sample (10).cpp",
+     "not named"),  # the latest copy by its number, not by its text (broken copy tried: sorted() takes (2))
     ({"main.cpp": SOURCE}, "main.cpp", "the only .cpp"),
     ({"a.cpp": b"int a;", "b.cpp": SOURCE}, "b.cpp", "several .cpp"),
     ({"keyframe_sample.cpp": SOURCE, "old.cpp": b"int a;"}, "keyframe_sample.cpp", "also submitted: old.cpp"),

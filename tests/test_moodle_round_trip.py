@@ -244,12 +244,20 @@ def test_a_file_that_is_not_the_assignment_gets_no_grade_anywhere(tmp_path):
         _member(z, "Ken Sato_20002_assignsubmission_file/keyframe_sample.cpp",
                 b'#include <cstdio>\nint main() { puts("hello"); }\n')
         _member(z, "Aiko Suzuki_20003_assignsubmission_file/report.pdf", b"%PDF-1.4 only a report")
-    make_worksheet(tmp_path / "worksheet.csv", ["20001", "20002", "20003"])
+        _member(z, "Mei Kato_20004_assignsubmission_file/keyframe_sample.cpp", (PROJECT / "tests" / "corpus" /
+                "compile_error_missing_semicolon.cpp").read_bytes())
+    make_worksheet(tmp_path / "worksheet.csv", ["20001", "20002", "20003", "20004"])
     result = kfgrade("batch", tmp_path / "download.zip", "--out", tmp_path / "out", "--worksheet",
                      tmp_path / "worksheet.csv", "--jobs", "2")
     assert result.status == 0, result.stderr
     grades = {r["Identifier"]: r["Grade"] for r in worksheet_rows(tmp_path / "out")}
-    assert grades == {"Participant 20001": "10.00", "Participant 20002": "", "Participant 20003": ""}, grades
+    assert grades == {"Participant 20001": "10.00", "Participant 20002": "", "Participant 20003": "",
+                      "Participant 20004": "0.00"}, grades  # a compile error is a result: 0, the same everywhere
+    scores = {r["participant_id"]: r["score"] for r in csv.DictReader(io.StringIO(
+        (tmp_path / "out" / "grades.csv").read_text(encoding="utf-8")))}
+    assert scores == {"20001": "100", "20002": "", "20003": "", "20004": "0"}, scores
+    summary = (tmp_path / "out" / "summary.html").read_text(encoding="utf-8")
+    assert re.search(r"<tr id='p-20004'[^>]*>.*?<td data-sort='0(?:\.0)?'>0</td>", summary), "the summary's 0"
     import json
     for pid in ("20002", "20003"):
         stored = json.loads((tmp_path / "out" / "results" / f"{pid}.json").read_text(encoding="utf-8"))
@@ -257,4 +265,8 @@ def test_a_file_that_is_not_the_assignment_gets_no_grade_anywhere(tmp_path):
     with zipfile.ZipFile(tmp_path / "out" / "feedback.zip") as z:
         page = next(z.read(n).decode("utf-8") for n in z.namelist() if "_20002_" in n)
     banner = re.search(r'<div class="banner[^"]*"[^>]*><b>(.*?)</b>', page)[1]
-    assert "/ 100" not in banner and "no score" in banner.replace("<wbr>", ""), banner
+    assert "/ 100" not in banner and "no grade" in banner.replace("<wbr>", ""), banner
+    with zipfile.ZipFile(tmp_path / "out" / "feedback.zip") as z:
+        page = next(z.read(n).decode("utf-8") for n in z.namelist() if "_20004_" in n)
+    banner = re.search(r'<div class="banner[^"]*"[^>]*><b>(.*?)</b>', page)[1].replace("<wbr>", "").replace("\xa0", " ")
+    assert "0 / 100" in banner and "compile error" in banner, banner  # as the worksheet gives it

@@ -221,3 +221,14 @@ def test_every_error_has_the_services_shape_in_the_clients_language(server):
         answer = httpx.get(server.url + path, headers=ja, timeout=30)  # no job can have such an id
         assert answer.status_code == 404 and answer.json()["error"] == "not_found", (path, answer.text)
     assert httpx.head(server.url + "/", timeout=30).status_code == 200
+
+
+def test_the_queue_a_server_makes_is_its_owners_only(tmp_path):
+    """The data folder holds every submitted program, typed name and client address: one the
+    server makes is readable by its owner only (broken copy tried: a plain mkdir, 0755)."""
+    import stat
+
+    data = tmp_path / "made by the server"
+    with Server(data, ("--rate-per-minute", "0", "--jobs", "1")) as s:
+        assert httpx.get(s.url + "/api/health").status_code == 200
+        assert stat.S_IMODE(data.stat().st_mode) == 0o700

@@ -57,6 +57,9 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
     if any(f not in FORMATS for f in formats):
         print(word("formats_usage", formats=", ".join(FORMATS)), file=sys.stderr)
         return 2
+    if args.worksheet and not args.worksheet.is_file():  # said before a class is graded, not after
+        print(word("no_worksheet", path=args.worksheet), file=sys.stderr)
+        return 2
     try:
         download = read_input(args.input, lang)
     except IntakeError as e:
@@ -77,9 +80,12 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
         run_batch(students, store, assignment=assignment, toolchain=toolchain, sandbox=sandbox, jobs=args.jobs,
                   lang=args.lang, regrade=args.regrade, config=configuration(assignment, toolchain, args.lang))
         results = current_results(store, students)
+    except KeyboardInterrupt:  # what is done is stored: the same command goes on from there
+        print("\n" + word("interrupted", done=store.count()), file=sys.stderr)
+        return 130
     finally:
         store.close()
-    write_grades_csv(results, args.out / "grades.csv")
+    write_grades_csv(results, args.out / "grades.csv", lang)
     write_results_json(results, args.out / "results")
     write_formats(results, args.out / "results", formats)
     notes = write_feedback_zip(results, args.out / "feedback.zip", lang)

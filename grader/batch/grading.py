@@ -69,7 +69,7 @@ def grade_student(student: StudentSubmission, assignment: Assignment, toolchain:
     decoded = decode_source(student.source) if student.source is not None else None
     source = decoded.text if isinstance(decoded, Submission) else None
     result["report_pdf"] = report_pdf.check(student.files, source, assignment.template.read_text(encoding="utf-8"))
-    page = html_report.render(report, lang, student.name, with_viewer=False)
+    page = html_report.render(report, lang, student.name, with_viewer=False, final=True)
     return result, page, time.monotonic() - start
 
 
@@ -92,11 +92,15 @@ def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignme
     with ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=context, initializer=_pin_worker,
                              initargs=(pinned, cpus)) as pool:
         futures = {pool.submit(grade_student, s, assignment, toolchain, sandbox, lang): s for s in todo}
-        for future in as_completed(futures):
-            result, html, seconds = future.result()
-            student = futures[future]
-            store.save(student, content_hash(student), config, result, html, seconds)
-            progress.step()
+        try:
+            for future in as_completed(futures):
+                result, html, seconds = future.result()
+                student = futures[future]
+                store.save(student, content_hash(student), config, result, html, seconds)
+                progress.step()
+        except KeyboardInterrupt:  # stop at once: what is not stored yet is graded again next time
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
     return len(todo)
 
 

@@ -257,7 +257,7 @@ def choose_file(student: StudentSubmission, budget: IntakeBudget | None = None) 
         try:
             inner = _read_zip(files.pop(name), name, part)
         except IntakeError as e:
-            notes.append(f"{name}: {e}")
+            notes.append(str(e))  # it names the zip
             continue
         finally:
             skipped_before = len(budget.skipped)
@@ -281,7 +281,7 @@ def choose_file(student: StudentSubmission, budget: IntakeBudget | None = None) 
         chosen = same[0]
         note("graded_case", chosen=chosen)
     elif copies:
-        chosen = sorted(copies)[-1]
+        chosen = max(copies, key=lambda n: (int(re.sub(r"\D", "", base[n]) or 0), n))  # (10) is after (2)
         note("graded_copy", chosen=chosen)
     elif len(cpp) == 1:
         chosen = cpp[0]

@@ -26,14 +26,20 @@ def spreadsheet_text(text: str) -> str:
     return "'" + text if text.startswith(FORMULA_STARTS) else text
 
 
-def write_grades_csv(results: list[StoredResult], path: Path) -> None:
-    """One row per participant, by participant id; no cell a spreadsheet would run."""
+def write_grades_csv(results: list[StoredResult], path: Path, lang: str = "en") -> None:
+    """One row per participant, by participant id; no cell a spreadsheet would run. A result
+    that is no grade has no score, and its notes end with why it was not graded."""
+    separator = "；" if lang == "ja" else "; "
     with open(path, "w", newline="", encoding="utf-8") as f:
         writer = csv.writer(f)
         writer.writerow(GRADES_COLUMNS)
         for r in results:
+            notes = list(r.notes)
+            if not r.is_a_grade and r.result.get("reason") and r.result["reason"] not in notes:
+                notes.append(str(r.result["reason"]))
             writer.writerow([r.participant_id, spreadsheet_text(r.name), spreadsheet_text(r.file or ""), r.status,
-                             f"{r.score:g}", f"{r.max_score:g}", spreadsheet_text("; ".join(r.notes))])
+                             f"{r.score:g}" if r.is_a_grade else "", f"{r.max_score:g}",
+                             spreadsheet_text(separator.join(notes))])
 
 
 def write_results_json(results: list[StoredResult], folder: Path) -> None:

@@ -35,6 +35,13 @@ CREATE TABLE IF NOT EXISTS results (
 MIGRATIONS = {"seconds": "ALTER TABLE results ADD COLUMN seconds REAL NOT NULL DEFAULT 0"}
 
 
+# Results that are no grade: a file that is not the assignment, a folder without one, the
+# grader's own failure. Nothing gives them a grade: their worksheet rows are left as they were,
+# blank, grades.csv's score is blank, the summary says "not graded" (a compile error is a
+# result: 0).
+NOT_GRADED = ("rejected", "internal_error")
+
+
 @dataclass(frozen=True)
 class StoredResult:
     """One participant's stored result."""
@@ -51,6 +58,11 @@ class StoredResult:
     html: str  # the student's report page
     team: bool = False  # a group's submission: participant_id is the group id (intake.StudentSubmission)
     seconds: float = 0.0  # how long its grading took (0 where a store from before kept no time)
+
+    @property
+    def is_a_grade(self) -> bool:
+        """Whether the result gives a grade (NOT_GRADED's do not)."""
+        return self.status not in NOT_GRADED
 
 
 class ResultStore:
@@ -98,6 +110,11 @@ class ResultStore:
                             seconds=r[10])
                for r in rows if wanted is None or r[0] in wanted]
         return sorted(out, key=lambda r: int(r.participant_id) if r.participant_id.isdigit() else 0)
+
+    def count(self) -> int:
+        """How many results are stored."""
+        with self._lock:
+            return self._db.execute("SELECT COUNT(*) FROM results").fetchone()[0]
 
     def close(self) -> None:
         """Close the database."""

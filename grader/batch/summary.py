@@ -20,8 +20,8 @@ from .store import StoredResult
 
 SIDE_BY_SIDE = 20  # pairs shown with their files side by side; the others are listed
 PDF_LINES = 20  # report PDFs' differences printed at a batch's end; the others are in summary.html
-NOT_GRADED_COLOUR, GRADED_COLOUR = "#b0b0b0", "#4a7ab5"
-NOT_GRADED_CHARS = 300  # of why a file was not graded, in the list (whole sentences or phrases)
+NOT_GRADED_COLOUR, COMPILE_ERROR_COLOUR, GRADED_COLOUR = "#b0b0b0", "#d08a3c", "#4a7ab5"
+NOT_GRADED_CHARS = 500  # of why a file was not graded, in the list (whole sentences or phrases)
 
 
 @dataclass(frozen=True)
@@ -69,13 +69,19 @@ class ClassSummary:
     parts: list[PartFigures]
     found: list[DiagnosisFigures]
     scenarios: list[tuple[str, str, int, int]]  # part title, scenario, failed, of
-    not_graded: list[tuple[str, str, str]]  # participant, name, why
+    not_graded: list[tuple[str, str, str]]  # participant, name, why: no grade (store.NOT_GRADED)
     notes: list[str]
     pairs: list[tuple[str, str, float]]
     sources: dict[str, str] = field(repr=False, default_factory=dict)
     template: str = field(repr=False, default="")
     report_links: dict[str, str] = field(default_factory=dict)  # participant id -> the report file, relative
     links_open_apart: bool = False  # the reports open in a tab of their own (a page shown inside another)
+    compile_errors: list[tuple[str, str, str]] = field(default_factory=list)  # participant, name, why: a 0
+
+    @property
+    def compile_error_count(self) -> int:
+        """How many files did not compile (each a result of 0, apart in the histogram)."""
+        return len(self.compile_errors)
 
     @property
     def part_averages(self) -> list[tuple[str, float, float]]:
@@ -103,13 +109,15 @@ class ClassSummary:
         """The summary printed at the end of a batch."""
         w = self.word
         lines = [w("participants", count=self.count)]
-        lines.append(w("scores_line", bins="  ".join(f"{label}: {n}" for label, n in self.histogram),
-                       not_graded=self.not_graded_count))
+        colon = "：" if self.lang == "ja" else ": "
+        lines.append(w("scores_line", bins="  ".join(f"{label}{colon}{n}" for label, n in self.histogram),
+                       not_graded=self.not_graded_count, compile_errors=self.compile_error_count))
         lines.append(w("per_part_line", parts="  ".join(
             f"{p.title} {p.average:.1f}/{p.max_score:g}" for p in self.parts if p.max_score)))
         if self.found:
             lines.append(w("most_common", found=", ".join(f"{d.heading} ×{len(d.who)}" for d in self.found[:8])))
         lines += [w("not_graded_line", id=pid, name=name, why=why) for pid, name, why in self.not_graded]
+        lines += [w("compile_error_line", id=pid, name=name, why=why) for pid, name, why in self.compile_errors]
         lines += [w("note_line", note=n) for n in self.notes]
         differing = [(r, d) for r in self.results for d in r.result.get("report_pdf", {}).get("differences", [])]
         lines += [w("pdf_line", who=self._label(r.participant_id), difference=self._pdf_difference(d))
@@ -132,18 +140,18 @@ class ClassSummary:
     def html(self) -> str:
         """summary.html, self-contained (its one script sorts the table)."""
         w, e = self.word, html.escape
-        chart = bar_chart(w("scores"), [w("not_graded_bar")] + [label for label, _ in self.histogram],
-                          [self.not_graded_count] + [n for _, n in self.histogram],
-                          colours=[NOT_GRADED_COLOUR] + [GRADED_COLOUR] * len(self.histogram))
+        chart = bar_chart(w("scores"), [w("not_graded_bar"), w("compile_error_bar")]
+                          + [label for label, _ in self.histogram],
+                          [self.not_graded_count, self.compile_error_count] + [n for _, n in self.histogram],
+                          colours=[NOT_GRADED_COLOUR, COMPILE_ERROR_COLOUR] + [GRADED_COLOUR] * len(self.histogram))
         body = [f"<h1>{e(w('heading', count=self.count))}</h1>", chart,
                 f"<h2 id='students'>{e(w('students'))}</h2><p class='hint'>{e(w('sort_hint'))}</p>",
                 self._table(), f"<h2>{e(w('per_part'))}</h2>", self._parts(),
                 f"<h2>{e(w('diagnoses'))}</h2>", self._found(),
                 f"<h2>{e(w('scenarios'))}</h2>", self._scenarios(),
                 f"<h2 id='pdfs'>{e(w('pdf_section'))}</h2>", self._pdfs(),
-                f"<h2>{e(w('not_graded'))}</h2><ul>"
-                + ("".join(f"<li>{e(pid)} {e(name)}: {e(why)}</li>" for pid, name, why in self.not_graded)
-                   or f"<li>{e(w('none'))}</li>") + "</ul>",
+                f"<h2>{e(w('not_graded'))}</h2>", self._who_why(self.not_graded),
+                f"<h2>{e(w('compile_errors'))}</h2>", self._who_why(self.compile_errors),
                 f"<h2>{e(w('notes'))}</h2><ul>" + ("".join(f"<li>{e(n)}</li>" for n in self.notes)
                                                     or f"<li>{e(w('none'))}</li>") + "</ul>",
                 f"<h2>{e(w('pairs'))}</h2>", self._pairs()]
@@ -156,15 +164,15 @@ class ClassSummary:
         full titles on hover, sortable, each row linking to that student's report."""
         e, w, lang = html.escape, self.word, self.lang
         part_heads = [(p["id"], p["max_score"]) for p in (self.results[0].result["parts"] if self.results else [])]
-        heads = [(w("col_name"), w("col_name"), "text"), (w("col_id"), w("col_id"), "number"),
+        heads = [(w("col_name"), w("col_name"), "text"), (w("col_report"), w("col_report_full"), "text"),
+                 (w("col_id"), w("col_id"), "number"),
                  (w("col_status"), w("col_status"), "text"), (w("col_score"), w("col_score_full"), "number")]
         for pid, mx in part_heads:
             title = catalogue.part_title(pid, lang)
             heads.append((catalogue.part_short_title(pid, lang) + (f" {mx:g}" if mx else ""),
                           w("col_part_full", title=title, max_score=mx) if mx else w("col_check_full", title=title),
                           "number"))
-        heads += [(w("col_found"), w("col_found_full"), "text"), (w("col_pdf"), w("col_pdf_full"), "text"),
-                  (w("col_report"), w("col_report_full"), "text")]
+        heads += [(w("col_found"), w("col_found_full"), "text"), (w("col_pdf"), w("col_pdf_full"), "text")]
         head = "".join(f"<th data-type='{kind}' tabindex='0' title='{e(full)}' scope='col'>{e(short)}</th>"
                        for short, full, kind in heads)
         rows = []
@@ -173,7 +181,7 @@ class ClassSummary:
             graded = r.status == "graded"
             cells = [(r.name, r.name), (r.participant_id, _number(r.participant_id)),
                      (catalogue.status_title(r.status, lang), r.status),
-                     (f"{r.score:g}" if graded else "—", r.score if graded else -1)]
+                     (f"{r.score:g}" if r.is_a_grade else "—", r.score if r.is_a_grade else -1)]
             for pid, mx in part_heads:
                 p = parts.get(pid)
                 if p is None or not graded:
@@ -187,17 +195,17 @@ class ClassSummary:
             cells.append(((" / " if lang == "en" else "／").join(found), len(found)))
             pdf = r.result.get("report_pdf", {})
             cells.append((w(f"pdf_{pdf['status']}") if pdf.get("status") else "—", pdf.get("status", "")))
-            tds = [f"<th scope='row' data-sort='{e(str(cells[0][1]))}' title='{e(cells[0][0])}'>{e(cells[0][0])}</th>"]
+            link = self.report_links.get(r.participant_id)
+            apart = " target='_blank' rel='noopener'" if self.links_open_apart else ""
+            report = f"<a href='{e(link)}'{apart}>{e(w('open_report'))}</a>" if link else "—"
+            tds = [f"<th scope='row' data-sort='{e(str(cells[0][1]))}' title='{e(cells[0][0])}'>{e(cells[0][0])}</th>",
+                   f"<td data-sort=''>{report}</td>"]  # beside the name: in view whatever the window's width
             tds += [f"<td data-sort='{e(str(key))}'>{e(text)}</td>" for text, key in cells[1:-2]]
             tds += [f"<td class='long' data-sort='{e(str(key))}' title='{e(text)}'>{e(text)}</td>"
                     for text, key in cells[-2:-1]]
             tds.append(f"<td class='long' data-sort='{e(str(cells[-1][1]))}' title='{e(self._pdf_text(pdf))}'>"
                        f"{self._pdf_link(r.participant_id, pdf, cells[-1][0])}</td>")
-            link = self.report_links.get(r.participant_id)
-            apart = " target='_blank' rel='noopener'" if self.links_open_apart else ""
-            report = f"<a href='{e(link)}'{apart}>{e(w('open_report'))}</a>" if link else "—"
-            rows.append(f"<tr id='p-{e(r.participant_id)}' class='{e(r.status)}'>{''.join(tds)}"
-                        f"<td data-sort=''>{report}</td></tr>")
+            rows.append(f"<tr id='p-{e(r.participant_id)}' class='{e(r.status)}'>{''.join(tds)}</tr>")
         return (f"<div class='table-wrap'><table id='students-table' class='sortable students'><thead><tr>{head}</tr>"
                 f"</thead><tbody>{''.join(rows)}</tbody></table></div>")
 
@@ -211,6 +219,12 @@ class ClassSummary:
         """Where a report PDF quotes a function with other code: the program's line and the PDF's."""
         return self.word("pdf_difference", function=d["function"], line=d["submitted_line_number"],
                          submitted=d["submitted_line"], quoted=d["quoted_line"], page=d["quoted_page"], file=d["file"])
+
+    def _who_why(self, rows: list[tuple[str, str, str]]) -> str:
+        """A list of students, each with why (linking to their line of the table)."""
+        e, colon = html.escape, "：" if self.lang == "ja" else ": "
+        return "<ul>" + ("".join(f"<li><a href='#p-{e(pid)}'>{e(pid)} {e(name)}</a>{colon}{e(why)}</li>"
+                                 for pid, name, why in rows) or f"<li>{e(self.word('none'))}</li>") + "</ul>"
 
     def _pdf_text(self, pdf: dict) -> str:
         """The report PDF's check in plain words (the table cell's hover): its status, the PDF
@@ -280,7 +294,7 @@ class ClassSummary:
 
     def _scenarios(self) -> str:
         e, w = html.escape, self.word
-        rows = [f"<tr><td>{e(part)}</td><td>{e(name)}</td><td data-sort='{failed}'>"
+        rows = [f"<tr><td>{e(part)}</td><td>{e(catalogue.scenario_title(name, self.lang))}</td><td data-sort='{failed}'>"
                 f"{e(w('scenario_failed', failed=failed, count=count))}</td></tr>"
                 for part, name, failed, count in self.scenarios if failed]
         return f"<table class='scenarios'>{''.join(rows)}</table>" if rows else f"<p>{e(w('none'))}</p>"
@@ -368,16 +382,20 @@ def summarise(results: list[StoredResult], sources: dict[str, str], template: st
                 tally[1] += 1
     scenarios = sorted(((catalogue.part_title(part, lang), name, f, n) for (part, name), (f, n) in failed.items()),
                        key=lambda t: (-t[2], t[0], t[1]))
-    not_graded = [(r.participant_id, r.name, why_not_graded(r, lang)) for r in results if r.status != "graded"]
-    notes = extra_notes + [f"{r.participant_id} {r.name}: {n}" for r in results for n in r.notes]
+    not_graded = [(r.participant_id, r.name, why_not_graded(r, lang)) for r in results if not r.is_a_grade]
+    compile_errors = [(r.participant_id, r.name, why_not_graded(r, lang)) for r in results
+                      if r.status == "compile_error"]
+    colon = "：" if lang == "ja" else ": "
+    notes = extra_notes + [f"{r.participant_id} {r.name}{colon}{n}" for r in results for n in r.notes]
     compared = {r.participant_id: sources[r.participant_id] for r in graded if r.participant_id in sources
                 and (authors is None or authors.get(r.participant_id) is not None)}
     pairs = near_identical(compared, template)
     if authors is not None:
         kept = Pairs(p for p in pairs if authors[p[0]] != authors[p[1]])
         kept.complete, pairs = pairs.complete, kept
-    return ClassSummary(lang, len(results), results, histogram, len(results) - len(graded), parts, found, scenarios,
-                        not_graded, notes, pairs, sources, template, report_links or {}, links_open_apart)
+    return ClassSummary(lang, len(results), results, histogram, len(not_graded), parts, found, scenarios,
+                        not_graded, notes, pairs, sources, template, report_links or {}, links_open_apart,
+                        compile_errors)
 
 
 STYLE = """body{font-family:sans-serif;max-width:80em;margin:2em auto;padding:0 1em}

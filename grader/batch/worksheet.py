@@ -44,10 +44,6 @@ def feedback_comment(r: StoredResult) -> str:
     return f"{warning}{'' if lang == 'ja' else ' '}{comment}" if warning else comment
 
 
-# Results that are no grade: a file that is not the assignment, a folder without one, the
-# grader's own failure. Their worksheet rows are left as they were, blank, as the summary
-# says "not graded" (a compile error is a result: 0).
-NOT_GRADED = ("rejected", "internal_error")
 WORKSHEET_SEPARATORS = (",", ";", "\t", ":")  # those Moodle's upload form offers (csv_import_reader)
 
 
@@ -214,7 +210,7 @@ def fill_worksheet(source: Path, results: list[StoredResult], target: Path, lang
                 continue
         else:
             r = by_id.get(pid)
-        if r is None or r.status in NOT_GRADED:
+        if r is None or not r.is_a_grade:
             unmatched.append(identifier.strip() or word("sheet_line", number=number))
             continue  # nothing gradable was submitted: the row stays as it was (no grade), for the marker
         try:

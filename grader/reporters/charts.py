@@ -32,7 +32,8 @@ def bar_chart(title: str, labels: list[str], values: list[float], colour: str = 
     height = HEIGHT + (widest + 4 if upright else 0.0)
     base = HEIGHT - MARGIN  # the bars' foot
     parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{chart_width}" height="{height:.0f}" '
-             f'viewBox="0 0 {chart_width} {height:.0f}" font-family="sans-serif" font-size="{LABEL_SIZE}">',
+             f'viewBox="0 0 {chart_width} {height:.0f}" font-family="sans-serif" font-size="{LABEL_SIZE}" '
+             f'style="max-width:100%;height:auto">',  # narrower where the window is
              f'<title>{html.escape(title)}</title>',
              f'<text x="{chart_width / 2}" y="14" text-anchor="middle" font-size="12">{html.escape(title)}</text>']
     for i, (label, value) in enumerate(zip(labels, values)):

@@ -122,12 +122,16 @@ def banner_state(report: Report) -> str:
     return f"{report.status.value}{' full' if full else ''}"
 
 
-def banner(report: Report, lang: str) -> str:
-    """The state of the grading, in its own colour, with the sentence every surface shows."""
+def banner(report: Report, lang: str, final: bool = False) -> str:
+    """The state of the grading, in its own colour, with the sentence every surface shows. A
+    ``final`` report (the batch's feedback file, beside the grade it gives) says a compile
+    error's 0 and that a file not graded has no grade; else (a self-check) "no score yet"."""
     e = html.escape
     state, max_score = catalogue.status_title(report.status.value, lang), report.max_score
-    headline = (catalogue.phrase("banner", lang, state=state, score=report.score, max_score=max_score)
-                if report.status is Status.GRADED else catalogue.phrase("banner_no_score", lang, state=state))
+    if report.status is Status.GRADED or (final and report.status is Status.COMPILE_ERROR):
+        headline = catalogue.phrase("banner", lang, state=state, score=report.score, max_score=max_score)
+    else:
+        headline = catalogue.phrase("banner_not_graded" if final else "banner_no_score", lang, state=state)
     stopped = stopped_sentence(report, lang)
     warning = f'<p class="warning">{e(stopped)}</p>' if stopped else ""
     return (f'<div class="banner {banner_state(report)}" role="status">'
@@ -167,15 +171,15 @@ def diagnosis(part: str, d, lang: str) -> str:
             f"</h3>{body}</div>")
 
 
-def render(report: Report, lang: str, student: str = "", with_viewer: bool = True) -> str:
+def render(report: Report, lang: str, student: str = "", with_viewer: bool = True, final: bool = False) -> str:
     """The whole page: the banner, then (in a section the service's page hides, as it shows
     them itself) the score table and the diagnoses, then the pictures; the 3D view unless
     ``with_viewer`` is false (a class's feedback files, which would each carry its half a
-    megabyte of script)."""
+    megabyte of script); ``final`` for the batch's feedback files (banner())."""
     e = html.escape
     title = f"kfgrade — {student or report.file}"
     body = [f"<h1>{e(title)}</h1>", *(f'<p class="bad"><b>{e(n)}</b></p>' for n in notices(report, lang))]
-    summary = [banner(report, lang)]
+    summary = [banner(report, lang, final)]
     if report.status is Status.COMPILE_ERROR:
         summary.append(compile_error(report, lang))
     elif report.status is Status.GRADED:

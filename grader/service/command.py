@@ -66,7 +66,8 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
     sandbox = open_sandbox_or_refuse(allow_unsafe, "serve") if workers or not shared else None
     if sandbox is None and (workers or not shared):
         return 1
-    args.data.mkdir(parents=True, exist_ok=True)
+    if not args.data.exists():  # the queue holds every submitted program, typed name and address: its own only
+        args.data.mkdir(parents=True, mode=0o700)
     lock = open(args.data / "server.lock", "w")  # held while serving: resume() takes every running job
     if not shared:  # (the shared queue resumes nothing: a dead node's jobs come back by their leases)
         try:

@@ -51,26 +51,29 @@ def shown_name(job: Job) -> str:
     return job.student if job.verified else f"{job.student} {UNVERIFIED}"
 
 
+def same_name(name: str) -> str:
+    """A typed name as one student's, whatever its case, width and spaces ("S0001 " and
+    "ｓ0001" are "s0001")."""
+    return "".join(unicodedata.normalize("NFKC", name).casefold().split())
+
+
 def summary_key(job: Job) -> tuple:
-    """Whose line of the summary a job is: a verified student's, or a typed name's from one
-    client address (so a submission from elsewhere under the same name is a line of its own)."""
+    """Whose line of the summary a job is: a verified student's, or a typed name's (same_name)
+    from one client address (so a submission from elsewhere under the same name is a line of
+    its own); an anonymous job is a line of its own."""
     if job.verified:
-        return ("verified", job.student)
+        return ("verified", same_name(job.student))
     if job.student:
-        return ("typed", job.student, job.client)
+        return ("typed", same_name(job.student), job.client)
     return ("anonymous", job.id)
 
 
 def author(job: Job) -> tuple | None:
     """Who a job's program is taken to be by, for the near-identical pairs: no one known for an
-    anonymous job (it is in no pair); else the name, as typed at one address, with case,
-    width and spaces aside ("S0001 " and "ｓ0001" from one browser are one student's tries, not
-    a copy; the same name from another address, or another name from the same lab's
-    address, may be one)."""
-    if not job.student:
-        return None
-    name = "".join(unicodedata.normalize("NFKC", job.student).casefold().split())
-    return ("verified", name) if job.verified else ("typed", name, job.client)
+    anonymous job (it is in no pair); else its line of the summary (summary_key: one student's
+    tries from one browser are no copy; the same name from another address, or another name
+    from the same lab's address, may be one)."""
+    return summary_key(job) if job.student else None
 
 
 def class_summary(store: JobStore, template: str, lang: str = "en") -> dict:
@@ -79,10 +82,10 @@ def class_summary(store: JobStore, template: str, lang: str = "en") -> dict:
     for job, source in store.done_with_sources(MAX_SOURCE_CHARS * 4):  # (UTF-8: at most 4 bytes a character)
         latest[summary_key(job)] = (job, source)  # a later job of the same line replaces an earlier one
     chosen = list(latest.values())[-SUMMARY_LIMIT:]
-    clients = {}
+    clients: dict[str, set[str]] = {}
     for job, _ in chosen:
         if job.student and not job.verified:
-            clients.setdefault(job.student, set()).add(job.client)
+            clients.setdefault(same_name(job.student), set()).add(job.client)
     results = [StoredResult(job.id, _summary_name(job, clients, lang), "", job.file_name, job.result["status"],
                             job.result["score"], job.result["max_score"], (), job.result, "")
                for job, _ in chosen]
@@ -104,7 +107,7 @@ def _summary_name(job: Job, clients: dict[str, set[str]], lang: str) -> str:
     note), "anonymous", and the address where one typed name came from several."""
     if not job.student:
         return catalogue.summary_word("anonymous", lang)
-    if not job.verified and len(clients.get(job.student, ())) > 1:
+    if not job.verified and len(clients.get(same_name(job.student), ())) > 1:
         return catalogue.summary_word("from_address", lang, name=job.student, client=job.client)
     return job.student
 
