@@ -5,7 +5,8 @@
 # with `kfgrade changes`' listings) and poppler-utils (its pdftotext reads that report back),
 # PostgreSQL (the shared queue's tests start throwaway clusters of their own), npm (the
 # report's 3D view), the real VPL jail (built from ci/vendor/ with autotools and OpenSSL; the
-# tests start it), and a .venv with the package and its tests.
+# tests start it), Java 17 and Maven (JPlag, the class summary's near-identical check, built
+# into the venv by ci/install-jplag.sh), and a .venv with the package and its tests.
 # Safe to run again. The Dockerfile runs this same script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +14,7 @@ cd "$(dirname "$0")/.."
 packages=(g++ make cmake binutils libglm-dev libosmesa6-dev libglu1-mesa-dev freeglut3-dev
           xvfb x11-apps bubblewrap libseccomp-dev python3 python3-venv chromium fonts-ipafont-gothic
           texlive-lang-japanese texlive-latex-recommended texlive-latex-extra texlive-luatex poppler-utils postgresql
-          autoconf automake libssl-dev nginx-light)
+          autoconf automake libssl-dev nginx-light openjdk-17-jre-headless openjdk-17-jdk-headless maven)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -41,6 +42,7 @@ python=${PYTHON:-/usr/bin/python3}
 [ -x .venv/bin/python ] || "$python" -m venv .venv
 .venv/bin/pip install -q --upgrade pip
 .venv/bin/pip install -q -c ci/constraints.txt -e ".[test]"
+ci/install-jplag.sh
 # What every grading shares, built now (as a jail server's install does): as root into
 # /var/cache/kfgrade, which other users read but cannot change.
 .venv/bin/kfgrade cache --build > /dev/null

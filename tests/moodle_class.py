@@ -69,6 +69,16 @@ def make_class(path: Path, count: int, awkward: bool = True) -> dict[str, str]:
     return given
 
 
+def make_class_of(path: Path, sources: list[bytes]) -> list[str]:
+    """Write a download of these files, one keyframe_sample.cpp a student in Moodle 4.1's
+    folder mode; return the participant ids, in order."""
+    ids = [str(FIRST_ID + i) for i in range(len(sources))]
+    with zipfile.ZipFile(path, "w") as z:
+        for i, (pid, source) in enumerate(zip(ids, sources)):
+            _member(z, f"{NAMES[i % len(NAMES)]}_{pid}_assignsubmission_file/keyframe_sample.cpp", source)
+    return ids
+
+
 WORKSHEET_HEADERS = {  # as Moodle 4.1 writes them in the downloading teacher's language
     "en": ["Identifier", "Full name", "Email address", "Status", "Grade", "Maximum Grade", "Grade can be changed",
            "Last modified (submission)", "Last modified (grade)", "Feedback comments"],

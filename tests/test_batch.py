@@ -4,13 +4,10 @@ an interrupted run that resumes to the same result."""
 from __future__ import annotations
 
 import csv
-import dataclasses
 import io
-import itertools
 import json
 import multiprocessing
 import os
-import random
 import signal
 import sqlite3
 import subprocess
@@ -22,7 +19,6 @@ import pytest
 
 from conftest import PROJECT, kfgrade
 from grader.batch.grading import _pin_worker
-from grader.batch.similarity import NEAR_IDENTICAL, near_identical, normalised_tokens, shingles, similar_pairs
 from corpus_entries import corpus_entries
 from moodle_class import make_class
 
@@ -194,54 +190,6 @@ def test_ctrl_c_stops_at_once_and_says_how_to_go_on(tmp_path):
     assert "Traceback" not in text, text
 
 
-def test_near_identical_pairs_are_exactly_those_of_comparing_every_pair():
-    rng = random.Random(7)
-    sets = {}
-    for i in range(120):
-        base = set(rng.sample(range(3000), rng.randint(20, 400))) if i % 4 == 0 else set(sets[f"{i - 1:03d}"])
-        for _ in range(rng.randint(0, 25)):  # copies, each changed a little
-            base.symmetric_difference_update({rng.randrange(3000)})
-        sets[f"{i:03d}"] = base
-    every = sorted(((a, b, round(len(sets[a] & sets[b]) / len(sets[a] | sets[b]), 3))
-                    for a, b in itertools.combinations(sorted(sets), 2)
-                    if len(sets[a] & sets[b]) / len(sets[a] | sets[b]) >= NEAR_IDENTICAL), key=lambda p: (-p[2], p[0], p[1]))
-    assert len(every) > 20 and any(p[2] < 1.0 for p in every)
-    assert similar_pairs(sets) == every
-
-
-def test_a_copied_submission_is_paired_and_others_are_not():
-    entries = {e.name: e.source() for e in corpus_entries()}
-    template = (PROJECT / "student_template" / "keyframe_sample.cpp").read_text(encoding="utf-8")
-    sources = {"1": entries["hermite_reversed_s"], "2": entries["hermite_reversed_s"].replace("keys", "frames"),
-               "3": entries["correct_matrix_forms"]}
-    assert [p[:2] for p in near_identical(sources, template)] == [("1", "2")]
-
-
-OWN_HERMITE = """
-glm::vec3 MyTangent(const std::vector<KeyFrame>& keys, int i) {
-    if (i == 0) return (keys[1].position - keys[0].position) / (keys[1].time - keys[0].time);
-    return (keys[i + 1].position - keys[i - 1].position) / (keys[i + 1].time - keys[i - 1].time);
-}
-"""
-OTHER_HERMITE = """
-static float h00(float s) { return 2 * s * s * s - 3 * s * s + 1; }
-static float h10(float s) { return s * s * s - 2 * s * s + s; }
-static float h01(float s) { return -2 * s * s * s + 3 * s * s; }
-"""
-
-
-def test_what_two_files_share_only_through_the_template_makes_no_pair():
-    """Two students who each added their own code to the template share thousands of the
-    template's tokens: paired if the template is not left out (the check that this test
-    can fail), not paired when it is."""
-    template = (PROJECT / "student_template" / "keyframe_sample.cpp").read_text(encoding="utf-8")
-    sources = {"1": template + OWN_HERMITE, "2": template + OTHER_HERMITE}
-    assert [p[:2] for p in near_identical(sources, "")] == [("1", "2")]
-    given = shingles(normalised_tokens(template))
-    assert all(len(shingles(normalised_tokens(s)) - given) >= 20 for s in sources.values())  # enough to compare
-    assert near_identical(sources, template) == []
-
-
 def _affinity_after_a_while() -> tuple[int, ...]:
     time.sleep(0.3)  # long enough for every worker to have taken one
     return tuple(sorted(os.sched_getaffinity(0)))
@@ -357,27 +305,3 @@ def test_a_store_of_an_older_kfgrade_is_migrated_and_resumed(tmp_path):
         assert {r.participant_id: r.seconds for r in store.results()} == {"12000": 0.0, "12001": 2.5}
     finally:
         store.close()
-
-
-def test_identical_copies_are_compared_once_and_a_long_comparison_stops_and_says_so():
-    """The class summary's comparison is bounded: a hundred identical large files (the
-    helper's attack: 58 s for 48 copies on the service, 273 s and 841 MB for 100) are one
-    set compared once, so the pairs come complete within half a second of comparing
-    (broken copy tried: without grouping the copies, 4,950 intersections of 12,000
-    shingles do not finish in it); and a comparison out of time stops, with what it found,
-    and the summary says so in the batch's language."""
-    from grader.batch.similarity import MAX_PAIRS
-    from grader.batch.summary import summarise
-
-    model = (PROJECT / "reference" / "keyframe_sample.cpp").read_text(encoding="utf-8")
-    template = (PROJECT / "student_template" / "keyframe_sample.cpp").read_text(encoding="utf-8")
-    big = model + "int table[] = {" + ",".join(map(str, range(44000))) + "};\n"
-    copies = near_identical({f"{i:03d}": big for i in range(100)}, template, seconds=0.5)
-    assert copies.complete and len(copies) == min(MAX_PAIRS, 4950) and copies[0] == ("000", "001", 1.0)
-    near = {f"{i:03d}": big.replace("{0,", "{%d," % (i * 7919), 1) for i in range(30)}
-    cut = near_identical(near, template, seconds=0.0)
-    assert not cut.complete
-    assert near_identical(near, template).complete
-    summary = summarise([], {}, template, [], "ja")
-    summary = dataclasses.replace(summary, pairs=cut)
-    assert "比較は 8 秒で打ち切りました" in summary.text() and "比較は 8 秒で打ち切りました" in summary.html()

@@ -147,8 +147,8 @@ def test_files_made_to_slow_the_summary_cost_it_seconds(tmp_path):
     padded = REFERENCE.read_text(encoding="utf-8") + "// padding\n" * 20000
     assert 180_000 < len(padded.encode()) < 2 << 20
     with Server(tmp_path, ("--workers", "1", "--rate-per-minute", "0")) as s:
-        for _ in range(2):
-            wait_done(s.url, submit(s.url, padded.encode()).json()["id"])
+        for student in ("s0001", "s0002"):  # two students (an anonymous job is in no pair)
+            wait_done(s.url, submit(s.url, padded.encode(), student=student).json()["id"])
         answers, health_s = [], []
 
         def ask() -> None:

@@ -21,7 +21,8 @@ def aligned_rows(left: list[str], right: list[str], seconds: float = DIFF_SECOND
     removed lines beside the run of added lines that follows it."""
     dmp = diff_match_patch()
     dmp.Diff_Timeout = seconds
-    a, b, _ = dmp.diff_linesToChars("\n".join(left) + "\n", "\n".join(right) + "\n")
+    # a line each (no line at all for an empty file, which "\n".join would give as one empty line)
+    a, b, _ = dmp.diff_linesToChars("".join(line + "\n" for line in left), "".join(line + "\n" for line in right))
     diffs = dmp.diff_main(a, b, False)
     rows: list[tuple[int | None, int | None, bool]] = []
     i = j = 0

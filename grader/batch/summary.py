@@ -15,7 +15,7 @@ from .. import catalogue
 from ..reporters.charts import bar_chart
 from ..reporters.words import one_line, shortened
 from .side_by_side import side_by_side
-from .similarity import COMPARE_SECONDS, Pairs, near_identical
+from .similarity import near_identical
 from .store import StoredResult
 
 SIDE_BY_SIDE = 20  # pairs shown with their files side by side; the others are listed
@@ -127,15 +127,25 @@ class ClassSummary:
         lines += [w("pair_line", a=self._label(a), b=self._label(b), similarity=s) for a, b, s in self.pairs[:20]]
         if len(self.pairs) > 20:
             lines.append(w("pairs_more", count=len(self.pairs) - 20))
-        if self.pairs_cut:
-            lines.append(self.pairs_cut)
+        lines += [sentence for sentence in (self.pairs_cut, self.pairs_unread) if sentence]
         # names, file names and notes come from the download: no terminal escape reaches the terminal
         return "".join(one_line(line) + "\n" for line in lines)
 
     @property
     def pairs_cut(self) -> str:
-        """The sentence saying the comparison stopped at its time limit, or '' if it did not."""
-        return "" if getattr(self.pairs, "complete", True) else self.word("pairs_cut", seconds=f"{COMPARE_SECONDS:g}")
+        """The sentence saying the comparison did not run (JPlag missing or failed) or stopped at
+        its time limit, or '' if it ran to the end."""
+        pairs = self.pairs
+        if getattr(pairs, "failure", ""):
+            return self.word(f"pairs_{pairs.failure}", why=pairs.why)
+        return "" if getattr(pairs, "complete", True) else self.word("pairs_cut", seconds=f"{pairs.seconds:g}")
+
+    @property
+    def pairs_unread(self) -> str:
+        """The sentence naming whose files JPlag could not read (compared with no one), or ''."""
+        unread = getattr(self.pairs, "unread", ())
+        who = ("、" if self.lang == "ja" else ", ").join(map(self._label, unread))
+        return self.word("pairs_unread", who=who) if unread else ""
 
     def html(self) -> str:
         """summary.html, self-contained (its one script sorts the table)."""
@@ -301,9 +311,10 @@ class ClassSummary:
 
     def _pairs(self) -> str:
         e, w = html.escape, self.word
-        cut = f"<p class='hint'>{e(self.pairs_cut)}</p>" if self.pairs_cut else ""
-        if not self.pairs:
-            return cut + f"<p>{e(w('pairs_none'))}</p>"
+        cut = "".join(f"<p class='hint'>{e(sentence)}</p>" for sentence in (self.pairs_cut, self.pairs_unread)
+                      if sentence)
+        if not self.pairs:  # "none" only where the comparison was made
+            return cut + ("" if getattr(self.pairs, "failure", "") else f"<p>{e(w('pairs_none'))}</p>")
         label = self._label
         given = set(self.template.splitlines())
         shown = [cut]
@@ -391,8 +402,7 @@ def summarise(results: list[StoredResult], sources: dict[str, str], template: st
                 and (authors is None or authors.get(r.participant_id) is not None)}
     pairs = near_identical(compared, template)
     if authors is not None:
-        kept = Pairs(p for p in pairs if authors[p[0]] != authors[p[1]])
-        kept.complete, pairs = pairs.complete, kept
+        pairs = pairs.only(lambda p: authors[p[0]] != authors[p[1]])
     return ClassSummary(lang, len(results), results, histogram, len(not_graded), parts, found, scenarios,
                         not_graded, notes, pairs, sources, template, report_links or {}, links_open_apart,
                         compile_errors)

@@ -15,7 +15,7 @@ import time
 from concurrent.futures import Future, ThreadPoolExecutor
 
 from .. import catalogue
-from ..batch.similarity import MAX_SOURCE_CHARS
+from ..batch.similarity import MAX_COMPARED_BYTES
 from ..batch.store import StoredResult
 from ..batch.summary import summarise
 from .jobs import Job, JobStore
@@ -79,7 +79,7 @@ def author(job: Job) -> tuple | None:
 def class_summary(store: JobStore, template: str, lang: str = "en") -> dict:
     """The class summary (figures, text and a self-contained page) of the finished jobs."""
     latest: dict[tuple, tuple[Job, bytes]] = {}
-    for job, source in store.done_with_sources(MAX_SOURCE_CHARS * 4):  # (UTF-8: at most 4 bytes a character)
+    for job, source in store.done_with_sources(MAX_COMPARED_BYTES):
         latest[summary_key(job)] = (job, source)  # a later job of the same line replaces an earlier one
     chosen = list(latest.values())[-SUMMARY_LIMIT:]
     clients: dict[str, set[str]] = {}
