@@ -259,8 +259,8 @@ class ClassSummary:
     def _pdfs(self) -> str:
         """The report PDFs' section: each student whose PDFs say more than a status (a function
         quoted with other code, several PDFs), with all of it."""
-        e, w = html.escape, self.word
-        items = [f"<li id='pdf-{e(r.participant_id)}'>{e(self._label(r.participant_id))}: {self._pdf_cell(pdf)}</li>"
+        e, w, colon = html.escape, self.word, "：" if self.lang == "ja" else ": "
+        items = [f"<li id='pdf-{e(r.participant_id)}'>{e(self._label(r.participant_id))}{colon}{self._pdf_cell(pdf)}</li>"
                  for r in self.results if (pdf := r.result.get("report_pdf", {}))
                  and (pdf.get("differences") or len(pdf.get("pdfs", [])) > 1)]
         return "<ul class='pdfs'>" + ("".join(items) or f"<li>{e(w('none'))}</li>") + "</ul>"
