@@ -8,6 +8,7 @@ from __future__ import annotations
 import dataclasses
 import multiprocessing
 import os
+import signal
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -105,7 +106,10 @@ def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignme
 
 
 def _pin_worker(counter, cpus: list[int]) -> None:
-    """A new worker takes the next core, if workers are pinned (counter is not None)."""
+    """A new worker leaves Ctrl-C to the batch (which stops the pool and says how to go on; a
+    worker waiting for its next job would print a traceback), and takes the next core, if
+    workers are pinned (counter is not None)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     if counter is None:
         return
     with counter.get_lock():
