@@ -610,6 +610,9 @@ SUMMARY_WORDS: dict[str, tuple[str, str]] = {
                   "ほぼ同一：比較は {seconds} 秒で打ち切りました。それまでに見つかった組です"),
     "pairs_no_jplag": ("near-identical: not checked, JPlag is not installed (ci/setup.sh installs it)",
                        "ほぼ同一：JPlag がインストールされていないため、確認していません（ci/setup.sh でインストールできます）"),
+    "pairs_no_java": ("near-identical: not checked, Java is not installed, which JPlag needs (ci/setup.sh installs it)",
+                      "ほぼ同一：JPlag に必要な Java がインストールされていないため、確認していません（ci/setup.sh で"
+                      "インストールできます）"),
     "pairs_jplag_failed": ("near-identical: not checked, JPlag failed ({why})",
                            "ほぼ同一：JPlag が失敗したため、確認していません（{why}）"),
     "pairs_unread": ("near-identical: JPlag could not read the file of {who}, so it was compared with no other",
@@ -627,6 +630,16 @@ SUMMARY_WORDS: dict[str, tuple[str, str]] = {
                        "{function}：プログラムの {line} 行目「{submitted}」が、{file} の {page} ページでは"
                        "「{quoted}」となっています"),
     "pdf_other": ("{file}: {status}", "{file}：{status}"),
+    "pdf_missing_functions": ("not quoted: {names}", "載っていない関数：{names}"),
+    "pdf_why_empty": ("empty", "空のファイル"),
+    "pdf_why_too_large": ("larger than kfgrade reads", "kfgrade が読む大きさを超えている"),
+    "pdf_why_too_slow": ("too long to read", "読み取りに時間がかかりすぎる"),
+    "pdf_why_locked": ("locked with a password", "パスワードで保護されている"),
+    "pdf_why_damaged": ("damaged, or not a PDF", "壊れている、または PDF ではない"),
+    "pdf_why_no_text": ("no text in it (a scan?)", "文字がない（スキャン？）"),
+    "pdf_why_no_time": ("not read: the PDFs before it took the time a submission has",
+                        "読んでいない（先の PDF で 1 人分の時間を使い切った）"),
+    "pdf_why_too_many": ("not read: too many PDFs", "読んでいない（PDF が多すぎる）"),
     "pdf_section": ("Report PDFs that say more than their status", "レポート PDF の詳細（相違点・複数のファイル）"),
     "pdf_line": ("report PDF with other code: {who}: {difference}", "提出と異なるレポート PDF：{who}：{difference}"),
     "pdf_lines_more": ("report PDF with other code: {count} more in summary.html",
@@ -797,7 +810,7 @@ EXERCISE_WORDS: dict[str, tuple[str, str]] = {
                 "sθ = {answer:.2f}° 回転します。この確認をしないと、slerp は遠回り（全体で 360° − θ）をします。"),
     "name_yaw": ("yaw wrap {n:02d} ({a:g}° to {b:g}°, s = {s:g})", "ヨー角の折り返し {n:02d}（{a:g}° → {b:g}°、s = {s:g}）"),
     "q_yaw": ("The yaw is {a:g}° at key 0 and {b:g}° at key 1 (pitch and roll are 0). Interpolated the short way, "
-              "what is the yaw at s = {s:g}? Answer in degrees from 0 to 360.",
+              "what is the yaw at s = {s:g}? Answer in degrees, at least 0 and less than 360.",
               "キー0 のヨー角は {a:g}°、キー1 のヨー角は {b:g}° です（ピッチとロールは 0）。近い方を回るように補間すると、"
               "s = {s:g} でのヨー角は何度ですか。0 以上 360 未満の度で答えてください。"),
     "f_yaw": ("The difference {b:g}° − {a:g}° = {diff:g}° is more than 180° in size, so it goes the other way: "
@@ -833,7 +846,7 @@ EXERCISE_WORDS: dict[str, tuple[str, str]] = {
     "q_quaternion": ("The rotation matrix is M = {matrix} (rows). Of the two unit quaternions that represent it, "
                      "take q with w ≥ 0. What is {what}?",
                      "回転行列は M = {matrix}（行ごと）です。これを表す二つの単位四元数のうち w ≥ 0 のものを q とします。"
-                     "{what}はいくつですか。"),
+                     "{what} はいくつですか。"),
     "what_w": ("the w of q", "q の w"),
     "what_other": ("the x of the other solution, −q", "もう一方の解 −q の x"),
     "f_quaternion": ("w = √(1 + M00 + M11 + M22) / 2 = {w:.4f}; x = (M21 − M12) / (4w) = {x:.4f}. q = {q} and "

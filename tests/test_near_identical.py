@@ -131,7 +131,7 @@ def test_identical_copies_are_compared_once_and_a_long_comparison_stops_and_says
     assert cut_sentence in summary.text() and cut_sentence in summary.html()
 
 
-def test_without_jplag_or_when_it_fails_the_summary_says_the_check_was_not_made(tmp_path):
+def test_without_jplag_or_when_it_fails_the_summary_says_the_check_was_not_made(tmp_path, monkeypatch):
     """No JPlag where it is looked for, or a JPlag that fails (here a driver jar that is no
     jar): no pairs, and a sentence saying why, not "none" (broken copy tried: the failure
     unsaid, the summary read as a comparison out of time)."""
@@ -141,6 +141,11 @@ def test_without_jplag_or_when_it_fails_the_summary_says_the_check_was_not_made(
     pairs_section = summary.html().split("Near-identical submissions")[1]
     assert "not checked, JPlag is not installed" in summary.text() and "<p>none</p>" not in pairs_section
     assert "JPlag がインストールされていないため" in dataclasses.replace(summary, lang="ja").html()
+    monkeypatch.setenv("PATH", str(tmp_path))  # no java on the PATH: Java is what is missing, not JPlag
+    no_java = near_identical({"1": REFERENCE, "2": REFERENCE}, TEMPLATE)
+    assert no_java.failure == "no_java"
+    assert "Java is not installed" in dataclasses.replace(summary, pairs=no_java).text()
+    monkeypatch.undo()
     (tmp_path / DRIVER_JAR).write_bytes(b"not a jar")
     failed = near_identical({"1": REFERENCE, "2": RENAMED}, TEMPLATE, jplag=tmp_path)
     assert failed == [] and failed.failure == "jplag_failed" and "NearIdentical" in failed.why, failed.why

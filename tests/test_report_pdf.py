@@ -81,6 +81,17 @@ def test_a_pdf_that_quotes_the_submitted_functions_matches():
     assert len(result["functions_found"]) == 5 and result["functions_missing"] == []
 
 
+def test_full_width_characters_in_a_literal_match_as_the_pdf_folds_them():
+    """A literal with a full-width colon and a minus sign: the PDF's text is folded (NFKC, the
+    look-alikes undone), and so is the program's (broken copy tried: only the PDF's side
+    folded: `differs`, "s：%f" against "s:%f")."""
+    program = MODEL.replace("    const float T = keys[seg + 1].time - keys[seg].time;",
+                            '    const float T = keys[seg + 1].time - keys[seg].time;\n    std::printf("s：%f −１\\n", s);', 1)
+    assert program != MODEL
+    result = check({"report.pdf": report(changed_texts(program))}, program, TEMPLATE)
+    assert result["status"] == "matches", result
+
+
 def test_a_pdf_that_quotes_other_code_differs():
     """The student submitted a Hermite with s reversed but the report shows the right one:
     the PDF is not of this program. Broken copy tried: counting any quoted body of the
@@ -199,7 +210,7 @@ def test_every_pdf_is_read_and_the_one_holding_the_code_is_named():
     result = check({"report.pdf": small, "appendix.pdf": appendix}, MODEL, TEMPLATE)
     assert result["status"] == "matches", result
     assert result["file"] == "report.pdf" and result["also_submitted"] == ["appendix.pdf"]
-    assert result["pdfs"] == [{"file": "appendix.pdf", "status": "unreadable",
+    assert result["pdfs"] == [{"file": "appendix.pdf", "status": "unreadable", "why": "no_text",
                                "reason": "no text in it (a scan or a picture of the pages)"},
                               {"file": "report.pdf", "status": "matches"}]
     split = check({"report.pdf": report(texts[:2]), "listings.pdf": report(texts[2:] + [texts[0]])}, MODEL, TEMPLATE)
@@ -209,6 +220,17 @@ def test_every_pdf_is_read_and_the_one_holding_the_code_is_named():
     both = check({"old.pdf": report(other), "final.pdf": report(texts[2:])}, MODEL, TEMPLATE)
     assert both["status"] == "differs" and both["functions_differing"] == ["InterpolatePositionHermite"]
     assert both["differences"][0]["file"] == "old.pdf" and both["file"] == "final.pdf"
+
+
+def test_a_submissions_pdfs_share_one_time_bound(monkeypatch):
+    """Eight slow PDFs cost one bound, not eight: past CHECK_SECONDS the rest are not read, and
+    said so (broken copy tried: a bound for each PDF, every one read)."""
+    from grader.batch import report_pdf
+
+    monkeypatch.setattr(report_pdf, "CHECK_SECONDS", 0.0)
+    files = {f"part{i}.pdf": report(changed_texts(MODEL)) for i in range(3)}
+    result = check(files, MODEL, TEMPLATE)
+    assert [p.get("why") for p in result["pdfs"]] == ["no_time"] * 3, result["pdfs"]
 
 
 def test_listing_and_page_numbers_go_and_code_that_starts_with_a_number_stays():
@@ -367,3 +389,21 @@ def test_a_pdf_of_two_million_brackets_is_compared_in_a_moment():
         result = check({"report.pdf": pdf}, MODEL, TEMPLATE)
         assert time.monotonic() - start < 12
         assert result["status"] == "incomplete" and len(result["functions_missing"]) == 5, result
+
+
+def test_the_summary_says_why_a_pdf_failed_and_what_it_leaves_out():
+    """A locked PDF is said to be locked, not "a scan?"; an incomplete report names the
+    functions it does not quote; in both languages (broken copy tried: the status word
+    alone, as before, names neither)."""
+    locked = check({"report.pdf": aes_256(report(changed_texts(MODEL)), user_password="secret")}, MODEL, TEMPLATE)
+    partial = check({"report.pdf": report(changed_texts(MODEL)[:2])}, MODEL, TEMPLATE)
+    assert (locked["status"], locked["why"], partial["status"]) == ("unreadable", "locked", "incomplete")
+    results = [StoredResult(pid, "佐藤 健", f"x_{pid}_assignsubmission_file", "keyframe_sample.cpp", "graded", 100, 100,
+                            (), {"status": "graded", "score": 100, "max_score": 100, "parts": [], "report_pdf": pdf}, "")
+               for pid, pdf in (("1", locked), ("2", partial))]
+    for lang, words in (("en", ["unreadable (a scan?): locked with a password",
+                                "not quoted: InterpolatePositionBezier, InterpolatePositionBSpline"]),
+                        ("ja", ["読み取れない（スキャン？）：パスワードで保護されている",
+                                "載っていない関数：InterpolatePositionBezier, InterpolatePositionBSpline"])):
+        page = html.unescape(summarise(results, {}, TEMPLATE, [], lang).html())
+        assert all(w in page for w in words), [w for w in words if w not in page]

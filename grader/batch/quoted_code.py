@@ -74,7 +74,9 @@ def code_characters(text: str, first_line: int = 0, lines: tuple[str, ...] | Non
         for k, piece in enumerate(value.split("\n")):
             if k:
                 line += 1
-            kept = "" if comment else "".join(piece.split())
+            # folded as the PDF's side is (listing_lines): a full-width "：" in a literal reads as ":"
+            kept = "" if comment else unicodedata.normalize("NFKC", "".join(piece.split())).translate(LOOK_ALIKES)
+            kept = "".join(kept.split())
             if kept:
                 chars.append(kept)
                 structure.append(" " * len(kept) if kind in String else kept)

@@ -31,6 +31,7 @@ import resource
 import signal
 import subprocess
 import sys
+import time
 
 from ..changes import Definition, changed_definitions
 from .quoted_code import MAX_DEFINITIONS, MAX_LINE_CHARS
@@ -43,6 +44,7 @@ MAX_PDFS = 8  # PDFs of one submission checked (intake keeps the content of fewe
 MAX_TEXT_CHARS = 2_000_000
 MIN_TEXT_CHARS = 20  # fewer, and the PDF has no text: a scan or a picture of the pages
 CHILD_SECONDS = 30
+CHECK_SECONDS = 60  # all of one submission's PDFs: those past it are not read (and said so)
 CHILD_MEMORY = 1 << 30
 COMPARISON_KEYS = ("functions_found", "functions_differing", "functions_missing")
 
@@ -147,19 +149,21 @@ def read_pdf(name: str, data: bytes, source: str | None, template: str) -> dict:
     `definitions`, the changed definitions' names in the file's order)."""
     base = {"file": name}
     if not data:
-        return {**base, "status": UNREADABLE, "reason": "empty (or past the PDFs a submission is read for)"}
+        return {**base, "status": UNREADABLE, "why": "empty", "reason": "empty (or past the PDFs a submission is read for)"}
     if len(data) > MAX_PDF_BYTES:
-        return {**base, "status": UNREADABLE, "reason": f"larger than {MAX_PDF_BYTES >> 20} MiB"}
+        return {**base, "status": UNREADABLE, "why": "too_large", "reason": f"larger than {MAX_PDF_BYTES >> 20} MiB"}
     answer = _in_child({"source": source, "template": template}, data) \
         if data.startswith(b"%PDF") or b"%PDF" in data[:1024] else None
     if answer is not None and answer.get("timed_out"):
-        return {**base, "status": UNREADABLE, "reason": f"too long to read and compare (over {CHILD_SECONDS} s)"}
+        return {**base, "status": UNREADABLE, "why": "too_slow",
+                "reason": f"too long to read and compare (over {CHILD_SECONDS} s)"}
     if answer is not None and answer.get("locked"):
-        return {**base, "status": UNREADABLE, "reason": "locked with a password (it does not open without one)"}
+        return {**base, "status": UNREADABLE, "why": "locked",
+                "reason": "locked with a password (it does not open without one)"}
     if answer is None or not isinstance(answer.get("text_chars"), int):
-        return {**base, "status": UNREADABLE, "reason": "not a PDF that can be read (damaged)"}
+        return {**base, "status": UNREADABLE, "why": "damaged", "reason": "not a PDF that can be read (damaged)"}
     if answer["text_chars"] < MIN_TEXT_CHARS:
-        return {**base, "status": UNREADABLE, "reason": "no text in it (a scan or a picture of the pages)"}
+        return {**base, "status": UNREADABLE, "why": "no_text", "reason": "no text in it (a scan or a picture of the pages)"}
     result = answer.get("comparison")
     if source is None or not isinstance(result, dict):
         return {**base, "status": NOT_COMPARED}
@@ -174,8 +178,12 @@ def check(files: dict[str, bytes], source: str | None, template: str) -> dict:
     pdfs = pdf_files(files)
     if not pdfs:
         return {"status": MISSING}
-    readings = [read_pdf(name, files[name], source, template) for name in pdfs[:MAX_PDFS]]
-    readings += [{"file": name, "status": UNREADABLE, "reason": f"not read (more than {MAX_PDFS} PDFs)"}
+    readings, deadline = [], time.monotonic() + CHECK_SECONDS
+    for name in pdfs[:MAX_PDFS]:  # a submission's PDFs share one time bound, not one each
+        readings.append(read_pdf(name, files[name], source, template) if time.monotonic() < deadline else
+                        {"file": name, "status": UNREADABLE, "why": "no_time",
+                         "reason": f"not read (the PDFs before it took the {CHECK_SECONDS} s a submission has)"})
+    readings += [{"file": name, "status": UNREADABLE, "why": "too_many", "reason": f"not read (more than {MAX_PDFS} PDFs)"}
                  for name in pdfs[MAX_PDFS:]]
     compared = [r for r in readings if "definitions" in r]
     with_text = [r for r in readings if r["status"] != UNREADABLE]
@@ -184,10 +192,10 @@ def check(files: dict[str, bytes], source: str | None, template: str) -> dict:
     elif with_text:
         result = {"file": with_text[0]["file"], "status": NOT_COMPARED}
     else:
-        result = {key: readings[0][key] for key in ("file", "status", "reason")}
+        result = {key: readings[0][key] for key in ("file", "status", "why", "reason")}
     if len(pdfs) > 1:
         result["also_submitted"] = [n for n in pdfs if n != result["file"]]
-        result["pdfs"] = [{key: r[key] for key in ("file", "status", "reason") if key in r} for r in readings]
+        result["pdfs"] = [{key: r[key] for key in ("file", "status", "why", "reason") if key in r} for r in readings]
     return result
 
 

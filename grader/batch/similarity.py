@@ -35,7 +35,7 @@ DRIVER_JAR = "kfgrade-near-identical.jar"
 class Pairs(list):
     """The near-identical pairs (a, b, similarity), a < b, most similar first. ``complete`` is
     False when the comparison stopped at its time limit (``seconds``: the pairs are those found
-    by then) or could not run at all (``failure``: "no_jplag" or "jplag_failed", and ``why``);
+    by then) or could not run at all (``failure``: "no_java", "no_jplag" or "jplag_failed", and ``why``);
     ``unread``: the participants whose file JPlag could not read (compared with no one)."""
 
     def __init__(self, pairs=(), *, complete: bool = True, seconds: float = COMPARE_SECONDS, failure: str = "",
@@ -73,8 +73,8 @@ def near_identical(sources: dict[str, str], template: str, seconds: float = COMP
     by JPlag (installed in ``jplag``, by default installed_jplag()) within ``seconds``."""
     jplag = jplag or installed_jplag()
     java = shutil.which("java")
-    if java is None or not (jplag / DRIVER_JAR).is_file():
-        return Pairs(complete=False, seconds=seconds, failure="no_jplag")
+    if java is None or not (jplag / DRIVER_JAR).is_file():  # say which of the two is missing
+        return Pairs(complete=False, seconds=seconds, failure="no_java" if java is None else "no_jplag")
     if len(sources) < 2:
         return Pairs(seconds=seconds)
     copies: dict[str, list[str]] = {}  # text -> its participants, in order

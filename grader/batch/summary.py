@@ -242,17 +242,28 @@ class ClassSummary:
         w = self.word
         if not pdf.get("status"):
             return ""
-        lines = [w(f"pdf_{pdf['status']}")] + ([w("pdf_file", file=pdf["file"])] if pdf.get("file") else [])
+        lines = [self._pdf_status(pdf)] + ([w("pdf_file", file=pdf["file"])] if pdf.get("file") else [])
         lines += [self._pdf_difference(d) for d in pdf.get("differences", [])]
-        lines += [w("pdf_other", file=o["file"], status=w("pdf_" + o["status"])) for o in pdf.get("pdfs", [])
+        if pdf.get("functions_missing"):
+            lines.append(w("pdf_missing_functions", names=", ".join(pdf["functions_missing"])))
+        lines += [w("pdf_other", file=o["file"], status=self._pdf_status(o)) for o in pdf.get("pdfs", [])
                   if o["file"] != pdf.get("file")]
         return "\n".join(lines)
+
+    def _pdf_status(self, pdf: dict) -> str:
+        """A PDF's status in words, with why it could not be read where it says."""
+        status = self.word(f"pdf_{pdf['status']}")
+        why = pdf.get("why")
+        if why and f"pdf_why_{why}" in catalogue.SUMMARY_WORDS:
+            colon = "：" if self.lang == "ja" else ": "
+            return f"{status}{colon}{self.word(f'pdf_why_{why}')}"
+        return status
 
     def _pdf_link(self, participant_id: str, pdf: dict, status: str) -> str:
         """The table cell's words: the status, linking to the student's line of the report PDFs'
         section when there is more to say than the status."""
         e = html.escape
-        if pdf.get("differences") or len(pdf.get("pdfs", [])) > 1:
+        if self._pdf_says_more(pdf):
             return f"<a href='#pdf-{e(participant_id)}'>{e(status)}</a>"
         return e(status)
 
@@ -261,9 +272,15 @@ class ClassSummary:
         quoted with other code, several PDFs), with all of it."""
         e, w, colon = html.escape, self.word, "：" if self.lang == "ja" else ": "
         items = [f"<li id='pdf-{e(r.participant_id)}'>{e(self._label(r.participant_id))}{colon}{self._pdf_cell(pdf)}</li>"
-                 for r in self.results if (pdf := r.result.get("report_pdf", {}))
-                 and (pdf.get("differences") or len(pdf.get("pdfs", [])) > 1)]
+                 for r in self.results if self._pdf_says_more(pdf := r.result.get("report_pdf", {}))]
         return "<ul class='pdfs'>" + ("".join(items) or f"<li>{e(w('none'))}</li>") + "</ul>"
+
+    @staticmethod
+    def _pdf_says_more(pdf: dict) -> bool:
+        """Whether a PDF check has more to say than its status (differences, functions not
+        quoted, why it could not be read, other PDFs)."""
+        return bool(pdf.get("differences") or pdf.get("functions_missing") or pdf.get("why")
+                    or len(pdf.get("pdfs", [])) > 1)
 
     def _pdf_cell(self, pdf: dict) -> str:
         """The report PDF's check in the students' table: its status, the PDF that holds the
@@ -271,11 +288,14 @@ class ClassSummary:
         e, w = html.escape, self.word
         if not pdf.get("status"):
             return "—"
-        cell = [e(w(f"pdf_{pdf['status']}"))]
+        cell = [e(self._pdf_status(pdf))]
         if pdf.get("file"):
             cell.append(f"<div class='hint'>{e(w('pdf_file', file=pdf['file']))}</div>")
         cell += [f"<div class='pdf-difference'>{e(self._pdf_difference(d))}</div>" for d in pdf.get("differences", [])]
-        cell += [f"<div class='hint'>{e(w('pdf_other', file=other['file'], status=w('pdf_' + other['status'])))}</div>"
+        if pdf.get("functions_missing"):
+            cell.append(f"<div class='hint'>{e(w('pdf_missing_functions', names=', '.join(pdf['functions_missing'])))}"
+                        "</div>")
+        cell += [f"<div class='hint'>{e(w('pdf_other', file=other['file'], status=self._pdf_status(other)))}</div>"
                  for other in pdf.get("pdfs", []) if other["file"] != pdf.get("file")]
         return "".join(cell)
 
