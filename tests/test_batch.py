@@ -172,8 +172,10 @@ def test_ctrl_c_stops_at_once_and_says_how_to_go_on(tmp_path):
     traceback (broken copy tried: without the handler, a KeyboardInterrupt traceback)."""
     make_class(tmp_path / "download.zip", 12, awkward=False)
     out = tmp_path / "out"
+    # (a shell's background job, as CI runs the tests, ignores SIGINT, and so would the batch)
     proc = subprocess.Popen([KFGRADE, "batch", tmp_path / "download.zip", "--out", out, "--lang", "ja", "--jobs", "1"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.5)
