@@ -251,6 +251,9 @@ STATUS_TITLES: dict[str, tuple[str, str]] = {
 }
 
 PHRASES: dict[str, tuple[str, str]] = {
+    # the punctuation between a label and what it labels, and between items of a list
+    "colon": (": ", "："),
+    "list_separator": ("; ", "；"),
     # the first line of every surface when the program a student runs freezes or dies ({function}:
     # words.stopped_function), whatever its points
     "program_freezes": ("Your program freezes when run: {function} does not return.",

@@ -29,7 +29,7 @@ from .store import ResultStore, StoredResult, content_hash
 
 def missing_report(student: StudentSubmission, assignment: Assignment, lang: str = "en") -> Report:
     """The result of a participant with nothing to grade (why, in ``lang``: the submission's notes)."""
-    reason = ("；" if lang == "ja" else "; ").join(student.notes) or catalogue.batch_word("no_submission_file", lang)
+    reason = catalogue.phrase("list_separator", lang).join(student.notes) or catalogue.batch_word("no_submission_file", lang)
     return Report(Status.REJECTED, empty_parts(assignment), "keyframe_sample.cpp", reason=reason)
 
 

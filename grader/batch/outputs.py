@@ -29,7 +29,7 @@ def spreadsheet_text(text: str) -> str:
 def write_grades_csv(results: list[StoredResult], path: Path, lang: str = "en") -> None:
     """One row per participant, by participant id; no cell a spreadsheet would run. A result
     that is no grade has no score, and its notes end with why it was not graded."""
-    separator = "；" if lang == "ja" else "; "
+    separator = catalogue.phrase("list_separator", lang)
     with open(path, "w", newline="", encoding="utf-8") as f:
         writer = csv.writer(f)
         writer.writerow(GRADES_COLUMNS)

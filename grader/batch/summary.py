@@ -109,7 +109,7 @@ class ClassSummary:
         """The summary printed at the end of a batch."""
         w = self.word
         lines = [w("participants", count=self.count)]
-        colon = "：" if self.lang == "ja" else ": "
+        colon = catalogue.phrase("colon", self.lang)
         lines.append(w("scores_line", bins="  ".join(f"{label}{colon}{n}" for label, n in self.histogram),
                        not_graded=self.not_graded_count, compile_errors=self.compile_error_count))
         lines.append(w("per_part_line", parts="  ".join(
@@ -232,31 +232,32 @@ class ClassSummary:
 
     def _who_why(self, rows: list[tuple[str, str, str]]) -> str:
         """A list of students, each with why (linking to their line of the table)."""
-        e, colon = html.escape, "：" if self.lang == "ja" else ": "
+        e, colon = html.escape, catalogue.phrase("colon", self.lang)
         return "<ul>" + ("".join(f"<li><a href='#p-{e(pid)}'>{e(pid)} {e(name)}</a>{colon}{e(why)}</li>"
                                  for pid, name, why in rows) or f"<li>{e(self.word('none'))}</li>") + "</ul>"
 
-    def _pdf_text(self, pdf: dict) -> str:
-        """The report PDF's check in plain words (the table cell's hover): its status, the PDF
-        that holds the code, the differences, the other PDFs."""
+    def _pdf_lines(self, pdf: dict) -> list[tuple[str, str]]:
+        """The report PDF's check, a line each with its class on the page: its status, the PDF
+        that holds the code, the differences, the functions not quoted, the other PDFs."""
         w = self.word
-        if not pdf.get("status"):
-            return ""
-        lines = [self._pdf_status(pdf)] + ([w("pdf_file", file=pdf["file"])] if pdf.get("file") else [])
-        lines += [self._pdf_difference(d) for d in pdf.get("differences", [])]
+        lines = [("", self._pdf_status(pdf))] + ([("hint", w("pdf_file", file=pdf["file"]))] if pdf.get("file") else [])
+        lines += [("pdf-difference", self._pdf_difference(d)) for d in pdf.get("differences", [])]
         if pdf.get("functions_missing"):
-            lines.append(w("pdf_missing_functions", names=", ".join(pdf["functions_missing"])))
-        lines += [w("pdf_other", file=o["file"], status=self._pdf_status(o)) for o in pdf.get("pdfs", [])
+            lines.append(("hint", w("pdf_missing_functions", names=", ".join(pdf["functions_missing"]))))
+        lines += [("hint", w("pdf_other", file=o["file"], status=self._pdf_status(o))) for o in pdf.get("pdfs", [])
                   if o["file"] != pdf.get("file")]
-        return "\n".join(lines)
+        return lines
+
+    def _pdf_text(self, pdf: dict) -> str:
+        """The report PDF's check in plain words (the table cell's hover)."""
+        return "\n".join(text for _, text in self._pdf_lines(pdf)) if pdf.get("status") else ""
 
     def _pdf_status(self, pdf: dict) -> str:
         """A PDF's status in words, with why it could not be read where it says."""
         status = self.word(f"pdf_{pdf['status']}")
         why = pdf.get("why")
         if why and f"pdf_why_{why}" in catalogue.SUMMARY_WORDS:
-            colon = "：" if self.lang == "ja" else ": "
-            return f"{status}{colon}{self.word(f'pdf_why_{why}')}"
+            return f"{status}{catalogue.phrase('colon', self.lang)}{self.word(f'pdf_why_{why}')}"
         return status
 
     def _pdf_link(self, participant_id: str, pdf: dict, status: str) -> str:
@@ -270,7 +271,7 @@ class ClassSummary:
     def _pdfs(self) -> str:
         """The report PDFs' section: each student whose PDFs say more than a status (a function
         quoted with other code, several PDFs), with all of it."""
-        e, w, colon = html.escape, self.word, "：" if self.lang == "ja" else ": "
+        e, w, colon = html.escape, self.word, catalogue.phrase("colon", self.lang)
         items = [f"<li id='pdf-{e(r.participant_id)}'>{e(self._label(r.participant_id))}{colon}{self._pdf_cell(pdf)}</li>"
                  for r in self.results if self._pdf_says_more(pdf := r.result.get("report_pdf", {}))]
         return "<ul class='pdfs'>" + ("".join(items) or f"<li>{e(w('none'))}</li>") + "</ul>"
@@ -283,21 +284,12 @@ class ClassSummary:
                     or len(pdf.get("pdfs", [])) > 1)
 
     def _pdf_cell(self, pdf: dict) -> str:
-        """The report PDF's check in the students' table: its status, the PDF that holds the
-        code, where a function is quoted with other code, and each other PDF's status."""
-        e, w = html.escape, self.word
+        """The report PDF's check on the page: the status, then each other line in its class."""
+        e = html.escape
         if not pdf.get("status"):
             return "—"
-        cell = [e(self._pdf_status(pdf))]
-        if pdf.get("file"):
-            cell.append(f"<div class='hint'>{e(w('pdf_file', file=pdf['file']))}</div>")
-        cell += [f"<div class='pdf-difference'>{e(self._pdf_difference(d))}</div>" for d in pdf.get("differences", [])]
-        if pdf.get("functions_missing"):
-            cell.append(f"<div class='hint'>{e(w('pdf_missing_functions', names=', '.join(pdf['functions_missing'])))}"
-                        "</div>")
-        cell += [f"<div class='hint'>{e(w('pdf_other', file=other['file'], status=self._pdf_status(other)))}</div>"
-                 for other in pdf.get("pdfs", []) if other["file"] != pdf.get("file")]
-        return "".join(cell)
+        (_, status), *rest = self._pdf_lines(pdf)
+        return e(status) + "".join(f"<div class='{kind}'>{e(text)}</div>" for kind, text in rest)
 
     def _parts(self) -> str:
         e, w = html.escape, self.word
@@ -416,7 +408,7 @@ def summarise(results: list[StoredResult], sources: dict[str, str], template: st
     not_graded = [(r.participant_id, r.name, why_not_graded(r, lang)) for r in results if not r.is_a_grade]
     compile_errors = [(r.participant_id, r.name, why_not_graded(r, lang)) for r in results
                       if r.status == "compile_error"]
-    colon = "：" if lang == "ja" else ": "
+    colon = catalogue.phrase("colon", lang)
     notes = extra_notes + [f"{r.participant_id} {r.name}{colon}{n}" for r in results for n in r.notes]
     compared = {r.participant_id: sources[r.participant_id] for r in graded if r.participant_id in sources
                 and (authors is None or authors.get(r.participant_id) is not None)}

@@ -369,7 +369,7 @@ def reproduction(part: str, location: Location, lang: str) -> list[str]:
         lines.append("    key(" + ", ".join(_number(x) for x in (k.time, *k.pos, *angles)) + "),")
     lines.append("};")
     expected = catalogue.phrase("reproduce_expected", lang)
-    colon = "：" if lang == "ja" else ": "
+    colon = catalogue.phrase("colon", lang)
     s = _number(location.s) + "f"
     if part in POSITION_FUNCTIONS:
         e = location.expected.values
