@@ -130,8 +130,17 @@ CATALOGUE: dict[str, Entry] = {
                      "Use sin((1-s)θ)/sin θ and sin(sθ)/sin θ as the weights (θ = acos(dot)); keep nlerp only for nearly equal quaternions.",
                      "重みに sin((1-s)θ)/sin θ と sin(sθ)/sin θ（θ = acos(内積)）を使ってください。nlerp はほぼ等しい四元数のときだけにします。"),
     # ---- Euler
-    "euler.yaw_wrap": E("Yaw is not interpolated the short way across ±180 degrees{direction}.",
-                        "ヨー角が ±180° をまたぐとき近い方を回っていません{direction}。",
+    "slerp.holds_still": E(
+        "On small turns (here up to {largest_held:.1f}°) the orientation holds still at one key, then snaps to the "
+        "next: on a {turn:.1f}° turn it is {errors} off at s = {s_values}.",
+        "小さな回転（ここでは {largest_held:.1f}° まで）で、姿勢が一方のキーのまま止まり、次のキーで跳んでいます："
+        "{turn:.1f}° の回転で、s = {s_values} のとき {errors} ずれています。",
+        "A slerp that returns one of the keys when the quaternions are nearly equal (their dot product close to 1) "
+        "does this. There, interpolate linearly and normalise (nlerp) instead: for small angles that is exact enough.",
+        "四元数がほぼ等しいとき（内積が 1 に近いとき）に一方のキーをそのまま返す slerp がこうなります。その場合は"
+        "線形補間してから正規化（nlerp）してください。小さな角度ならそれで十分正確です。"),
+    "euler.yaw_wrap": E("Yaw is not interpolated the short way across ±180 degrees{direction}.{turns}",
+                        "ヨー角が ±180° をまたぐとき近い方を回っていません{direction}。{turns}",
                         "Bring the yaw difference into (-π, π]: subtract 2π if it is above π, add 2π if it is -π or below.",
                         "ヨー角の差を (-π, π] に収めてください：π より大きければ 2π を引き、-π 以下なら 2π を足します。"),
     # ---- playback
@@ -150,6 +159,23 @@ CATALOGUE: dict[str, Entry] = {
         "時間が進まないように見えます。",
         "Read a clock with milliseconds or finer: glutGet(GLUT_ELAPSED_TIME) / 1000.0, or std::chrono::steady_clock.",
         "ミリ秒以下まで分かる時計を使ってください：glutGet(GLUT_ELAPSED_TIME) / 1000.0 や std::chrono::steady_clock。"),
+    "playback.frozen": E(
+        "The animation does not move: while the clock runs, the animation time stays at {time:.3f} s.",
+        "アニメーションが動きません：時計が進んでも、アニメーションの時刻が {time:.3f} 秒のままです。",
+        "Usual causes: the elapsed time computed in integers (a whole number of milliseconds divided by 1000 is 0 "
+        "for any step under a second: divide by 1000.0), the step never added to animation_time, or the last "
+        "clock reading updated before the difference is taken.",
+        "よくある原因：経過時間を整数で計算している（整数のミリ秒を 1000 で割ると、1 秒未満は 0 になります。"
+        "1000.0 で割ってください）、刻みを animation_time に足していない、差を取る前に前回の時刻を更新している。"),
+    "playback.wrong_clamp": E(
+        "The time step is clamped to {clamp:g} s, not 0.1 s: one idle call advances the animation by at most "
+        "{clamp:g} s.",
+        "時間の刻みが 0.1 秒ではなく {clamp:g} 秒で頭打ちになっています：1 回の idle で最大 {clamp:g} 秒"
+        "しか進みません。",
+        "The clamp is 0.1 seconds: with dt in seconds, if (dt > 0.1) dt = 0.1; A clamp of 0.0001 s or of 100 s "
+        "comes from mixing milliseconds and seconds: turn the clock's reading into seconds first.",
+        "クランプは 0.1 秒です：dt を秒で表して if (dt > 0.1) dt = 0.1; とします。0.0001 秒や 100 秒で頭打ちに"
+        "なるのは、ミリ秒と秒を混同しているためです。時計の値を先に秒に直してください。"),
     "playback.no_loop": E("Playback does not start over after the last key.", "最後のキーの後、再生が最初に戻りません。",
                           "When animation_time reaches the last key's time, wrap it: animation_time = fmod(animation_time, end_time).",
                           "animation_time が最後のキーの時刻に達したら fmod(animation_time, end_time) で戻してください。"),
@@ -226,10 +252,13 @@ TITLES: dict[str, tuple[str, str]] = {
     "slerp.long_path": ("Turns the long way round", "遠回りの回転"),
     "slerp.conjugate_instead_of_negated": ("Conjugate q* instead of −q", "−q ではなく共役四元数 q* を使用"),
     "slerp.nlerp": ("nlerp instead of slerp", "slerp ではなく nlerp"),
+    "slerp.holds_still": ("Holds still on small turns, then snaps", "小さな回転で止まり、次のキーで跳ぶ"),
     "euler.yaw_wrap": ("Yaw goes the long way across ±180°", "ヨー角が ±180° で遠回り"),
     "playback.not_clamped": ("Time step not clamped to 0.1 s", "時間の刻みを 0.1 秒にクランプしていない"),
     "playback.per_frame": ("Fixed step per frame, not the clock", "時計でなくフレームごとに一定量"),
     "playback.whole_seconds": ("Clock counts whole seconds", "秒単位の時計"),
+    "playback.frozen": ("The animation does not move", "アニメーションが動かない"),
+    "playback.wrong_clamp": ("Step clamped to the wrong value", "刻みのクランプ値の誤り"),
     "playback.no_loop": ("Does not loop", "ループしない"),
     "playback.not_drawn": ("Model not drawn", "モデルが描画されない"),
     "playback.transposed": ("Drawn with the transposed rotation", "転置した回転で描画"),
@@ -263,6 +292,10 @@ PHRASES: dict[str, tuple[str, str]] = {
     "program_waits_for_clock": ("Your program's {function} waits for the clock inside one call: it could not be "
                                 "played here.",
                                 "{function}が 1 回の呼び出しの中で時計を待っているため、ここでは再生できませんでした。"),
+    "score_capped": ("So the score is capped at {cap:g} of {max_score:g}: in this course a program that freezes or "
+                     "crashes when run cannot get more (the parts add up to {uncapped:g}).",
+                     "そのため、得点は {max_score:g} 点中 {cap:g} 点までになります：この課題では、実行すると止まる・"
+                     "異常終了するプログラムはそれ以上の点になりません（各部分の合計は {uncapped:g} 点）。"),
     "program_crashes": ("Your program crashes when run, in {function}.",
                         "このプログラムは実行すると {function}で異常終了します。"),
     "program_ends": ("Your program ends when run, in {function}.",
@@ -292,8 +325,14 @@ PHRASES: dict[str, tuple[str, str]] = {
                          "できませんでした。コンパイラのメッセージとよくある原因は {report} にあります。"),
     "feedback_compile_line": (" (line {line})", "（{line} 行目）"),
     "feedback_found": (" {title}.", "{title}。"),
-    "direction_up": (" (going up across +180: wrapped only one way)", "（+180° を越えて増える向き：片方向しか処理していません）"),
-    "direction_down": (" (going down across -180: wrapped only one way)", "（-180° を越えて減る向き：片方向しか処理していません）"),
+    "direction_up": (" (going up across +180°: that direction is not wrapped right)",
+                     "（+180° を越えて増える向き：この向きの処理が正しくありません）"),
+    "direction_down": (" (going down across -180°: that direction is not wrapped right)",
+                       "（-180° を越えて減る向き：この向きの処理が正しくありません）"),
+    "yaw_turns": (" From yaw {yaw_from:.1f}° to {yaw_to:.1f}° it turns {yaw_turned:+.1f}°; the short way is "
+                  "{yaw_short:+.1f}°.",
+                  "ヨー角 {yaw_from:.1f}° から {yaw_to:.1f}° へ {yaw_turned:+.1f}° 回っています（近い方は "
+                  "{yaw_short:+.1f}°）。"),
     "direction_both": ("", ""),
     "with_keys_right": (" With the grader's keys in keyframes as well, it gives the right values: using keys is the whole fix.",
                         "採点のキーを keyframes にも入れると正しい値になります。keys を使うように直せば正解です。"),
@@ -977,6 +1016,16 @@ SCENARIO_TITLES: dict[str, tuple[str, str]] = {
     "irregular_steps": ("frames at uneven intervals (5 to 90 ms)", "フレーム間隔が不規則（5〜90 ms）"),
     "stall": ("a stall of 0.6 s between frames (clamp to 0.1 s)", "フレーム間が 0.6 秒止まる（0.1 秒で頭打ち）"),
     "loop": ("running past the last key (starts over)", "最後のキーを過ぎる（最初から再生）"),
+    "tiny_turns": ("turns of 3° to 12° between keys", "キー間の回転が 3〜12°"),
+    "near_half_turns": ("turns of 172° to 178° between keys", "キー間の回転が 172〜178°"),
+    "negative_dot_mixed": ("a small turn, a held pose and turns near 180°", "小さな回転・同じ姿勢・180° 近い回転"),
+    "yaw_at_half_turn": ("keys at yaw 180°, across ±180° and back, a steep pitch",
+                         "ヨー角 180° のキー、±180° を越えて戻る、急なピッチ角"),
+    "big_yaw_steps": ("yaw steps of 165° to 170° the short way", "近い方に 165〜170° 回るヨー角"),
+    "steep_pitch": ("pitch near ±90°", "ピッチ角が ±90° 近く"),
+    "slow_frames": ("a slow machine: frames 110 to 180 ms apart", "遅い PC：フレーム間隔 110〜180 ms"),
+    "fast_idle": ("idle called faster than the clock (steps of 0 to 5 ms)", "時計より速く呼ばれる idle（0〜5 ms 刻み）"),
+    "late_start": ("the first frame 1.5 s after start-up, the clock at 3 s", "起動の 1.5 秒後に最初のフレーム（時計は 3 秒）"),
 }
 
 # A part's name where a table's column head must be short (the full title shows on hover).

@@ -128,20 +128,152 @@ class FunctionPartGrader:
             return []
         return [("long_path", [i for i in remaining if self.long_path_samples(i).any()], {})]
 
+    def explain_holds_still(self, remaining: list[int], _mutants) -> list[tuple[str, list[int], dict]]:
+        """Slerp: every wrong sample of a scenario stays at one of its segment's keys while the
+        turn goes on (a slerp that gives up on small turns, by behaviour: any threshold)."""
+        if self.part.id != "slerp":
+            return []
+        held = [i for i in remaining if self.held_segments(i) is not None]
+        if not held:
+            return []
+        worst_turn, worst_seg, worst_i, largest = -1.0, 0, 0, 0.0
+        for i in held:
+            for seg, turn in self.held_segments(i).items():
+                largest = max(largest, turn)
+                if turn > worst_turn:
+                    worst_turn, worst_seg, worst_i = turn, seg, i
+        sc = self.scenarios[worst_i]
+        errors = compare.sample_errors(self.part.id, self.got[worst_i], self.expected[worst_i], sc.size)
+        inside = [(s, math.degrees(float(errors[q]))) for q, (seg, s) in enumerate(sc.queries)
+                  if seg == worst_seg and 0 < s < 1]
+        return [("holds_still", held, {"turn": worst_turn, "largest_held": largest,
+                                       "errors": ", ".join(f"{e:.1f}°" for _, e in inside),
+                                       "s_values": ", ".join(f"{s:.2f}" for s, _ in inside)})]
+
+    def held_segments(self, i: int) -> dict[int, float] | None:
+        """Segment -> its turn in degrees, for the segments of scenario i where the submission
+        holds still at one key: every sample inside is that key's orientation, and the turn is
+        bigger than the tolerance. None unless every wrong sample of the scenario is in one."""
+        sc = self.scenarios[i]
+        rots = compare.as_rotations(self.got[i])
+        if not np.isfinite(rots).all():
+            return None
+        wrong = self.wrong_samples(i)
+        held: dict[int, float] = {}
+        for seg in sorted({seg for q, (seg, _) in enumerate(sc.queries) if wrong[q]}):
+            inside = [q for q, (g, s) in enumerate(sc.queries) if g == seg and 0 < s < 1]
+            a, b = sc.keys[seg].matrix, sc.keys[seg + 1].matrix
+            turn = float(geometry.rotation_angle_between(a, b))
+            if not inside or turn <= 2 * self.tol.orientation_rad:
+                return None
+            at = [float(np.max(compare.orientation_errors(rots[inside], np.broadcast_to(k, (len(inside), 3, 3)))))
+                  for k in (a, b)]
+            if min(at) > self.tol.orientation_rad:
+                return None
+            held[seg] = math.degrees(turn)
+        if any(wrong[q] and seg not in held for q, (seg, _) in enumerate(sc.queries)):
+            return None
+        return held or None
+
+    def explain_yaw_long_way(self, remaining: list[int], _mutants) -> list[tuple[str, list[int], dict]]:
+        """Euler: the wrong samples are the right Euler interpolation but for yaw, which turns the
+        short way plus one or more whole turns (the long way, or more than a turn): by behaviour,
+        whatever the code that does it."""
+        if self.part.id != "euler":
+            return []
+        covered = [i for i in remaining if self.yaw_turns(i) is not None]
+        return [("yaw_wrap", covered, self.yaw_facts(covered))] if covered else []
+
+    def yaw_turns(self, i: int) -> dict[int, tuple[int, ...]] | None:
+        """Segment -> the k that fit, for scenario i, where every wrong sample of the segment is
+        the Euler interpolation whose yaw step is the short one plus k whole turns (k != 0; at
+        s = 0.25, 0.5, 0.75 two turns more or less look the same, so several k may fit); None
+        unless every wrong sample is explained so."""
+        sc = self.scenarios[i]
+        rots = compare.as_rotations(self.got[i])
+        if not np.isfinite(rots).all():
+            return None
+        wrong = self.wrong_samples(i)
+        close = self.tol.same_mistake_factor * self.tol.orientation_rad
+        turns: dict[int, tuple[int, ...]] = {}
+        for seg in sorted({seg for q, (seg, _) in enumerate(sc.queries) if wrong[q]}):
+            ya, pa, ra = geometry.matrix_to_euler(sc.keys[seg].matrix)
+            yb, pb, rb = geometry.matrix_to_euler(sc.keys[seg + 1].matrix)
+            short = wrap_angle(yb - ya)
+            queries = [q for q, (g, _) in enumerate(sc.queries) if g == seg and wrong[q]]
+            fits = tuple(k for k in (1, -1, 2, -2, 3, -3) if all(
+                float(geometry.rotation_angle_between(rots[q], geometry.euler_to_matrix(
+                    ya + s * (short + 2 * math.pi * k), pa + s * (pb - pa), ra + s * (rb - ra)))) <= close
+                for q in queries for s in [sc.queries[q][1]]))
+            if not fits:
+                return None
+            turns[seg] = fits
+        return turns or None
+
+    def yaw_facts(self, covered: list[int]) -> dict:
+        """The direction of the wrong crossings and, for a wrong segment whose turn the behaviour
+        tells (one k fits; the biggest such turn), where yaw goes from and to, how far it turns
+        and the short way."""
+        facts: dict = {"direction": self.yaw_direction(covered)}
+        best = None
+        for i in covered:
+            sc = self.scenarios[i]
+            for seg, fits in (self.yaw_turns(i) or {}).items():
+                if len(fits) != 1:
+                    continue
+                ya = geometry.matrix_to_euler(sc.keys[seg].matrix)[0]
+                yb = geometry.matrix_to_euler(sc.keys[seg + 1].matrix)[0]
+                short = wrap_angle(yb - ya)
+                turned = short + 2 * math.pi * fits[0]
+                if best is None or abs(turned - short) > abs(best[2] - best[3]):
+                    best = (ya, yb, turned, short)
+        if best is not None:
+            facts.update(zip(("yaw_from", "yaw_to", "yaw_turned", "yaw_short"), (math.degrees(v) for v in best)))
+        return facts
+
     def explain_known_mistake(self, remaining: list[int], mutants) -> list[tuple[str, list[int], dict]]:
         """A mutant of the reference that behaves like the submission there."""
         found = []
         for variant, covered in self.mutant_cover(mutants, remaining):
             kind = kind_of_variant(variant)
-            found.append((kind, covered, {"direction": self.yaw_direction(covered)} if kind == "yaw_wrap" else {}))
+            found.append((kind, covered, self.yaw_facts(covered) if kind == "yaw_wrap" else {}))
         return found
 
     def explain_not_rotation(self, remaining: list[int], _mutants) -> list[tuple[str, list[int], dict]]:
         """Orientation parts: a matrix that is no rotation."""
         if self.part.id in POSITION_PARTS:
             return []
-        return [("not_rotation", [i for i in remaining if compare.not_rotation(
-            compare.as_rotations(self.got[i]), self.tol).any()], {})]
+        clearly = [i for i in remaining if self.no_rotation_is_the_mistake(i)]
+        # Where the matrices are plainly no rotation elsewhere, a scenario of small turns whose
+        # every wrong matrix is off by a tenth of the tolerance or more is the same mistake, smaller.
+        smaller = [i for i in remaining if clearly and i not in clearly and self.wrong_matrices_off(i, 0.1)]
+        return [("not_rotation", clearly + smaller, {})]
+
+    def no_rotation_is_the_mistake(self, i: int) -> bool:
+        """Scenario i fails by matrices that are no rotation: one is beyond the orthonormality
+        tolerance, or every wrong sample's nearest rotation is right (all the error is in the
+        matrix not being one)."""
+        got = compare.as_rotations(self.got[i])
+        if not np.isfinite(got).all():
+            return False
+        if compare.not_rotation(got, self.tol).any():
+            return True
+        wrong = self.wrong_samples(i)
+        nearest = geometry.nearest_rotation(got[wrong])
+        expected = compare.as_rotations(self.expected[i])[wrong]
+        return bool((compare.orientation_errors(nearest, expected) <= self.tol.orientation_rad).all())
+
+    def wrong_samples(self, i: int) -> np.ndarray:
+        """Which samples of scenario i are wrong."""
+        sc = self.scenarios[i]
+        return ~compare.samples_pass(self.part.id, self.got[i], self.expected[i], sc.size, self.tol)
+
+    def wrong_matrices_off(self, i: int, fraction: float) -> bool:
+        """Whether every wrong matrix of scenario i is finite and off orthonormality by at least
+        ``fraction`` of the tolerance."""
+        got = compare.as_rotations(self.got[i])[self.wrong_samples(i)]
+        return bool(np.isfinite(got).all() and
+                    (geometry.orthonormality_error(got) >= fraction * self.tol.orthonormality).all())
 
     def explain_wrong(self, remaining: list[int], _mutants) -> list[tuple[str, list[int], dict]]:
         """Whatever is left: plainly wrong, with where the wrong values are when that is a clue."""
@@ -191,9 +323,27 @@ class FunctionPartGrader:
         """Whether the submission agrees with a variant on scenario i."""
         return compare.same_behaviour(self.part.id, self.got[i], variant_samples[i], self.scenarios[i].size, self.tol)
 
+    def mutant_right(self, variant_samples: list[np.ndarray], i: int) -> bool:
+        """Whether a variant passes scenario i (its mistake does not show there)."""
+        sc = self.scenarios[i]
+        return bool(compare.samples_pass(self.part.id, variant_samples[i], self.expected[i], sc.size, self.tol).all())
+
+    def nearer_than_reference(self, variant_samples: list[np.ndarray], i: int) -> bool:
+        """Whether the submission's worst distance to a variant on scenario i is below its worst
+        distance to the reference there (non-finite samples, which agree, count as 0)."""
+        size = self.scenarios[i].size
+        to_variant = compare.sample_errors(self.part.id, self.got[i], variant_samples[i], size)
+        to_reference = compare.sample_errors(self.part.id, self.got[i], self.expected[i], size)
+        both = np.isfinite(to_variant) & np.isfinite(to_reference)
+        return not both.any() or float(to_variant[both].max()) < float(to_reference[both].max())
+
     def mutant_cover(self, mutants: dict[str, list[np.ndarray]], failed: list[int]) -> list[tuple[str, list[int]]]:
-        """Greedy: the mutant that explains most failed scenarios first (ties: catalogue order)."""
-        explains = {name: {i for i in failed if self.behaves_like(samples, i)}
+        """Greedy: the mutant that explains most failed scenarios first (ties: catalogue order).
+        A mutant explains only scenarios where it is wrong itself, and where the submission is
+        nearer to it than to the reference: where mistakes are all small (tiny turns), a
+        submission a little off is within the factor of several mutants at once."""
+        explains = {name: {i for i in failed if self.behaves_like(samples, i) and not self.mutant_right(samples, i)
+                           and self.nearer_than_reference(samples, i)}
                     for name, samples in mutants.items() if name != STUB}
         left, cover = set(failed), []
         while left:
@@ -262,10 +412,22 @@ EXPLANATIONS = (
     ("reads_global_keyframes", FunctionPartGrader.explain_reads_global),
     ("non_finite", FunctionPartGrader.explain_non_finite),
     ("long_path", FunctionPartGrader.explain_long_path),
+    ("holds_still", FunctionPartGrader.explain_holds_still),
+    ("yaw_wrap (by behaviour)", FunctionPartGrader.explain_yaw_long_way),
     ("known mistake (a mutant)", FunctionPartGrader.explain_known_mistake),
     ("not_rotation", FunctionPartGrader.explain_not_rotation),
     ("wrong", FunctionPartGrader.explain_wrong),
 )
+
+
+def wrap_angle(a: float) -> float:
+    """An angle brought into (-pi, pi]."""
+    a = math.fmod(a, 2 * math.pi)
+    if a > math.pi:
+        a -= 2 * math.pi
+    elif a <= -math.pi:
+        a += 2 * math.pi
+    return a
 
 
 def on_long_arc(a: np.ndarray, b: np.ndarray, got: np.ndarray, tol: float) -> bool:

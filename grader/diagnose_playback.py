@@ -23,7 +23,8 @@ from .rubric import PartRubric, Tolerance
 from .run import Frames, PartRun, RunStatus
 from .scenarios import PLAYBACK_MAX_STEP, PlaybackScenario
 
-TIMING_KINDS = ("not_clamped", "no_loop", "per_frame", "whole_seconds")
+TIMING_KINDS = ("not_clamped", "no_loop", "per_frame", "whole_seconds", "frozen", "wrong_clamp")
+STILL_S = 1e-5  # the animation time moved less than this over a scenario: it stands still
 
 
 def frame_errors(frames: Frames, size: float) -> tuple[np.ndarray, np.ndarray]:
@@ -36,6 +37,42 @@ def frame_errors(frames: Frames, size: float) -> tuple[np.ndarray, np.ndarray]:
 def jumps(times: np.ndarray, end: float) -> np.ndarray:
     """How far the animation moved at each frame, modulo the loop."""
     return np.diff(np.concatenate([[0.0], times])) % end
+
+
+def drawn_times(drawn_pos: np.ndarray, keys) -> np.ndarray:
+    """The animation time each drawn position tells, to float precision: its projection on the
+    nearest segment of the contract's linear path through the keys (the harness's estimate
+    is on a 0.1 ms grid, too coarse for a step of 0.1 ms)."""
+    a = np.array([k.pos for k in keys[:-1]], dtype=np.float64)
+    b = np.array([k.pos for k in keys[1:]], dtype=np.float64)
+    t0 = np.array([k.time for k in keys[:-1]])
+    t1 = np.array([k.time for k in keys[1:]])
+    p = np.asarray(drawn_pos, dtype=np.float64)[:, None, :]
+    ab = b - a
+    length2 = np.maximum((ab * ab).sum(axis=-1), 1e-30)
+    u = np.clip(((p - a) * ab).sum(axis=-1) / length2, 0.0, 1.0)
+    distance = np.linalg.norm(p - (a + u[..., None] * ab), axis=-1)
+    distance = np.where(np.isfinite(distance), distance, np.inf)
+    nearest = np.argmin(distance, axis=1)
+    rows = np.arange(len(p))
+    return t0[nearest] + u[rows, nearest] * (t1[nearest] - t0[nearest])
+
+
+def clamp_law(raw: np.ndarray, moved: np.ndarray) -> float | None:
+    """The clamp c of a program whose every step (after the first frame) is min(clock step, c),
+    where some step was cut to c and another followed the clock below c (so that it is not a
+    fixed step per frame); None when the steps follow no such law."""
+    raw, moved = raw[1:], moved[1:]
+    cut = raw > moved + 2e-5
+    if not cut.any():
+        return None
+    c = float(np.median(moved[cut]))
+    if c < STILL_S:
+        return None
+    law = np.minimum(raw, c)
+    if not (np.abs(moved - law) <= np.maximum(2e-5, 0.02 * law)).all():
+        return None
+    return c if (raw < c - 2e-5).any() else None
 
 
 # How the program gives GLUT each callback the harness names (run.CALLBACKS): the name of the
@@ -139,11 +176,13 @@ class PlaybackPartGrader:
         found = [Diagnosis(self.failure_code(failure[0], facts), scenarios=(sc.name,), facts=facts)
                  for i, (sc, failure) in enumerate(zip(self.scenarios, self.student.failures)) if failure is not None
                  for facts in [self.stopped(failure[1], i)]]
-        explained = [self.explain(sc, frames, error, steady_per_frame=False) for sc, frames, error in wrong]
-        if any(d.kind == "per_frame" for d in explained):
-            # Seen where the clock's steps vary, a fixed step per frame also explains
-            # the steady scenarios, where it alone cannot be told from a wrong speed.
-            explained = [self.explain(sc, frames, error, steady_per_frame=True) for sc, frames, error in wrong]
+        explained = [self.explain(sc, frames, error, seen=frozenset()) for sc, frames, error in wrong]
+        seen = {d.kind for d in explained} | {f"clamp {v}" for d in explained for k, v in d.facts if k == "clamp"}
+        if seen & {"per_frame", "whole_seconds", "wrong_clamp"}:
+            # What one scenario shows explains others that alone could not tell it: a fixed step
+            # per frame where the clock is steady, a clamp of the wrong value where every step is
+            # cut, a seconds clock that stands still where no second begins.
+            explained = [self.explain(sc, frames, error, seen=frozenset(seen)) for sc, frames, error in wrong]
         found += explained
         passed = sum(v.passed for v in verdicts)
         score = round(self.part.max_score * passed / len(verdicts), 2)
@@ -155,7 +194,7 @@ class PlaybackPartGrader:
         pos, ang = frame_errors(frames, sc.size)
         return (pos <= self.tol.position_relative) & (ang <= self.tol.orientation_rad), pos + ang
 
-    def explain(self, sc: PlaybackScenario, frames: Frames, error: np.ndarray, steady_per_frame: bool) -> Diagnosis:
+    def explain(self, sc: PlaybackScenario, frames: Frames, error: np.ndarray, seen: frozenset) -> Diagnosis:
         """The one most specific finding for a wrong scenario."""
         if not frames.drawn.all():
             count = int((~frames.drawn).sum())
@@ -163,34 +202,50 @@ class PlaybackPartGrader:
         transposed = compare.orientation_errors(frames.drawn_rot, np.swapaxes(frames.own_rot, 1, 2))
         if (transposed <= self.tol.orientation_rad).all() and not (error <= self.tol.orientation_rad).all():
             return self.located("transposed", sc, frames, error)
-        timing = self.timing_mistake(sc, frames, steady_per_frame)
+        timing = self.timing_mistake(sc, frames, seen)
         if timing:
             kind, facts, frame = timing
             return self.located(kind, sc, frames, error, frame, facts)
         return self.located("wrong", sc, frames, error)
 
-    def timing_mistake(self, sc: PlaybackScenario, frames: Frames, steady_per_frame: bool):
-        """(kind, facts, frame) of a recognised timing mistake, or None."""
+    def timing_mistake(self, sc: PlaybackScenario, frames: Frames, seen: frozenset):
+        """(kind, facts, frame) of a recognised timing mistake, or None. ``seen``: the kinds (and
+        "clamp C") other scenarios of the run showed."""
         end = sc.keys[-1].time
         expected = np.array(sc.expected_times())
         raw = np.array(sc.raw_steps())
         est = frames.estimated_time
         moved = jumps(est, end)
         slack = 5 * self.tol.playback_time_s
+        precise = drawn_times(frames.drawn_pos, sc.keys)
+        precise_moved = jumps(precise, end)
+        seconds = np.array(sc.clock_ms) // 1000
+        new_second = np.diff(np.concatenate([[sc.start_ms // 1000], seconds])) != 0
+        if len(precise) > 2 and np.ptp(precise[1:]) < STILL_S:
+            if "whole_seconds" in seen and not new_second[1:].any():
+                return "whole_seconds", {}, 1  # a seconds clock where no second begins
+            return "frozen", {"time": float(precise[1])}, None
+        clamp = clamp_law(raw, precise_moved)
+        if clamp is None:
+            for fact in seen:  # a clamp seen elsewhere, where here every step is cut to it
+                if fact.startswith("clamp "):
+                    c = float(fact.split()[1])
+                    if (np.abs(precise_moved[1:] - np.minimum(raw[1:], c)) <= max(2e-5, 0.02 * c)).all():
+                        clamp = c
+        if clamp is not None and abs(clamp - PLAYBACK_MAX_STEP) > slack:
+            return "wrong_clamp", {"clamp": float(f"{clamp:.2g}")}, None  # float32 time sums blur the last digits
         for k in np.flatnonzero(raw > PLAYBACK_MAX_STEP + slack):
             if abs(moved[k] - raw[k] % end) < slack:
                 return "not_clamped", {"raw": float(raw[k]), "jump": float(moved[k])}, int(k)
         wraps = np.flatnonzero(np.diff(expected) < 0) + 1
         if len(wraps) and (est[wraps[0]:] >= end - slack - PLAYBACK_MAX_STEP).mean() > 0.5:
             return "no_loop", {}, int(wraps[0])
-        seconds = np.array(sc.clock_ms) // 1000
-        new_second = np.diff(np.concatenate([[sc.start_ms // 1000], seconds])) != 0
         still = np.abs(moved) < slack
         if new_second.any() and still[~new_second].all() and (~still[new_second]).any() and (~new_second).sum() > 2:
             # time() and its like: the clock counts whole seconds, so nothing moves in between
             first = int(np.flatnonzero(~new_second)[0])
             return "whole_seconds", {}, first
-        if (raw.std() > 0.01 or steady_per_frame) and moved[1:].std() < self.tol.playback_time_s:
+        if (raw.std() > 0.01 or "per_frame" in seen) and moved[1:].std() < self.tol.playback_time_s:
             worst = int(np.argmax(np.abs(moved - np.minimum(raw, PLAYBACK_MAX_STEP))))
             return "per_frame", {"step": float(np.median(moved[1:]))}, worst
         return None

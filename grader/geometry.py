@@ -86,6 +86,15 @@ def rotation_angle_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return 2.0 * np.arcsin(np.clip(d, 0.0, 1.0))
 
 
+def nearest_rotation(m: np.ndarray) -> np.ndarray:
+    """The rotation nearest to each matrix of a stack (..., 3, 3): U V^T of its SVD, with the
+    sign that makes the determinant +1."""
+    u, _, vt = np.linalg.svd(np.asarray(m, dtype=np.float64))
+    d = np.sign(np.linalg.det(u @ vt))
+    u = u * np.concatenate([np.ones(d.shape + (2,)), d[..., None]], axis=-1)[..., None, :]
+    return u @ vt
+
+
 def orthonormality_error(m: np.ndarray) -> np.ndarray:
     """||M^T M - I||_F, plus 2 where det M < 0 (a reflection is no rotation)."""
     m = np.asarray(m)

@@ -11,13 +11,13 @@ from pathlib import Path
 from . import catalogue, compare
 from .build import BuildError, Toolchain
 from .diagnose_functions import FunctionPartGrader
-from .diagnose_playback import PlaybackPartGrader, registered_functions
+from .diagnose_playback import PlaybackPartGrader, program_stops, registered_functions
 from .filmstrip import film_scenario, filmed_methods, filmstrip, frames_where_they_differ, method_keys
 from .head_start import HeadStart
 from .limits import GradingLimits, probe_again_limits
 from .motion import motion_traces
 from .reference_runs import ReferenceRuns
-from .result import PartResult, Report, Status, Trace
+from .result import PartResult, Report, ScoreCap, Status, Trace
 from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
 from .run import STUDENT, PartRun, RunStatus, combine_playbacks, run_functions, run_playback, run_probe
 from .shared_start import SharedStartRun, run_shared_start
@@ -114,7 +114,23 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
     output = b"".join(run.stdout + run.stderr for run in {id(r): r for r in student_runs.values()}.values())
     return Report(Status.GRADED, tuple(parts), file_name,
                   program_output=output[:PROGRAM_OUTPUT_BYTES].decode("utf-8", "replace"),
-                  traces=_traces(assignment, student_runs, reference), filmstrip=strip, filmed=filmed, motion=motion)
+                  traces=_traces(assignment, student_runs, reference), filmstrip=strip, filmed=filmed, motion=motion,
+                  score_cap=score_cap(assignment, parts))
+
+
+def score_cap(assignment: Assignment, parts: list[PartResult]) -> ScoreCap | None:
+    """The lowest cap of the parts whose rubric caps the total when the program stops there
+    (score_cap_when_program_stops) and whose run froze or crashed: playback, where the
+    program a student runs froze or died (program_stops); a function part, where its run did."""
+    caps = []
+    for rubric, result in zip(assignment.parts, parts):
+        if rubric.cap_when_stops is None:
+            continue
+        stops = any(program_stops(d) if rubric.id not in FUNCTION_PARTS else d.kind in ("crashed", "timeout")
+                    for d in result.diagnoses)
+        if stops:
+            caps.append(ScoreCap(rubric.id, rubric.cap_when_stops))
+    return min(caps, key=lambda c: c.cap, default=None)
 
 
 def _traces(assignment: Assignment, student: dict[str, PartRun], reference: dict[str, PartRun]) -> tuple[Trace, ...]:

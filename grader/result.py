@@ -106,6 +106,15 @@ class Trace:
 
 
 @dataclass(frozen=True)
+class ScoreCap:
+    """The rubric's cap on the total: the program a student runs froze or crashed in a part whose
+    rubric says the total may then be at most ``cap`` (rubric.PartRubric.cap_when_stops)."""
+
+    part: str
+    cap: float
+
+
+@dataclass(frozen=True)
 class Report:
     """The result of grading one file."""
 
@@ -123,10 +132,17 @@ class Report:
     filmed: tuple[str, ...] = field(default=(), compare=False, repr=False)
     # each function part's dense samples on the program's keys (motion.py), when pictures are asked for
     motion: tuple[Trace, ...] = field(default=(), compare=False, repr=False)
+    score_cap: ScoreCap | None = None
 
     @property
     def score(self) -> float:
-        """The sum of the parts' scores."""
+        """The sum of the parts' scores, at most the cap when one applies."""
+        total = self.parts_score
+        return min(total, self.score_cap.cap) if self.score_cap is not None else total
+
+    @property
+    def parts_score(self) -> float:
+        """The sum of the parts' scores, before any cap."""
         return round(sum(p.score for p in self.parts), 2)
 
     @property

@@ -37,6 +37,9 @@ class PartRubric:
     max_score: float
     function_scenarios: tuple[sc.FunctionScenario, ...]
     playback_scenarios: tuple[sc.PlaybackScenario, ...]
+    # score_cap_when_program_stops: when the program freezes or crashes in this part's run, the
+    # whole submission scores at most this (None: no cap)
+    cap_when_stops: float | None = None
 
     @property
     def scenario_names(self) -> list[str]:
@@ -79,7 +82,7 @@ def resolve_assignment(name_or_path: str | Path) -> Path:
 
 def assignment_names() -> list[str]:
     """The assignments that come with kfgrade."""
-    return sorted(p.stem for p in ASSIGNMENTS_DIR.glob("*.toml") if p.name != "scenarios.toml")
+    return sorted(p.stem for p in ASSIGNMENTS_DIR.glob("*.toml") if p.name not in ("scenarios.toml", "coverage.toml"))
 
 
 def load_assignment(path: Path | str = DEFAULT_ASSIGNMENT, seed: int | None = None) -> Assignment:
@@ -106,7 +109,12 @@ def load_assignment(path: Path | str = DEFAULT_ASSIGNMENT, seed: int | None = No
                 playbacks.append(book.playbacks[name])
             else:
                 raise RubricError(f"{path}: part {part_id!r} names unknown scenario {name!r}")
-        parts.append(PartRubric(part_id, float(spec["max_score"]), tuple(functions), tuple(playbacks)))
+        cap = spec.get("score_cap_when_program_stops")
+        if cap is not None and not (isinstance(cap, (int, float)) and cap >= 0):
+            raise RubricError(f"{path}: part {part_id!r}: score_cap_when_program_stops must be a number of points, "
+                              f"0 or more")
+        parts.append(PartRubric(part_id, float(spec["max_score"]), tuple(functions), tuple(playbacks),
+                                None if cap is None else float(cap)))
     missing = set(PART_ORDER) - {p.id for p in parts}
     parts += [PartRubric(part_id, 0.0, (), ()) for part_id in missing]  # every part is listed
     parts.sort(key=lambda p: PART_ORDER.index(p.id))

@@ -194,6 +194,20 @@ def random_orientation_scenario(rng: np.random.Generator, name: str) -> Function
     return FunctionScenario(name, "random big turns", keys, every_segment(n, s_values), public=False)
 
 
+def random_tiny_turn_scenario(rng: np.random.Generator, name: str) -> FunctionScenario:
+    """Five keys, each a small random turn (1 to 14 degrees) from the one before: where a slerp
+    that gives up below some angle holds still."""
+    n, m = 5, geometry.axis_angle(rng.normal(size=3), float(rng.uniform(0, 180)))
+    mats = [m]
+    for _ in range(n - 1):
+        m = m @ geometry.axis_angle(rng.normal(size=3), float(rng.uniform(1, 14)))
+        mats.append(m)
+    times = _random_times(rng, n)
+    keys = tuple(make_key(t, (0, 0, 0), r) for t, r in zip(times, mats))
+    s_values = [0.0, float(rng.uniform(0.1, 0.45)), float(rng.uniform(0.55, 0.9)), 1.0]
+    return FunctionScenario(name, "random small turns", keys, every_segment(n, s_values), public=False)
+
+
 def random_euler_scenario(rng: np.random.Generator, name: str) -> FunctionScenario:
     """Five keys of random Euler angles, yaw steps up to 170 degrees either way (no 180 tie)."""
     n = 5
@@ -214,6 +228,7 @@ RANDOM_KINDS = {
     "random_positions": random_position_scenario,
     "random_turns": random_orientation_scenario,
     "random_euler": random_euler_scenario,
+    "random_tiny_turns": random_tiny_turn_scenario,  # last: the kinds before keep their seeds
 }
 
 

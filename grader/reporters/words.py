@@ -97,7 +97,17 @@ def stopped_sentence(report: Report, lang: str) -> str:
         key = "program_freezes_main" if facts.get("stuck_in") == "main" else "program_freezes"
     else:
         key = "program_crashes" if str(facts.get("detail", "")).startswith("signal") else "program_ends"
-    return catalogue.phrase(key, lang, function=stopped_function(facts, lang))
+    sentence = catalogue.phrase(key, lang, function=stopped_function(facts, lang))
+    return sentence + cap_sentence(report, lang, " " if lang == "en" else "")
+
+
+def cap_sentence(report: Report, lang: str, before: str = "") -> str:
+    """'So the score is capped at 50 of 100 ...' (after ``before``), or '' when no cap applies."""
+    cap = report.score_cap
+    if cap is None or report.status is not Status.GRADED:
+        return ""
+    return before + catalogue.phrase("score_capped", lang, cap=cap.cap, max_score=report.max_score,
+                                     uncapped=report.parts_score)
 
 
 def _facts(d: Diagnosis, lang: str) -> dict:
@@ -108,6 +118,8 @@ def _facts(d: Diagnosis, lang: str) -> dict:
         facts["detail"] = catalogue.failure_text(str(facts["detail"]), lang)
     if "direction" in facts:
         facts["direction"] = catalogue.phrase(f"direction_{facts['direction']}", lang)
+    if d.code == "euler.yaw_wrap":
+        facts["turns"] = catalogue.phrase("yaw_turns", lang, **facts) if "yaw_turned" in facts else ""
     if "with_keys" in facts:
         facts["with_keys"] = catalogue.phrase(f"with_keys_{facts['with_keys']}", lang)
     return facts
