@@ -98,6 +98,13 @@ def _parser() -> argparse.ArgumentParser:
                                          "then every VPL evaluation starts warm)")
     cache.add_argument("--build", action="store_true", required=True)
     _common(cache)
+    check = sub.add_parser("assignment", help="check an assignment file: the reference passes, every mutant is "
+                                              "caught and named, every regime of coverage.toml is reached")
+    check.add_argument("action", choices=["check"])
+    check.add_argument("file", help="an assignment file, or the name of one that comes with kfgrade (report, ...)")
+    check.add_argument("--reference", type=Path, default=None, help="an instructor's own model answer")
+    check.add_argument("--seed", type=int, default=None, help="the random scenarios' seed (default: the file's)")
+    check.add_argument("--jobs", type=positive_int, default=2, help="parts run at once (default 2)")
     ref = sub.add_parser("reference", help="check the reference against its golden answers, or update them")
     mode = ref.add_mutually_exclusive_group(required=True)
     mode.add_argument("--check", action="store_true", help="recompile, resample, fail on any drift")
@@ -193,6 +200,8 @@ def main(argv: list[str] | None = None) -> int:
         return int(e.code or 0)
     if args.command == "grade":
         return _grade(args)
+    if args.command == "assignment":
+        return _check_assignment(args)
     assignment = _assignment(args)
     if assignment is None:
         return 2
@@ -222,6 +231,29 @@ def main(argv: list[str] | None = None) -> int:
         from .service import command
         return command.run_worker(args, assignment, _toolchain(args), _allow_unsafe(args))
     return _reference(args, assignment)
+
+
+def _check_assignment(args) -> int:
+    """kfgrade assignment check FILE: 0 when it passes, 1 when it does not, 2 for a usage error."""
+    from .assignment_check import check_assignment, render
+    from .rubric import RubricError, load_assignment
+    if args.reference is not None and not args.reference.is_file():
+        print(f"kfgrade: no such model answer: {args.reference}", file=sys.stderr)
+        return 2
+    try:
+        assignment = load_assignment(args.file, _seed(args))
+    except (OSError, RubricError, KeyError, ValueError) as e:
+        print(f"kfgrade: cannot read the assignment {args.file}: {e}", file=sys.stderr)
+        return 2
+    from .sandbox import SandboxUnavailable, open_sandbox
+    try:
+        sandbox = open_sandbox(allow_rlimits_only=False)
+    except SandboxUnavailable as e:
+        print(f"kfgrade: {e}", file=sys.stderr)
+        return 1
+    check = check_assignment(assignment, _toolchain(args), sandbox, jobs=args.jobs)
+    sys.stdout.write(render(check))
+    return 0 if check.passed else 1
 
 
 def _assignment(args):

@@ -156,6 +156,12 @@ glm::mat3 SlerpNlerp(const Keys& k, int seg, float s) {
     if (glm::dot(a, b) < 0) b = -b;
     return glm::mat3_cast(Nlerp(a, b, s));
 }
+// Gives up on small turns: the first key while the quaternions' dot product is above 0.99
+// (turns under about 16 degrees), so the orientation holds still, then snaps.
+glm::mat3 SlerpHoldsStill(const Keys& k, int seg, float s) {
+    const glm::quat a = glm::quat_cast(k[seg].ori), b = glm::quat_cast(k[seg + 1].ori);
+    return std::fabs(glm::dot(a, b)) > 0.99f ? k[seg].ori : InterpolateOrientationSlerp(k, seg, s);
+}
 glm::mat3 SlerpTransposed(const Keys& k, int seg, float s) { return InterpolateOrientationSlerp(Transposed(k), seg, s); }
 glm::mat3 SlerpReversed(const Keys& k, int seg, float s) { return InterpolateOrientationSlerp(k, seg, 1 - s); }
 glm::mat3 MatrixLerp(const Keys& k, int seg, float s) { return k[seg].ori * (1 - s) + k[seg + 1].ori * s; }
@@ -168,6 +174,9 @@ float WrapUpOnly(float d) { return d <= -kPi ? d + 2 * kPi : d; }
 glm::mat3 EulerNoWrap(const Keys& k, int seg, float s) { return EulerWithYawDelta(k, seg, s, NoWrap); }
 glm::mat3 EulerWrapDownOnly(const Keys& k, int seg, float s) { return EulerWithYawDelta(k, seg, s, WrapDownOnly); }
 glm::mat3 EulerWrapUpOnly(const Keys& k, int seg, float s) { return EulerWithYawDelta(k, seg, s, WrapUpOnly); }
+// Wraps both ways, the second with the sign of the first: -310 degrees becomes -670.
+float WrapSignTypo(float d) { return d > kPi ? d - 2 * kPi : d < -kPi ? d - 2 * kPi : d; }
+glm::mat3 EulerWrapSignTypo(const Keys& k, int seg, float s) { return EulerWithYawDelta(k, seg, s, WrapSignTypo); }
 glm::mat3 EulerTransposed(const Keys& k, int seg, float s) { return InterpolateOrientationEuler(Transposed(k), seg, s); }
 glm::mat3 EulerReversed(const Keys& k, int seg, float s) { return InterpolateOrientationEuler(k, seg, 1 - s); }
 
@@ -202,6 +211,7 @@ const RegisterVariant kVariants[] = {
     {"slerp", "conjugate_instead_of_negated~short_way", SlerpConjugateShortWay},
     {"slerp", "conjugate_instead_of_negated~formula", SlerpConjugateFormula},
     {"slerp", "nlerp", SlerpNlerp},
+    {"slerp", "holds_still", SlerpHoldsStill},
     {"slerp", "transposed", SlerpTransposed},
     {"slerp", "matrix_lerp", MatrixLerp},
     {"slerp", "reversed_s", SlerpReversed},
@@ -209,6 +219,7 @@ const RegisterVariant kVariants[] = {
     {"euler", "yaw_wrap~one_way_down", EulerWrapDownOnly},
     {"euler", "yaw_wrap~one_way_up", EulerWrapUpOnly},
     {"euler", "yaw_wrap~none", EulerNoWrap},
+    {"euler", "yaw_wrap~sign_typo", EulerWrapSignTypo},
     {"euler", "transposed", EulerTransposed},
     {"euler", "matrix_lerp", MatrixLerp},
     {"euler", "reversed_s", EulerReversed},
