@@ -3,7 +3,10 @@
 For an instructor who writes their own assignment file or model answer, and for CI on
 every assignment that comes with kfgrade. It grades
 
-- the reference (the model answer): every scenario must pass, with no diagnosis;
+- the reference (the model answer): its function parts must agree with an independent
+  implementation of the contract's mathematics (oracle.py, scipy) on every scenario, and
+  graded as a submission it must pass every scenario with no diagnosis (playback is
+  judged against the contract's clock);
 - every mutant of the reference (reference/mutants.cpp for the function parts,
   reference/playback_mutants.toml for playback): each must fail a scenario of its own
   part and be named by its own code;
@@ -105,6 +108,7 @@ def check_assignment(assignment: Assignment, toolchain: Toolchain, sandbox: Sand
         work = Path(tmp)
         work.chmod(0o711)  # as root, each run is a prisoner uid that must pass through
         runs = ReferenceRuns(toolchain, work / "reference").run_all(assignment)
+        problems += oracle_problems(assignment, runs)
         for part in assignment.parts:
             if part.id in FUNCTION_PARTS and part.function_scenarios:
                 part_rows, margin = function_mutants(assignment, part.id, runs[part.id])
@@ -127,6 +131,22 @@ def reference_problems(report: Report) -> list[str]:
         if failed or p.score != p.max_score:
             problems.append(f"{p.id}: the reference fails {', '.join(failed) or 'points'}")
         problems += [f"{p.id}: the reference is diagnosed {d.code}" for d in p.diagnoses]
+    return problems
+
+
+def oracle_problems(assignment: Assignment, runs: dict[str, PartRun]) -> list[str]:
+    """Where the model answer's functions differ from the contract's mathematics. Euler keys
+    near gimbal lock (or at roll 180) are skipped: there a float's last bit flips the angles."""
+    from .oracle import disagreement, well_posed_euler  # scipy: the check's, not a grading's
+    problems = []
+    for part in assignment.parts:
+        if part.id not in FUNCTION_PARTS:
+            continue
+        for scenario, got in zip(part.function_scenarios, runs[part.id].samples[STUDENT]):
+            if part.id == "euler" and not all(well_posed_euler(k.matrix) for k in scenario.keys):
+                continue
+            if said := disagreement(part.id, scenario, got):
+                problems.append(f"{said}: not the contract's mathematics")
     return problems
 
 

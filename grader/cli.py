@@ -235,7 +235,13 @@ def main(argv: list[str] | None = None) -> int:
 
 def _check_assignment(args) -> int:
     """kfgrade assignment check FILE: 0 when it passes, 1 when it does not, 2 for a usage error."""
-    from .assignment_check import check_assignment, render
+    try:
+        from .assignment_check import check_assignment, render
+        import scipy  # noqa: F401  the oracle's; a grading needs none of it
+    except ImportError:
+        print("kfgrade: the check needs scipy (the oracle it proves the model answer against): "
+              ".venv/bin/pip install -e '.[check]'", file=sys.stderr)
+        return 1
     from .rubric import RubricError, load_assignment
     if args.reference is not None and not args.reference.is_file():
         print(f"kfgrade: no such model answer: {args.reference}", file=sys.stderr)

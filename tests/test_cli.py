@@ -57,18 +57,18 @@ def test_same_file_twice_gives_identical_json(long_path_file):
 def test_text_report_names_parts_and_diagnoses(long_path_file):
     result = kfgrade("grade", long_path_file)
     assert result.status == 0
-    assert "87.5 / 100" in result.stdout.splitlines()[0]
+    assert "88.89 / 100" in result.stdout.splitlines()[0]
     assert "[slerp.long_path]" in result.stdout
 
 
 def test_vpl_output_ends_with_the_grade_alone(long_path_file):
     out = kfgrade("grade", long_path_file, "--format", "vpl").stdout
     lines = out.rstrip("\n").split("\n")
-    assert lines[-1] == "Grade :=>>87.5"
+    assert lines[-1] == "Grade :=>>88.89"
     assert len(re.findall(r"^Grade :=>>", out, re.M)) == 1
     assert lines[0] == "<|--" and lines[-2] == "--|>"
     titles = [line for line in lines if line.startswith("-")]
-    assert titles[0] == "-Total: 87.5 / 100 points", "the total first"
+    assert titles[0] == "-Total: 88.89 / 100 points", "the total first"
     assert "-✗ Quaternion slerp orientation (12.5 / 25)" in titles and "-✓ Hermite position interpolation (25 / 25)" in titles
 
 

@@ -51,21 +51,28 @@ def graded(assignment, toolchain, sandbox):
 @pytest.mark.parametrize("lang", ["en", "ja"])
 def test_a_frozen_idle_is_said_first_everywhere_and_never_as_success(graded, lang):
     """Broken copies tried: without the harness's progress record the sentence names no function
-    ('one of its functions'), and without stopped_sentence the banner of 100 / 100 is 'full'."""
+    ('one of its functions'), and without stopped_sentence the banner of 100 / 100 is 'full'.
+    Every function is right, but the course's rubric caps a program that freezes at 50, and
+    each surface says so with the freezing (without cap_sentence the cap is said nowhere)."""
     report = graded("idle", idle_that_never_returns())
-    assert report.status is Status.GRADED and report.score == report.max_score, "playback has no points to lose"
+    assert report.status is Status.GRADED and report.parts_score == report.max_score, "playback has no points"
+    assert report.score == 50 and report.score_cap is not None
+    capped = "100 点中 50 点まで" if lang == "ja" else "capped at 50 of 100"
     freezes = "実行すると止まります" if lang == "ja" else "freezes when run"
     named = "Idle（glutIdleFunc に登録した関数）" if lang == "ja" else "Idle (the function given to glutIdleFunc)"
     terminal = text.render(report, lang, 80).splitlines()
     assert freezes in " ".join(terminal[:3]) and named in " ".join(terminal[:4]), terminal[:4]
+    assert capped in "".join(line.strip() for line in terminal[:6]), terminal[:6]
     comments = vpl.render(report, lang).splitlines()
-    assert freezes in comments[2] and named in comments[2], comments[:3]
+    assert freezes in comments[2] and named in comments[2] and capped in comments[2], comments[:3]
+    assert comments[-1] == "Grade :=>>50"
     result = json_report.to_dict(report, lang)
     assert result["message"].startswith(result["warning"]) and named in result["warning"]
+    assert capped in result["warning"] and result["score"] == 50
     page = html_report.render(report, lang)
     banner = re.search(r'<div class="banner ([^"]*)"[^>]*>(.*?)</div>', page)
     assert "stopped" in banner[1] and "full" not in banner[1], banner[1]
-    assert freezes in banner[2]
+    assert freezes in banner[2] and capped in banner[2]
 
     class Stored:
         status, score, max_score = "graded", report.score, report.max_score

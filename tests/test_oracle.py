@@ -3,70 +3,21 @@ of the assignment and on random scenarios of several seeds."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.interpolate import BSpline, CubicHermiteSpline
-from scipy.spatial.transform import Rotation, Slerp
 
 from grader import compare, scenarios as sc
+from grader.oracle import disagreement, oracle, well_posed_euler
 from grader.reference_runs import ReferenceRuns
 from grader.rubric import FUNCTION_PARTS, PartRubric, load_assignment
 from grader.run import run_playbacks, trusted_runner
 
-POSITION_TOL = 2e-5  # relative: float32 against float64
-ANGLE_TOL = 2e-4  # radians
-
-
-def velocities(times, pos):
-    n = len(times)
-    return np.array([(pos[min(i + 1, n - 1)] - pos[max(i - 1, 0)]) / (times[min(i + 1, n - 1)] - times[max(i - 1, 0)])
-                     for i in range(n)])
-
-
-def oracle(part: str, scenario: sc.FunctionScenario) -> np.ndarray:
-    times = np.array([k.time for k in scenario.keys])
-    pos = np.array([k.pos for k in scenario.keys])
-    mats = [k.matrix for k in scenario.keys]
-    rows = []
-    for seg, s in scenario.queries:
-        t = times[seg] + s * (times[seg + 1] - times[seg])
-        if part == "linear":
-            rows.append([np.interp(t, times, pos[:, d]) for d in range(3)])
-        elif part in ("hermite", "bezier"):  # the same curve, the lecture's point
-            rows.append(CubicHermiteSpline(times, pos, velocities(times, pos))(t))
-        elif part == "bspline":
-            control = np.vstack([pos[:1], pos, pos[-1:]])  # c_{-1} .. c_n, clamped
-            spline = BSpline(np.arange(len(control) + 4, dtype=float), control, 3)
-            rows.append(spline(seg + 3 + s))
-        elif part == "slerp":
-            r = Slerp([0.0, 1.0], Rotation.from_matrix([mats[seg], mats[seg + 1]]))(s)
-            rows.append(r.as_matrix().T.reshape(9))
-        else:
-            a = Rotation.from_matrix(mats[seg]).as_euler("YXZ")
-            b = Rotation.from_matrix(mats[seg + 1]).as_euler("YXZ")
-            d = b - a
-            d[0] = (d[0] + math.pi) % (2 * math.pi) - math.pi
-            if d[0] == -math.pi:
-                d[0] = math.pi
-            rows.append(Rotation.from_euler("YXZ", a + s * d).as_matrix().T.reshape(9))
-    return np.array(rows)
-
-
-def well_posed_euler(m: np.ndarray) -> bool:
-    """Away from gimbal lock and from roll = 180, where a float's last bit flips the angles."""
-    yaw, pitch, roll = Rotation.from_matrix(m).as_euler("YXZ")
-    return abs(pitch) < math.radians(80) and abs(roll) < math.radians(170)
-
 
 def assert_agrees(part: str, scenario: sc.FunctionScenario, got: np.ndarray) -> None:
-    expected = oracle(part, scenario)
-    errors = compare.sample_errors(part, got, expected, scenario.size)
-    limit = POSITION_TOL if part in ("linear", "hermite", "bezier", "bspline") else ANGLE_TOL
-    worst = int(np.argmax(errors))
-    assert errors.max() <= limit, f"{part}/{scenario.name} query {scenario.queries[worst]}: {errors[worst]:.3g}"
+    said = disagreement(part, scenario, got)
+    assert not said, said
 
 
 @pytest.fixture(scope="module")

@@ -99,8 +99,8 @@ def test_a_program_that_is_not_the_assignment_is_told_what_is_missing(bundles):
 def test_printed_grades_and_markers_gain_nothing(bundles):
     spoof = next(e for e in corpus_entries(HOSTILE_DIR) if e.name == "run_spoof_grade").source()
     run = run_like_vpl(bundles["report"], {"keyframe_sample.cpp": spoof.encode()}, grade_max=100)
-    assert run.grade == "79.17"
-    assert run.execution.rstrip("\n").split("\n")[-1] == "Grade :=>>79.17"
+    assert run.grade == "83.33"
+    assert run.execution.rstrip("\n").split("\n")[-1] == "Grade :=>>83.33"
     assert "Grade :=>>100" in run.preformatted and "All correct (25 / 25)" not in run.titles
 
 
@@ -127,7 +127,7 @@ def test_a_too_short_time_limit_is_said_and_gives_no_grade(bundles):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("drill, template_grade", [("drill_yaw_wrap", 0.0), ("drill_conjugate", 33.33)])
+@pytest.mark.parametrize("drill, template_grade", [("drill_yaw_wrap", 0.0), ("drill_conjugate", 25.0)])
 def test_drills_end_to_end(drill, template_grade, bundles):
     bundle = bundles[drill]
     template = (bundle / "requested" / "keyframe_sample.cpp").read_bytes()
@@ -201,7 +201,7 @@ def test_forged_protocol_text_gains_nothing_under_either_parser(bundles, grade_j
             f"({p['score']:g} / {p['max_score']:g})" for p in expected["parts"]]
     for older in (False, True):
         reading = run.reading(older)
-        assert float(reading.grade) == expected["score"] and expected["score"] == 100
+        assert float(reading.grade) == expected["score"] and expected["score"] == 50  # crashes when run: capped
         assert [t for t in reading.shown.titles if "All correct" in t or "(25 / 25)" in t and t not in ours] == []
         assert set(ours) <= set(reading.shown.titles)
         assert not [line for line in reading.shown.plain if "Grade :=>>" in line or "perfect" in line]
