@@ -94,13 +94,29 @@ def test_a_slerp_that_holds_still_on_small_turns_is_told_so_with_the_numbers(gra
 
 
 def test_the_sign_typo_yaw_is_the_yaw_wrap_with_how_far_it_turns(grade_json):
-    """-310° becomes -670°: no mutant need match for the behaviour to be named (broken copy
-    tried: without explain_yaw_long_way and the sign-typo mutant it is euler.wrong)."""
+    """-310° becomes -670°: the yaw wrap, said with how far it turns."""
     result = corpus_result("euler_yaw_wrap_sign_typo", grade_json)
     assert [d["code"] for p in result["parts"] for d in p["diagnoses"]] == ["euler.yaw_wrap"]
     message = messages_of(result, "euler.yaw_wrap")[0]
     assert "going up across +180°" in message
     assert re.search(r"it turns -6[0-9]{2}\.\d°; the short way is \+\d+\.\d°", message), message
+
+
+def test_a_yaw_mistake_no_mutant_makes_is_named_by_what_it_does(grade_json):
+    """The mirror typo (the first branch adds 2π: +310° becomes +670°) is no mutant of the
+    reference: only the behaviour names it (broken copy tried: without explain_yaw_long_way it
+    is euler.wrong, "compare your formula with the slides")."""
+    source = CorpusEntry("x", CORPUS_DIR / "euler_yaw_wrap_sign_typo.cpp").source()
+    typo = ("    if (dyaw > glm::pi<float>()) dyaw -= 2 * glm::pi<float>();\n"
+            "    else if (dyaw < -glm::pi<float>()) dyaw -= 2 * glm::pi<float>();\n")
+    assert typo in source
+    mirror = source.replace(typo, "    if (dyaw > glm::pi<float>()) dyaw += 2 * glm::pi<float>();\n"
+                                  "    else if (dyaw < -glm::pi<float>()) dyaw += 2 * glm::pi<float>();\n")
+    result = grade_json(mirror)
+    assert [d["code"] for p in result["parts"] for d in p["diagnoses"]] == ["euler.yaw_wrap"]
+    message = messages_of(result, "euler.yaw_wrap")[0]
+    assert "going down across -180°" in message
+    assert re.search(r"it turns \+6[0-9]{2}\.\d°; the short way is -\d+\.\d°", message), message
 
 
 def test_an_animation_that_never_moves_is_frozen_not_per_frame(grade_json):
