@@ -110,7 +110,7 @@ def load_assignment(path: Path | str = DEFAULT_ASSIGNMENT, seed: int | None = No
             else:
                 raise RubricError(f"{path}: part {part_id!r} names unknown scenario {name!r}")
         cap = spec.get("score_cap_when_program_stops")
-        if cap is not None and not (isinstance(cap, (int, float)) and cap >= 0):
+        if cap is not None and (isinstance(cap, bool) or not isinstance(cap, (int, float)) or cap < 0):
             raise RubricError(f"{path}: part {part_id!r}: score_cap_when_program_stops must be a number of points, "
                               f"0 or more")
         parts.append(PartRubric(part_id, float(spec["max_score"]), tuple(functions), tuple(playbacks),

@@ -181,31 +181,28 @@ def random_position_scenario(rng: np.random.Generator, name: str) -> FunctionSce
     return FunctionScenario(name, "random keys at uneven times", keys, every_segment(n, s_values), public=False)
 
 
-def random_orientation_scenario(rng: np.random.Generator, name: str) -> FunctionScenario:
-    """Five keys, each a big random turn (60 to 165 degrees) from the one before."""
+def _random_turns(rng: np.random.Generator, name: str, about: str, low_deg: float, high_deg: float) -> FunctionScenario:
+    """Five keys, each a random turn of low_deg to high_deg from the one before, at uneven times."""
     n, m = 5, geometry.axis_angle(rng.normal(size=3), float(rng.uniform(0, 180)))
     mats = [m]
     for _ in range(n - 1):
-        m = m @ geometry.axis_angle(rng.normal(size=3), float(rng.uniform(60, 165)))
+        m = m @ geometry.axis_angle(rng.normal(size=3), float(rng.uniform(low_deg, high_deg)))
         mats.append(m)
     times = _random_times(rng, n)
     keys = tuple(make_key(t, (0, 0, 0), r) for t, r in zip(times, mats))
     s_values = [0.0, float(rng.uniform(0.1, 0.45)), float(rng.uniform(0.55, 0.9)), 1.0]
-    return FunctionScenario(name, "random big turns", keys, every_segment(n, s_values), public=False)
+    return FunctionScenario(name, about, keys, every_segment(n, s_values), public=False)
+
+
+def random_orientation_scenario(rng: np.random.Generator, name: str) -> FunctionScenario:
+    """Five keys, each a big random turn (60 to 165 degrees) from the one before."""
+    return _random_turns(rng, name, "random big turns", 60, 165)
 
 
 def random_tiny_turn_scenario(rng: np.random.Generator, name: str) -> FunctionScenario:
     """Five keys, each a small random turn (1 to 14 degrees) from the one before: where a slerp
     that gives up below some angle holds still."""
-    n, m = 5, geometry.axis_angle(rng.normal(size=3), float(rng.uniform(0, 180)))
-    mats = [m]
-    for _ in range(n - 1):
-        m = m @ geometry.axis_angle(rng.normal(size=3), float(rng.uniform(1, 14)))
-        mats.append(m)
-    times = _random_times(rng, n)
-    keys = tuple(make_key(t, (0, 0, 0), r) for t, r in zip(times, mats))
-    s_values = [0.0, float(rng.uniform(0.1, 0.45)), float(rng.uniform(0.55, 0.9)), 1.0]
-    return FunctionScenario(name, "random small turns", keys, every_segment(n, s_values), public=False)
+    return _random_turns(rng, name, "random small turns", 1, 14)
 
 
 def random_euler_scenario(rng: np.random.Generator, name: str) -> FunctionScenario:

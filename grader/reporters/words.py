@@ -86,10 +86,11 @@ def stopped_program(report: Report) -> Diagnosis | None:
 
 
 def stopped_sentence(report: Report, lang: str) -> str:
-    """'Your program freezes when run: Idle (...) never returns.', or '' when it runs."""
+    """'Your program freezes when run: Idle (...) never returns.', and the rubric's cap on the
+    score when one applies; '' when it runs."""
     d = stopped_program(report)
     if d is None:
-        return ""
+        return cap_sentence(report, lang)  # a cap of a function part's crash
     facts = dict(d.facts)
     if d.kind == "clock_wait":
         key = "program_waits_for_clock"
