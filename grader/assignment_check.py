@@ -204,6 +204,9 @@ def render(check: AssignmentCheck) -> str:
     """The check as text: verdict on the reference, the mutation table, margins, coverage."""
     a = check.assignment
     lines = [f"kfgrade: checking the assignment {a.id} ({a.path})", ""]
+    caps = [f"{p.id}: at most {p.cap_when_stops:g} of {a.max_score:g} when the program freezes or crashes there"
+            for p in a.parts if p.cap_when_stops is not None]
+    lines.append("Score cap: " + ("; ".join(caps) if caps else "none"))
     lines.append("The reference: " + ("every scenario passes, no diagnosis" if not check.reference_problems
                                       else "WRONG"))
     lines += [f"  {p}" for p in check.reference_problems]
@@ -228,9 +231,13 @@ def render(check: AssignmentCheck) -> str:
     unnamed = [f"{m.part}/{m.mutant}" for m in check.mutants if m.unnamed]
     uncovered = [f"{pc.part}/{r.id}" for pc in check.coverage for r in pc.uncovered]
     lines.append("")
+    skipped = [f"{m.part}/{m.mutant}" for m in check.mutants if m.note]
+    if skipped:
+        lines.append(f"kfgrade: mutants not applied to this model answer (their text is not in it): "
+                     f"{', '.join(skipped)}")
     if check.passed:
-        lines.append(f"kfgrade: the assignment {a.id} passes: {len(check.mutants)} mutants caught and named, "
-                     f"every regime reached")
+        lines.append(f"kfgrade: the assignment {a.id} passes: {len(check.mutants) - len(skipped)} mutants caught and "
+                     f"named, every regime reached")
     else:
         if survivors:
             lines.append(f"kfgrade: mutants that survive (pass every scenario of their part): {', '.join(survivors)}")

@@ -329,10 +329,10 @@ PHRASES: dict[str, tuple[str, str]] = {
                      "（+180° を越えて増える向き：この向きの処理が正しくありません）"),
     "direction_down": (" (going down across -180°: that direction is not wrapped right)",
                        "（-180° を越えて減る向き：この向きの処理が正しくありません）"),
-    "yaw_turns": (" From yaw {yaw_from:.1f}° to {yaw_to:.1f}° it turns {yaw_turned:+.1f}°; the short way is "
-                  "{yaw_short:+.1f}°.",
-                  "ヨー角 {yaw_from:.1f}° から {yaw_to:.1f}° へ {yaw_turned:+.1f}° 回っています（近い方は "
-                  "{yaw_short:+.1f}°）。"),
+    "yaw_turns": (" In scenario '{yaw_scenario}', from yaw {yaw_from:.1f}° to {yaw_to:.1f}° it turns "
+                  "{yaw_turned:+.1f}°; the short way is {yaw_short:+.1f}°.",
+                  "シナリオ「{yaw_scenario}」では、ヨー角 {yaw_from:.1f}° から {yaw_to:.1f}° へ {yaw_turned:+.1f}° "
+                  "回っています（近い方は {yaw_short:+.1f}°）。"),
     "direction_both": ("", ""),
     "with_keys_right": (" With the grader's keys in keyframes as well, it gives the right values: using keys is the whole fix.",
                         "採点のキーを keyframes にも入れると正しい値になります。keys を使うように直せば正解です。"),
@@ -1016,7 +1016,7 @@ SCENARIO_TITLES: dict[str, tuple[str, str]] = {
     "irregular_steps": ("frames at uneven intervals (5 to 90 ms)", "フレーム間隔が不規則（5〜90 ms）"),
     "stall": ("a stall of 0.6 s between frames (clamp to 0.1 s)", "フレーム間が 0.6 秒止まる（0.1 秒で頭打ち）"),
     "loop": ("running past the last key (starts over)", "最後のキーを過ぎる（最初から再生）"),
-    "tiny_turns": ("turns of 3° to 12° between keys", "キー間の回転が 3〜12°"),
+    "tiny_turns": ("turns of 0.5° to 12° between keys", "キー間の回転が 0.5〜12°"),
     "near_half_turns": ("turns of 172° to 178° between keys", "キー間の回転が 172〜178°"),
     "negative_dot_mixed": ("a small turn, a held pose and turns near 180°", "小さな回転・同じ姿勢・180° 近い回転"),
     "yaw_at_half_turn": ("keys at yaw 180°, across ±180° and back, a steep pitch",

@@ -246,6 +246,11 @@ def _check_assignment(args) -> int:
     if args.reference is not None and not args.reference.is_file():
         print(f"kfgrade: no such model answer: {args.reference}", file=sys.stderr)
         return 2
+    from .rubric import assignment_names, resolve_assignment
+    if not resolve_assignment(args.file).is_file():
+        print(f"kfgrade: no assignment file {args.file} (give a path, or one of: {', '.join(assignment_names())})",
+              file=sys.stderr)
+        return 2
     try:
         assignment = load_assignment(args.file, _seed(args))
     except (OSError, RubricError, KeyError, ValueError) as e:
@@ -257,7 +262,13 @@ def _check_assignment(args) -> int:
     except SandboxUnavailable as e:
         print(f"kfgrade: {e}", file=sys.stderr)
         return 1
-    check = check_assignment(assignment, _toolchain(args), sandbox, jobs=args.jobs)
+    from .build import BuildError
+    try:
+        check = check_assignment(assignment, _toolchain(args), sandbox, jobs=args.jobs)
+    except BuildError as e:
+        print(f"kfgrade: the model answer {args.reference or 'reference/keyframe_sample.cpp'} could not be built "
+              f"with the mutants and the harness: {e}", file=sys.stderr)
+        return 1
     sys.stdout.write(render(check))
     return 0 if check.passed else 1
 

@@ -185,10 +185,11 @@ class FunctionPartGrader:
         return [("yaw_wrap", covered, self.yaw_facts(covered))] if covered else []
 
     def yaw_turns(self, i: int) -> dict[int, tuple[int, ...]] | None:
-        """Segment -> the k that fit, for scenario i, where every wrong sample of the segment is
-        the Euler interpolation whose yaw step is the short one plus k whole turns (k != 0; at
-        s = 0.25, 0.5, 0.75 two turns more or less look the same, so several k may fit); None
-        unless every wrong sample is explained so."""
+        """Segment -> the m that fit, for scenario i, where every wrong sample of the segment is
+        the Euler interpolation whose yaw step is the short one plus m half turns (m != 0: whole
+        turns, the long way or more; an odd m, a wrap by π instead of 2π, only on a step across
+        ±180; at s = 0.25, 0.5, 0.75 several m may fit); None unless every wrong sample is
+        explained so."""
         sc = self.scenarios[i]
         rots = compare.as_rotations(self.got[i])
         if not np.isfinite(rots).all():
@@ -201,9 +202,10 @@ class FunctionPartGrader:
             yb, pb, rb = geometry.matrix_to_euler(sc.keys[seg + 1].matrix)
             short = wrap_angle(yb - ya)
             queries = [q for q, (g, _) in enumerate(sc.queries) if g == seg and wrong[q]]
-            fits = tuple(k for k in (1, -1, 2, -2, 3, -3) if all(
+            crossing = abs(yb - ya) > math.pi
+            fits = tuple(m for m in (2, -2, 4, -4, 6, -6, 1, -1, 3, -3) if (m % 2 == 0 or crossing) and all(
                 float(geometry.rotation_angle_between(rots[q], geometry.euler_to_matrix(
-                    ya + s * (short + 2 * math.pi * k), pa + s * (pb - pa), ra + s * (rb - ra)))) <= close
+                    ya + s * (short + math.pi * m), pa + s * (pb - pa), ra + s * (rb - ra)))) <= close
                 for q in queries for s in [sc.queries[q][1]]))
             if not fits:
                 return None
@@ -211,24 +213,26 @@ class FunctionPartGrader:
         return turns or None
 
     def yaw_facts(self, covered: list[int]) -> dict:
-        """The direction of the wrong crossings and, for a wrong segment whose turn the behaviour
-        tells (one k fits; the biggest such turn), where yaw goes from and to, how far it turns
-        and the short way."""
+        """The direction of the wrong crossings and, for a segment whose turn the behaviour tells
+        (one m fits), the scenario, where yaw goes from and to, how far it turns and the short
+        way: the segment of the sample the diagnosis shows, else another of its scenario, else
+        of a public scenario (a hidden one's keys are not shown), else of any."""
         facts: dict = {"direction": self.yaw_direction(covered)}
-        best = None
-        for i in covered:
+        located, q = self.worst_sample(covered)
+        order = [located] + [i for i in covered if self.scenarios[i].public] + covered
+        for i in dict.fromkeys(order):
             sc = self.scenarios[i]
-            for seg, fits in (self.yaw_turns(i) or {}).items():
-                if len(fits) != 1:
-                    continue
-                ya = geometry.matrix_to_euler(sc.keys[seg].matrix)[0]
-                yb = geometry.matrix_to_euler(sc.keys[seg + 1].matrix)[0]
-                short = wrap_angle(yb - ya)
-                turned = short + 2 * math.pi * fits[0]
-                if best is None or abs(turned - short) > abs(best[2] - best[3]):
-                    best = (ya, yb, turned, short)
-        if best is not None:
-            facts.update(zip(("yaw_from", "yaw_to", "yaw_turned", "yaw_short"), (math.degrees(v) for v in best)))
+            told = {seg: fits[0] for seg, fits in (self.yaw_turns(i) or {}).items() if len(fits) == 1}
+            if not told:
+                continue
+            seg = sc.queries[q][0] if i == located and sc.queries[q][0] in told else min(told)
+            ya = geometry.matrix_to_euler(sc.keys[seg].matrix)[0]
+            yb = geometry.matrix_to_euler(sc.keys[seg + 1].matrix)[0]
+            short = wrap_angle(yb - ya)
+            values = (ya, yb, short + math.pi * told[seg], short)
+            facts.update(zip(("yaw_from", "yaw_to", "yaw_turned", "yaw_short"), (math.degrees(v) for v in values)))
+            facts["yaw_scenario"] = sc.name
+            break
         return facts
 
     def explain_known_mistake(self, remaining: list[int], mutants) -> list[tuple[str, list[int], dict]]:
@@ -311,9 +315,10 @@ class FunctionPartGrader:
                     qa, qb = (geometry.quat_cast(k.matrix) for k in (sc.keys[seg], sc.keys[seg + 1]))
                     negative.add(bool(qa @ qb < 0))
         right_elsewhere = some_right_inner or bool(passing)
-        if wrong_last and not wrong_first and right_elsewhere:
+        ends = self.part.id in POSITION_PARTS  # its words are of tangents and clamped indices
+        if ends and wrong_last and not wrong_first and right_elsewhere:
             return "last_segment"
-        if wrong_first and not wrong_last and right_elsewhere:
+        if ends and wrong_first and not wrong_last and right_elsewhere:
             return "first_segment"
         if negative == {True}:
             return "negative_dot"
@@ -384,8 +389,8 @@ class FunctionPartGrader:
                     directions.add("up" if d < 0 else "down")
         return directions.pop() if len(directions) == 1 else "both"
 
-    def diagnosis(self, kind: str, scenarios: list[int], **facts) -> Diagnosis:
-        """A diagnosis located at the worst sample of the given scenarios."""
+    def worst_sample(self, scenarios: list[int]) -> tuple[int, int]:
+        """(scenario, query) of the worst sample of the given scenarios: where a diagnosis is located."""
         worst = (-1.0, 0, 0)
         for i in scenarios:
             sc = self.scenarios[i]
@@ -394,7 +399,11 @@ class FunctionPartGrader:
             q = int(np.argmax(errors))
             if errors[q] > worst[0]:
                 worst = (float(errors[q]), i, q)
-        _, i, q = worst
+        return worst[1], worst[2]
+
+    def diagnosis(self, kind: str, scenarios: list[int], **facts) -> Diagnosis:
+        """A diagnosis located at the worst sample of the given scenarios."""
+        i, q = self.worst_sample(scenarios)
         sc = self.scenarios[i]
         got, expected = self.got[i][q], self.expected[i][q]
         if kind == "not_rotation":

@@ -59,10 +59,14 @@ def drawn_times(drawn_pos: np.ndarray, keys) -> np.ndarray:
 
 
 def clamp_law(raw: np.ndarray, moved: np.ndarray) -> float | None:
-    """The clamp c of a program whose every step (after the first frame) is min(clock step, c),
-    where some step was cut to c and another followed the clock below c (so that it is not a
-    fixed step per frame); None when the steps follow no such law."""
-    raw, moved = raw[1:], moved[1:]
+    """The clamp c of a program whose every step is min(clock step, c), where some step was cut
+    to c and another followed the clock below c (so that it is not a fixed step per frame):
+    over every frame, else after the first (whose step depends on where the program took its
+    first clock reading); None when the steps follow no such law."""
+    return _clamp_law(raw, moved) or _clamp_law(raw[1:], moved[1:])
+
+
+def _clamp_law(raw: np.ndarray, moved: np.ndarray) -> float | None:
     cut = raw > moved + 2e-5
     if not cut.any():
         return None
@@ -245,7 +249,7 @@ class PlaybackPartGrader:
             # time() and its like: the clock counts whole seconds, so nothing moves in between
             first = int(np.flatnonzero(~new_second)[0])
             return "whole_seconds", {}, first
-        if (raw.std() > 0.01 or "per_frame" in seen) and moved[1:].std() < self.tol.playback_time_s:
+        if (raw[1:].std() > 0.01 or "per_frame" in seen) and moved[1:].std() < self.tol.playback_time_s:
             worst = int(np.argmax(np.abs(moved - np.minimum(raw, PLAYBACK_MAX_STEP))))
             return "per_frame", {"step": float(np.median(moved[1:]))}, worst
         return None

@@ -126,7 +126,9 @@ def score_cap(assignment: Assignment, parts: list[PartResult]) -> ScoreCap | Non
     for rubric, result in zip(assignment.parts, parts):
         if rubric.cap_when_stops is None:
             continue
-        stops = any(program_stops(d) if rubric.id not in FUNCTION_PARTS else d.kind in ("crashed", "timeout")
+        # not clock_wait: a frame limiter that waits for the clock runs on a PC; only this grader's
+        # clock, which moves between frames, cannot play it
+        stops = any(d.kind in ("crashed", "timeout") and (rubric.id in FUNCTION_PARTS or program_stops(d))
                     for d in result.diagnoses)
         if stops:
             caps.append(ScoreCap(rubric.id, rubric.cap_when_stops))

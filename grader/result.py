@@ -141,6 +141,11 @@ class Report:
         return min(total, self.score_cap.cap) if self.score_cap is not None else total
 
     @property
+    def capped(self) -> bool:
+        """Whether the cap lowered the score (the parts add up to more than it)."""
+        return self.score_cap is not None and self.parts_score > self.score_cap.cap
+
+    @property
     def parts_score(self) -> float:
         """The sum of the parts' scores, before any cap."""
         return round(sum(p.score for p in self.parts), 2)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -72,6 +73,15 @@ class RubricError(ValueError):
     """The assignment file is not valid."""
 
 
+PART_KEYS = {"id", "max_score", "scenarios", "score_cap_when_program_stops"}
+
+
+def _points(value) -> bool:
+    """Whether a value is a finite number of points, 0 or more (not a boolean)."""
+    return (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+            and value >= 0)
+
+
 def resolve_assignment(name_or_path: str | Path) -> Path:
     """An assignment file: a path, or the name of one in grader/assignments (report, drill_yaw_wrap, ...)."""
     path = Path(name_or_path)
@@ -96,6 +106,12 @@ def load_assignment(path: Path | str = DEFAULT_ASSIGNMENT, seed: int | None = No
         part_id = spec["id"]
         if part_id not in FUNCTION_PARTS + (PLAYBACK_PART,):
             raise RubricError(f"{path}: unknown part {part_id!r}")
+        unknown = sorted(set(spec) - PART_KEYS)
+        if unknown:  # a misspelt key would be a rule silently not applied
+            raise RubricError(f"{path}: part {part_id!r} has unknown keys {', '.join(unknown)} "
+                              f"(a part has {', '.join(sorted(PART_KEYS))})")
+        if not _points(spec.get("max_score")):
+            raise RubricError(f"{path}: part {part_id!r}: max_score must be a number of points, 0 or more")
         functions, playbacks = [], []
         if not spec.get("scenarios"):
             # a part without scenarios would pass everything: a slip in the file must not give points away
@@ -110,7 +126,7 @@ def load_assignment(path: Path | str = DEFAULT_ASSIGNMENT, seed: int | None = No
             else:
                 raise RubricError(f"{path}: part {part_id!r} names unknown scenario {name!r}")
         cap = spec.get("score_cap_when_program_stops")
-        if cap is not None and (isinstance(cap, bool) or not isinstance(cap, (int, float)) or cap < 0):
+        if cap is not None and not _points(cap):
             raise RubricError(f"{path}: part {part_id!r}: score_cap_when_program_stops must be a number of points, "
                               f"0 or more")
         parts.append(PartRubric(part_id, float(spec["max_score"]), tuple(functions), tuple(playbacks),

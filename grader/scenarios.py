@@ -200,9 +200,9 @@ def random_orientation_scenario(rng: np.random.Generator, name: str) -> Function
 
 
 def random_tiny_turn_scenario(rng: np.random.Generator, name: str) -> FunctionScenario:
-    """Five keys, each a small random turn (1 to 14 degrees) from the one before: where a slerp
+    """Five keys, each a small random turn (0.5 to 14 degrees) from the one before: where a slerp
     that gives up below some angle holds still."""
-    return _random_turns(rng, name, "random small turns", 1, 14)
+    return _random_turns(rng, name, "random small turns", 0.5, 14)
 
 
 def random_euler_scenario(rng: np.random.Generator, name: str) -> FunctionScenario:

@@ -69,7 +69,7 @@ def test_vpl_output_ends_with_the_grade_alone(long_path_file):
     assert lines[0] == "<|--" and lines[-2] == "--|>"
     titles = [line for line in lines if line.startswith("-")]
     assert titles[0] == "-Total: 88.89 / 100 points", "the total first"
-    assert "-✗ Quaternion slerp orientation (12.5 / 25)" in titles and "-✓ Hermite position interpolation (25 / 25)" in titles
+    assert "-✗ Quaternion slerp orientation (13.89 / 25)" in titles and "-✓ Hermite position interpolation (25 / 25)" in titles
 
 
 def test_compile_error_is_a_result_with_status_0(tmp_path):

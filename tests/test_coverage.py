@@ -61,8 +61,8 @@ def test_the_regime_tests_look_at_the_scenarios(tmp_path):
 def test_a_part_cut_to_one_easy_scenario_leaves_its_regimes_uncovered(tmp_path):
     cut = load_assignment(cut_assignment(tmp_path, "slerp", ["small_turns"]))
     slerp = next(pc for pc in coverage(cut) if pc.part == "slerp")
-    assert {r.id for r in slerp.uncovered} == {"tiny_turns", "turns_near_half", "negative_dot", "half_turn_key",
-                                              "identical_keys"}
+    assert {r.id for r in slerp.uncovered} == {"tiny_turns", "very_small_turns", "turns_near_half", "negative_dot",
+                                              "half_turn_key", "identical_keys"}
 
 
 @pytest.mark.slow
@@ -125,4 +125,4 @@ def test_a_wrong_model_answer_fails_the_check(tmp_path):
 
 def test_a_check_of_no_file_is_a_usage_error(tmp_path):
     result = kfgrade("assignment", "check", tmp_path / "none.toml")
-    assert result.status == 2 and "cannot read the assignment" in result.stderr
+    assert result.status == 2 and "no assignment file" in result.stderr and "report" in result.stderr

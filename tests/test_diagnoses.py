@@ -99,7 +99,7 @@ def test_the_sign_typo_yaw_is_the_yaw_wrap_with_how_far_it_turns(grade_json):
     assert [d["code"] for p in result["parts"] for d in p["diagnoses"]] == ["euler.yaw_wrap"]
     message = messages_of(result, "euler.yaw_wrap")[0]
     assert "going up across +180°" in message
-    assert re.search(r"it turns -6[0-9]{2}\.\d°; the short way is \+\d+\.\d°", message), message
+    assert re.search(r"In scenario '\w+', from yaw [\d.-]+° to [\d.-]+° it turns -6[0-9]{2}\.\d°; the short way is \+\d+\.\d°", message), message
 
 
 def test_a_yaw_mistake_no_mutant_makes_is_named_by_what_it_does(grade_json):
@@ -116,7 +116,7 @@ def test_a_yaw_mistake_no_mutant_makes_is_named_by_what_it_does(grade_json):
     assert [d["code"] for p in result["parts"] for d in p["diagnoses"]] == ["euler.yaw_wrap"]
     message = messages_of(result, "euler.yaw_wrap")[0]
     assert "going down across -180°" in message
-    assert re.search(r"it turns \+6[0-9]{2}\.\d°; the short way is -\d+\.\d°", message), message
+    assert re.search(r"In scenario '\w+', from yaw [\d.-]+° to [\d.-]+° it turns \+6[0-9]{2}\.\d°; the short way is -\d+\.\d°", message), message
 
 
 def test_an_animation_that_never_moves_is_frozen_not_per_frame(grade_json):

@@ -61,7 +61,7 @@ def graded(jail: JailServer, bundle: Path, source: bytes, **options) -> tuple[Ja
 
 
 CASES = [("model", None, 100.0, "Hermite position interpolation (25 / 25)"), ("template", None, 0.0, "Still the template's stub (not implemented yet)"),
-         ("corpus", "slerp_long_path", 87.5, "slerp.long_path"),
+         ("corpus", "slerp_long_path", 88.89, "slerp.long_path"),
          ("hostile", "run_answer_then_hang", None, "slerp.timeout"),
          ("hostile", "run_fork_bomb", None, "hermite.timeout"),
          ("corpus", "compile_error_missing_semicolon", 0.0, "keyframe_sample.cpp:57: expected ',' or ';' before 'return'")]
@@ -89,10 +89,10 @@ def test_the_real_jail_grades_as_kfgrade_grade(kind, name, grade, said, max_time
 @pytest.mark.parametrize("max_time", [60, 30])
 def test_the_long_way_slerp_is_titled_in_both_languages(max_time, jail, bundle):
     source = entry_source("corpus", "slerp_long_path")
-    for lang, total, title in (("en_US.UTF-8", "Total: 87.5 / 100 points", "✗ Quaternion slerp orientation (12.5 / 25)"),
-                               ("ja_JP.UTF-8", "合計 87.5 / 100 点", "✗ 四元数の球面線形補間（姿勢） (12.5 / 25)")):
+    for lang, total, title in (("en_US.UTF-8", "Total: 88.89 / 100 points", "✗ Quaternion slerp orientation (13.89 / 25)"),
+                               ("ja_JP.UTF-8", "合計 88.89 / 100 点", "✗ 四元数の球面線形補間（姿勢） (13.89 / 25)")):
         result, grade = graded(jail, bundle, source, max_time=max_time, lang=lang)
-        assert grade == "87.5"
+        assert grade == "88.89"
         titles = read_like_moodle(result.execution).shown.titles
         assert titles[0].startswith(total) and title in titles, titles
 

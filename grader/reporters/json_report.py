@@ -68,7 +68,7 @@ def to_dict(report: Report, lang: str) -> dict:
     # said once for the whole file, first: the program that stops when run, the stubs
     if (stopped := stopped_sentence(report, lang)):
         out["warning"] = stopped
-    if report.status is Status.GRADED and report.score_cap is not None:
+    if report.status is Status.GRADED and report.capped:
         out["score_cap"] = {"part": report.score_cap.part, "cap": report.score_cap.cap,
                             "parts_score": report.parts_score}
     if (stubs := stub_parts(report)):

@@ -105,7 +105,7 @@ def stopped_sentence(report: Report, lang: str) -> str:
 def cap_sentence(report: Report, lang: str, before: str = "") -> str:
     """'So the score is capped at 50 of 100 ...' (after ``before``), or '' when no cap applies."""
     cap = report.score_cap
-    if cap is None or report.status is not Status.GRADED:
+    if not report.capped or report.status is not Status.GRADED:
         return ""
     return before + catalogue.phrase("score_capped", lang, cap=cap.cap, max_score=report.max_score,
                                      uncapped=report.parts_score)
