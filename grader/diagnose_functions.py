@@ -216,10 +216,10 @@ class FunctionPartGrader:
         """The direction of the wrong crossings and, for a segment whose turn the behaviour tells
         (one m fits), the scenario, where yaw goes from and to, how far it turns and the short
         way: the segment of the sample the diagnosis shows, else another of its scenario, else
-        of a public scenario (a hidden one's keys are not shown), else of any."""
+        of a public scenario (a hidden one's keys are not told)."""
         facts: dict = {"direction": self.yaw_direction(covered)}
         located, q = self.worst_sample(covered)
-        order = [located] + [i for i in covered if self.scenarios[i].public] + covered
+        order = [i for i in [located] + covered if self.scenarios[i].public]
         for i in dict.fromkeys(order):
             sc = self.scenarios[i]
             told = {seg: fits[0] for seg, fits in (self.yaw_turns(i) or {}).items() if len(fits) == 1}
