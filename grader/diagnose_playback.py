@@ -120,6 +120,21 @@ def program_stops(d: Diagnosis) -> bool:
     return kind.startswith(STOPPING_DETAILS) or bool(facts.get("stuck_in"))
 
 
+def program_freezes_or_crashes(d: Diagnosis) -> bool:
+    """Whether a diagnosis says the program a student runs freezes or crashes (what a score cap
+    is for): a playback that stops (program_stops), but not one waiting for the clock (a frame
+    limiter, which runs on a PC) nor one that ended by itself, status 0, after it played
+    (exit(0) at the last key: it closes, it does not crash)."""
+    if not program_stops(d) or d.kind == "clock_wait":
+        return False
+    facts = dict(d.facts)
+    detail = str(facts.get("detail", ""))
+    # exit status 0 (the harness's "ended early", or frames cut short on a clean exit) after frames
+    played_and_closed = (detail.startswith(("ended_early", "samples_")) and "starting=" not in detail
+                         and facts.get("frames_done", 0) > 0)
+    return not played_and_closed
+
+
 class PlaybackPartGrader:
     """Grades the playback part from the submission's frames."""
 

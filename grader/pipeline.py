@@ -11,7 +11,7 @@ from pathlib import Path
 from . import catalogue, compare
 from .build import BuildError, Toolchain
 from .diagnose_functions import FunctionPartGrader
-from .diagnose_playback import PlaybackPartGrader, program_stops, registered_functions
+from .diagnose_playback import PlaybackPartGrader, program_freezes_or_crashes, registered_functions
 from .filmstrip import film_scenario, filmed_methods, filmstrip, frames_where_they_differ, method_keys
 from .head_start import HeadStart
 from .limits import GradingLimits, probe_again_limits
@@ -121,14 +121,13 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
 def score_cap(assignment: Assignment, parts: list[PartResult]) -> ScoreCap | None:
     """The lowest cap of the parts whose rubric caps the total when the program stops there
     (score_cap_when_program_stops) and whose run froze or crashed: playback, where the
-    program a student runs froze or died (program_stops); a function part, where its run did."""
+    program a student runs froze or crashed (program_freezes_or_crashes); a function part,
+    where its run did."""
     caps = []
     for rubric, result in zip(assignment.parts, parts):
         if rubric.cap_when_stops is None:
             continue
-        # not clock_wait: a frame limiter that waits for the clock runs on a PC; only this grader's
-        # clock, which moves between frames, cannot play it
-        stops = any(d.kind in ("crashed", "timeout") and (rubric.id in FUNCTION_PARTS or program_stops(d))
+        stops = any(d.kind in ("crashed", "timeout") if rubric.id in FUNCTION_PARTS else program_freezes_or_crashes(d)
                     for d in result.diagnoses)
         if stops:
             caps.append(ScoreCap(rubric.id, rubric.cap_when_stops))
