@@ -210,24 +210,32 @@ IDLE, DISPLAY, KEYBOARD = "void Idle() {\n", "void Display() {\n", "void Keyboar
 SPIN = "    for (volatile int spin = 0;; spin = spin + 1) {}\n"
 
 
-@pytest.mark.parametrize("name, changes, code, said", [
+@pytest.mark.parametrize("name, changes, code, said, capped", [
     # "keyboard" is eight letters: the record holds it whole (broken copy: an 8-byte record said "one of its functions")
     ("hang_keyboard", ((KEYBOARD, KEYBOARD + SPIN),), "playback.timeout",
-     "freezes when run: Keyboard (the function given to glutKeyboardFunc) does not return"),
+     "freezes when run: Keyboard (the function given to glutKeyboardFunc) does not return", True),
     ("hang_main", (("    glutMainLoop();", SPIN + "    glutMainLoop();"),), "playback.timeout",
-     "freezes when run: main does not reach glutMainLoop"),
+     "freezes when run: main does not reach glutMainLoop", True),
     ("exit_in_idle", ((IDLE, IDLE + "    std::exit(1);\n"),), "playback.crashed",
-     "ends when run, in Idle (the function given to glutIdleFunc)"),
+     "ends when run, in Idle (the function given to glutIdleFunc)", True),
+    # plays to the last key, then closes itself: no loop, but no crash either
+    ("exit_0_at_the_end", ((IDLE, IDLE + "    if (animation_time > 4.4f) std::exit(0);\n"),), "playback.crashed",
+     "ends when run, in Idle (the function given to glutIdleFunc)", False),
     # a frame limiter: on a PC it waits a few ms a frame; the simulated clock moves only between frames
     ("frame_limiter", ((IDLE, IDLE + "    while (GetElapsedSeconds() - previous_time < 1.0 / 60.0) {}\n"),),
-     "playback.clock_wait", "Idle (the function given to glutIdleFunc) waits for the clock inside one call"),
+     "playback.clock_wait", "Idle (the function given to glutIdleFunc) waits for the clock inside one call", False),
 ])
-def test_how_a_program_stops_is_said_as_it_is(graded, name, changes, code, said):
+def test_how_a_program_stops_is_said_as_it_is(graded, name, changes, code, said, capped):
+    """The course's cap applies to a program that freezes or crashes, not to a frame limiter that
+    only this grader's clock cannot play, nor to one that closes itself after playing (broken
+    copy tried: the cap on every stopping diagnosis caps the last two)."""
     report = graded(name, _model_answer_with(*changes))
     playback = next(p for p in report.parts if p.id == "playback")
     assert code in [d.code for d in playback.diagnoses], [d.code for d in playback.diagnoses]
     head = " ".join(line.strip() for line in text.render(report, "en", 200).splitlines()[:2])
     assert said in head, head
+    assert report.capped == capped and report.score == (50 if capped else 100)
+    assert ("capped at 50" in " ".join(line.strip() for line in text.render(report, "en", 200).splitlines()[:4])) == capped
 
 
 def test_a_slow_display_is_slow_not_frozen(graded):
