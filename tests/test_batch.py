@@ -82,7 +82,8 @@ def test_worksheet_follows_moodles_import_rules(class_of_200):
         grade, maximum = float(new["Grade"]), float(new["Maximum Grade"])
         assert 0 <= grade <= maximum
         assert grade == pytest.approx(float(grades[pid]["score"]) / 100 * maximum, abs=0.006)
-        assert new["Feedback comments"].startswith("kfgrade ")
+        stops = json.loads((folder / "out" / "results" / f"{pid}.json").read_text()).get("warning")
+        assert new["Feedback comments"].startswith(stops or "kfgrade "), "a program that freezes says so first"
 
 
 @pytest.mark.slow
@@ -104,9 +105,10 @@ def test_feedback_zip_follows_moodles_naming(class_of_200):
     for pid, page in pages.items():
         result = json.loads((folder / "out" / "results" / f"{pid}.json").read_text())
         graded = result["status"] == "graded"
-        # a filmstrip (PNG, embedded) for every graded submission where something went wrong
+        # a filmstrip (PNG, embedded) for every graded submission where something went wrong,
+        # but for a program that freezes or dies when run (it shows nothing to film)
         wrong = any(p["score"] < p["max_score"] or p["diagnoses"] for p in result["parts"])
-        assert ('<section class="film">' in page) == (graded and wrong), pid
+        assert ('<section class="film">' in page) == (graded and wrong and "warning" not in result), pid
         pictured = [d for p in result["parts"] if p["id"] != "playback" for d in p["diagnoses"]
                     if not d["code"].endswith((".crashed", ".timeout", ".non_finite"))]
         # a trajectory or error curve only where a function part went wrong with values to draw
