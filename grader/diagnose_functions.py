@@ -4,9 +4,12 @@ A scenario is right when every sample is within tolerance of the reference. Wron
 scenarios are explained by the template's stub, else by the table EXPLANATIONS, in
 its order: a function that reads the global `keyframes` instead of its argument (its
 values change with what the global holds), non-finite values, the long way round
-(slerp, by geometry), a known mistake (a mutant of the reference that behaves like the
-submission there, within the rubric's same_mistake_factor times the tolerance), a
-matrix that is no rotation; whatever is left is plainly wrong.
+(slerp, by geometry), what the program does where that can be measured directly (slerp
+holding still at a key on small turns; Euler right but for a yaw step off by half or
+whole turns), a known mistake (a mutant of the reference that behaves like the
+submission there, within the rubric's same_mistake_factor times the tolerance, where the
+mutant is wrong itself and nearer than the reference), a matrix that is no rotation;
+whatever is left is plainly wrong.
 """
 
 from __future__ import annotations
@@ -176,9 +179,9 @@ class FunctionPartGrader:
         return held or None
 
     def explain_yaw_long_way(self, remaining: list[int], _mutants) -> list[tuple[str, list[int], dict]]:
-        """Euler: the wrong samples are the right Euler interpolation but for yaw, which turns the
-        short way plus one or more whole turns (the long way, or more than a turn): by behaviour,
-        whatever the code that does it."""
+        """Euler: the wrong samples are the right Euler interpolation but for yaw, whose step is
+        the short one plus whole turns (the long way, or more than a turn) or, across ±180, plus
+        half turns (a wrap by π): by behaviour, whatever the code that does it."""
         if self.part.id != "euler":
             return []
         covered = [i for i in remaining if self.yaw_turns(i) is not None]
@@ -335,7 +338,7 @@ class FunctionPartGrader:
 
     def nearer_than_reference(self, variant_samples: list[np.ndarray], i: int) -> bool:
         """Whether the submission's worst distance to a variant on scenario i is below its worst
-        distance to the reference there (non-finite samples, which agree, count as 0)."""
+        distance to the reference there (non-finite samples left aside)."""
         size = self.scenarios[i].size
         to_variant = compare.sample_errors(self.part.id, self.got[i], variant_samples[i], size)
         to_reference = compare.sample_errors(self.part.id, self.got[i], self.expected[i], size)
