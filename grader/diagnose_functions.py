@@ -136,12 +136,12 @@ class FunctionPartGrader:
         turn goes on (a slerp that gives up on small turns, by behaviour: any threshold)."""
         if self.part.id != "slerp":
             return []
-        held = [i for i in remaining if self.held_segments(i) is not None]
+        held = {i: segments for i in remaining if (segments := self.held_segments(i)) is not None}
         if not held:
             return []
         worst_turn, worst_seg, worst_i, largest = -1.0, 0, 0, 0.0
-        for i in held:
-            for seg, turn in self.held_segments(i).items():
+        for i, segments in held.items():
+            for seg, turn in segments.items():
                 largest = max(largest, turn)
                 if turn > worst_turn:
                     worst_turn, worst_seg, worst_i = turn, seg, i
@@ -149,7 +149,7 @@ class FunctionPartGrader:
         errors = compare.sample_errors(self.part.id, self.got[worst_i], self.expected[worst_i], sc.size)
         inside = [(s, math.degrees(float(errors[q]))) for q, (seg, s) in enumerate(sc.queries)
                   if seg == worst_seg and 0 < s < 1]
-        return [("holds_still", held, {"turn": worst_turn, "largest_held": largest,
+        return [("holds_still", list(held), {"turn": worst_turn, "largest_held": largest,
                                        "errors": ", ".join(f"{e:.1f}°" for _, e in inside),
                                        "s_values": ", ".join(f"{s:.2f}" for s, _ in inside)})]
 

@@ -71,12 +71,15 @@ def _clamp_law(raw: np.ndarray, moved: np.ndarray) -> float | None:
     if not cut.any():
         return None
     c = float(np.median(moved[cut]))
-    if c < STILL_S:
-        return None
-    law = np.minimum(raw, c)
-    if not (np.abs(moved - law) <= np.maximum(2e-5, 0.02 * law)).all():
+    if c < STILL_S or not steps_clamped_at(raw, moved, c):
         return None
     return c if (raw < c - 2e-5).any() else None
+
+
+def steps_clamped_at(raw: np.ndarray, moved: np.ndarray, c: float) -> bool:
+    """Whether every step moved is min(clock step, c), to float32 sums' precision."""
+    law = np.minimum(raw, c)
+    return bool((np.abs(moved - law) <= np.maximum(2e-5, 0.02 * law)).all())
 
 
 # How the program gives GLUT each callback the harness names (run.CALLBACKS): the name of the
@@ -249,7 +252,7 @@ class PlaybackPartGrader:
             for fact in seen:  # a clamp seen elsewhere, where here every step is cut to it
                 if fact.startswith("clamp "):
                     c = float(fact.split()[1])
-                    if (np.abs(precise_moved[1:] - np.minimum(raw[1:], c)) <= max(2e-5, 0.02 * c)).all():
+                    if steps_clamped_at(raw[1:], precise_moved[1:], c):
                         clamp = c
         if clamp is not None and abs(clamp - PLAYBACK_MAX_STEP) > slack:
             return "wrong_clamp", {"clamp": float(f"{clamp:.2g}")}, None  # float32 time sums blur the last digits
