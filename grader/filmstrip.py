@@ -4,6 +4,7 @@ a playback scenario; as PNG images for the HTML report."""
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import os
 import struct
@@ -117,6 +118,7 @@ def filmstrip(binary: Path, scenario: PlaybackScenario, workdir: Path, sandbox: 
     (snapshot_frames by default), the program playing the methods the keys ``presses``
     choose (as a student presses them; the given methods if "")."""
     frames = frames or snapshot_frames(scenario)
+    scenario = dataclasses.replace(scenario, clock_ms=scenario.clock_ms[:max(frames) + 1])  # no frame past the last shown
     folder = workdir / "filmstrip-student"
     folder.mkdir()
     mine = run_playback(binary, scenario, folder, sandbox.run, limits, frames, presses).pictures

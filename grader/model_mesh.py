@@ -1,20 +1,26 @@
-"""The animated model as a trimesh mesh, read from the template's model_mesh.h, so
-that an error can be told in model units: how far the model's vertices land."""
+"""The animated model, read from the template's model_mesh.h, so that an error can be told
+in model units (how far the model's vertices land) and the pictures can draw it. Plain
+numpy: the grading path must not pay trimesh's half a second of import for a dozen
+vertices (tests/test_model_mesh.py checks these against trimesh's own)."""
 
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .build import Sources
 
-if TYPE_CHECKING:
-    import trimesh
+
+@dataclass(frozen=True)
+class Mesh:
+    """The model's vertices (n x 3) and triangles (m x 3 vertex indices)."""
+
+    vertices: np.ndarray
+    faces: np.ndarray
 
 
 def _array(text: str, name: str) -> np.ndarray:
@@ -27,12 +33,14 @@ def _array(text: str, name: str) -> np.ndarray:
 
 
 @lru_cache(maxsize=4)
-def load_model(header: Path = Sources().template_dir / "model_mesh.h") -> "trimesh.Trimesh":
-    """The paper plane of model_mesh.h (trimesh is imported here: it takes half a second)."""
-    import trimesh
-
+def load_model(header: Path = Sources().template_dir / "model_mesh.h") -> Mesh:
+    """The paper plane of model_mesh.h."""
     text = header.read_text(encoding="utf-8")
-    return trimesh.Trimesh(_array(text, "kModelVertices"), _array(text, "kModelFaces").astype(int), process=False)
+    vertices, faces = _array(text, "kModelVertices"), _array(text, "kModelFaces").astype(int)
+    if faces.size and (faces.min() < 0 or faces.max() >= len(vertices)):
+        raise ValueError("model_mesh.h has a face with a vertex it does not list")
+    vertices.flags.writeable = faces.flags.writeable = False
+    return Mesh(vertices, faces)
 
 
 def pose(rotation: np.ndarray, position=(0.0, 0.0, 0.0)) -> np.ndarray:
@@ -43,11 +51,14 @@ def pose(rotation: np.ndarray, position=(0.0, 0.0, 0.0)) -> np.ndarray:
     return t
 
 
-def vertex_error(got: np.ndarray, expected: np.ndarray, mesh: "trimesh.Trimesh | None" = None) -> float:
-    """The largest distance between a vertex placed by ``got`` and by ``expected`` (4x4 poses)."""
-    import trimesh
+def transform_points(points: np.ndarray, transform: np.ndarray) -> np.ndarray:
+    """Points (n x 3) moved by a 4x4 transform."""
+    return points @ transform[:3, :3].T + transform[:3, 3]
 
+
+def vertex_error(got: np.ndarray, expected: np.ndarray, mesh: Mesh | None = None) -> float:
+    """The largest distance between a vertex placed by ``got`` and by ``expected`` (4x4 poses)."""
     mesh = mesh or load_model()
-    a = trimesh.transform_points(mesh.vertices, got)
-    b = trimesh.transform_points(mesh.vertices, expected)
+    a = transform_points(mesh.vertices, got)
+    b = transform_points(mesh.vertices, expected)
     return float(np.linalg.norm(a - b, axis=1).max())

@@ -14,7 +14,7 @@ import numpy as np
 from .reference_runs import ReferenceRuns
 from .result import Trace
 from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
-from .run import STUDENT, RunStatus, run_functions
+from .run import STUDENT, PartRun, RunStatus, run_functions
 from .sandbox import Limits, Sandbox
 from .scenarios import FunctionScenario, Key
 from . import compare
@@ -48,29 +48,42 @@ def motion_scenario(keys: tuple[Key, ...]) -> FunctionScenario:
                             public=False)
 
 
-def motion_traces(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, keys: tuple[Key, ...],
-                  references: ReferenceRuns, workdir: Path, sandbox: Sandbox, limits: Limits) -> tuple[Trace, ...]:
-    """Every function part's dense samples on ``keys``, the submission's beside the reference's
+def motion_parts(assignment: Assignment, keys: tuple[Key, ...]) -> list[tuple[str, FunctionScenario]]:
+    """(part, its dense scenario) for every function part: the jobs of the pictures."""
+    scenario = motion_scenario(keys)
+    return [(p.id, scenario) for p in assignment.parts if p.id in FUNCTION_PARTS]
+
+
+def traces_of(runs: dict[str, PartRun], assignment: Assignment, keys: tuple[Key, ...],
+              references: ReferenceRuns) -> tuple[Trace, ...]:
+    """The traces of the parts whose dense run worked, the submission's beside the reference's
     (a part whose run failed has none: its pictures are its diagnosis)."""
     scenario = motion_scenario(keys)
-    parts = [dataclasses.replace(p, function_scenarios=(scenario,)) for p in assignment.parts if p.id in FUNCTION_PARTS]
-    folder = workdir / "motion"
-    folder.mkdir()
-
-    def student(part_id: str):
-        (folder / part_id).mkdir()
-        return run_functions(binary, part_id, (scenario,), folder / part_id, sandbox.run, limits=limits)
-
-    runs = {p.id: pool.submit(student, p.id) for p in parts}
     reference_binary = references.toolchain.reference_binary()
     times = tuple(keys[seg].time + s * (keys[seg + 1].time - keys[seg].time) for seg, s in scenario.queries)
     traces = []
-    for part in parts:
-        run = runs[part.id].result()
-        if run.status is not RunStatus.OK:
+    for part in assignment.parts:
+        run = runs.get(part.id)
+        if part.id not in FUNCTION_PARTS or run is None or run.status is not RunStatus.OK:
             continue
-        got, expected = run.samples[STUDENT][0], references.run_part(reference_binary, part).samples[STUDENT][0]
+        dense = dataclasses.replace(part, function_scenarios=(scenario,))
+        got, expected = run.samples[STUDENT][0], references.run_part(reference_binary, dense).samples[STUDENT][0]
         if part.id not in POSITION_PARTS:
             got, expected = compare.as_rotations(got), compare.as_rotations(expected)
         traces.append(Trace(part.id, scenario.name, times, got, expected, keys))
     return tuple(traces)
+
+
+def motion_traces(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, keys: tuple[Key, ...],
+                  references: ReferenceRuns, workdir: Path, sandbox: Sandbox, limits: Limits) -> tuple[Trace, ...]:
+    """Every function part's dense samples on ``keys``, each part run in a process of its own:
+    where the one start of every part failed (its pictures' jobs are those of the one start)."""
+    folder = workdir / "motion"
+    folder.mkdir()
+
+    def student(part_id: str, scenario: FunctionScenario) -> PartRun:
+        (folder / part_id).mkdir()
+        return run_functions(binary, part_id, (scenario,), folder / part_id, sandbox.run, limits=limits)
+
+    runs = {part: pool.submit(student, part, scenario) for part, scenario in motion_parts(assignment, keys)}
+    return traces_of({part: run.result() for part, run in runs.items()}, assignment, keys, references)

@@ -7,6 +7,7 @@ import re
 from dataclasses import dataclass
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+from typing import Callable
 
 from . import catalogue, compare
 from .build import BuildError, Toolchain
@@ -15,7 +16,7 @@ from .diagnose_playback import PlaybackPartGrader, program_freezes_or_crashes, r
 from .filmstrip import film_scenario, filmed_methods, filmstrip, frames_where_they_differ, method_keys
 from .head_start import HeadStart
 from .limits import GradingLimits, probe_again_limits
-from .motion import motion_traces
+from .motion import motion_parts, motion_traces, traces_of
 from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, ScoreCap, Status, Trace
 from .rubric import FUNCTION_PARTS, POSITION_PARTS, Assignment
@@ -37,11 +38,16 @@ def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchai
                      file_name: str = "keyframe_sample.cpp", lang: str = "en", jobs: int = 2,
                      size: int | None = None, limits: GradingLimits = GradingLimits(),
                      pictures: bool = False, timings: Timings | None = None,
-                     head_start: HeadStart | None = None) -> Report:
+                     head_start: HeadStart | None = None, while_filming: Callable[[Report], None] | None = None
+                     ) -> Report:
     """Grade one submitted file (its bytes, as submitted; ``size`` if they are only its start).
-    With ``pictures``, the report also holds a filmstrip of the drawn model; ``timings``
-    collects where the time went; ``head_start`` is this file's build begun earlier
-    (with limits.compile), else it begins here."""
+    With ``pictures``, the report also holds what its pictures are drawn from: the graded
+    methods' dense samples (run with the parts, in the one start) and a filmstrip of the
+    drawn model (a run of its own, for the methods that went wrong: none when nothing
+    did); ``while_filming`` is called with the report before its filmstrip, while the
+    program films (a reporter draws its pictures meanwhile). ``timings`` collects where
+    the time went; ``head_start`` is this file's build begun earlier (with
+    limits.compile), else it begins here."""
     started = head_start or HeadStart(data, toolchain=toolchain, sandbox=sandbox, size=size, limits=limits.compile,
                                       timings=timings)
     with started:
@@ -50,7 +56,8 @@ def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchai
             return Report(Status.REJECTED, empty_parts(assignment), file_name, reason=reason,
                           sandbox=sandbox.mode.value)
         try:
-            report = _grade_source(started, assignment, toolchain, sandbox, file_name, jobs, limits, pictures, lang)
+            report = _grade_source(started, assignment, toolchain, sandbox, file_name, jobs, limits, pictures, lang,
+                                   while_filming)
         except BuildError as e:
             report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), file_name, reason=str(e))
     return dataclasses.replace(report, sandbox=sandbox.mode.value)
@@ -70,11 +77,11 @@ def not_the_assignment(missing: tuple[str, ...], source: str, lang: str) -> str:
 
 
 def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
-                  file_name: str, jobs: int, limits: GradingLimits, pictures: bool, lang: str) -> Report:
+                  file_name: str, jobs: int, limits: GradingLimits, pictures: bool, lang: str,
+                  while_filming: Callable[[Report], None] | None) -> Report:
     workdir, timings = started.workdir, started.timings
     references = ReferenceRuns(toolchain, workdir / "reference")
-    # jobs processes at most at once (--jobs 1: one at a time). trimesh (half a second to
-    # import) is loaded only when a diagnosis measures an error on the model.
+    # jobs processes at most at once (--jobs 1: one at a time)
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
         reference_future = pool.submit(_timed, timings, "reference", references.run_all, assignment)
         built = started.built()
@@ -87,7 +94,8 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
         runs = workdir / "runs"
         runs.mkdir(mode=0o711)
         playbacks = assignment.part("playback").playback_scenarios
-        student = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings, jobs)
+        dense = motion_parts(assignment, playbacks[0].keys) if pictures and playbacks else []
+        student = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings, jobs, dense)
         student_runs = student.parts
         with timings.span("waiting for the reference"):
             reference = reference_future.result()
@@ -100,22 +108,32 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
                 grader = PlaybackPartGrader(part, student_runs[part.id], assignment.tolerance,
                                             registered_functions(started.decoded.text))
             parts.append(grader.grade())
-    strip, filmed, motion = (), (), ()
-    if pictures and playbacks and student.failed_start is None:
-        with timings.span("pictures"):
-            with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-                motion = motion_traces(pool, built.output, assignment, playbacks[0].keys, references, runs, sandbox,
-                                       limits.run)
-            filmed = filmed_methods(parts)
-            if filmed:
-                film = film_scenario(playbacks[0].keys)
-                strip = tuple(filmstrip(built.output, film, runs, sandbox, toolchain, limits.run,
-                                        method_keys(filmed), frames_where_they_differ(film, motion, filmed)))
     output = b"".join(run.stdout + run.stderr for run in {id(r): r for r in student_runs.values()}.values())
-    return Report(Status.GRADED, tuple(parts), file_name,
-                  program_output=output[:PROGRAM_OUTPUT_BYTES].decode("utf-8", "replace"),
-                  traces=_traces(assignment, student_runs, reference), filmstrip=strip, filmed=filmed, motion=motion,
-                  score_cap=score_cap(assignment, parts))
+    report = Report(Status.GRADED, tuple(parts), file_name,
+                    program_output=output[:PROGRAM_OUTPUT_BYTES].decode("utf-8", "replace"),
+                    traces=_traces(assignment, student_runs, reference), score_cap=score_cap(assignment, parts))
+    if not (pictures and playbacks and student.failed_start is None):
+        return report
+    with timings.span("pictures"):
+        keys = playbacks[0].keys
+        if student.pictures is not None:  # the one start ran them
+            motion = traces_of(student.pictures, assignment, keys, references)
+        else:
+            with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+                motion = motion_traces(pool, built.output, assignment, keys, references, runs, sandbox, limits.run)
+        filmed = filmed_methods(parts)
+        report = dataclasses.replace(report, filmed=filmed, motion=motion)
+        if not filmed:
+            if while_filming:
+                while_filming(report)
+            return report
+        film = film_scenario(keys)
+        with ThreadPoolExecutor(max_workers=1) as pool:  # the program films in its sandbox while this thread draws
+            strip = pool.submit(filmstrip, built.output, film, runs, sandbox, toolchain, limits.run, method_keys(filmed),
+                                frames_where_they_differ(film, motion, filmed))
+            if while_filming:
+                while_filming(report)
+            return dataclasses.replace(report, filmstrip=tuple(strip.result()))
 
 
 def score_cap(assignment: Assignment, parts: list[PartResult]) -> ScoreCap | None:
@@ -160,10 +178,11 @@ class StudentRuns:
 
     parts: dict[str, PartRun]  # part id -> its run
     failed_start: PartRun | None = None  # the program failed before any part: every part is this run
+    pictures: dict[str, PartRun] | None = None  # the pictures' dense runs that worked, if the one start ran them
 
 
 def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, runs: Path, sandbox: Sandbox,
-               limits: Limits, timings: Timings, jobs: int) -> StudentRuns:
+               limits: Limits, timings: Timings, jobs: int, dense: list | None = None) -> StudentRuns:
     """Every part's run, by an explicit plan:
 
     1. every part from one start of the program (shared_start.py): what it settles is kept;
@@ -173,13 +192,16 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
        costs that time, not every part;
     3. whatever the one start did not settle runs again in a process of its own, each in a
        folder of its own (the only one it can write): so a failing program is graded, and
-       told, exactly as it would be alone."""
+       told, exactly as it would be alone.
+
+    ``dense`` are the pictures' jobs (motion.motion_parts), run last in the one start: a
+    grading without pictures has none, and pays nothing for them."""
     function_parts = [(p.id, p.function_scenarios) for p in assignment.parts if p.id in FUNCTION_PARTS]
     playback_parts = [p for p in assignment.parts if p.id not in FUNCTION_PARTS]
     scenarios = tuple(sc for p in playback_parts for sc in p.playback_scenarios)
     with timings.span("shared start"):
         shared = run_shared_start(binary, function_parts, scenarios, _folder(runs, "shared-start"), sandbox.run, limits,
-                               parallel=jobs)
+                                  parallel=jobs, pictures=dense or [])
     if shared is None:
         with timings.span("probe"):
             failed_start = run_probe(binary, _folder(runs, "probe"), sandbox.run, limits)
@@ -188,7 +210,8 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
                                          probe_again_limits(limits, jobs))
         if failed_start is not None:
             return StudentRuns({p.id: failed_start for p in assignment.parts}, failed_start)
-        shared = SharedStartRun({}, {})
+    ran_pictures = shared is not None and bool(dense)
+    shared = shared or SharedStartRun({}, {})
     for job, seconds in shared.job_seconds.items():
         timings.add(job, seconds)
     alone_functions = {part: pool.submit(_timed, timings, f"run {part}", run_functions, binary, part, part_scenarios,
@@ -203,7 +226,7 @@ def _run_parts(pool: ThreadPoolExecutor, binary: Path, assignment: Assignment, r
     for p in playback_parts:
         parts[p.id] = combine_playbacks([alone_playbacks[sc.name].result() if sc.name in alone_playbacks
                                          else shared.playbacks[sc.name] for sc in p.playback_scenarios])
-    return StudentRuns(parts, None)
+    return StudentRuns(parts, None, shared.pictures if ran_pictures else None)
 
 
 def _folder(runs: Path, name: str) -> Path:

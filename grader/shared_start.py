@@ -36,6 +36,7 @@ class SharedStartRun:
     functions: dict[str, PartRun]
     playbacks: dict[str, ScenarioRun]
     job_seconds: dict[str, float] = field(default_factory=dict)  # each job's child, as the harness timed it
+    pictures: dict[str, PartRun] = field(default_factory=dict)  # the pictures' dense samples that worked, by part
 
 
 class StatusRecordError(ValueError):
@@ -78,10 +79,16 @@ class _Job:
 
 def run_shared_start(binary: Path, functions: list[tuple[str, tuple[FunctionScenario, ...]]],
                  playbacks: tuple[PlaybackScenario, ...], workdir: Path, runner: Runner, limits: Limits,
-                 parallel: int) -> SharedStartRun | None:
+                 parallel: int, pictures: list[tuple[str, FunctionScenario]] = ()) -> SharedStartRun | None:
     """Run every job from one start, ``parallel`` children at a time, each within
     ``limits``; None if the process itself failed (at start-up, or killed: it may take
-    SHARED_START_RUNS run limits). ``workdir`` is a folder the grader has just made."""
+    SHARED_START_RUNS run limits, and a run limit more for every ``parallel`` of the
+    ``pictures`` jobs). ``workdir`` is a folder the grader has just made.
+
+    ``pictures`` are (part, scenario) jobs whose samples only the report's pictures use
+    (motion.py): they come last, so that they never hold up a graded job, and what they
+    do (a crash, a time-out) is never part of the grading: a part whose job failed has
+    no pictures."""
     with Channels() as channels:
         jobs, spec = [], []
 
@@ -99,10 +106,14 @@ def run_shared_start(binary: Path, functions: list[tuple[str, tuple[FunctionScen
         for sc in playbacks:
             j = job(f"playback {sc.name}", frame_bound(sc), f"playback playback-{sc.name}.in", playback=True)
             (workdir / f"playback-{sc.name}.in").write_text(playback_input(sc, progress_fd=j.progress.fd))
+        for part, scenario in pictures:
+            (workdir / f"pictures-{part}.in").write_text(function_input((scenario,)))
+            job(f"pictures {part}", sample_bound(part, (scenario,)), f"functions {part} pictures-{part}.in")
         (workdir / "jobs").write_text("\n".join(spec) + "\n")
         status = channels.open(64 + 96 * len(jobs))
         parallel = max(1, parallel)
-        whole = replace(limits, wall_s=math.ceil(SHARED_START_RUNS / parallel) * limits.wall_s + SHARED_START_MARGIN_S,
+        runs = math.ceil(SHARED_START_RUNS / parallel) + math.ceil(len(pictures) / parallel)
+        whole = replace(limits, wall_s=runs * limits.wall_s + SHARED_START_MARGIN_S,
                         open_files=limits.open_files + len(channels.fds))
         argv = [str(binary), "all", "jobs", str(status.fd), str(parallel), f"{limits.wall_s:g}"]
         outcome = runner(argv, workdir, whole, RUN_ENV, [Mount(binary), Mount(workdir, scratch=True)], channels.fds)
@@ -123,8 +134,13 @@ def run_shared_start(binary: Path, functions: list[tuple[str, tuple[FunctionScen
         for i, sc in enumerate(playbacks, start=len(functions)):
             if i in ended and (result := _playback_result(ended[i], sc, jobs[i], limits)) is not None:
                 settled_playbacks[sc.name] = result
+        drawn = {}
+        for i, (part, scenario) in enumerate(pictures, start=len(functions) + len(playbacks)):
+            if i in every and every[i].ok and (run := _function_run(ended[i], part, (scenario,), jobs[i].out,
+                                                                    limits)) is not None:
+                drawn[part] = run
         return SharedStartRun(settled_functions, settled_playbacks,
-                              {f"  job: {jobs[i].name}": o.wall_s for i, o in every.items()})
+                              {f"  job: {jobs[i].name}": o.wall_s for i, o in every.items()}, drawn)
 
 
 def _function_run(outcome: RunOutcome, part: str, scenarios: tuple[FunctionScenario, ...], out: Channel,

@@ -7,23 +7,22 @@ correct file strips too.)"""
 
 from __future__ import annotations
 
-import base64
 import re
-import struct
 
 import pytest
 
 from corpus_entries import CORPUS_DIR, REFERENCE, CorpusEntry
 from grader.pipeline import grade_submission
 from grader.reporters import html_report
+from grader.reporters.plots import STUDENT_COLOUR
 
-FIGURE = re.compile(r'<figure data-part="(\w+)"><img alt="([^"]*)" src="data:image/png;base64,([^"]+)">')
+FIGURE = re.compile(r'<figure data-part="(\w+)" role="img" aria-label="([^"]*)">(<svg.*?</svg>)<figcaption>', re.S)
 
 
-def strips(source: bytes, assignment, toolchain, sandbox, lang: str = "en") -> dict[str, tuple[str, bytes]]:
+def strips(source: bytes, assignment, toolchain, sandbox, lang: str = "en") -> dict[str, tuple[str, str]]:
     report = grade_submission(source, assignment=assignment, toolchain=toolchain, sandbox=sandbox, pictures=True,
                               lang=lang)
-    return {part: (alt, base64.b64decode(png)) for part, alt, png in FIGURE.findall(html_report.render(report, lang))}
+    return {part: (alt, svg) for part, alt, svg in FIGURE.findall(html_report.render(report, lang))}
 
 
 def corpus(name: str) -> bytes:
@@ -36,19 +35,22 @@ def pictures(assignment, toolchain, sandbox):
             for name in ("bezier_no_third", "bezier_wrong_sign", "slerp_conjugate_instead_of_negated")}
 
 
-def png_size(png: bytes) -> tuple[int, int]:
-    assert png.startswith(b"\x89PNG\r\n\x1a\n")
-    return struct.unpack(">II", png[16:24])
+def svg_size(svg: str) -> tuple[int, int]:
+    width, height = re.match(r'<svg [^>]*width="(\d+)" height="(\d+)"', svg).groups()
+    return int(width), int(height)
 
 
 @pytest.mark.parametrize("name, part, method", [("bezier_no_third", "bezier", "Bézier"),
                                                 ("slerp_conjugate_instead_of_negated", "slerp", "slerp")])
 def test_a_mistake_shows_its_own_method(pictures, name, part, method):
     assert list(pictures[name]) == [part], "only the part that lost points"
-    alt, png = pictures[name][part]
+    alt, svg = pictures[name][part]
     assert method in alt
-    width, height = png_size(png)
-    assert width >= 640 and height >= 480, "four views of at least 320 x 240"
+    width, height = svg_size(svg)
+    assert width >= 640 and height >= 480, "views of at least 320 x 240, two a row"
+    views = re.findall(r"<text [^>]*>t = (\d+\.\d\d) s</text>", svg)
+    assert 1 <= len(views) <= 4 and len(set(views)) == len(views), "a view a moment, each titled with its time"
+    assert svg.count(f'stroke="{STUDENT_COLOUR}"') >= len(views), "the student's plane in each view"
 
 
 def test_the_pictures_are_the_students_function(pictures):
@@ -66,7 +68,7 @@ def test_the_strip_speaks_japanese(assignment, toolchain, sandbox):
 
 def test_a_lost_task_has_a_chart_with_axes_keys_and_a_legend(assignment, toolchain, sandbox):
     """The Bézier mistake's chart: three projections of 32 samples a segment, the keys numbered,
-    a legend, its text in the student's language (matplotlib keeps it as SVG text)."""
+    a legend, its text in the student's language (pygal writes it as SVG text), no script."""
     report = grade_submission(corpus("bezier_no_third"), assignment=assignment, toolchain=toolchain, sandbox=sandbox,
                               pictures=True, lang="ja")
     page = html_report.render(report, "ja")
@@ -75,6 +77,7 @@ def test_a_lost_task_has_a_chart_with_axes_keys_and_a_legend(assignment, toolcha
         assert words in chart, words
     keys = len(assignment.part("playback").playback_scenarios[0].keys)
     assert all(f">{i}<" in chart for i in range(keys)), "every key numbered"
+    assert "<script" not in chart, "the report runs no chart's script"
     [motion] = [t for t in report.motion if t.part == "bezier"]
     assert len(motion.times) >= 32 * (keys - 1)
     assert "<figure" not in html_report.render(grade_submission(REFERENCE.read_bytes(), assignment=assignment,

@@ -39,7 +39,7 @@ void SetSimulatedClockMs(int ms);
 int SimulatedClockMs();  // what every clock of the program reads (simulated_clocks.cpp)
 void ClockSpinning();    // the program has read the clock a million times at one time (harness_main.cpp)
 double RealSeconds();     // the kernel's monotonic clock, for the harness's own timing
-void WantPictures(bool wanted);  // a full-size buffer, for snapshots
+void WantPictures(bool wanted);  // the next frame into a full-size buffer (a snapshot), or one pixel
 void PrepareWindow();  // make the (one-pixel) context and draw once, so that forked jobs share the set-up
 bool WindowCreated();
 const unsigned char* Framebuffer(int& width, int& height);

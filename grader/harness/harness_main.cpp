@@ -416,10 +416,11 @@ extern "C" void kf_on_model_drawn() {
         camera_view = glm::mat4(1.0f);
         glMatrixMode(GL_MODELVIEW);
         glLoadIdentity();
+        const bool snapshot = std::find(playback.snapshots.begin(), playback.snapshots.end(), f) != playback.snapshots.end();
+        WantPictures(snapshot);
         Progress("display");
         cb.display();
-        for (size_t snap : playback.snapshots)
-            if (snap == f) WriteSnapshot(f);
+        if (snapshot) WriteSnapshot(f);
         const glm::vec3 drawn_position(drawn_pose[3]);
         const glm::mat3 drawn_rotation(drawn_pose);
         std::fprintf(out, "frame %zu %d", f, model_drawn ? 1 : 0);
@@ -460,7 +461,6 @@ extern "C" void kf_on_model_drawn() {
     playback_out_fd = out_fd;
     if (!playback.snapshots.empty() && pictures_fd >= 0) playback_pictures = OutputStream(pictures_fd);
     SetSimulatedClockMs(playback.start_ms);
-    WantPictures(!playback.snapshots.empty());
     char name[] = "keyframe_sample";
     char* student_argv[] = {name, nullptr};
     Progress("main");

@@ -15,7 +15,8 @@ int clock_ms = 0;
 OSMesaContext context = nullptr;
 const int kWidth = 320, kHeight = 240;  // the window the program is told it has (and the filmstrip's frames)
 std::vector<unsigned char> framebuffer(kWidth * kHeight * 4);
-bool pictures = false;  // without pictures, draw into one pixel: rasterising is most of a frame's time
+bool pictures = false;  // this frame is a snapshot's: drawn in full, every other into one pixel (rasterising
+                        // is most of a frame's time)
 
 bool window_created = false;  // by the program (PrepareWindow's context does not count)
 }  // namespace
@@ -34,15 +35,16 @@ int SimulatedClockMs() {
     if (++clock_reads == kClockSpin) ClockSpinning();
     return clock_ms;
 }
-// Draw into the whole buffer with pictures, else into its first pixel.
+// Draw into the whole buffer for a picture, else into its first pixel.
 static bool Bind() {
     return OSMesaMakeCurrent(context, framebuffer.data(), GL_UNSIGNED_BYTE, pictures ? kWidth : 1,
                              pictures ? kHeight : 1);
 }
 
 void WantPictures(bool wanted) {
+    if (wanted == pictures) return;
     pictures = wanted;
-    if (context && wanted) Bind();  // a job forked from "all" finds the one-pixel context made
+    if (context) Bind();  // the viewport stays the program's (or the window's, set when the context was made)
 }
 bool WindowCreated() { return window_created; }
 const unsigned char* Framebuffer(int& width, int& height) {
@@ -66,6 +68,7 @@ static void MakeContext() {
     if (!context) {
         context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
         if (!context || !Bind()) std::abort();
+        glViewport(0, 0, kWidth, kHeight);  // the window's, as GLUT's own reshape sets it (not the one pixel's)
     }
 }
 

@@ -1,4 +1,4 @@
-"""The per-student HTML report: self-contained (inline CSS, SVG charts and PNG pictures),
+"""The per-student HTML report: self-contained (inline CSS, SVG pictures, the filmstrip's PNGs),
 a banner with what the grading came to, the score table, each diagnosis with its hint and
 its C++, and pictures of what went wrong: for each part that went wrong, the model where
 the student's function puts it (method_strip.py) and a chart (plots.py); then the
@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import base64
 import html
+from dataclasses import dataclass
 
 from .. import catalogue
 from ..result import Report, Status
@@ -49,10 +50,24 @@ background:#f4f4f4;color:#555;padding:1em;box-sizing:border-box}
 .d p{margin:.2em 0}
 pre{background:#f4f4f4;padding:.6em;overflow-x:auto;max-width:100%}
 .pics svg,.film img{max-width:100%;height:auto}.pics svg{margin:.3em;border:1px solid #eee}
-.methods figure{margin:.6em 0}.methods img{max-width:100%;height:auto;border:1px solid #eee}
+.methods figure{margin:.6em 0}.methods svg{max-width:100%;height:auto}
 figure.chart{margin:.6em 0}figure.chart svg{max-width:100%;height:auto}
 .kf-viewer{margin:.6em 0}.kf-controls{display:flex;flex-wrap:wrap;gap:.5em;align-items:center}
 .kf-controls input[type=range]{flex:1;min-width:8em}"""
+
+
+@dataclass(frozen=True)
+class Drawings:
+    """The report's pictures drawn from its numbers (draw()): what render() puts in the page."""
+
+    lang: str
+    methods: str  # the method strips, as the page's HTML
+    charts: tuple[str, ...]  # each chart's figure
+
+
+def draw(report: Report, lang: str) -> Drawings:
+    """The pictures of the parts that went wrong (none for a report without dense samples)."""
+    return Drawings(lang, methods(report, lang), tuple(pictures(report, lang)))
 
 
 def pictures(report: Report, lang: str) -> list[str]:
@@ -98,10 +113,9 @@ def methods(report: Report, lang: str) -> str:
     if not report.motion:
         return ""
     figures = []
-    for part, png in method_strips(report.motion, wrong(report), lang):
+    for part, svg in method_strips(report.motion, wrong(report), lang):
         caption = catalogue.phrase("method_compared", lang, method=catalogue.part_title(part, lang))
-        figures.append(f'<figure data-part="{part}">'
-                       f'<img alt="{html.escape(caption)}" src="data:image/png;base64,{base64.b64encode(png).decode()}">'
+        figures.append(f'<figure data-part="{part}" role="img" aria-label="{html.escape(caption)}">{svg}'
                        f"<figcaption>{html.escape(caption)}</figcaption></figure>")
     return f'<div class="methods">{"".join(figures)}</div>'
 
@@ -171,11 +185,13 @@ def diagnosis(part: str, d, lang: str) -> str:
             f"</h3>{body}</div>")
 
 
-def render(report: Report, lang: str, student: str = "", with_viewer: bool = True, final: bool = False) -> str:
+def render(report: Report, lang: str, student: str = "", with_viewer: bool = True, final: bool = False,
+           drawn: Drawings | None = None) -> str:
     """The whole page: the banner, then (in a section the service's page hides, as it shows
     them itself) the score table and the diagnoses, then the pictures; the 3D view unless
     ``with_viewer`` is false (a class's feedback files, which would each carry its half a
-    megabyte of script); ``final`` for the batch's feedback files (banner())."""
+    megabyte of script); ``final`` for the batch's feedback files (banner()); ``drawn``, the
+    pictures already drawn from this report's numbers (draw(), while the program filmed)."""
     e = html.escape
     title = f"kfgrade — {student or report.file}"
     body = [f"<h1>{e(title)}</h1>", *(f'<p class="bad"><b>{e(n)}</b></p>' for n in notices(report, lang))]
@@ -195,9 +211,10 @@ def render(report: Report, lang: str, student: str = "", with_viewer: bool = Tru
     body.append(f'<section class="summary">{"".join(summary)}</section>')
     if report.status is Status.GRADED:
         body.append(viewer_html(report, lang) if with_viewer else "")
-        body.append(methods(report, lang))
+        drawn = drawn if drawn is not None and drawn.lang == lang else draw(report, lang)
+        body.append(drawn.methods)
         body.append(filmstrip(report, lang))
-        pics = pictures(report, lang)
+        pics = drawn.charts
         if pics:
             body.append(f'<div class="pics">{"".join(pics)}</div>')
         if report.program_output:

@@ -1,30 +1,28 @@
-"""The report's charts, drawn with matplotlib as SVG (its text kept as text): for a position
-part that went wrong, the trajectory in the three projections, the student's against the
-reference's, the keys marked and numbered; for an orientation part, the angle between the
-student's rotation and the reference's over the animation time, the key times marked. From
-the dense samples of motion.py (32 a segment)."""
+"""The report's charts, drawn by pygal as SVG from the grading's numbers (its text kept as
+text, no script): for a position part that went wrong, the trajectory in the three
+projections, the student's against the reference's, the keys marked and numbered; for an
+orientation part, the angle between the student's rotation and the reference's over the
+animation time, a mark at each key. From the dense samples of motion.py (32 a segment).
+pygal is imported only when there is a chart to draw (60 ms)."""
 
 from __future__ import annotations
 
-import io
+import re
 
 import numpy as np
 
 from .. import catalogue, geometry
 from ..result import Trace
 from ..rubric import POSITION_PARTS
-from .method_strip import FONTS, REFERENCE_COLOUR, STUDENT_COLOUR, drawable
-from .matplotlib_setup import matplotlib_agg
 
+STUDENT_COLOUR, REFERENCE_COLOUR, KEY_COLOUR = "#c0392b", "#2c7bb6", "#333333"
+FONTS = "IPAPGothic, IPAGothic, 'DejaVu Sans', sans-serif"  # the Japanese font ci/setup.sh installs first
 # (horizontal, vertical) axes of each view, by coordinate index, and the view's name
 PROJECTIONS = (((0, 2), "picture_top"), ((0, 1), "picture_front"), ((2, 1), "picture_side"))  # axes, catalogue title
-
-
-def _svg(fig) -> str:
-    out = io.StringIO()
-    fig.savefig(out, format="svg")
-    text = out.getvalue()
-    return text[text.index("<svg"):]
+VIEW_SIZE = (300, 300)  # px, each projection
+# pygal's chart carries its configuration as a script (for its tooltips, which we do not use):
+# the report runs no script of a chart's, so it is left out
+_SCRIPT = re.compile(r"<script\b.*?</script>", re.S)
 
 
 def jumps_at_keys(points: np.ndarray, times, keys) -> list[int]:
@@ -46,76 +44,124 @@ def jumps_at_keys(points: np.ndarray, times, keys) -> list[int]:
     return rows
 
 
-def broken_at_jumps(points: np.ndarray, times, keys) -> np.ndarray:
-    """The points with a row of NaN (where matplotlib breaks a line) before each jump."""
-    rows = jumps_at_keys(points, times, keys)
-    points = np.asarray(points, dtype=float)
-    return np.insert(points, rows, np.nan, axis=0) if rows else points
+def _series(xs, ys, breaks=()) -> list:
+    """pygal's points, None where the line breaks (a jump, or a value that is not finite)."""
+    out: list = []
+    for i, (x, y) in enumerate(zip(xs, ys)):
+        if i in breaks:
+            out.append(None)
+        out.append((float(x), float(y)) if np.isfinite(x) and np.isfinite(y) else None)
+    return out
+
+
+def _style(colors=(REFERENCE_COLOUR, STUDENT_COLOUR, KEY_COLOUR)):
+    from pygal.style import Style
+
+    return Style(font_family=FONTS, background="white", plot_background="white", foreground="#222",
+                 foreground_strong="#222", foreground_subtle="#ccc", guide_stroke_color="#ddd",
+                 major_guide_stroke_color="#ccc", colors=colors,
+                 title_font_size=13, label_font_size=10, legend_font_size=11, value_label_font_size=10)
+
+
+def _render(chart) -> str:
+    return _SCRIPT.sub("", chart.render(is_unicode=True))
+
+
+def _square(lows: np.ndarray, highs: np.ndarray) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Ranges of equal length on both axes around the data, so that a projection is not stretched."""
+    centre, half = (lows + highs) / 2, max(float((highs - lows).max()) / 2 * 1.1, 0.5)
+    return (float(centre[0] - half), float(centre[0] + half)), (float(centre[1] - half), float(centre[1] + half))
 
 
 def trajectory_svg(trace: Trace, lang: str) -> str:
-    """The three projections of a position task's trajectory, with the keys numbered."""
-    matplotlib = matplotlib_agg()
-    from matplotlib import pyplot as plt
+    """The three projections of a position task's trajectory, with the keys numbered: an SVG
+    of three square views side by side, titled with the method."""
+    import pygal
 
-    got, expected = np.asarray(trace.got), np.asarray(trace.expected)
-    mine, reference = catalogue.phrase("picture_yours", lang), catalogue.phrase("picture_reference", lang)
-    keys = np.array([k.pos for k in trace.keys]) if trace.keys else np.zeros((0, 3))
-    shown_got = broken_at_jumps(got, trace.times, trace.keys)
-    with matplotlib.rc_context({"font.family": FONTS, "font.size": 9, "svg.fonttype": "none"}):
-        fig, axes = plt.subplots(1, 3, figsize=(10, 3.6))
-        for ax, ((h, v), title) in zip(axes, PROJECTIONS):
-            ax.plot(expected[:, h], expected[:, v], "--", color=REFERENCE_COLOUR, label=reference, linewidth=1.5)
-            ax.plot(shown_got[:, h], shown_got[:, v], "-", color=STUDENT_COLOUR, label=mine, linewidth=1.5)
-            ax.plot(keys[:, h], keys[:, v], "o", color="#333", markersize=4, label=catalogue.phrase("picture_keys", lang))
-            for i, key in enumerate(keys):
-                ax.annotate(str(i), (key[h], key[v]), textcoords="offset points", xytext=(4, 4), fontsize=8)
-            ax.set_title(catalogue.phrase(title, lang))
-            ax.set_xlabel("xyz"[h])
-            ax.set_ylabel("xyz"[v])
-            ax.grid(True, alpha=0.4)
-            ax.set_aspect("equal", adjustable="datalim")
-        fig.suptitle(catalogue.part_title(trace.part, lang))
-        handles, labels = axes[0].get_legend_handles_labels()
-        fig.legend(handles, labels, loc="center right")
-        fig.tight_layout(rect=(0, 0, 0.87, 1))
-        svg = _svg(fig)
-        plt.close(fig)
-    return svg
+    got, expected = np.asarray(trace.got, dtype=float), np.asarray(trace.expected, dtype=float)
+    keys = np.array([k.pos for k in trace.keys], dtype=float) if trace.keys else np.zeros((0, 3))
+    breaks = set(jumps_at_keys(got, trace.times, trace.keys))
+    shown = np.concatenate([a[np.isfinite(a).all(axis=1)] for a in (got, expected, keys)])
+    views = []
+    for (h, v), title in PROJECTIONS:
+        x_range, y_range = _square(shown[:, [h, v]].min(axis=0), shown[:, [h, v]].max(axis=0))
+        chart = pygal.XY(width=VIEW_SIZE[0], height=VIEW_SIZE[1], style=_style(), js=[], show_legend=False,
+                         title=catalogue.phrase(title, lang), x_title="xyz"[h], y_title="xyz"[v], xrange=x_range,
+                         range=y_range, show_dots=False, stroke=True, print_labels=True, include_x_axis=False,
+                         disable_xml_declaration=True, margin=6, spacing=6, truncate_label=-1,
+                         allow_interruptions=True)
+        chart.add(catalogue.phrase("picture_reference", lang), _series(expected[:, h], expected[:, v]),
+                  stroke_style={"width": 1.5, "dasharray": "6, 3"})
+        chart.add(catalogue.phrase("picture_yours", lang), _series(got[:, h], got[:, v], breaks),
+                  stroke_style={"width": 1.5})
+        chart.add(catalogue.phrase("picture_keys", lang),
+                  [{"value": (float(k[h]), float(k[v])), "label": str(i)} for i, k in enumerate(keys)],
+                  stroke=False, show_dots=True, dots_size=3)
+        views.append(_render(chart))
+    legend = _legend(lang, keys=True)
+    width, height = 3 * VIEW_SIZE[0], VIEW_SIZE[1] + 48
+    title = catalogue.part_title(trace.part, lang)
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" '
+            f'font-family="{FONTS}"><title>{_escape(title)}</title>'
+            f'<text x="{width / 2}" y="16" text-anchor="middle" font-size="14">{_escape(title)}</text>'
+            + "".join(f'<svg x="{i * VIEW_SIZE[0]}" y="24" width="{VIEW_SIZE[0]}" height="{VIEW_SIZE[1]}">{view}</svg>'
+                      for i, view in enumerate(views))
+            + f'<g transform="translate(12 {VIEW_SIZE[1] + 32})">{legend}</g></svg>')
+
+
+def _escape(text: str) -> str:
+    import html
+
+    return html.escape(text)
+
+
+def _legend(lang: str, keys: bool) -> str:
+    """The legend in one row: the submission's line, the reference's (dashed), the keys."""
+    items = [(catalogue.phrase("picture_yours", lang), f'<line x1="0" y1="0" x2="24" y2="0" stroke="{STUDENT_COLOUR}" '
+              'stroke-width="2"/>'),
+             (catalogue.phrase("picture_reference", lang), f'<line x1="0" y1="0" x2="24" y2="0" '
+              f'stroke="{REFERENCE_COLOUR}" stroke-width="2" stroke-dasharray="6 3"/>')]
+    if keys:
+        items.append((catalogue.phrase("picture_keys", lang), f'<circle cx="12" cy="0" r="3" fill="{KEY_COLOUR}"/>'))
+    out, x = [], 0
+    for label, mark in items:
+        out.append(f'<g transform="translate({x} 0)">{mark}<text x="30" y="4" font-size="12">{_escape(label)}</text></g>')
+        x += 40 + 13 * len(label)
+    return "".join(out)
 
 
 def orientation_error_svg(trace: Trace, lang: str) -> str:
-    """The angle between the student's and the reference's rotation over time, keys marked."""
-    matplotlib = matplotlib_agg()
-    from matplotlib import pyplot as plt
+    """The angle between the student's and the reference's rotation over time, a mark at each key."""
+    import pygal
 
-    got, expected = np.asarray(trace.got), np.asarray(trace.expected)
+    got, expected = np.asarray(trace.got, dtype=float), np.asarray(trace.expected, dtype=float)
     finite = np.isfinite(got).all(axis=(1, 2))
     angles = np.full(len(got), np.nan)
     angles[finite] = np.degrees(geometry.rotation_angle_between(got[finite], expected[finite]))
+    times = np.asarray(trace.times, dtype=float)
     label = catalogue.phrase("picture_angle_off", lang)
-    with matplotlib.rc_context({"font.family": FONTS, "font.size": 9, "svg.fonttype": "none"}):
-        fig, ax = plt.subplots(figsize=(8, 3.2))
-        jumps = jumps_at_keys(np.nan_to_num(angles)[:, None], trace.times, trace.keys)
-        ax.plot(np.insert(np.asarray(trace.times, dtype=float), jumps, np.nan), np.insert(angles, jumps, np.nan),
-                color=STUDENT_COLOUR, label=label)
-        for i, key in enumerate(trace.keys):
-            ax.axvline(key.time, color="#999", linewidth=0.8, linestyle=":")
-            ax.annotate(catalogue.phrase("picture_key", lang, n=i), (key.time, 1), xycoords=("data", "axes fraction"),
-                        xytext=(2, -10), textcoords="offset points", fontsize=8)
-        ax.set_xlabel("t (s)")
-        ax.set_ylabel(label)
-        ax.set_ylim(bottom=0)
-        ax.grid(True, alpha=0.4)
-        ax.set_title(catalogue.part_title(trace.part, lang))
-        fig.tight_layout()
-        svg = _svg(fig)
-        plt.close(fig)
-    return svg
+    top = float(np.nanmax(angles)) if np.isfinite(angles).any() else 1.0
+    top = max(top * 1.1, 1.0)
+    jumps = set(jumps_at_keys(np.nan_to_num(angles)[:, None], trace.times, trace.keys))
+    chart = pygal.XY(width=800, height=320, style=_style((STUDENT_COLOUR, "#999999")), js=[], show_legend=False,
+                     title=catalogue.part_title(trace.part, lang), x_title="t (s)", y_title=label,
+                     range=(0.0, top), xrange=(float(times[0]), float(times[-1])), show_dots=False, stroke=True,
+                     print_labels=True, disable_xml_declaration=True, margin=6, truncate_label=-1,
+                     allow_interruptions=True)
+    chart.add(label, _series(times, angles, jumps), stroke_style={"width": 1.5})
+    marks: list = []  # a dotted line up at each key, named at its top
+    for i, k in enumerate(trace.keys):
+        marks += [(float(k.time), 0.0), {"value": (float(k.time), top), "label": catalogue.phrase("picture_key", lang, n=i)},
+                  None]
+    chart.add(catalogue.phrase("picture_keys", lang), marks, stroke_style={"width": 0.8, "dasharray": "2, 3"},
+              show_dots=True, dots_size=1)
+    return _render(chart)
 
 
 def charts(motion: tuple[Trace, ...], wrong: set[str], lang: str) -> list[tuple[str, str, str]]:
     """(part, SVG, caption) for each part in ``wrong`` whose samples have values to draw."""
+    from .method_strip import drawable
+
     out = []
     for t in motion:
         if t.part in wrong and drawable(t):

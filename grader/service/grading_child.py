@@ -30,7 +30,7 @@ from .jobs import Claimed
 MAX_ATTEMPTS = 3  # a job that took the server (or its grading process) down this often is not tried again
 DEADLINE_S = 300.0  # a grading not done by then is stopped: every stage has its own limit, far below this
 GRADINGS_PER_CHILD = 250  # a child is replaced after this many gradings, whatever it may have leaked
-MAX_RSS_BYTES = 1 << 30  # or as soon as it holds more than this (it starts at about 170 MB)
+MAX_RSS_BYTES = 1 << 30  # or as soon as it holds more than this (README, "Sizing": about 75 MB)
 # spawn, not fork: the server's threads (the web, the heartbeat, the other workers) may hold
 # locks at the moment of a fork, which the child would inherit held
 CONTEXT = multiprocessing.get_context("spawn")
@@ -157,12 +157,8 @@ def _serve(conn, grading: Grading, parent_pid: int) -> None:
 
 def _warm() -> None:
     """Load what the first report draws with, before the first student waits for it."""
-    import importlib
+    import pygal  # noqa: F401  (the charts' library: 60 ms)
 
     from ..model_mesh import load_model
-    from ..reporters.matplotlib_setup import matplotlib_agg
 
-    matplotlib_agg()
-    for module in ("matplotlib.pyplot", "mpl_toolkits.mplot3d.art3d"):
-        importlib.import_module(module)
     load_model()
