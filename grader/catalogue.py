@@ -354,6 +354,11 @@ PHRASES: dict[str, tuple[str, str]] = {
     "filmstrip_yours": ("Your program", "あなたのプログラム"),
     "filmstrip_reference": ("Reference", "参照解"),
     "filmstrip_nothing": ("(nothing drawn: the program had stopped)", "（描画なし：プログラムが止まっていました）"),
+    "pictures_later": ("The pictures of what went wrong are being drawn: they appear here in a few seconds. The "
+                       "points and the messages above are final.",
+                       "間違いを示す図を描いています。数秒でここに表示されます。上の得点とメッセージはこれで確定です。"),
+    "pictures_unavailable": ("The pictures could not be drawn this time. The points and the messages above are final.",
+                             "今回は図を描けませんでした。上の得点とメッセージはこれで確定です。"),
     "picture_yours": ("yours", "あなたの関数"),
     "picture_reference": ("reference", "参照解"),
     "picture_top": ("top (x, z)", "上から（x, z）"),

@@ -74,11 +74,14 @@ def _parser() -> argparse.ArgumentParser:
                             "shared by every front end and grading node")
     serve.add_argument("--workers", type=int, default=None,
                        help="grading workers in this process (default --jobs; 0: a front end only)")
+    serve.add_argument("--pictures-when-opened-only", action="store_true",
+                       help="draw a report's pictures only when it is opened, not also while there is nothing to grade")
     _common(serve)
     worker = sub.add_parser("worker", help="a grading node of a shared queue: grade jobs, serve nothing")
     worker.add_argument("--queue", required=True, metavar="URL", help="the shared queue's postgresql:// URL")
     worker.add_argument("--queue-limit", type=int, default=200, help=argparse.SUPPRESS)
     worker.add_argument("--unsafe-rlimits-only", action="store_true", help="as for grade")
+    worker.add_argument("--pictures-when-opened-only", action="store_true", help="as for serve")
     worker.add_argument("--alive-file", type=Path, help="touch this file every 5 s while the node runs (a container's "
                                                         "health check: the node serves no HTTP)")
     _common(worker)

@@ -7,8 +7,11 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import os
+import shutil
 import struct
+import tempfile
 import zlib
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from .build import Toolchain
@@ -149,3 +152,41 @@ def reference_pictures(toolchain: Toolchain, scenario: PlaybackScenario, frames:
     except OSError:
         pass  # the installed cache is read-only to this user: drawn again next time
     return pictures
+
+
+class LaterFilm:
+    """A filmstrip still to shoot: the submission's program kept in a folder of its own
+    (0711, as a grading's) with what to film, until shot or dropped. The service shoots it
+    only when the report's pictures are wanted; the grading's own folder is gone by then."""
+
+    def __init__(self, binary: Path, scenario: PlaybackScenario, presses: str, frames: tuple[int, ...],
+                 sandbox: Sandbox, toolchain: Toolchain, limits: Limits, parent: str):
+        self._folder = tempfile.TemporaryDirectory(prefix="kfgrade-film-", dir=parent)
+        self.folder = Path(self._folder.name)
+        os.chmod(self.folder, 0o711)
+        self.binary = self.folder / binary.name
+        shutil.copy2(binary, self.binary)
+        self.scenario, self.presses, self.frames = scenario, presses, frames
+        self.sandbox, self.toolchain, self.limits = sandbox, toolchain, limits
+        self._shots = 0
+
+    def shoot(self) -> tuple[tuple[float, bytes | None, bytes | None], ...]:
+        """The filmstrip (filmstrip()), in a new folder of this one's each time."""
+        self._shots += 1
+        runs = self.folder / f"runs-{self._shots}"
+        runs.mkdir(mode=0o711)
+        return tuple(filmstrip(self.binary, self.scenario, runs, self.sandbox, self.toolchain, self.limits,
+                               self.presses, self.frames))
+
+    def drop(self) -> None:
+        """Remove the program and its folder (again: nothing)."""
+        self._folder.cleanup()
+
+
+@dataclass
+class LaterFilms:
+    """Where a grading leaves its filmstrip to shoot later (grade_submission's later_films):
+    a folder its caller made (passable by the sandbox's uids) and removes."""
+
+    folder: str
+    films: list[LaterFilm] = field(default_factory=list)

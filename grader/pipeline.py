@@ -13,7 +13,7 @@ from . import catalogue, compare
 from .build import BuildError, Toolchain
 from .diagnose_functions import FunctionPartGrader
 from .diagnose_playback import PlaybackPartGrader, program_freezes_or_crashes, registered_functions
-from .filmstrip import film_scenario, filmed_methods, filmstrip, frames_where_they_differ, method_keys
+from .filmstrip import LaterFilm, LaterFilms, film_scenario, filmed_methods, filmstrip, frames_where_they_differ, method_keys
 from .head_start import HeadStart
 from .limits import GradingLimits, probe_again_limits
 from .motion import motion_parts, motion_traces, traces_of
@@ -38,14 +38,16 @@ def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchai
                      file_name: str = "keyframe_sample.cpp", lang: str = "en", jobs: int = 2,
                      size: int | None = None, limits: GradingLimits = GradingLimits(),
                      pictures: bool = False, timings: Timings | None = None,
-                     head_start: HeadStart | None = None, while_filming: Callable[[Report], None] | None = None
-                     ) -> Report:
+                     head_start: HeadStart | None = None, while_filming: Callable[[Report], None] | None = None,
+                     later_films: LaterFilms | None = None) -> Report:
     """Grade one submitted file (its bytes, as submitted; ``size`` if they are only its start).
     With ``pictures``, the report also holds what its pictures are drawn from: the graded
     methods' dense samples (run with the parts, in the one start) and a filmstrip of the
     drawn model (a run of its own, for the methods that went wrong: none when nothing
     did); ``while_filming`` is called with the report before its filmstrip, while the
-    program films (a reporter draws its pictures meanwhile). ``timings`` collects where
+    program films (a reporter draws its pictures meanwhile); with ``later_films``, the
+    filmstrip is not shot: a LaterFilm is added to its films instead, for the caller to
+    shoot when the pictures are wanted (and drop). ``timings`` collects where
     the time went; ``head_start`` is this file's build begun earlier (with
     limits.compile), else it begins here."""
     started = head_start or HeadStart(data, toolchain=toolchain, sandbox=sandbox, size=size, limits=limits.compile,
@@ -57,7 +59,7 @@ def grade_submission(data: bytes, *, assignment: Assignment, toolchain: Toolchai
                           sandbox=sandbox.mode.value)
         try:
             report = _grade_source(started, assignment, toolchain, sandbox, file_name, jobs, limits, pictures, lang,
-                                   while_filming)
+                                   while_filming, later_films)
         except BuildError as e:
             report = Report(Status.INTERNAL_ERROR, empty_parts(assignment), file_name, reason=str(e))
     return dataclasses.replace(report, sandbox=sandbox.mode.value)
@@ -78,7 +80,7 @@ def not_the_assignment(missing: tuple[str, ...], source: str, lang: str) -> str:
 
 def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
                   file_name: str, jobs: int, limits: GradingLimits, pictures: bool, lang: str,
-                  while_filming: Callable[[Report], None] | None) -> Report:
+                  while_filming: Callable[[Report], None] | None, later_films: LaterFilms | None) -> Report:
     workdir, timings = started.workdir, started.timings
     references = ReferenceRuns(toolchain, workdir / "reference")
     # jobs processes at most at once (--jobs 1: one at a time)
@@ -128,9 +130,14 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
                 while_filming(report)
             return report
         film = film_scenario(keys)
+        frames = frames_where_they_differ(film, motion, filmed)
+        if later_films is not None:
+            later_films.films.append(LaterFilm(built.output, film, method_keys(filmed), frames, sandbox, toolchain,
+                                               limits.run, later_films.folder))
+            return report
         with ThreadPoolExecutor(max_workers=1) as pool:  # the program films in its sandbox while this thread draws
             strip = pool.submit(filmstrip, built.output, film, runs, sandbox, toolchain, limits.run, method_keys(filmed),
-                                frames_where_they_differ(film, motion, filmed))
+                                frames)
             if while_filming:
                 while_filming(report)
             return dataclasses.replace(report, filmstrip=tuple(strip.result()))

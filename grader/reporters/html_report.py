@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from .. import catalogue
 from ..result import Report, Status
 from ..filmstrip import METHOD_KEYS
-from .method_strip import method_strips
+from .method_strip import drawable, method_strips
 from .plots import charts
 from .viewer import script_hash, viewer_html
 from .words import (compiler_errors, diagnosis_words, explained, first_error, first_error_meaning, notices,
@@ -101,6 +101,16 @@ def filmstrip(report: Report, lang: str) -> str:
             f'<p class="caption">{e(caption)}</p>{"".join(rows)}</section>')
 
 
+def has_pictures(report: Report) -> bool:
+    """Whether a graded report has pictures to draw beyond its 3D view: a filmstrip to shoot
+    (a method went wrong), or a part that went wrong with samples to draw. None for a report
+    where nothing went wrong, or that was not graded: there is nothing to show."""
+    if report.status is not Status.GRADED:
+        return False
+    parts = wrong(report)
+    return bool(report.filmed) or any(t.part in parts and drawable(t) for t in report.motion)
+
+
 def wrong(report: Report) -> set[str]:
     """The parts that lost points or were diagnosed (the given linear and Euler parts have none
     to lose), but for those still the template's stub: they have nothing to show."""
@@ -185,13 +195,29 @@ def diagnosis(part: str, d, lang: str) -> str:
             f"</h3>{body}</div>")
 
 
+LATER_REFRESH = '<meta http-equiv="refresh" content="3">'  # a page whose pictures are still to draw asks again
+
+
+def later_notice(lang: str) -> str:
+    """Where the pictures will be, on a page drawn before them (render(pictures_later=True))."""
+    return f'<p class="pictures-later">{html.escape(catalogue.phrase("pictures_later", lang))}</p>'
+
+
+def without_pictures_to_come(page: str, lang: str) -> str:
+    """A page drawn before its pictures, once they will not come: it stops asking, and says so."""
+    unavailable = f'<p class="pictures-later">{html.escape(catalogue.phrase("pictures_unavailable", lang))}</p>'
+    return page.replace(LATER_REFRESH, "", 1).replace(later_notice(lang), unavailable, 1)
+
+
 def render(report: Report, lang: str, student: str = "", with_viewer: bool = True, final: bool = False,
-           drawn: Drawings | None = None) -> str:
+           drawn: Drawings | None = None, pictures_later: bool = False) -> str:
     """The whole page: the banner, then (in a section the service's page hides, as it shows
     them itself) the score table and the diagnoses, then the pictures; the 3D view unless
     ``with_viewer`` is false (a class's feedback files, which would each carry its half a
     megabyte of script); ``final`` for the batch's feedback files (banner()); ``drawn``, the
-    pictures already drawn from this report's numbers (draw(), while the program filmed)."""
+    pictures already drawn from this report's numbers (draw(), while the program filmed);
+    ``pictures_later``, a page of the verdict alone, whose pictures are drawn when wanted (the
+    service's): it says so where they will be, and reloads itself until they are there."""
     e = html.escape
     title = f"kfgrade — {student or report.file}"
     body = [f"<h1>{e(title)}</h1>", *(f'<p class="bad"><b>{e(n)}</b></p>' for n in notices(report, lang))]
@@ -209,7 +235,9 @@ def render(report: Report, lang: str, student: str = "", with_viewer: bool = Tru
             summary.append(f"<p>{e(catalogue.phrase('partial_credit', lang))}</p>")
         summary += [diagnosis(part, d, lang) for part, d in explained(report)]
     body.append(f'<section class="summary">{"".join(summary)}</section>')
-    if report.status is Status.GRADED:
+    if report.status is Status.GRADED and pictures_later:
+        body.append(later_notice(lang))
+    elif report.status is Status.GRADED:
         body.append(viewer_html(report, lang) if with_viewer else "")
         drawn = drawn if drawn is not None and drawn.lang == lang else draw(report, lang)
         body.append(drawn.methods)
@@ -217,11 +245,14 @@ def render(report: Report, lang: str, student: str = "", with_viewer: bool = Tru
         pics = drawn.charts
         if pics:
             body.append(f'<div class="pics">{"".join(pics)}</div>')
+    if report.status is Status.GRADED:
         if report.program_output:
             body += [f"<p>{e(catalogue.phrase('program_output', lang, size=len(report.program_output.encode())))}</p>",
                      f"<pre>{e(printable(report.program_output))}</pre>"]
-    policy = f"{POLICY}; script-src {script_hash()}" if with_viewer and script_hash() and report.motion else POLICY
-    return (f'<!DOCTYPE html><html lang="{lang}"><head><meta charset="utf-8">'
+    viewer = with_viewer and not pictures_later and script_hash() and report.motion
+    policy = f"{POLICY}; script-src {script_hash()}" if viewer else POLICY
+    refresh = LATER_REFRESH if pictures_later and report.status is Status.GRADED else ""
+    return (f'<!DOCTYPE html><html lang="{lang}"><head><meta charset="utf-8">{refresh}'
             f'<meta http-equiv="Content-Security-Policy" content="{policy}">'
             f'<meta name="viewport" content="width=device-width, initial-scale=1"><title>{e(title)}</title>'
             f"<style>{STYLE}</style></head><body><main>{''.join(body)}</main></body></html>\n")

@@ -22,7 +22,7 @@ from ..reporters import html_report, viewer
 from .front_door import client_bucket
 from .guards import DATABASE_RETRY_AFTER_S, BodyLimit, RateLimiter, SubmissionRateLimit, retry_after
 from .instructor import SummaryMaker, class_summary, recent_rows
-from .jobs import Job, JobState, JobStore, NewJob, QueueFull, StoreUnavailable
+from .jobs import Job, JobState, JobStore, NewJob, Pictures, QueueFull, StoreUnavailable
 from .workers import WorkerPool
 
 SUBMISSIONS = "/api/submissions"
@@ -195,7 +195,10 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
             return _refusal(404, "not_found", lang)
         if job.state is not JobState.DONE:
             return _refusal(409, "not_done", lang)
-        html = front.report_html(job_id)
+        html, pictures = front.report_page(job_id)  # opening it wants its pictures, if still to draw
+        if pictures is Pictures.WANTED:
+            pool.notify()  # this server's workers (a shared queue's nodes hear it from the database)
+        html = html or ""
         if embedded:  # inside the student page, which shows the banner, the table and the diagnoses itself
             html = html.replace("</style>", ".summary,h1{display:none}</style>", 1)
         return HTMLResponse(html, headers={"Content-Security-Policy": REPORT_POLICY})

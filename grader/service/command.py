@@ -83,7 +83,8 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
     config = ServiceConfig(data_dir=args.data, instructor_token=token, workers=workers,
                            max_queued=args.queue_limit, max_upload_bytes=args.max_upload_kib * 1024,
                            rate_per_minute=args.rate_per_minute, rate_burst=args.rate_burst)
-    pool = WorkerPool(store, Grading(assignment, toolchain, sandbox), config.workers)
+    pool = WorkerPool(store, Grading(assignment, toolchain, sandbox), config.workers,
+                      background_pictures=not args.pictures_when_opened_only)
     limiter = SharedRateLimiter(store.impatient(), args.rate_per_minute, args.rate_burst) if shared else None
     app = create_app(config, store, pool, assignment.template.read_text(encoding="utf-8"), limiter)
     where = "the shared queue" if shared else f"{resumed} unfinished jobs resumed"
@@ -117,7 +118,8 @@ def run_worker(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe:
         return 1
     toolchain.reference_binary()
     store = open_store(args)
-    pool = WorkerPool(store, Grading(assignment, toolchain, sandbox), args.jobs)
+    pool = WorkerPool(store, Grading(assignment, toolchain, sandbox), args.jobs,
+                      background_pictures=not args.pictures_when_opened_only)
     stop = threading.Event()
 
     def on_signal(signum, _frame):

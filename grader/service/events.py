@@ -4,7 +4,9 @@ a value with spaces or quotes is JSON-quoted).
 
 Events: claimed, taken_over (a claim of a job whose node's lease ran out), finished,
 discarded (a result not stored, and why), given_back (and why), give_back_failed,
-store_failed, child_died, child_not_started, database_lost, database_back, stopping, stopped, stopped_at_once."""
+store_failed, child_died, child_not_started, database_lost, database_back, stopping, stopped, stopped_at_once,
+pictures_drawn and pictures_failed (a report's pictures, after its verdict: how=wanted, background or
+"graded again")."""
 
 from __future__ import annotations
 

@@ -12,13 +12,20 @@ that took its grader down MAX_ATTEMPTS times is not tried again."""
 from __future__ import annotations
 
 import ctypes
+import dataclasses
 import multiprocessing
 import os
+import shutil
 import signal
+import tempfile
+from collections import OrderedDict
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 from .. import catalogue
 from ..build import Toolchain
+from ..filmstrip import LaterFilm, LaterFilms
+from ..head_start import grading_parent
 from ..pipeline import empty_parts, grade_submission
 from ..reporters import html_report
 from ..reporters.json_report import to_dict
@@ -29,12 +36,33 @@ from .jobs import Claimed
 
 MAX_ATTEMPTS = 3  # a job that took the server (or its grading process) down this often is not tried again
 DEADLINE_S = 300.0  # a grading not done by then is stopped: every stage has its own limit, far below this
+HELD_PICTURES = 24  # graded jobs whose pictures a grading process keeps what they need for, at most
 GRADINGS_PER_CHILD = 250  # a child is replaced after this many gradings, whatever it may have leaked
 MAX_RSS_BYTES = 1 << 30  # or as soon as it holds more than this (README, "Sizing": about 75 MB)
 # spawn, not fork: the server's threads (the web, the heartbeat, the other workers) may hold
 # locks at the moment of a fork, which the child would inherit held
 CONTEXT = multiprocessing.get_context("spawn")
 PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+
+
+@dataclass(frozen=True)
+class Graded:
+    """What a grading gives the worker: the contract's JSON result, the HTML page, and whether
+    its pictures are still to draw (the page then says so, and its grading process holds what
+    they need until they are wanted)."""
+
+    result: dict
+    page: str
+    pictures_later: bool = False
+
+
+@dataclass
+class HeldPictures:
+    """A graded job's pictures to draw: its report (with the dense samples) and its filmstrip to shoot."""
+
+    report: Report
+    lang: str
+    film: LaterFilm | None
 
 
 @dataclass(frozen=True)
@@ -46,8 +74,9 @@ class Grading:
     sandbox: Sandbox
     jobs_per_submission: int = 1
 
-    def grade(self, job: Claimed) -> Report:
-        """The report of one job, as `kfgrade grade` would make it (and its pictures)."""
+    def grade(self, job: Claimed, later_films: LaterFilms | None = None) -> Report:
+        """The report of one job, as `kfgrade grade` would make it (and its pictures; with
+        ``later_films``, its filmstrip is left there to shoot)."""
         if job.attempts > MAX_ATTEMPTS:
             reason = catalogue.phrase("not_tried_again", job.lang, attempts=MAX_ATTEMPTS)
             return Report(Status.INTERNAL_ERROR, empty_parts(self.assignment), job.file_name, reason=reason,
@@ -55,15 +84,45 @@ class Grading:
         try:
             return grade_submission(job.source, assignment=self.assignment, toolchain=self.toolchain,
                                     sandbox=self.sandbox, file_name=job.file_name, lang=job.lang,
-                                    jobs=self.jobs_per_submission, size=len(job.source), pictures=True)
+                                    jobs=self.jobs_per_submission, size=len(job.source), pictures=True,
+                                    later_films=later_films)
         except Exception as e:  # the grader's own failure: the job ends, with a result that says so
             return Report(Status.INTERNAL_ERROR, empty_parts(self.assignment), job.file_name,
                           reason=f"kfgrade failed: {type(e).__name__}: {e}", sandbox=self.sandbox.mode.value)
 
-    def result(self, job: Claimed) -> tuple[dict, str]:
-        """The job's JSON result and HTML report."""
+    def result(self, job: Claimed) -> Graded:
+        """The job's JSON result and its whole HTML report, pictures and all."""
         report = self.grade(job)
-        return to_dict(report, job.lang), html_report.render(report, job.lang)
+        return Graded(to_dict(report, job.lang), html_report.render(report, job.lang))
+
+    def verdict(self, job: Claimed, films_folder: str) -> tuple[Graded, HeldPictures | None]:
+        """The job's JSON result and a page of its verdict, at once; what its pictures need, if
+        it has any to draw (a part that went wrong, a filmstrip), for draw() when wanted."""
+        later = LaterFilms(films_folder)
+        report = self.grade(job, later)
+        film = later.films[0] if later.films else None
+        if not html_report.has_pictures(report):
+            if film is not None:
+                film.drop()
+            return Graded(to_dict(report, job.lang), html_report.render(report, job.lang)), None
+        return (Graded(to_dict(report, job.lang), html_report.render(report, job.lang, pictures_later=True), True),
+                HeldPictures(report, job.lang, film))
+
+
+def draw(held: HeldPictures) -> str:
+    """The whole page of a held job: its filmstrip shot while its other pictures are drawn."""
+    try:
+        if held.film is None:
+            return html_report.render(held.report, held.lang)
+        drawn = []
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            shot = pool.submit(held.film.shoot)
+            drawn.append(html_report.draw(held.report, held.lang))
+            report = dataclasses.replace(held.report, filmstrip=shot.result())
+        return html_report.render(report, held.lang, drawn=drawn[0])
+    finally:
+        if held.film is not None:
+            held.film.drop()
 
 
 class ChildDied(Exception):
@@ -71,22 +130,28 @@ class ChildDied(Exception):
 
 
 class GradingChild:
-    """One process that grades one job at a time for one worker thread."""
+    """One process that grades one job at a time for one worker thread, and holds what the
+    pictures of its last HELD_PICTURES graded jobs need (their reports, and their programs in
+    a folder of this child's, removed with it) until they are drawn or dropped."""
 
     def __init__(self, grading: Grading, max_rss_bytes: int = MAX_RSS_BYTES):
+        self.films_folder = tempfile.mkdtemp(prefix="kfgrade-films-", dir=grading_parent(grading.sandbox))
+        os.chmod(self.films_folder, 0o711)  # the sandbox's uids pass through to the programs
         self._conn, child_end = CONTEXT.Pipe()
-        self.process = CONTEXT.Process(target=_serve, args=(child_end, grading, os.getpid()), name="kfgrade-grading",
-                                       daemon=True)
-        self.process.start()
+        self.process = CONTEXT.Process(target=_serve, args=(child_end, grading, os.getpid(), self.films_folder),
+                                       name="kfgrade-grading", daemon=True)
+        try:
+            self.process.start()
+        except BaseException:
+            shutil.rmtree(self.films_folder, ignore_errors=True)
+            raise
         child_end.close()
         self.gradings = 0
         self.max_rss_bytes = max_rss_bytes
 
-    def result(self, job: Claimed, deadline_s: float = DEADLINE_S) -> tuple[dict, str]:
-        """What Grading.result gives, from the child; ChildDied if it gave nothing."""
-        self.gradings += 1
+    def _ask(self, request: tuple, deadline_s: float):
         try:
-            self._conn.send(job)
+            self._conn.send(request)
             if self._conn.poll(deadline_s):
                 return self._conn.recv()
         except (EOFError, OSError) as e:
@@ -94,6 +159,22 @@ class GradingChild:
                             f"(exit {self.process.exitcode}): {type(e).__name__}") from None
         self.close()
         raise ChildDied(f"the grading process {self.process.pid} gave no result in {deadline_s:.0f} s; stopped")
+
+    def result(self, job: Claimed, deadline_s: float = DEADLINE_S) -> tuple[Graded, list[str]]:
+        """What Grading.verdict gives, from the child (the job's pictures held, if it has any),
+        and the jobs whose held pictures it dropped to make room; ChildDied if it gave nothing."""
+        self.gradings += 1
+        return self._ask(("grade", job), deadline_s)
+
+    def draw(self, job_id: str, deadline_s: float = DEADLINE_S) -> str | None:
+        """The whole page of a job whose pictures the child holds (then no more); None if it does not."""
+        return self._ask(("draw", job_id), deadline_s)
+
+    def regrade(self, job: Claimed, result: dict, deadline_s: float = DEADLINE_S) -> str | None:
+        """The whole page of a job whose pictures no child holds (its node died, or they were
+        dropped): graded again, pictures and all; None if the verdict is not ``result``'s."""
+        self.gradings += 1
+        return self._ask(("regrade", (job, result)), deadline_s)
 
     @property
     def worn(self) -> bool:
@@ -119,10 +200,11 @@ class GradingChild:
             self.process.kill()
 
     def close(self) -> None:
-        """Stop the process and close the pipe (again: nothing). By the worker's thread only."""
+        """Stop the process, close the pipe, remove its programs (again: nothing). By the worker's thread only."""
         self.kill()
         self._conn.close()
         self.process.join(10)
+        shutil.rmtree(self.films_folder, ignore_errors=True)
 
 
 def _die_with(parent_pid: int) -> None:
@@ -136,23 +218,59 @@ def _die_with(parent_pid: int) -> None:
         os._exit(1)
 
 
-def _serve(conn, grading: Grading, parent_pid: int) -> None:
-    """The child: grade what comes until the parent closes its end (or dies)."""
+def _serve(conn, grading: Grading, parent_pid: int, films_folder: str) -> None:
+    """The child: grade what comes, and draw what is asked, until the parent closes its end (or dies)."""
     _die_with(parent_pid)
     # A terminal's Ctrl-C or a service manager's SIGTERM reaches the whole process group; the
     # parent decides when a grading stops (it lets those running finish, then kills this).
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     _warm()
+    held: OrderedDict[str, HeldPictures] = OrderedDict()
     while True:
         try:
-            job = conn.recv()
+            kind, what = conn.recv()
         except (EOFError, OSError):
             return
         try:
-            conn.send(grading.result(job))
+            conn.send(_answer(kind, what, grading, held, films_folder))
         except (BrokenPipeError, OSError):
             return
+
+
+def _answer(kind: str, what, grading: Grading, held: "OrderedDict[str, HeldPictures]", films_folder: str):
+    if kind == "grade":
+        graded, pictures = grading.verdict(what, films_folder)
+        dropped = []
+        if pictures is not None:
+            held[what.id] = pictures
+            while len(held) > HELD_PICTURES:
+                job_id, oldest = held.popitem(last=False)
+                if oldest.film is not None:
+                    oldest.film.drop()
+                dropped.append(job_id)
+        return graded, dropped
+    if kind == "draw":
+        pictures = held.pop(what, None)
+        return None if pictures is None else _drawn_or_none(pictures)
+    if kind == "regrade":
+        job, result = what
+        again = grading.result(job)
+        same = _verdict(again.result) == _verdict(result)
+        return again.page if same else None
+    raise ValueError(f"no such request: {kind}")
+
+
+def _verdict(result: dict) -> tuple:
+    """What a grading decided: its status, total and each part's points."""
+    return result.get("status"), result.get("score"), [(p.get("id"), p.get("score")) for p in result.get("parts", [])]
+
+
+def _drawn_or_none(pictures: HeldPictures) -> str | None:
+    try:
+        return draw(pictures)
+    except Exception:  # the pictures' own failure: the page of the verdict stays
+        return None
 
 
 def _warm() -> None:

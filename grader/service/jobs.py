@@ -36,7 +36,10 @@ CREATE TABLE IF NOT EXISTS jobs (
     finished_at REAL,
     result_json TEXT,
     report_html TEXT,
-    verified INTEGER NOT NULL DEFAULT 0
+    verified INTEGER NOT NULL DEFAULT 0,
+    pictures TEXT NOT NULL DEFAULT 'nothing',
+    pictures_owner TEXT,
+    pictures_wanted_at REAL
 );
 CREATE INDEX IF NOT EXISTS jobs_state ON jobs (state, seq);
 CREATE TABLE IF NOT EXISTS completions (
@@ -48,7 +51,10 @@ CREATE TABLE IF NOT EXISTS completions (
 """
 # Columns added since the first schema: (table, column, its definition), added to older files at start.
 MIGRATIONS = (("jobs", "verified", "INTEGER NOT NULL DEFAULT 0"),
-              ("completions", "accepted", "INTEGER NOT NULL DEFAULT 1"))
+              ("completions", "accepted", "INTEGER NOT NULL DEFAULT 1"),
+              ("jobs", "pictures", "TEXT NOT NULL DEFAULT 'nothing'"),
+              ("jobs", "pictures_owner", "TEXT"),
+              ("jobs", "pictures_wanted_at", "REAL"))
 
 
 class JobState(enum.Enum):
@@ -57,6 +63,21 @@ class JobState(enum.Enum):
     QUEUED = "queued"
     RUNNING = "running"
     DONE = "done"
+
+
+class Pictures(enum.Enum):
+    """Where a done job's pictures are. A page stored before its pictures (the verdict's) says
+    they are coming: they are drawn by the worker that holds what they need (``owner``) when
+    the report is opened (WANTED), or when it has nothing else to do; by any worker, graded
+    again, where none holds them (its node died, or it dropped them) and the report is opened."""
+
+    NOTHING = "nothing"  # nothing to draw, or drawn with the page: the page is whole
+    PENDING = "pending"  # to draw
+    WANTED = "wanted"  # to draw, and someone opened the report
+    DRAWN = "drawn"  # drawn after the verdict: the page is whole
+
+
+ORPHAN_PATIENCE_S = 20.0  # a wanted picture its owner has not drawn in this time is any worker's to draw
 
 
 class QueueFull(Exception):
@@ -178,16 +199,19 @@ class JobStore:
                                          "attempts = attempts - ? WHERE id = ? AND state = 'running'",
                                          (0 if counts else 1, job_id)).rowcount)
 
-    def finish(self, job_id: str, worker: str, result: dict, report_html: str) -> bool:
+    def finish(self, job_id: str, worker: str, result: dict, report_html: str, pictures_later: bool = False) -> bool:
         """Store a job's result; False (and the result discarded) if it was not running.
-        The attempt is logged either way."""
+        The attempt is logged either way. ``pictures_later``: the page is the verdict's, and
+        ``worker`` holds what its pictures need."""
+        pictures = Pictures.PENDING if pictures_later else Pictures.NOTHING
         with self._lock:
             self._db.execute("BEGIN IMMEDIATE")
             try:
                 changed = self._db.execute(
-                    "UPDATE jobs SET state = 'done', finished_at = ?, result_json = ?, report_html = ? "
-                    "WHERE id = ? AND state = 'running'",
-                    (time.time(), json.dumps(result, ensure_ascii=False), report_html, job_id)).rowcount
+                    "UPDATE jobs SET state = 'done', finished_at = ?, result_json = ?, report_html = ?, pictures = ?, "
+                    "pictures_owner = ?, pictures_wanted_at = NULL WHERE id = ? AND state = 'running'",
+                    (time.time(), json.dumps(result, ensure_ascii=False), report_html, pictures.value,
+                     worker if pictures_later else None, job_id)).rowcount
                 self._db.execute("INSERT INTO completions (job_id, worker, at, accepted) VALUES (?, ?, ?, ?)",
                                  (job_id, worker, time.time(), int(bool(changed))))
                 self._db.execute("COMMIT")
@@ -213,6 +237,50 @@ class JobStore:
         with self._lock:
             row = self._db.execute("SELECT report_html FROM jobs WHERE id = ?", (job_id,)).fetchone()
         return row[0] if row else None
+
+    # -- the pictures, drawn after the verdict ---------------------------------------------
+
+    def report_page(self, job_id: str) -> tuple[str | None, Pictures]:
+        """A finished job's page, and where its pictures are; opening it wants them (WANTED),
+        if they are still to draw."""
+        with self._lock:
+            self._db.execute("UPDATE jobs SET pictures = 'wanted', pictures_wanted_at = ? "
+                             "WHERE id = ? AND pictures = 'pending'", (time.time(), job_id))
+            row = self._db.execute("SELECT report_html, pictures FROM jobs WHERE id = ?", (job_id,)).fetchone()
+        return (row[0], Pictures(row[1])) if row else (None, Pictures.NOTHING)
+
+    def wanted_pictures(self, worker: str) -> list[str]:
+        """The jobs whose pictures ``worker`` holds and someone wants, longest wanted first."""
+        with self._lock:
+            rows = self._db.execute("SELECT id FROM jobs WHERE pictures = 'wanted' AND pictures_owner = ? "
+                                    "ORDER BY pictures_wanted_at", (worker,)).fetchall()
+        return [r[0] for r in rows]
+
+    def drop_pictures(self, job_ids: list[str], worker: str) -> None:
+        """``worker`` holds these jobs' pictures no more (its grading process dropped them, or ended)."""
+        with self._lock:
+            self._db.executemany("UPDATE jobs SET pictures_owner = NULL WHERE id = ? AND pictures_owner = ? "
+                                 "AND pictures IN ('pending', 'wanted')", [(i, worker) for i in job_ids])
+
+    def pictures_drawn(self, job_id: str, report_html: str, whole: Pictures = Pictures.DRAWN) -> bool:
+        """The job's whole page, its pictures drawn (or, ``whole`` NOTHING, a page that says they
+        will not come); False if they were drawn already."""
+        with self._lock:
+            return bool(self._db.execute(
+                "UPDATE jobs SET report_html = ?, pictures = ?, pictures_owner = NULL "
+                "WHERE id = ? AND pictures IN ('pending', 'wanted')", (report_html, whole.value, job_id)).rowcount)
+
+    def claim_orphan_pictures(self, worker: str, patience_s: float = ORPHAN_PATIENCE_S) -> tuple[Claimed, dict] | None:
+        """A wanted job whose pictures no worker holds (or whose holder has not drawn them in
+        ``patience_s``), taken by ``worker`` to grade again: the job and its stored result."""
+        now = time.time()
+        with self._lock:
+            row = self._db.execute(
+                "UPDATE jobs SET pictures_owner = ?, pictures_wanted_at = ? WHERE seq = (SELECT seq FROM jobs "
+                "WHERE pictures = 'wanted' AND (pictures_owner IS NULL OR pictures_wanted_at < ?) "
+                "ORDER BY pictures_wanted_at LIMIT 1) RETURNING id, source, file_name, lang, attempts, result_json",
+                (worker, now, now - patience_s)).fetchone()
+        return (Claimed(*row[:5]), json.loads(row[5])) if row else None
 
     def recent(self, limit: int) -> list[Job]:
         """The newest jobs first."""

@@ -27,14 +27,18 @@ import secrets
 import threading
 import time
 
+import psycopg
 from psycopg.errors import OperationalError
 from psycopg_pool import ConnectionPool, PoolTimeout
 
 from .events import log_event
-from .jobs import JOB_COLUMNS, Claimed, Job, JobState, NewJob, QueueFull, StoreUnavailable, job_from_row
+from .jobs import (JOB_COLUMNS, ORPHAN_PATIENCE_S, Claimed, Job, JobState, NewJob, Pictures, QueueFull,
+                   StoreUnavailable, job_from_row)
 
 LEASE_S = 30.0  # how long a claim holds without a heartbeat
-POLL_S = 0.25  # how often an idle grading node asks for work (a front end elsewhere cannot wake it)
+POLL_S = 5.0  # how often an idle grading node asks for work, should a wake-up be lost (it LISTENs: listen())
+WAKE_CHANNEL = "kfgrade_wake"  # NOTIFYed when a job is queued or a report's pictures are wanted
+LISTEN_RETRY_S = 2.0  # a listener whose connection failed connects again after this
 SCHEMA_LOCK = 0x6B66677264  # pg_advisory_lock key: "kfgrd"
 QUEUE_LOCK = 0x6B66677271  # pg_advisory_xact_lock key of the queue limit: "kfgrq"
 NOW = "EXTRACT(EPOCH FROM clock_timestamp())"
@@ -69,7 +73,9 @@ SCHEMA = [
         updated DOUBLE PRECISION NOT NULL)""",
 ]
 # Columns added since the first schema, added to an older database at start.
-MIGRATIONS: tuple[tuple[str, str, str], ...] = ()
+MIGRATIONS: tuple[tuple[str, str, str], ...] = (("jobs", "pictures", "TEXT NOT NULL DEFAULT 'nothing'"),
+                                                ("jobs", "pictures_owner", "TEXT"),
+                                                ("jobs", "pictures_wanted_at", "DOUBLE PRECISION"))
 RETRIES = 30  # a statement is tried again this many times, a second apart, while the database is away
 REQUEST_WAIT_S = 4.0  # how long a client's request waits for the database before the answer is 503
 
@@ -189,6 +195,7 @@ class PostgresJobStore:
                     "INSERT INTO jobs (id, state, client, student, file_name, lang, source, submitted_at, verified) "
                     f"VALUES (%s, 'queued', %s, %s, %s, %s, %s, {NOW}, %s) ON CONFLICT (id) DO NOTHING",
                     (job_id, job.client, job.student, job.file_name, job.lang, job.source, job.verified))
+                conn.execute(f"NOTIFY {WAKE_CHANNEL}")  # delivered at the commit
         self._run(work)
         return job_id
 
@@ -228,16 +235,20 @@ class PostgresJobStore:
             "attempts = attempts - %s WHERE id = %s AND state = 'running' AND lease_owner = %s",
             (0 if counts else 1, job_id, worker)).rowcount))
 
-    def finish(self, job_id: str, worker: str, result: dict, report_html: str) -> bool:
+    def finish(self, job_id: str, worker: str, result: dict, report_html: str, pictures_later: bool = False) -> bool:
         """Store a job's result if this worker holds the job (its lease, or a lease that ran
-        out while no other node took the job); else discard it. Recorded either way."""
+        out while no other node took the job); else discard it. Recorded either way.
+        ``pictures_later``: the page is the verdict's, and ``worker`` holds what its pictures need."""
+        pictures = Pictures.PENDING if pictures_later else Pictures.NOTHING
+
         def work(conn):
             with conn.transaction():
                 changed = conn.execute(
                     f"UPDATE jobs SET state = 'done', finished_at = {NOW}, result_json = %s, report_html = %s, "
-                    "lease_owner = NULL, lease_until = NULL "
-                    "WHERE id = %s AND state = 'running' AND lease_owner = %s",
-                    (json.dumps(result, ensure_ascii=False), report_html, job_id, worker)).rowcount
+                    "lease_owner = NULL, lease_until = NULL, pictures = %s, pictures_owner = %s, "
+                    "pictures_wanted_at = NULL WHERE id = %s AND state = 'running' AND lease_owner = %s",
+                    (json.dumps(result, ensure_ascii=False), report_html, pictures.value,
+                     worker if pictures_later else None, job_id, worker)).rowcount
                 conn.execute(f"INSERT INTO completions (job_id, worker, at, accepted) VALUES (%s, %s, {NOW}, %s)",
                              (job_id, worker, bool(changed)))
                 return bool(changed)
@@ -256,6 +267,54 @@ class PostgresJobStore:
     def report_html(self, job_id: str) -> str | None:
         row = self._run(lambda conn: conn.execute("SELECT report_html FROM jobs WHERE id = %s", (job_id,)).fetchone())
         return row[0] if row else None
+
+    # -- the pictures, drawn after the verdict (jobs.Pictures) --------------------------------
+
+    def report_page(self, job_id: str) -> tuple[str | None, Pictures]:
+        """A finished job's page, and where its pictures are; opening it wants them, if they
+        are still to draw (and wakes the grading nodes)."""
+        def work(conn):
+            with conn.transaction():
+                wanted = conn.execute(f"UPDATE jobs SET pictures = 'wanted', pictures_wanted_at = {NOW} "
+                                      "WHERE id = %s AND pictures = 'pending'", (job_id,)).rowcount
+                if wanted:
+                    conn.execute(f"NOTIFY {WAKE_CHANNEL}")
+                return conn.execute("SELECT report_html, pictures FROM jobs WHERE id = %s", (job_id,)).fetchone()
+        row = self._run(work)
+        return (row[0], Pictures(row[1])) if row else (None, Pictures.NOTHING)
+
+    def wanted_pictures(self, worker: str) -> list[str]:
+        """The jobs whose pictures ``worker`` holds and someone wants, longest wanted first."""
+        rows = self._run(lambda conn: conn.execute(
+            "SELECT id FROM jobs WHERE pictures = 'wanted' AND pictures_owner = %s ORDER BY pictures_wanted_at",
+            (worker,)).fetchall())
+        return [r[0] for r in rows]
+
+    def drop_pictures(self, job_ids: list[str], worker: str) -> None:
+        """``worker`` holds these jobs' pictures no more."""
+        if job_ids:
+            self._run(lambda conn: conn.execute(
+                "UPDATE jobs SET pictures_owner = NULL WHERE id = ANY(%s) AND pictures_owner = %s "
+                "AND pictures IN ('pending', 'wanted')", (list(job_ids), worker)))
+
+    def pictures_drawn(self, job_id: str, report_html: str, whole: Pictures = Pictures.DRAWN) -> bool:
+        """The job's whole page, its pictures drawn (or a page that says they will not come)."""
+        return bool(self._run(lambda conn: conn.execute(
+            "UPDATE jobs SET report_html = %s, pictures = %s, pictures_owner = NULL "
+            "WHERE id = %s AND pictures IN ('pending', 'wanted')", (report_html, whole.value, job_id)).rowcount))
+
+    def claim_orphan_pictures(self, worker: str, patience_s: float = ORPHAN_PATIENCE_S) -> tuple[Claimed, dict] | None:
+        """A wanted job whose pictures no worker holds (or whose holder has not drawn them in
+        ``patience_s``), taken by ``worker`` to grade again: the job and its stored result."""
+        def work(conn):
+            return conn.execute(
+                "WITH picked AS (SELECT seq FROM jobs WHERE pictures = 'wanted' AND (pictures_owner IS NULL "
+                f"OR pictures_wanted_at < {NOW} - %s) ORDER BY pictures_wanted_at LIMIT 1 FOR UPDATE SKIP LOCKED) "
+                f"UPDATE jobs SET pictures_owner = %s, pictures_wanted_at = {NOW} FROM picked "
+                "WHERE jobs.seq = picked.seq RETURNING id, source, file_name, lang, attempts, result_json",
+                (patience_s, worker)).fetchone()
+        row = self._run(work)
+        return (Claimed(row[0], bytes(row[1]), row[2], row[3], row[4]), json.loads(row[5])) if row else None
 
     def recent(self, limit: int) -> list[Job]:
         rows = self._run(lambda conn: conn.execute(f"SELECT {JOB_COLUMNS} FROM jobs ORDER BY seq DESC LIMIT %s",
@@ -309,6 +368,24 @@ class PostgresJobStore:
         """Give back the token of a submission refused for another reason."""
         self._run(lambda conn: conn.execute("UPDATE rate_buckets SET tokens = LEAST(%s, tokens + 1) WHERE client = %s",
                                             (float(burst), client)))
+
+    def listen(self, wake, stopping: threading.Event) -> None:
+        """Call ``wake()`` whenever any front end queues a job or wants a report's pictures
+        (LISTEN on a connection of its own), until ``stopping``; a lost connection is made again
+        (logged once each way, with the store's health), and wakes the caller, which looks
+        for work then. Run in a thread of its own: idle grading nodes wait on this, not on a poll."""
+        while not stopping.is_set():
+            try:
+                with psycopg.connect(self.url, autocommit=True, connect_timeout=5) as conn:
+                    conn.execute(f"LISTEN {WAKE_CHANNEL}")
+                    self._health.back()
+                    wake()  # what was queued while it was not listening
+                    while not stopping.is_set():
+                        for _ in conn.notifies(timeout=1.0, stop_after=1):
+                            wake()
+            except psycopg.Error as e:
+                self._health.lost(e)
+                stopping.wait(LISTEN_RETRY_S)
 
     def close(self) -> None:
         self._requests.shutdown(wait=False, cancel_futures=True)

@@ -1,0 +1,114 @@
+"""The service's verdict first, its pictures after (a real `kfgrade serve` on 127.0.0.1, its
+SQLite file read as it is): a file with a slerp and a Hermite mistake is done with a page
+of its verdict that says its pictures are coming and reloads itself; opened, the report
+gets its charts, method strips and filmstrip from the worker that holds them, and stops
+reloading; the model answer's page is whole at once (nothing to draw); a server stopped
+before the pictures were drawn draws them after its restart, by grading again.
+(Broken copies tried: report_page not marking the pictures wanted: the page keeps its
+notice; a restarted server with the old owner kept: the pictures never come.)"""
+
+from __future__ import annotations
+
+import re
+import sqlite3
+import time
+
+import httpx
+
+from conftest import PROJECT
+from corpus_entries import CorpusEntry, CORPUS_DIR
+from cpp_source import replace_functions
+from service_server import Server, submit, wait_done
+
+REFERENCE = (PROJECT / "reference" / "keyframe_sample.cpp").read_text(encoding="utf-8")
+OPTIONS = ("--rate-per-minute", "0", "--jobs", "1", "--pictures-when-opened-only")
+
+
+def two_mistakes() -> bytes:
+    patch = "\n".join((CORPUS_DIR / f"{name}.cpp").read_text(encoding="utf-8")
+                      for name in ("slerp_long_path", "hermite_swapped_basis"))
+    return replace_functions(REFERENCE, patch).encode("utf-8")
+
+
+def pictures_state(server: Server, job_id: str) -> str:
+    with sqlite3.connect(server.data / "jobs.sqlite") as db:
+        return db.execute("SELECT pictures FROM jobs WHERE id = ?", (job_id,)).fetchone()[0]
+
+
+def report(server: Server, job_id: str) -> str:
+    answer = httpx.get(f"{server.url}/api/submissions/{job_id}/report?embedded=true", timeout=30)
+    assert answer.status_code == 200
+    return answer.text
+
+
+def whole(page: str) -> bool:
+    return 'http-equiv="refresh"' not in page and "pictures-later" not in page
+
+
+def wait_for_pictures(server: Server, job_id: str, timeout_s: float = 60.0) -> str:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        page = report(server, job_id)
+        if whole(page):
+            return page
+        time.sleep(0.3)
+    raise AssertionError(f"no pictures after {timeout_s} s: {pictures_state(server, job_id)}")
+
+
+def assert_has_every_picture(page: str) -> None:
+    for part in ("slerp", "hermite"):
+        assert f'<figure class="chart" data-part="{part}">' in page, part
+        assert f'<figure data-part="{part}" role="img"' in page, part
+    assert 'class="film"' in page and len(re.findall(r'src="data:image/png;base64,', page)) >= 4
+    assert "data-kf-viewer" in page, "the 3D view"
+
+
+def drawn_how(server: Server, job_id: str) -> list[str]:
+    """How the stopped server's log says the job's pictures were drawn."""
+    log = server.process.stdout.read().decode(errors="replace")
+    return re.findall(rf"event=pictures_drawn job={re.escape(job_id)} \S+ how=(\w+|\"[^\"]*\")", log)
+
+
+def test_the_verdict_comes_first_and_the_pictures_when_the_report_is_opened(tmp_path):
+    server = Server(tmp_path / "data", OPTIONS).start()
+    try:
+        job_id = submit(server.url, two_mistakes()).json()["id"]
+        view = wait_done(server.url, job_id)
+        assert view["result"]["status"] == "graded" and view["result"]["score"] < 100
+        time.sleep(1.5)  # idle: with --pictures-when-opened-only, nothing is drawn unasked
+        assert pictures_state(server, job_id) == "pending"
+        with sqlite3.connect(server.data / "jobs.sqlite") as db:
+            (stored,) = db.execute("SELECT report_html FROM jobs WHERE id = ?", (job_id,)).fetchone()
+        assert "pictures-later" in stored and 'http-equiv="refresh"' in stored and "<figure" not in stored
+        first = report(server, job_id)  # opening it wants them
+        assert not whole(first) or pictures_state(server, job_id) == "drawn"
+        page = wait_for_pictures(server, job_id)
+        assert_has_every_picture(page)
+        assert pictures_state(server, job_id) == "drawn"
+    finally:
+        server.stop()
+    assert drawn_how(server, job_id) == ["wanted"], "drawn once, by the worker that held them"
+
+
+def test_the_model_answers_page_is_whole_at_once(tmp_path):
+    with Server(tmp_path / "data", OPTIONS) as server:
+        job_id = submit(server.url, REFERENCE.encode("utf-8")).json()["id"]
+        assert wait_done(server.url, job_id)["result"]["score"] == 100
+        assert pictures_state(server, job_id) == "nothing"
+        page = report(server, job_id)
+        assert whole(page) and "<figure" not in page and 'class="film"' not in page
+
+
+def test_pictures_a_stopped_server_held_are_drawn_after_its_restart(tmp_path):
+    server = Server(tmp_path / "data", OPTIONS).start()
+    try:
+        job_id = submit(server.url, two_mistakes()).json()["id"]
+        wait_done(server.url, job_id)
+        assert pictures_state(server, job_id) == "pending"
+        server.stop()
+        server.start()
+        assert pictures_state(server, job_id) == "pending"
+        assert_has_every_picture(wait_for_pictures(server, job_id))
+    finally:
+        server.stop()
+    assert drawn_how(server, job_id) == ['"graded again"']
