@@ -7,6 +7,9 @@ Starts `kfgrade serve` on 127.0.0.1 over a fresh data folder, then COUNT clients
 (CONCURRENCY at a time) each post a submission (the model answer and corpus
 mistakes in turn), honour 429's Retry-After, and poll until their job is done, each on a
 connection it keeps, as a browser does.
+With --open-reports, each client then opens its report until it is whole, as the student
+page does (the pictures are drawn when a report is opened); the latency is still submit ->
+done, the throughput counts the pictures' time too.
 Prints throughput and latency (submit -> done), and checks against the server's
 SQLite file that every accepted job was done, and done once. Exit 1 if not.
 
@@ -48,7 +51,15 @@ def sources() -> list[bytes]:
     return [REFERENCE.read_bytes()] + [corpus_source(name) for name in MIX]
 
 
-def one_client(url: str, source: bytes, refusals: Counter, lock: threading.Lock) -> tuple[str, float, float]:
+def open_report(url: str, job_id: str, http: httpx.Client) -> None:
+    """Open the report as the student page does, until it is whole (a page whose pictures are
+    still to draw reloads itself every 3 s)."""
+    while 'http-equiv="refresh"' in http.get(f"{url}/api/submissions/{job_id}/report?embedded=true").text:
+        time.sleep(3)
+
+
+def one_client(url: str, source: bytes, refusals: Counter, lock: threading.Lock,
+               open_reports: bool = False) -> tuple[str, float, float]:
     """Post (again after Retry-After while refused), wait for the result: id, latency, score.
     A student's browser keeps its connection: so does each client here (a new connection a
     poll cost this process 23 ms of CPU each, most of a core at 40 clients, taken from the
@@ -66,7 +77,10 @@ def one_client(url: str, source: bytes, refusals: Counter, lock: threading.Lock)
             time.sleep(float(answer.headers["retry-after"]))
         job_id = answer.json()["id"]
         view = wait_done(url, job_id, timeout_s=1800, every_s=POLL_S, client=http)
-    return job_id, time.monotonic() - start, view["result"]["score"]
+        waited = time.monotonic() - start
+        if open_reports:
+            open_report(url, job_id, http)
+    return job_id, waited, view["result"]["score"]
 
 
 def check(data: Path, accepted: list[str]) -> list[str]:
@@ -231,6 +245,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--queue-limit", type=int, default=200)
     parser.add_argument("--queue", default=None, help="postgresql://... (or 'throwaway'): compare the queues")
     parser.add_argument("--repeat", type=int, default=3, help="with --queue: rounds of each kind, interleaved")
+    parser.add_argument("--open-reports", action="store_true",
+                        help="each client opens its report when done, as the student page does, until it is whole")
     args = parser.parse_args(argv)
     if args.queue:
         return compare_queues(args, sources())
@@ -243,8 +259,8 @@ def main(argv: list[str] | None = None) -> int:
                            "--rate-per-minute", "0")) as server:
             start = time.monotonic()
             with ThreadPoolExecutor(max_workers=args.concurrency or args.count) as pool:
-                outcomes = list(pool.map(lambda n: one_client(server.url, files[n % len(files)], refusals, lock),
-                                         range(args.count)))
+                outcomes = list(pool.map(lambda n: one_client(server.url, files[n % len(files)], refusals, lock,
+                                                              args.open_reports), range(args.count)))
             wall = time.monotonic() - start
             counts = httpx.get(server.url + "/api/health").json()["counts"]
         problems = check(data, [job_id for job_id, _, _ in outcomes])

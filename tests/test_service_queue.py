@@ -141,13 +141,15 @@ def test_a_grading_process_grades_as_this_one_does_and_is_stopped_past_its_deadl
     child = GradingChild(grading)
     try:
         reference = Claimed("r", REFERENCE.read_bytes(), "keyframe_sample.cpp", "ja", 1)
-        result, page = child.result(reference)
-        here, _ = grading.result(reference)
-        assert result["score"] == here["score"] == 100.0
-        assert [p["scenarios"] for p in result["parts"]] == [p["scenarios"] for p in here["parts"]]
-        assert "<html" in page and "エルミート" in page  # the report, in the job's language
-        assert 50 << 20 < child.resident_bytes() < child.max_rss_bytes and not child.worn
-        child.max_rss_bytes = 50 << 20
+        graded, dropped = child.result(reference)
+        here = grading.result(reference)
+        assert graded.result["score"] == here.result["score"] == 100.0 and dropped == []
+        assert [p["scenarios"] for p in graded.result["parts"]] == [p["scenarios"] for p in here.result["parts"]]
+        assert "<html" in graded.page and "エルミート" in graded.page  # the report, in the job's language
+        assert not graded.pictures_later, "nothing went wrong: the page is whole at once"
+        assert child.draw("r") is None, "nothing held"
+        assert 20 << 20 < child.resident_bytes() < child.max_rss_bytes and not child.worn
+        child.max_rss_bytes = 20 << 20
         assert child.worn, "a child grown past its memory is replaced"
         slow = Claimed("s", corpus_source("bezier_timeout"), "keyframe_sample.cpp", "en", 1)
         with pytest.raises(ChildDied, match="no result in 0 s"):
@@ -156,3 +158,36 @@ def test_a_grading_process_grades_as_this_one_does_and_is_stopped_past_its_deadl
     finally:
         child.close()
     child.close()  # again: nothing
+
+
+def test_a_grading_process_holds_the_pictures_of_its_last_jobs_and_draws_them_when_asked(assignment, toolchain,
+                                                                                         sandbox):
+    """A mistake's verdict comes with a page that says its pictures are coming; asked, the
+    grading process draws them (charts, method strip, filmstrip) and holds them no more; past
+    its limit, it drops the oldest, says which, and removes its program (broken copy tried:
+    the oldest kept: the first draw still answers)."""
+    from test_service_api import corpus_source
+
+    from grader.service.grading_child import Grading, GradingChild
+    from grader.service.jobs import Claimed
+
+    child = GradingChild(Grading(assignment, toolchain, sandbox, held_pictures=1))
+    try:
+        first = Claimed("a", corpus_source("slerp_long_path"), "keyframe_sample.cpp", "en", 1)
+        graded, dropped = child.result(first)
+        assert graded.pictures_later and dropped == [] and "pictures-later" in graded.page
+        assert "<figure" not in graded.page and 'http-equiv="refresh"' in graded.page
+        assert len(list(Path(child.films_folder).iterdir())) == 1, "its program kept for the filmstrip"
+        graded, dropped = child.result(Claimed("b", corpus_source("bezier_no_third"), "keyframe_sample.cpp", "en", 1))
+        assert graded.pictures_later and dropped == ["a"]
+        assert child.draw("a") is None, "dropped"
+        assert len(list(Path(child.films_folder).iterdir())) == 1, "the dropped one's program removed"
+        page = child.draw("b")
+        assert '<figure data-part="bezier" role="img"' in page and 'class="film"' in page
+        assert "pictures-later" not in page and 'http-equiv="refresh"' not in page
+        assert child.draw("b") is None, "drawn once"
+        assert list(Path(child.films_folder).iterdir()) == []
+        folder = child.films_folder
+    finally:
+        child.close()
+    assert not Path(folder).exists(), "the process's programs go with it"

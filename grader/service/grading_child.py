@@ -73,6 +73,7 @@ class Grading:
     toolchain: Toolchain
     sandbox: Sandbox
     jobs_per_submission: int = 1
+    held_pictures: int = HELD_PICTURES  # graded jobs whose pictures a grading process holds, at most
 
     def grade(self, job: Claimed, later_films: LaterFilms | None = None) -> Report:
         """The report of one job, as `kfgrade grade` would make it (and its pictures; with
@@ -131,7 +132,7 @@ class ChildDied(Exception):
 
 class GradingChild:
     """One process that grades one job at a time for one worker thread, and holds what the
-    pictures of its last HELD_PICTURES graded jobs need (their reports, and their programs in
+    pictures of its last Grading.held_pictures graded jobs need (their reports, and their programs in
     a folder of this child's, removed with it) until they are drawn or dropped."""
 
     def __init__(self, grading: Grading, max_rss_bytes: int = MAX_RSS_BYTES):
@@ -244,7 +245,7 @@ def _answer(kind: str, what, grading: Grading, held: "OrderedDict[str, HeldPictu
         dropped = []
         if pictures is not None:
             held[what.id] = pictures
-            while len(held) > HELD_PICTURES:
+            while len(held) > grading.held_pictures:
                 job_id, oldest = held.popitem(last=False)
                 if oldest.film is not None:
                     oldest.film.drop()
