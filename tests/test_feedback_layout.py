@@ -186,7 +186,7 @@ def test_a_path_that_holds_each_key_is_drawn_broken_not_as_lines_between_keys():
     import numpy as np
 
     from grader.motion import MOTION_SAMPLES
-    from grader.reporters.plots import broken_at_jumps, jumps_at_keys
+    from grader.reporters.plots import chart_points, jumps_at_keys
     from grader.scenarios import Key
 
     keys = [Key(float(t), (float(t), float(t % 2), 0.0), (1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0)) for t in range(5)]
@@ -195,7 +195,9 @@ def test_a_path_that_holds_each_key_is_drawn_broken_not_as_lines_between_keys():
     smooth = np.array([[t, 1 - abs((t % 2) - 1), 0.0] for t in times])
     assert jumps_at_keys(held, times, keys) == [MOTION_SAMPLES * k for k in (1, 2, 3)]
     assert jumps_at_keys(smooth, times, keys) == []
-    assert np.isnan(broken_at_jumps(held, times, keys)).any(axis=1).sum() == 3
+    jumps = set(jumps_at_keys(held, times, keys))
+    assert chart_points(held[:, 0], held[:, 1], jumps).count(None) == 3, "the chart's line breaks at each"
+    assert chart_points(smooth[:, 0], smooth[:, 1], set()).count(None) == 0
 
 
 def _model_answer_with(*changes: tuple[str, str]) -> bytes:

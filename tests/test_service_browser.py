@@ -67,7 +67,9 @@ def test_a_student_uploads_on_the_page_and_sees_the_score_and_the_diagnosis(brow
     classes = page.eval_on_selector_all("#parts tbody tr", "rows => rows.map(r => r.className)")
     assert classes[:4] == ["full", "full", "full", "partial"], "slerp lost some of its points: " + str(classes)
     frame = page.frame_locator("#report")
-    assert frame.locator("svg").count() > 0, "the report shows pictures"
+    # the pictures come after the verdict: the frame's page says so and reloads itself until they are there
+    frame.locator("figure svg").first.wait_for(timeout=30_000)
+    assert frame.locator(".pictures-later").count() == 0, "the notice is gone with the pictures there"
     assert frame.locator(".summary").is_hidden(), "the page shows the table and the diagnoses once"
     frame.locator('[data-kf-viewer][data-state="running"]').wait_for(timeout=20_000)  # the 3D view, in the page too
     page.close()

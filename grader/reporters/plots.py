@@ -44,7 +44,7 @@ def jumps_at_keys(points: np.ndarray, times, keys) -> list[int]:
     return rows
 
 
-def _series(xs, ys, breaks=()) -> list:
+def chart_points(xs, ys, breaks=()) -> list:
     """pygal's points, None where the line breaks (a jump, or a value that is not finite)."""
     out: list = []
     for i, (x, y) in enumerate(zip(xs, ys)):
@@ -90,9 +90,9 @@ def trajectory_svg(trace: Trace, lang: str) -> str:
                          range=y_range, show_dots=False, stroke=True, print_labels=True, include_x_axis=False,
                          disable_xml_declaration=True, margin=6, spacing=6, truncate_label=-1,
                          allow_interruptions=True)
-        chart.add(catalogue.phrase("picture_reference", lang), _series(expected[:, h], expected[:, v]),
+        chart.add(catalogue.phrase("picture_reference", lang), chart_points(expected[:, h], expected[:, v]),
                   stroke_style={"width": 1.5, "dasharray": "6, 3"})
-        chart.add(catalogue.phrase("picture_yours", lang), _series(got[:, h], got[:, v], breaks),
+        chart.add(catalogue.phrase("picture_yours", lang), chart_points(got[:, h], got[:, v], breaks),
                   stroke_style={"width": 1.5})
         chart.add(catalogue.phrase("picture_keys", lang),
                   [{"value": (float(k[h]), float(k[v])), "label": str(i)} for i, k in enumerate(keys)],
@@ -148,7 +148,7 @@ def orientation_error_svg(trace: Trace, lang: str) -> str:
                      range=(0.0, top), xrange=(float(times[0]), float(times[-1])), show_dots=False, stroke=True,
                      print_labels=True, disable_xml_declaration=True, margin=6, truncate_label=-1,
                      allow_interruptions=True)
-    chart.add(label, _series(times, angles, jumps), stroke_style={"width": 1.5})
+    chart.add(label, chart_points(times, angles, jumps), stroke_style={"width": 1.5})
     marks: list = []  # a dotted line up at each key, named at its top
     for i, k in enumerate(trace.keys):
         marks += [(float(k.time), 0.0), {"value": (float(k.time), top), "label": catalogue.phrase("picture_key", lang, n=i)},
