@@ -224,6 +224,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--count", type=int, default=40, help="students at once in each load round")
     parser.add_argument("--rounds", type=int, default=2, help="load rounds and batch rounds of each version")
     parser.add_argument("--class-size", type=int, default=40)
+    parser.add_argument("--only-grade", action="store_true", help="part 1 alone (the gradings), its targets")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="kfgrade-verdict-first-") as name:
         tmp = Path(name)
@@ -241,6 +242,9 @@ def main(argv: list[str] | None = None) -> int:
                     ratios[(v.name, label)] = hs / js
                     print(f"   {v.name:12s} {label:13s} json {js:5.2f} s ({jk / 1024:5.1f})  html {hs:5.2f} s "
                           f"({hk / 1024:5.1f})  html/json {hs / js:5.2f}")
+            if args.only_grade:
+                return _report([("html / json at most 1.25 (model answer)", ratios[(this.name, "model answer")] <= 1.25),
+                                ("html / json at most 1.25 (two mistakes)", ratios[(this.name, "two mistakes")] <= 1.25)])
             load = load_figures(versions, args.count, args.rounds)
             print(f"\n2. the service under bench/load.py --count {args.count} (2 workers), {args.rounds} rounds each")
             for name, (rate, wait) in load.items():
@@ -277,6 +281,10 @@ def main(argv: list[str] | None = None) -> int:
                ("service: the median wait at least a third shorter", wait_ratio <= 2 / 3),
                ("batch: at least 1.5x the submissions a minute", batch_ratio >= 1.5),
                ("batch: the feedback files carry pictures", batch[this.name][1] > 0)]
+    return _report(targets)
+
+
+def _report(targets: list[tuple[str, bool]]) -> int:
     print("\ntargets:")
     for label, met in targets:
         print(f"   {'met    ' if met else 'NOT MET'} {label}")

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from .build import Toolchain
 from .limits import RUN_LIMITS
-from .run import PICTURE_SIZE, playback_input, run_playback, trusted_runner
+from .run import PICTURE_SIZE, WaitingPlayback, playback_input, run_playback, trusted_runner
 from .sandbox import Limits, Sandbox
 from .scenarios import PlaybackScenario
 
@@ -128,6 +128,32 @@ def filmstrip(binary: Path, scenario: PlaybackScenario, workdir: Path, sandbox: 
     times = scenario.expected_times()
     theirs = reference_pictures(toolchain, scenario, frames, workdir / "filmstrip-reference", presses)
     return [(times[f], a, b) for f, a, b in zip(frames, _pngs(mine, frames), theirs)]
+
+
+class EarlyFilm:
+    """The filmstrip's run begun with the grading, before it is known what to film: the
+    program starts in its sandbox meanwhile and waits (WaitingPlayback), so that only its
+    playing is left when the verdict says which methods went wrong. shoot() or cancel(), once."""
+
+    def __init__(self, binary: Path, scenario: PlaybackScenario, workdir: Path, sandbox: Sandbox,
+                 toolchain: Toolchain, limits: Limits, wait_s: float):
+        self.scenario, self.workdir, self.toolchain = scenario, workdir, toolchain
+        self.used = False  # shot, or being shot (else cancel() stops it)
+        folder = workdir / "filmstrip-student"
+        folder.mkdir()
+        self._run = WaitingPlayback(binary, scenario, SNAPSHOT_COUNT, folder, sandbox.run, limits, wait_s)
+
+    def shoot(self, presses: str, frames: tuple[int, ...]) -> list[tuple[float, bytes | None, bytes | None]]:
+        """What filmstrip() gives for these keys and frames."""
+        scenario = dataclasses.replace(self.scenario, clock_ms=self.scenario.clock_ms[:max(frames) + 1])
+        mine = self._run.give(scenario, frames, presses)
+        times = scenario.expected_times()
+        theirs = reference_pictures(self.toolchain, scenario, frames, self.workdir / "filmstrip-reference", presses)
+        return [(times[f], a, b) for f, a, b in zip(frames, _pngs(mine, frames), theirs)]
+
+    def cancel(self) -> None:
+        """Nothing to film: the waiting program stops."""
+        self._run.cancel()
 
 
 def reference_pictures(toolchain: Toolchain, scenario: PlaybackScenario, frames: tuple[int, ...],

@@ -43,6 +43,14 @@ def _limited_s(compile_wall_s: float, run_wall_s: float, jobs: int) -> float:
     return 2 * compile_wall_s + rounds * run_wall_s
 
 
+def runs_s(run_wall_s: float, jobs: int, picture_jobs: int = 0) -> float:
+    """The most a grading's runs can take, one run limit after another as they fill ``jobs``
+    workers at worst, with ``picture_jobs`` in the one start too (what a filmstrip begun
+    with the grading may wait, at most)."""
+    jobs = max(1, jobs)
+    return _limited_s(0.0, run_wall_s, jobs) + math.ceil(picture_jobs / jobs) * run_wall_s + SHARED_START_MARGIN_S
+
+
 @dataclass(frozen=True)
 class GradingLimits:
     """The limits of the compile and link steps, and of each run of the submission."""

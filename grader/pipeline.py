@@ -13,9 +13,9 @@ from . import catalogue, compare
 from .build import BuildError, Toolchain
 from .diagnose_functions import FunctionPartGrader
 from .diagnose_playback import PlaybackPartGrader, program_freezes_or_crashes, registered_functions
-from .filmstrip import LaterFilm, LaterFilms, film_scenario, filmed_methods, filmstrip, frames_where_they_differ, method_keys
+from .filmstrip import EarlyFilm, LaterFilm, LaterFilms, film_scenario, filmed_methods, filmstrip, frames_where_they_differ, method_keys
 from .head_start import HeadStart
-from .limits import GradingLimits, probe_again_limits
+from .limits import GradingLimits, probe_again_limits, runs_s
 from .motion import motion_parts, motion_traces, traces_of
 from .reference_runs import ReferenceRuns
 from .result import PartResult, Report, ScoreCap, Status, Trace
@@ -97,10 +97,34 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
         runs.mkdir(mode=0o711)
         playbacks = assignment.part("playback").playback_scenarios
         dense = motion_parts(assignment, playbacks[0].keys) if pictures and playbacks else []
-        student = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings, jobs, dense)
-        student_runs = student.parts
-        with timings.span("waiting for the reference"):
-            reference = reference_future.result()
+        # the filmstrip's program starts now and waits for what to film (none: it is told to stop)
+        early = (EarlyFilm(built.output, film_scenario(playbacks[0].keys), runs, sandbox, toolchain, limits.run,
+                           runs_s(limits.run.wall_s, jobs, len(dense)))
+                 if dense and later_films is None else None)
+        try:
+            student = _run_parts(pool, built.output, assignment, runs, sandbox, limits.run, timings, jobs, dense)
+            with timings.span("waiting for the reference"):
+                reference = reference_future.result()
+        except BaseException:
+            if early is not None:
+                early.cancel()
+            raise
+    try:
+        return _verdict_and_pictures(started, assignment, toolchain, sandbox, file_name, jobs, limits, pictures,
+                                     while_filming, later_films, references, built, runs, playbacks, student,
+                                     reference, early)
+    finally:
+        if early is not None and not early.used:
+            early.cancel()
+
+
+def _verdict_and_pictures(started: HeadStart, assignment: Assignment, toolchain: Toolchain, sandbox: Sandbox,
+                          file_name: str, jobs: int, limits: GradingLimits, pictures: bool,
+                          while_filming: Callable[[Report], None] | None, later_films: LaterFilms | None,
+                          references: ReferenceRuns, built, runs: Path, playbacks, student: StudentRuns,
+                          reference: dict[str, PartRun], early: EarlyFilm | None) -> Report:
+    """The parts graded from their runs; then, if asked, the pictures' numbers and the filmstrip."""
+    timings, student_runs = started.timings, student.parts
     parts = []
     with timings.span("compare and diagnose"):
         for part in assignment.parts:
@@ -136,8 +160,12 @@ def _grade_source(started: HeadStart, assignment: Assignment, toolchain: Toolcha
                                                limits.run, later_films.folder))
             return report
         with ThreadPoolExecutor(max_workers=1) as pool:  # the program films in its sandbox while this thread draws
-            strip = pool.submit(filmstrip, built.output, film, runs, sandbox, toolchain, limits.run, method_keys(filmed),
-                                frames)
+            if early is not None:
+                early.used = True
+                strip = pool.submit(early.shoot, method_keys(filmed), frames)
+            else:
+                strip = pool.submit(filmstrip, built.output, film, runs, sandbox, toolchain, limits.run,
+                                    method_keys(filmed), frames)
             if while_filming:
                 while_filming(report)
             return dataclasses.replace(report, filmstrip=tuple(strip.result()))

@@ -9,7 +9,9 @@ list, worded here: no text of the run reaches a report as the grader's words.
 
 from __future__ import annotations
 
+import dataclasses
 import enum
+import os
 import re
 import signal
 from dataclasses import dataclass, field
@@ -386,6 +388,55 @@ def run_playback(binary: Path, scenario: PlaybackScenario, workdir: Path, runner
             return ScenarioRun(outcome, read_frames(out, scenario), "", taken)
         except SampleFileError as e:
             return ScenarioRun(outcome, None, str(e), taken, stuck_in(progress, outcome))
+
+
+class WaitingPlayback:
+    """A playback run begun before what it plays is known: the program starts in its sandbox
+    (its libraries, its globals, the OSMesa context) and reads its input from a pipe, which
+    give() fills and closes, or cancel() closes empty (it then stops, malformed_input). The
+    pipe's write end stays the grader's. Its run's wall limit includes the wait."""
+
+    def __init__(self, binary: Path, longest: PlaybackScenario, snapshots: int, workdir: Path, runner: Runner,
+                 limits: Limits, wait_s: float):
+        from concurrent.futures import ThreadPoolExecutor
+
+        self._channels = Channels()
+        self._out = self._channels.open(frame_bound(longest))
+        self._pictures = self._channels.open(picture_bound(snapshots))
+        self._progress = self._channels.open(PROGRESS_BYTES)
+        read_end, self._write_end = os.pipe()  # neither inheritable: only read_end is passed, by number
+        self._read_end = read_end
+        argv = [str(binary), "playback", f"fd:{read_end}", str(self._out.fd), str(self._pictures.fd)]
+        limits = dataclasses.replace(limits, wall_s=limits.wall_s + wait_s)
+        self._pool = ThreadPoolExecutor(max_workers=1)
+        self._outcome = self._pool.submit(runner, argv, workdir, limits, RUN_ENV,
+                                          [Mount(binary), Mount(workdir, scratch=True)],
+                                          (*self._channels.fds, read_end))
+
+    def give(self, scenario: PlaybackScenario, snapshots: tuple[int, ...], presses: str = "") -> dict[int, bytes]:
+        """Play ``scenario`` (at most as long as the longest given), taking pictures of
+        ``snapshots``; the pictures taken (none if the run failed)."""
+        try:
+            os.write(self._write_end, playback_input(scenario, snapshots, presses, self._progress.fd).encode())
+        except OSError:
+            pass  # the program ended before reading: it has no pictures
+        return self._finish(snapshots)
+
+    def cancel(self) -> None:
+        """Nothing to play: the program reads an empty input and stops."""
+        self._finish(())
+
+    def _finish(self, snapshots: tuple[int, ...]) -> dict[int, bytes]:
+        if self._write_end >= 0:
+            os.close(self._write_end)
+            self._write_end = -1
+        try:
+            self._outcome.result()
+            return read_pictures(self._pictures, snapshots)
+        finally:
+            self._pool.shutdown()
+            os.close(self._read_end)
+            self._channels.__exit__(None, None, None)
 
 
 def read_pictures(channel: Channel, frames: tuple[int, ...]) -> dict[int, bytes]:

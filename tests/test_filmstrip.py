@@ -108,3 +108,37 @@ def test_a_frozen_program_is_not_filmed_again(assignment, toolchain, sandbox):
                               pictures=True)
     assert report.filmstrip == () and report.filmed == ()
     assert any(d.code == "playback.timeout" for p in report.parts for d in p.diagnoses)
+
+
+def test_a_filmstrip_begun_before_the_verdict_draws_what_one_run_after_it_draws(assignment, toolchain, sandbox,
+                                                                                 tmp_path):
+    """The filmstrip's program started early waits on its pipe, as its sandbox's prisoner,
+    then films exactly what a run started afterwards films; cancelled, it stops at once and
+    leaves no process (broken copies tried: the harness reopening /dev/fd/N, which a prisoner
+    may not do with the grader's pipe: no pictures; cancel() not closing the pipe: it waits
+    out its wall limit)."""
+    import time
+
+    from grader.filmstrip import EarlyFilm, film_scenario, filmstrip
+    from grader.head_start import HeadStart
+    from grader.limits import GradingLimits
+
+    source = next(e for e in corpus_entries() if e.name == "slerp_long_path").source().encode()
+    film = film_scenario(assignment.part("playback").playback_scenarios[0].keys)
+    frames, limits = (12, 30, 66, 80), GradingLimits().run
+    with HeadStart(source, toolchain=toolchain, sandbox=sandbox, limits=GradingLimits().compile) as started:
+        binary = started.built().output
+        (early_folder := started.workdir / "early").mkdir(mode=0o711)
+        (late_folder := started.workdir / "late").mkdir(mode=0o711)
+        early = EarlyFilm(binary, film, early_folder, sandbox, toolchain, limits, wait_s=30.0)
+        time.sleep(0.5)  # it waits, as it would while the parts run
+        shot = early.shoot("1q", frames)
+        late = filmstrip(binary, film, late_folder, sandbox, toolchain, limits, "1q", frames)
+        assert [s[0] for s in shot] == [s[0] for s in late]
+        assert all(mine is not None for _, mine, _ in shot)
+        assert [s[1] for s in shot] == [s[1] for s in late], "the same pictures of the program"
+        (idle := started.workdir / "idle").mkdir(mode=0o711)
+        waiting = EarlyFilm(binary, film, idle, sandbox, toolchain, limits, wait_s=30.0)
+        began = time.monotonic()
+        waiting.cancel()
+        assert time.monotonic() - began < 5.0, "told to stop, it stops, not at its limit"

@@ -35,7 +35,7 @@ def installed(tmp_path_factory) -> Path:
 
 
 def run(venv: Path, *args: str, cwd: Path) -> subprocess.CompletedProcess:
-    deps = sysconfig.get_paths()["purelib"]  # this interpreter's site-packages: numpy, pygal, ...
+    deps = sysconfig.get_paths()["purelib"]  # this interpreter's site-packages: numpy, fastapi, ...
     return subprocess.run([str(venv / "bin" / "kfgrade"), *args], cwd=cwd, capture_output=True, text=True,
                           env={"PATH": "/usr/bin:/bin", "PYTHONPATH": deps, "HOME": str(cwd)}, timeout=300)
 

@@ -68,7 +68,7 @@ def test_the_strip_speaks_japanese(assignment, toolchain, sandbox):
 
 def test_a_lost_task_has_a_chart_with_axes_keys_and_a_legend(assignment, toolchain, sandbox):
     """The Bézier mistake's chart: three projections of 32 samples a segment, the keys numbered,
-    a legend, its text in the student's language (pygal writes it as SVG text), no script."""
+    a legend, its text in the student's language (as SVG text), no script."""
     report = grade_submission(corpus("bezier_no_third"), assignment=assignment, toolchain=toolchain, sandbox=sandbox,
                               pictures=True, lang="ja")
     page = html_report.render(report, "ja")
@@ -93,3 +93,12 @@ def test_an_orientation_chart_speaks_the_students_language(assignment, toolchain
                          re.S)
     assert "ずれの角度（°）" in chart and "キー 1" in chart
     assert "angle off" not in chart and "key 1" not in chart
+
+
+def test_the_charts_ticks_are_round_numbers_within_the_range():
+    from grader.reporters.plots import nice_ticks
+
+    assert nice_ticks(-4.4, 4.4) == [-4, -2, 0, 2, 4]
+    assert nice_ticks(0, 198) == [0, 50, 100, 150]
+    assert nice_ticks(0, 4.5) == [0, 1, 2, 3, 4]
+    assert nice_ticks(1, 1) == [1]

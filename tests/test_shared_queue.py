@@ -183,3 +183,39 @@ def test_rate_limits_are_shared_by_every_front_end(postgres):
     finally:
         for store in stores:
             store.close()
+
+
+def test_an_idle_node_wakes_on_a_notification_and_draws_the_pictures_a_front_end_wants(postgres, tmp_path):
+    """An idle node waits on LISTEN, not a poll (its fallback poll is 5 s): a job posted to a
+    front end elsewhere is claimed at once; the report opened through the front end gets its
+    pictures from the node that holds them (broken copies tried: no NOTIFY at submit: the
+    claim waits out the 5 s poll; no NOTIFY when wanted: the same for the pictures)."""
+    from grader.service.pg_jobs import POLL_S
+
+    front = Server(tmp_path / "front", ("--queue", postgres.url, "--workers", "0", "--rate-per-minute", "0")).start()
+    node = GradingNode(postgres.url, 1, SHORT_LEASE_S, ("--pictures-when-opened-only",))
+    try:
+        time.sleep(2.0)  # the node is idle, listening
+        posted = time.monotonic()
+        job_id = submit(front.url, corpus_source("slerp_long_path")).json()["id"]
+        while running_owner(postgres.url, job_id) is None and time.monotonic() - posted < 30:
+            with psycopg.connect(postgres.url) as conn:
+                if conn.execute("SELECT state FROM jobs WHERE id = %s", (job_id,)).fetchone()[0] == "done":
+                    break
+            time.sleep(0.05)
+        assert time.monotonic() - posted < POLL_S / 2, "claimed on the notification, not the poll"
+        wait_done(front.url, job_id)
+        time.sleep(1.0)
+        opened = time.monotonic()
+        import httpx
+
+        page = httpx.get(f"{front.url}/api/submissions/{job_id}/report", timeout=30).text
+        assert "pictures-later" in page
+        while "pictures-later" in page and time.monotonic() - opened < 30:
+            time.sleep(0.1)
+            page = httpx.get(f"{front.url}/api/submissions/{job_id}/report", timeout=30).text
+        assert '<figure data-part="slerp" role="img"' in page and 'class="film"' in page
+        assert time.monotonic() - opened < POLL_S, "drawn on the notification, not the poll"
+    finally:
+        node.stop()
+        front.stop()

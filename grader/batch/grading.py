@@ -67,7 +67,7 @@ def grade_student(student: StudentSubmission, assignment: Assignment, toolchain:
     else:
         report = grade_submission(student.source, assignment=assignment, toolchain=toolchain, sandbox=sandbox,
                                   file_name=Path(student.chosen).name, lang=lang, jobs=1, pictures=True,
-                                  while_filming=lambda r: drawn.append(html_report.draw(r, lang)))
+                                  while_filming=lambda r: drawn.append(html_report.draw(r, lang, with_viewer=False)))
     result = to_dict(report, lang)
     decoded = decode_source(student.source) if student.source is not None else None
     source = decoded.text if isinstance(decoded, Submission) else None

@@ -24,6 +24,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -260,8 +261,29 @@ glm::mat4 camera_view(1.0f);
 glm::mat4 drawn_pose(1.0f);
 bool model_drawn = false;
 
+// A file's text, or a descriptor's ("fd:N", read to its end: a pipe the grader fills when it
+// knows what to play, read as inherited, since a prisoner may not open the grader's pipe again).
+std::string InputText(const char* path) {
+    if (std::strncmp(path, "fd:", 3) == 0) {
+        const int fd = DescriptorArgument(path + 3);
+        std::string text;
+        char buffer[65536];
+        for (ssize_t n; (n = read(fd, buffer, sizeof buffer)) != 0;) {
+            if (n < 0 && errno == EINTR) continue;
+            if (n < 0 || text.size() > (16u << 20)) Fail("malformed_input");
+            text.append(buffer, size_t(n));
+        }
+        close(fd);
+        return text;
+    }
+    std::ifstream file(path);
+    std::ostringstream text;
+    text << file.rdbuf();
+    return text.str();
+}
+
 PlaybackScenario ReadPlaybackScenario(const char* path) {
-    std::ifstream in(path);
+    std::istringstream in(InputText(path));
     std::string magic, word;
     int version = 0, nkeys = 0, nframes = 0;
     PlaybackScenario sc;
@@ -579,6 +601,9 @@ int main(int argc, char** argv) {
     }
     if (argc == 5 && std::strcmp(argv[1], "playback") == 0) {
         result_fd = DescriptorArgument(argv[3]);
+        // the context first, as "all" makes it: a filmstrip's run begun early (its input a pipe
+        // the grader fills after the verdict) has it made while it waits
+        PrepareWindow();
         RunPlayback(argv[2], result_fd, DescriptorArgument(argv[4]));
     }
     if (argc == 6 && std::strcmp(argv[1], "all") == 0) {

@@ -1,5 +1,5 @@
 """A small self-contained SVG bar chart, for the class summary (the students' reports draw
-theirs with pygal: plots.py)."""
+theirs: plots.py)."""
 
 from __future__ import annotations
 

@@ -63,11 +63,14 @@ class Drawings:
     lang: str
     methods: str  # the method strips, as the page's HTML
     charts: tuple[str, ...]  # each chart's figure
+    viewer: str | None = None  # the 3D view's HTML, if drawn
 
 
-def draw(report: Report, lang: str) -> Drawings:
-    """The pictures of the parts that went wrong (none for a report without dense samples)."""
-    return Drawings(lang, methods(report, lang), tuple(pictures(report, lang)))
+def draw(report: Report, lang: str, with_viewer: bool = True) -> Drawings:
+    """The pictures of the parts that went wrong (none for a report without dense samples),
+    and the 3D view (with_viewer)."""
+    return Drawings(lang, methods(report, lang), tuple(pictures(report, lang)),
+                    viewer_html(report, lang) if with_viewer else None)
 
 
 def pictures(report: Report, lang: str) -> list[str]:
@@ -238,8 +241,8 @@ def render(report: Report, lang: str, student: str = "", with_viewer: bool = Tru
     if report.status is Status.GRADED and pictures_later:
         body.append(later_notice(lang))
     elif report.status is Status.GRADED:
-        body.append(viewer_html(report, lang) if with_viewer else "")
-        drawn = drawn if drawn is not None and drawn.lang == lang else draw(report, lang)
+        drawn = drawn if drawn is not None and drawn.lang == lang else draw(report, lang, with_viewer)
+        body.append((drawn.viewer if drawn.viewer is not None else viewer_html(report, lang)) if with_viewer else "")
         body.append(drawn.methods)
         body.append(filmstrip(report, lang))
         pics = drawn.charts

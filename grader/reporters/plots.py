@@ -1,13 +1,16 @@
-"""The report's charts, drawn by pygal as SVG from the grading's numbers (its text kept as
-text, no script): for a position part that went wrong, the trajectory in the three
-projections, the student's against the reference's, the keys marked and numbered; for an
-orientation part, the angle between the student's rotation and the reference's over the
-animation time, a mark at each key. From the dense samples of motion.py (32 a segment).
-pygal is imported only when there is a chart to draw (60 ms)."""
+"""The report's charts, SVG written from the grading's numbers (its text kept as text, no
+script): for a position part that went wrong, the trajectory in the three projections, the
+student's against the reference's, the keys marked and numbered; for an orientation part,
+the angle between the student's rotation and the reference's over the animation time, a
+dotted line at each key. From the dense samples of motion.py (32 a segment). Written here,
+not by a charting library: pygal took 130 ms of a report's 140 ms budget, most of it its
+import and its per-point configuration (bench/verdict_first.py); these are line charts
+with axes, ticks, a grid and a legend, nothing more."""
 
 from __future__ import annotations
 
-import re
+import html
+import math
 
 import numpy as np
 
@@ -20,11 +23,7 @@ FONTS = "IPAPGothic, IPAGothic, 'DejaVu Sans', sans-serif"  # the Japanese font 
 # (horizontal, vertical) axes of each view, by coordinate index, and the view's name
 PROJECTIONS = (((0, 2), "picture_top"), ((0, 1), "picture_front"), ((2, 1), "picture_side"))  # axes, catalogue title
 VIEW_SIZE = (300, 300)  # px, each projection
-# pygal's chart carries its configuration as a script (for its tooltips, which we do not use):
-# the report runs no script of a chart's, so it is left out
-_SCRIPT = re.compile(r"<script\b.*?</script>", re.S)
-
-
+PLOT_MARGIN = (46, 14, 30, 42)  # px around a plot: left, right, top, bottom (its ticks, its titles)
 def jumps_at_keys(points: np.ndarray, times, keys) -> list[int]:
     """The samples where the path jumps: the first sample of a segment whose step from the
     last one is much longer than the steps on either side of it (a function that holds a
@@ -45,7 +44,7 @@ def jumps_at_keys(points: np.ndarray, times, keys) -> list[int]:
 
 
 def chart_points(xs, ys, breaks=()) -> list:
-    """pygal's points, None where the line breaks (a jump, or a value that is not finite)."""
+    """A line's points, None where it breaks (a jump, or a value that is not finite)."""
     out: list = []
     for i, (x, y) in enumerate(zip(xs, ys)):
         if i in breaks:
@@ -54,17 +53,69 @@ def chart_points(xs, ys, breaks=()) -> list:
     return out
 
 
-def _style(colors=(REFERENCE_COLOUR, STUDENT_COLOUR, KEY_COLOUR)):
-    from pygal.style import Style
+def nice_ticks(low: float, high: float, count: int = 5) -> list[float]:
+    """Round values from low to high, about ``count`` of them, a step of 1, 2 or 5 times a power of ten."""
+    span = high - low
+    if not span > 0:
+        return [low]
+    raw = span / count
+    power = 10 ** math.floor(math.log10(raw))
+    step = next(m * power for m in (1, 2, 5, 10) if m * power >= raw)
+    first = math.ceil(low / step - 1e-9) * step
+    return [round(first + i * step, 10) for i in range(int((high - first) / step + 1e-9) + 1)]
 
-    return Style(font_family=FONTS, background="white", plot_background="white", foreground="#222",
-                 foreground_strong="#222", foreground_subtle="#ccc", guide_stroke_color="#ddd",
-                 major_guide_stroke_color="#ccc", colors=colors,
-                 title_font_size=13, label_font_size=10, legend_font_size=11, value_label_font_size=10)
+
+def _number(value: float) -> str:
+    return f"{value:g}" if abs(value) >= 1e-9 else "0"
 
 
-def _render(chart) -> str:
-    return _SCRIPT.sub("", chart.render(is_unicode=True))
+class Plot:
+    """One plot's frame: data ranges mapped onto a box of the SVG, its axes, grid and titles."""
+
+    def __init__(self, x: float, y: float, width: float, height: float, x_range, y_range):
+        left, right, top, bottom = PLOT_MARGIN
+        self.box = (x + left, y + top, width - left - right, height - top - bottom)
+        self.x_range, self.y_range = x_range, y_range
+
+    def at(self, px: float, py: float) -> tuple[float, float]:
+        bx, by, bw, bh = self.box
+        (x0, x1), (y0, y1) = self.x_range, self.y_range
+        return bx + (px - x0) / (x1 - x0) * bw, by + bh - (py - y0) / (y1 - y0) * bh
+
+    def frame(self, title: str, x_title: str, y_title: str) -> str:
+        bx, by, bw, bh = self.box
+        out = [f'<rect x="{bx:.1f}" y="{by:.1f}" width="{bw:.1f}" height="{bh:.1f}" fill="white" stroke="#bbb"/>']
+        for tick in nice_ticks(*self.x_range):
+            px, _ = self.at(tick, self.y_range[0])
+            out.append(f'<line x1="{px:.1f}" y1="{by:.1f}" x2="{px:.1f}" y2="{by + bh:.1f}" stroke="#e4e4e4"/>'
+                       f'<text x="{px:.1f}" y="{by + bh + 13:.1f}" text-anchor="middle" font-size="10">'
+                       f'{_number(tick)}</text>')
+        for tick in nice_ticks(*self.y_range):
+            _, py = self.at(self.x_range[0], tick)
+            out.append(f'<line x1="{bx:.1f}" y1="{py:.1f}" x2="{bx + bw:.1f}" y2="{py:.1f}" stroke="#e4e4e4"/>'
+                       f'<text x="{bx - 4:.1f}" y="{py + 3.5:.1f}" text-anchor="end" font-size="10">'
+                       f'{_number(tick)}</text>')
+        out.append(f'<text x="{bx + bw / 2:.1f}" y="{by - 8:.1f}" text-anchor="middle" font-size="12">'
+                   f'{html.escape(title)}</text>'
+                   f'<text x="{bx + bw / 2:.1f}" y="{by + bh + 30:.1f}" text-anchor="middle" font-size="11">'
+                   f'{html.escape(x_title)}</text>'
+                   f'<text x="{bx - 34:.1f}" y="{by + bh / 2:.1f}" text-anchor="middle" font-size="11" '
+                   f'transform="rotate(-90 {bx - 34:.1f} {by + bh / 2:.1f})">{html.escape(y_title)}</text>')
+        return "".join(out)
+
+    def line(self, points: list, colour: str, width: float = 1.5, dash: str = "") -> str:
+        """A polyline a run of points between breaks (None), clipped to the box."""
+        runs, run = [], []
+        for p in points + [None]:
+            if p is None:
+                if len(run) > 1:
+                    runs.append(run)
+                run = []
+            else:
+                run.append(self.at(*p))
+        dashed = f' stroke-dasharray="{dash}"' if dash else ""
+        return "".join(f'<polyline points="{" ".join(f"{x:.1f},{y:.1f}" for x, y in r)}" fill="none" '
+                       f'stroke="{colour}" stroke-width="{width}" stroke-linejoin="round"{dashed}/>' for r in runs)
 
 
 def _square(lows: np.ndarray, highs: np.ndarray) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -73,46 +124,10 @@ def _square(lows: np.ndarray, highs: np.ndarray) -> tuple[tuple[float, float], t
     return (float(centre[0] - half), float(centre[0] + half)), (float(centre[1] - half), float(centre[1] + half))
 
 
-def trajectory_svg(trace: Trace, lang: str) -> str:
-    """The three projections of a position task's trajectory, with the keys numbered: an SVG
-    of three square views side by side, titled with the method."""
-    import pygal
-
-    got, expected = np.asarray(trace.got, dtype=float), np.asarray(trace.expected, dtype=float)
-    keys = np.array([k.pos for k in trace.keys], dtype=float) if trace.keys else np.zeros((0, 3))
-    breaks = set(jumps_at_keys(got, trace.times, trace.keys))
-    shown = np.concatenate([a[np.isfinite(a).all(axis=1)] for a in (got, expected, keys)])
-    views = []
-    for (h, v), title in PROJECTIONS:
-        x_range, y_range = _square(shown[:, [h, v]].min(axis=0), shown[:, [h, v]].max(axis=0))
-        chart = pygal.XY(width=VIEW_SIZE[0], height=VIEW_SIZE[1], style=_style(), js=[], show_legend=False,
-                         title=catalogue.phrase(title, lang), x_title="xyz"[h], y_title="xyz"[v], xrange=x_range,
-                         range=y_range, show_dots=False, stroke=True, print_labels=True, include_x_axis=False,
-                         disable_xml_declaration=True, margin=6, spacing=6, truncate_label=-1,
-                         allow_interruptions=True)
-        chart.add(catalogue.phrase("picture_reference", lang), chart_points(expected[:, h], expected[:, v]),
-                  stroke_style={"width": 1.5, "dasharray": "6, 3"})
-        chart.add(catalogue.phrase("picture_yours", lang), chart_points(got[:, h], got[:, v], breaks),
-                  stroke_style={"width": 1.5})
-        chart.add(catalogue.phrase("picture_keys", lang),
-                  [{"value": (float(k[h]), float(k[v])), "label": str(i)} for i, k in enumerate(keys)],
-                  stroke=False, show_dots=True, dots_size=3)
-        views.append(_render(chart))
-    legend = _legend(lang, keys=True)
-    width, height = 3 * VIEW_SIZE[0], VIEW_SIZE[1] + 48
-    title = catalogue.part_title(trace.part, lang)
-    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" '
-            f'font-family="{FONTS}"><title>{_escape(title)}</title>'
-            f'<text x="{width / 2}" y="16" text-anchor="middle" font-size="14">{_escape(title)}</text>'
-            + "".join(f'<svg x="{i * VIEW_SIZE[0]}" y="24" width="{VIEW_SIZE[0]}" height="{VIEW_SIZE[1]}">{view}</svg>'
-                      for i, view in enumerate(views))
-            + f'<g transform="translate(12 {VIEW_SIZE[1] + 32})">{legend}</g></svg>')
-
-
-def _escape(text: str) -> str:
-    import html
-
-    return html.escape(text)
+def _svg(width: float, height: float, title: str, body: str) -> str:
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0f}" height="{height:.0f}" '
+            f'viewBox="0 0 {width:.0f} {height:.0f}" font-family="{FONTS}" role="img">'
+            f'<title>{html.escape(title)}</title><rect width="100%" height="100%" fill="white"/>{body}</svg>')
 
 
 def _legend(lang: str, keys: bool) -> str:
@@ -125,37 +140,61 @@ def _legend(lang: str, keys: bool) -> str:
         items.append((catalogue.phrase("picture_keys", lang), f'<circle cx="12" cy="0" r="3" fill="{KEY_COLOUR}"/>'))
     out, x = [], 0
     for label, mark in items:
-        out.append(f'<g transform="translate({x} 0)">{mark}<text x="30" y="4" font-size="12">{_escape(label)}</text></g>')
+        out.append(f'<g transform="translate({x} 0)">{mark}<text x="30" y="4" font-size="12">'
+                   f'{html.escape(label)}</text></g>')
         x += 40 + 13 * len(label)
     return "".join(out)
 
 
-def orientation_error_svg(trace: Trace, lang: str) -> str:
-    """The angle between the student's and the reference's rotation over time, a mark at each key."""
-    import pygal
+def trajectory_svg(trace: Trace, lang: str) -> str:
+    """The three projections of a position task's trajectory, with the keys numbered: an SVG
+    of three square views side by side, titled with the method, the legend below."""
+    got, expected = np.asarray(trace.got, dtype=float), np.asarray(trace.expected, dtype=float)
+    keys = np.array([k.pos for k in trace.keys], dtype=float) if trace.keys else np.zeros((0, 3))
+    breaks = set(jumps_at_keys(got, trace.times, trace.keys))
+    shown = np.concatenate([a[np.isfinite(a).all(axis=1)] for a in (got, expected, keys)])
+    width, height = 3 * VIEW_SIZE[0], VIEW_SIZE[1] + 52
+    title = catalogue.part_title(trace.part, lang)
+    body = [f'<text x="{width / 2}" y="16" text-anchor="middle" font-size="14">{html.escape(title)}</text>']
+    for i, ((h, v), name) in enumerate(PROJECTIONS):
+        x_range, y_range = _square(shown[:, [h, v]].min(axis=0), shown[:, [h, v]].max(axis=0))
+        plot = Plot(i * VIEW_SIZE[0], 20, VIEW_SIZE[0], VIEW_SIZE[1], x_range, y_range)
+        body.append(plot.frame(catalogue.phrase(name, lang), "xyz"[h], "xyz"[v]))
+        body.append(plot.line(chart_points(expected[:, h], expected[:, v]), REFERENCE_COLOUR, dash="6 3"))
+        body.append(plot.line(chart_points(got[:, h], got[:, v], breaks), STUDENT_COLOUR))
+        for n, key in enumerate(keys):
+            kx, ky = plot.at(key[h], key[v])
+            body.append(f'<circle cx="{kx:.1f}" cy="{ky:.1f}" r="3" fill="{KEY_COLOUR}"/>'
+                        f'<text x="{kx + 4:.1f}" y="{ky - 4:.1f}" font-size="10">{n}</text>')
+    body.append(f'<g transform="translate(12 {VIEW_SIZE[1] + 36})">{_legend(lang, keys=True)}</g>')
+    return _svg(width, height, title, "".join(body))
 
+
+def orientation_error_svg(trace: Trace, lang: str) -> str:
+    """The angle between the student's and the reference's rotation over time, a dotted line at each key."""
     got, expected = np.asarray(trace.got, dtype=float), np.asarray(trace.expected, dtype=float)
     finite = np.isfinite(got).all(axis=(1, 2))
     angles = np.full(len(got), np.nan)
     angles[finite] = np.degrees(geometry.rotation_angle_between(got[finite], expected[finite]))
     times = np.asarray(trace.times, dtype=float)
     label = catalogue.phrase("picture_angle_off", lang)
-    top = float(np.nanmax(angles)) if np.isfinite(angles).any() else 1.0
-    top = max(top * 1.1, 1.0)
+    top = max(float(np.nanmax(angles)) * 1.1 if np.isfinite(angles).any() else 1.0, 1.0)
     jumps = set(jumps_at_keys(np.nan_to_num(angles)[:, None], trace.times, trace.keys))
-    chart = pygal.XY(width=800, height=320, style=_style((STUDENT_COLOUR, "#999999")), js=[], show_legend=False,
-                     title=catalogue.part_title(trace.part, lang), x_title="t (s)", y_title=label,
-                     range=(0.0, top), xrange=(float(times[0]), float(times[-1])), show_dots=False, stroke=True,
-                     print_labels=True, disable_xml_declaration=True, margin=6, truncate_label=-1,
-                     allow_interruptions=True)
-    chart.add(label, chart_points(times, angles, jumps), stroke_style={"width": 1.5})
-    marks: list = []  # a dotted line up at each key, named at its top
-    for i, k in enumerate(trace.keys):
-        marks += [(float(k.time), 0.0), {"value": (float(k.time), top), "label": catalogue.phrase("picture_key", lang, n=i)},
-                  None]
-    chart.add(catalogue.phrase("picture_keys", lang), marks, stroke_style={"width": 0.8, "dasharray": "2, 3"},
-              show_dots=True, dots_size=1)
-    return _render(chart)
+    width, height = 800, 320
+    title = catalogue.part_title(trace.part, lang)
+    plot = Plot(0, 6, width, height - 6, (float(times[0]), float(times[-1])), (0.0, top))
+    body = [plot.frame(title, "t (s)", label)]
+    for n, key in enumerate(trace.keys):
+        kx, top_y = plot.at(key.time, top)
+        _, foot_y = plot.at(key.time, 0.0)
+        near_end = kx > plot.box[0] + plot.box[2] - 40  # its name on the line's left, inside the box
+        anchor = ' text-anchor="end"' if near_end else ""
+        body.append(f'<line x1="{kx:.1f}" y1="{top_y:.1f}" x2="{kx:.1f}" y2="{foot_y:.1f}" stroke="#999" '
+                    f'stroke-width="0.8" stroke-dasharray="2 3"/><text x="{kx - 3 if near_end else kx + 3:.1f}" '
+                    f'y="{top_y + 11:.1f}" font-size="10"{anchor}>'
+                    f'{html.escape(catalogue.phrase("picture_key", lang, n=n))}</text>')
+    body.append(plot.line(chart_points(times, angles, jumps), STUDENT_COLOUR))
+    return _svg(width, height, title, "".join(body))
 
 
 def charts(motion: tuple[Trace, ...], wrong: set[str], lang: str) -> list[tuple[str, str, str]]:

@@ -276,8 +276,9 @@ def _drawn_or_none(pictures: HeldPictures) -> str | None:
 
 def _warm() -> None:
     """Load what the first report draws with, before the first student waits for it."""
-    import pygal  # noqa: F401  (the charts' library: 60 ms)
-
     from ..model_mesh import load_model
+    from ..reporters import plots, viewer  # noqa: F401
+
+    viewer.bundle()
 
     load_model()
