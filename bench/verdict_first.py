@@ -280,7 +280,8 @@ def main(argv: list[str] | None = None) -> int:
                ("service: at least 1.6x the gradings a minute", rate_ratio >= 1.6),
                ("service: the median wait at least a third shorter", wait_ratio <= 2 / 3),
                ("batch: at least 1.5x the submissions a minute", batch_ratio >= 1.5),
-               ("batch: the feedback files carry pictures", batch[this.name][1] > 0)]
+               ("batch: as many feedback files carry pictures as before",
+                batch[this.name][1] >= batch[earlier.name][1] > 0)]
     return _report(targets)
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import math
 import os
 import re
 import signal
@@ -394,7 +395,8 @@ class WaitingPlayback:
     """A playback run begun before what it plays is known: the program starts in its sandbox
     (its libraries, its globals, the OSMesa context) and reads its input from a pipe, which
     give() fills and closes, or cancel() closes empty (it then stops, malformed_input). The
-    pipe's write end stays the grader's. Its run's wall limit includes the wait."""
+    pipe's write end stays the grader's. Its run's wall limit includes the wait; its playing,
+    once read, has a run's wall limit of its own (the harness's alarm)."""
 
     def __init__(self, binary: Path, longest: PlaybackScenario, snapshots: int, workdir: Path, runner: Runner,
                  limits: Limits, wait_s: float):
@@ -407,6 +409,7 @@ class WaitingPlayback:
         read_end, self._write_end = os.pipe()  # neither inheritable: only read_end is passed, by number
         self._read_end = read_end
         argv = [str(binary), "playback", f"fd:{read_end}", str(self._out.fd), str(self._pictures.fd)]
+        self._play_s = limits.wall_s  # the harness's alarm, from when it has read what to play
         limits = dataclasses.replace(limits, wall_s=limits.wall_s + wait_s)
         self._pool = ThreadPoolExecutor(max_workers=1)
         self._outcome = self._pool.submit(runner, argv, workdir, limits, RUN_ENV,
@@ -416,8 +419,9 @@ class WaitingPlayback:
     def give(self, scenario: PlaybackScenario, snapshots: tuple[int, ...], presses: str = "") -> dict[int, bytes]:
         """Play ``scenario`` (at most as long as the longest given), taking pictures of
         ``snapshots``; the pictures taken (none if the run failed)."""
+        text = playback_input(scenario, snapshots, presses, self._progress.fd) + f"limit {math.ceil(self._play_s)}\n"
         try:
-            os.write(self._write_end, playback_input(scenario, snapshots, presses, self._progress.fd).encode())
+            os.write(self._write_end, text.encode())
         except OSError:
             pass  # the program ended before reading: it has no pictures
         return self._finish(snapshots)

@@ -86,9 +86,9 @@ def run_shared_start(binary: Path, functions: list[tuple[str, tuple[FunctionScen
     ``pictures`` jobs). ``workdir`` is a folder the grader has just made.
 
     ``pictures`` are (part, scenario) jobs whose samples only the report's pictures use
-    (motion.py): they come last, so that they never hold up a graded job, and what they
-    do (a crash, a time-out) is never part of the grading: a part whose job failed has
-    no pictures."""
+    (motion.py): the harness starts them once every graded job has ended, and none for a
+    part whose graded job failed or ran out of time; what they do (a crash, a time-out) is
+    never part of the grading: a part whose job failed has no pictures."""
     with Channels() as channels:
         jobs, spec = [], []
 
@@ -108,7 +108,7 @@ def run_shared_start(binary: Path, functions: list[tuple[str, tuple[FunctionScen
             (workdir / f"playback-{sc.name}.in").write_text(playback_input(sc, progress_fd=j.progress.fd))
         for part, scenario in pictures:
             (workdir / f"pictures-{part}.in").write_text(function_input((scenario,)))
-            job(f"pictures {part}", sample_bound(part, (scenario,)), f"functions {part} pictures-{part}.in")
+            job(f"pictures {part}", sample_bound(part, (scenario,)), f"pictures {part} pictures-{part}.in")
         (workdir / "jobs").write_text("\n".join(spec) + "\n")
         status = channels.open(64 + 96 * len(jobs))
         parallel = max(1, parallel)

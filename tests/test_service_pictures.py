@@ -112,3 +112,22 @@ def test_pictures_a_stopped_server_held_are_drawn_after_its_restart(tmp_path):
     finally:
         server.stop()
     assert drawn_how(server, job_id) == ['"graded again"']
+
+
+def test_pictures_a_killed_server_held_are_drawn_at_once_after_its_restart(tmp_path):
+    """SIGKILL leaves the owner in the file; the restarted server holds the data folder's lock,
+    so no other holds them: opened, they are drawn by grading again without waiting out the
+    patience for a live holder (broken copy tried: resume() leaving the owner: 20 s and more)."""
+    from grader.service.jobs import ORPHAN_PATIENCE_S
+
+    server = Server(tmp_path / "data", OPTIONS).start()
+    try:
+        job_id = submit(server.url, two_mistakes()).json()["id"]
+        wait_done(server.url, job_id)
+        server.kill()
+        server.start()
+        opened = time.monotonic()
+        assert_has_every_picture(wait_for_pictures(server, job_id))
+        assert time.monotonic() - opened < ORPHAN_PATIENCE_S / 2
+    finally:
+        server.stop()

@@ -111,3 +111,19 @@ def test_a_start_up_that_never_ends_is_still_told_as_one(assignment, toolchain, 
     assert report.score == 0
     parts = to_dict(report, "en")["parts"]
     assert all(any("while starting up" in d["message"] for d in p["diagnoses"]) for p in parts), parts
+
+
+def test_the_pictures_jobs_never_run_a_part_known_to_hang(assignment, toolchain, sandbox):
+    """With pictures, a Bézier that runs out of time is timed out once (its graded job): its
+    pictures' job is not started, the other parts' are (broken copy tried: the harness
+    starting every pictures job: the one start takes a run limit more, and bezier's job is
+    told as a time-out)."""
+    source = CorpusEntry("bezier_timeout", CORPUS_DIR / "bezier_timeout.cpp").source().encode()
+    timings = Timings()
+    report = grade_submission(source, assignment=assignment, toolchain=toolchain, sandbox=sandbox, timings=timings,
+                              pictures=True, jobs=1)
+    jobs = {name.strip(): seconds for name, seconds in timings.seconds.items() if name.startswith("  job:")}
+    assert "job: pictures bezier" not in jobs, "not started"
+    assert {"job: pictures hermite", "job: pictures slerp"} <= set(jobs)
+    assert {t.part for t in report.motion} == {"hermite", "bspline", "slerp", "euler", "linear"}
+    assert timings.seconds["shared start"] < 2 * 3.0, "one run limit for the hang, not two"

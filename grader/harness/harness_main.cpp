@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -251,6 +252,7 @@ struct PlaybackScenario {
     std::vector<double> offsets{0.0};   // start offsets: the program's own pose is written at each
     std::string presses = "1e";         // keys pressed before the first frame: the methods drawn
     int progress_fd = -1;               // where the callback running now is written (or -1)
+    int limit_s = 0;                    // seconds the playing may take, counted once it is read (0: the run's)
 };
 
 PlaybackScenario playback;
@@ -318,6 +320,7 @@ PlaybackScenario ReadPlaybackScenario(const char* path) {
     while (in >> word) {
         if (word == "press" && in >> sc.presses && sc.presses.size() <= 8) continue;
         if (word == "progress" && in >> sc.progress_fd) continue;
+        if (word == "limit" && in >> sc.limit_s && sc.limit_s > 0 && sc.limit_s <= 600) continue;
         Fail("malformed_input");
     }
     return sc;
@@ -480,6 +483,10 @@ extern "C" void kf_on_model_drawn() {
 
 [[noreturn]] void RunPlayback(const char* in_path, int out_fd, int pictures_fd) {
     playback = ReadPlaybackScenario(in_path);
+    if (playback.limit_s > 0) {  // a run that waited for its input: its playing has a run's time, not the wait's
+        std::signal(SIGALRM, SIG_DFL);
+        alarm(unsigned(playback.limit_s));
+    }
     playback_out_fd = out_fd;
     if (!playback.snapshots.empty() && pictures_fd >= 0) playback_pictures = OutputStream(pictures_fd);
     SetSimulatedClockMs(playback.start_ms);
@@ -514,7 +521,7 @@ double Seconds() { return RealSeconds(); }  // never the simulated clocks the pr
     }
     close(status_fd);  // the parent's record, not the job's
     result_fd = -1;
-    const bool functions = job[0] == "functions" && job.size() == 6;
+    const bool functions = (job[0] == "functions" || job[0] == "pictures") && job.size() == 6;
     if (!functions && !(job[0] == "playback" && job.size() == 6)) _exit(4);
     result_fd = DescriptorArgument(job[functions ? 3 : 2]);
     for (int fd = 1; fd <= 2; ++fd)  // the job's own stdout and stderr
@@ -549,9 +556,26 @@ double Seconds() { return RealSeconds(); }  // never the simulated clocks the pr
     std::fflush(nullptr);
     std::cout.flush();
     bool window = false;
+    std::vector<std::string> failed_parts;  // parts whose graded job failed or ran out of time
+    // A "pictures" job (the report's dense samples) starts once every graded job has ended,
+    // and not at all for a part whose graded job failed: it never holds the grading up longer
+    // than its own run, and never runs what is known to hang.
+    auto graded_running = [&]() {
+        for (const Running& r : running)
+            if (jobs[r.job][0] != "pictures") return true;
+        return false;
+    };
     while (next < jobs.size() || !running.empty()) {
         while (next < jobs.size() && int(running.size()) < parallel) {
-            if (!window && jobs[next][0] != "functions") {
+            if (jobs[next][0] == "pictures") {
+                if (graded_running()) break;
+                if (std::find(failed_parts.begin(), failed_parts.end(), jobs[next][1]) != failed_parts.end()) {
+                    std::fprintf(status, "job %zu unstarted\n", next);
+                    ++next;
+                    continue;
+                }
+            }
+            if (!window && jobs[next][0] != "functions" && jobs[next][0] != "pictures") {
                 PrepareWindow();  // once, for every playback job (a function job started before runs meanwhile)
                 window = true;
             }
@@ -575,6 +599,9 @@ double Seconds() { return RealSeconds(); }  // never the simulated clocks the pr
             std::fprintf(status, "job %zu exit %d signal %d timeout %d seconds %.4f\n", running[r].job,
                          WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1, WIFSIGNALED(wstatus) ? WTERMSIG(wstatus) : 0,
                          late ? 1 : 0, Seconds() - running[r].start);
+            const std::vector<std::string>& finished = jobs[running[r].job];
+            if (finished[0] == "functions" && (late || !WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0))
+                failed_parts.push_back(finished[1]);
             std::fflush(status);
             running.erase(running.begin() + r);
             break;

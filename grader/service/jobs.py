@@ -78,6 +78,7 @@ class Pictures(enum.Enum):
 
 
 ORPHAN_PATIENCE_S = 20.0  # a wanted picture its owner has not drawn in this time is any worker's to draw
+REGRADE_HOLD_S = 300.0  # one grading again for pictures holds them this long (a grading's deadline) from others
 
 
 class QueueFull(Exception):
@@ -175,8 +176,11 @@ class JobStore:
         return job_id
 
     def resume(self) -> int:
-        """At start-up: jobs left running by a server that died go back to the queue."""
+        """At start-up: jobs left running by a server that died go back to the queue, and the
+        pictures its grading processes held are no one's (this server holds the data folder's
+        lock: no other holds them), to draw by grading again when wanted."""
         with self._lock:
+            self._db.execute("UPDATE jobs SET pictures_owner = NULL WHERE pictures IN ('pending', 'wanted')")
             return self._db.execute("UPDATE jobs SET state = 'queued', started_at = NULL "
                                     "WHERE state = 'running'").rowcount
 
@@ -279,7 +283,7 @@ class JobStore:
                 "UPDATE jobs SET pictures_owner = ?, pictures_wanted_at = ? WHERE seq = (SELECT seq FROM jobs "
                 "WHERE pictures = 'wanted' AND (pictures_owner IS NULL OR pictures_wanted_at < ?) "
                 "ORDER BY pictures_wanted_at LIMIT 1) RETURNING id, source, file_name, lang, attempts, result_json",
-                (worker, now, now - patience_s)).fetchone()
+                (worker, now + REGRADE_HOLD_S, now - patience_s)).fetchone()
         return (Claimed(*row[:5]), json.loads(row[5])) if row else None
 
     def recent(self, limit: int) -> list[Job]:

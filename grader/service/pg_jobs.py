@@ -32,8 +32,8 @@ from psycopg.errors import OperationalError
 from psycopg_pool import ConnectionPool, PoolTimeout
 
 from .events import log_event
-from .jobs import (JOB_COLUMNS, ORPHAN_PATIENCE_S, Claimed, Job, JobState, NewJob, Pictures, QueueFull,
-                   StoreUnavailable, job_from_row)
+from .jobs import (JOB_COLUMNS, ORPHAN_PATIENCE_S, REGRADE_HOLD_S, Claimed, Job, JobState, NewJob, Pictures,
+                   QueueFull, StoreUnavailable, job_from_row)
 
 LEASE_S = 30.0  # how long a claim holds without a heartbeat
 POLL_S = 5.0  # how often an idle grading node asks for work, should a wake-up be lost (it LISTENs: listen())
@@ -310,9 +310,9 @@ class PostgresJobStore:
             return conn.execute(
                 "WITH picked AS (SELECT seq FROM jobs WHERE pictures = 'wanted' AND (pictures_owner IS NULL "
                 f"OR pictures_wanted_at < {NOW} - %s) ORDER BY pictures_wanted_at LIMIT 1 FOR UPDATE SKIP LOCKED) "
-                f"UPDATE jobs SET pictures_owner = %s, pictures_wanted_at = {NOW} FROM picked "
+                f"UPDATE jobs SET pictures_owner = %s, pictures_wanted_at = {NOW} + %s FROM picked "
                 "WHERE jobs.seq = picked.seq RETURNING id, source, file_name, lang, attempts, result_json",
-                (patience_s, worker)).fetchone()
+                (patience_s, worker, REGRADE_HOLD_S)).fetchone()
         row = self._run(work)
         return (Claimed(row[0], bytes(row[1]), row[2], row[3], row[4]), json.loads(row[5])) if row else None
 
