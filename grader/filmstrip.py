@@ -121,10 +121,22 @@ def filmstrip(binary: Path, scenario: PlaybackScenario, workdir: Path, sandbox: 
     (snapshot_frames by default), the program playing the methods the keys ``presses``
     choose (as a student presses them; the given methods if "")."""
     frames = frames or snapshot_frames(scenario)
-    scenario = dataclasses.replace(scenario, clock_ms=scenario.clock_ms[:max(frames) + 1])  # no frame past the last shown
+    scenario = up_to_last(scenario, frames)
     folder = workdir / "filmstrip-student"
     folder.mkdir()
     mine = run_playback(binary, scenario, folder, sandbox.run, limits, frames, presses).pictures
+    return beside_the_reference(mine, scenario, frames, toolchain, workdir, presses)
+
+
+def up_to_last(scenario: PlaybackScenario, frames: tuple[int, ...]) -> PlaybackScenario:
+    """The scenario without the frames past the last one shown."""
+    return dataclasses.replace(scenario, clock_ms=scenario.clock_ms[:max(frames) + 1])
+
+
+def beside_the_reference(mine: dict[int, bytes], scenario: PlaybackScenario, frames: tuple[int, ...],
+                         toolchain: Toolchain, workdir: Path, presses: str
+                         ) -> list[tuple[float, bytes | None, bytes | None]]:
+    """(animation time, the submission's picture, the reference's) at each frame."""
     times = scenario.expected_times()
     theirs = reference_pictures(toolchain, scenario, frames, workdir / "filmstrip-reference", presses)
     return [(times[f], a, b) for f, a, b in zip(frames, _pngs(mine, frames), theirs)]
@@ -145,11 +157,9 @@ class EarlyFilm:
 
     def shoot(self, presses: str, frames: tuple[int, ...]) -> list[tuple[float, bytes | None, bytes | None]]:
         """What filmstrip() gives for these keys and frames."""
-        scenario = dataclasses.replace(self.scenario, clock_ms=self.scenario.clock_ms[:max(frames) + 1])
+        scenario = up_to_last(self.scenario, frames)
         mine = self._run.give(scenario, frames, presses)
-        times = scenario.expected_times()
-        theirs = reference_pictures(self.toolchain, scenario, frames, self.workdir / "filmstrip-reference", presses)
-        return [(times[f], a, b) for f, a, b in zip(frames, _pngs(mine, frames), theirs)]
+        return beside_the_reference(mine, scenario, frames, self.toolchain, self.workdir, presses)
 
     def cancel(self) -> None:
         """Nothing to film: the waiting program stops."""

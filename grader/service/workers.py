@@ -171,12 +171,9 @@ class WorkerPool:
                 child.close()
                 self._forget(name, held)
 
-    def _forget_some(self, name: str, job_ids: list[str]) -> None:
-        """The grading process dropped these jobs' pictures, to make room."""
-        self._forget(name, list(job_ids))
-
     def _forget(self, name: str, held: list[str]) -> None:
-        """The grading process that held these jobs' pictures is gone: any worker may draw them."""
+        """The grading process holds these jobs' pictures no more (it ended, or dropped them to
+        make room): any worker may draw them. Empties ``held``."""
         try:
             self.store.drop_pictures(list(held), name)
         except Exception as e:  # left to ORPHAN_PATIENCE_S: their holder no longer draws them
@@ -240,10 +237,8 @@ class WorkerPool:
         else:
             graded, dropped = child.result(job)
         if dropped:
-            for job_id in dropped:
-                if job_id in held:
-                    held.remove(job_id)
-            self._forget_some(name, dropped)
+            held[:] = [i for i in held if i not in dropped]
+            self._forget(name, list(dropped))
         result, page = graded.result, graded.page
         if graded.pictures_later:
             held.append(job.id)
