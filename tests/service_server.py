@@ -109,3 +109,27 @@ def wait_done(url: str, job_id: str, timeout_s: float = 300.0, every_s: float = 
             return view
         time.sleep(every_s)
     raise TimeoutError(f"job {job_id} not done in {timeout_s} s")
+
+
+def report_page(url: str, job_id: str, embedded: bool = True) -> str:
+    """The job's report page as a browser gets it (``embedded``: as the student page frames it)."""
+    answer = httpx.get(f"{url}/api/submissions/{job_id}/report" + ("?embedded=true" if embedded else ""),
+                       timeout=30)
+    assert answer.status_code == 200, answer.status_code
+    return answer.text
+
+
+def is_whole(page: str) -> bool:
+    """True once a report page has its pictures (or had none to draw): it no longer reloads itself."""
+    return 'http-equiv="refresh"' not in page and "pictures-later" not in page
+
+
+def wait_whole_report(url: str, job_id: str, timeout_s: float = 60.0, embedded: bool = True) -> str:
+    """Open the report (which asks for its pictures) until it is whole, as the page's reloading does."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        page = report_page(url, job_id, embedded)
+        if is_whole(page):
+            return page
+        time.sleep(0.3)
+    raise TimeoutError(f"the report of {job_id} still without its pictures after {timeout_s} s")

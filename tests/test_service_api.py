@@ -10,7 +10,7 @@ import pytest
 
 from conftest import PROJECT, kfgrade
 from corpus_entries import CORPUS_DIR, CorpusEntry
-from service_server import TOKEN, Server, submit, wait_done
+from service_server import TOKEN, Server, submit, wait_done, wait_whole_report
 
 REFERENCE = PROJECT / "reference" / "keyframe_sample.cpp"
 
@@ -56,6 +56,7 @@ def test_the_report_page_holds_the_score_and_may_run_only_the_graders_script(ser
     executable script in the page (its data is a JSON block, which no browser runs)."""
     job_id = submit(server.url, corpus_source("slerp_long_path")).json()["id"]
     wait_done(server.url, job_id)
+    wait_whole_report(server.url, job_id, embedded=False)  # its pictures (and the 3D view) come after the verdict
     page = httpx.get(f"{server.url}/api/submissions/{job_id}/report")
     assert page.status_code == 200 and "text/html" in page.headers["content-type"]
     policy = page.headers["content-security-policy"]

@@ -18,7 +18,7 @@ import httpx
 from conftest import PROJECT
 from corpus_entries import CorpusEntry, CORPUS_DIR
 from cpp_source import replace_functions
-from service_server import Server, submit, wait_done
+from service_server import Server, is_whole, report_page, submit, wait_done, wait_whole_report
 
 REFERENCE = (PROJECT / "reference" / "keyframe_sample.cpp").read_text(encoding="utf-8")
 OPTIONS = ("--rate-per-minute", "0", "--jobs", "1", "--pictures-when-opened-only")
@@ -36,23 +36,14 @@ def pictures_state(server: Server, job_id: str) -> str:
 
 
 def report(server: Server, job_id: str) -> str:
-    answer = httpx.get(f"{server.url}/api/submissions/{job_id}/report?embedded=true", timeout=30)
-    assert answer.status_code == 200
-    return answer.text
-
-
-def whole(page: str) -> bool:
-    return 'http-equiv="refresh"' not in page and "pictures-later" not in page
+    return report_page(server.url, job_id)
 
 
 def wait_for_pictures(server: Server, job_id: str, timeout_s: float = 60.0) -> str:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        page = report(server, job_id)
-        if whole(page):
-            return page
-        time.sleep(0.3)
-    raise AssertionError(f"no pictures after {timeout_s} s: {pictures_state(server, job_id)}")
+    try:
+        return wait_whole_report(server.url, job_id, timeout_s)
+    except TimeoutError as late:
+        raise AssertionError(f"{late}: {pictures_state(server, job_id)}") from None
 
 
 def assert_has_every_picture(page: str) -> None:
@@ -81,7 +72,7 @@ def test_the_verdict_comes_first_and_the_pictures_when_the_report_is_opened(tmp_
             (stored,) = db.execute("SELECT report_html FROM jobs WHERE id = ?", (job_id,)).fetchone()
         assert "pictures-later" in stored and 'http-equiv="refresh"' in stored and "<figure" not in stored
         first = report(server, job_id)  # opening it wants them
-        assert not whole(first) or pictures_state(server, job_id) == "drawn"
+        assert not is_whole(first) or pictures_state(server, job_id) == "drawn"
         page = wait_for_pictures(server, job_id)
         assert_has_every_picture(page)
         assert pictures_state(server, job_id) == "drawn"
@@ -96,7 +87,7 @@ def test_the_model_answers_page_is_whole_at_once(tmp_path):
         assert wait_done(server.url, job_id)["result"]["score"] == 100
         assert pictures_state(server, job_id) == "nothing"
         page = report(server, job_id)
-        assert whole(page) and "<figure" not in page and 'class="film"' not in page
+        assert is_whole(page) and "<figure" not in page and 'class="film"' not in page
 
 
 def test_pictures_a_stopped_server_held_are_drawn_after_its_restart(tmp_path):
