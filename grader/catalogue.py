@@ -737,6 +737,8 @@ BATCH_WORDS: dict[str, tuple[str, str]] = {
                      "「評定操作」→「評定ワークシートをダウンロードする」でダウンロードしてください）"),
     "interrupted": ("kfgrade: stopped. {done} results are stored; the same command goes on from there.",
                     "kfgrade: 中断しました。{done} 件の結果は保存済みです。同じコマンドで続きから採点できます。"),
+    "swept": ("kfgrade: removed {folders} folders ({mib:.1f} MiB) that gradings killed before they ended had left in {where}",
+              "kfgrade: 途中で強制終了された採点が {where} に残したフォルダを {folders} 個 ({mib:.1f} MiB) 削除しました"),
     "resuming": ("kfgrade: {count} already graded, resuming", "kfgrade: {count} 件は採点済みです。続きから採点します"),
     "progress": ("{done}/{total}  {elapsed:5.0f} s  ETA {eta:4.0f} s", "{done}/{total}  {elapsed:5.0f} 秒  残り約 {eta:4.0f} 秒"),
     "wrote": ("kfgrade: wrote {out}/grades.csv, feedback.zip, summary.html, reports/, results/{worksheet}",

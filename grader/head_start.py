@@ -6,12 +6,12 @@ Only light modules may be imported here: this runs before the heavy ones are loa
 
 from __future__ import annotations
 
-import os
 import tempfile
 from concurrent.futures import ThreadPoolExecutor, wait
 from pathlib import Path
 
 from .build import CompileResult, Toolchain, passable_by_all
+from .grading_folders import GRADING_PREFIX, LockedFolder
 from .ingest import Refusal, Submission, decode_source
 from .limits import COMPILE_LIMITS
 from .sandbox import Limits, Sandbox
@@ -34,9 +34,9 @@ class HeadStart:
         self.timings = timings or Timings()
         with self.timings.span("ingest"):
             self.decoded: Submission | Refusal = decode_source(data, size)
-        self._folder = tempfile.TemporaryDirectory(prefix="kfgrade-", dir=grading_parent(sandbox))
+        # 0711: prisoner uids pass through to their own folders, no further
+        self._folder = LockedFolder(GRADING_PREFIX, grading_parent(sandbox), mode=0o711)
         self.workdir = Path(self._folder.name)
-        os.chmod(self.workdir, 0o711)  # prisoner uids pass through to their own folders, no further
         self._pool = ThreadPoolExecutor(max_workers=1)
         self._build = None
         if not isinstance(self.decoded, Refusal):

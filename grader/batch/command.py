@@ -8,6 +8,7 @@ from pathlib import Path
 
 from .. import catalogue
 from ..build import Toolchain
+from ..grading_folders import sweep_left_folders
 from ..rubric import Assignment
 from ..sandbox import open_sandbox_or_refuse
 from .grading import current_results, run_batch
@@ -74,6 +75,10 @@ def run(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe: bool) 
     sandbox = open_sandbox_or_refuse(allow_unsafe, "run submitted code")
     if sandbox is None:
         return 1
+    swept = sweep_left_folders()
+    if swept.folders:
+        print(word("swept", folders=swept.folders, mib=swept.bytes / 2**20, where=", ".join(swept.parents)),
+              file=sys.stderr)
     args.out.mkdir(parents=True, exist_ok=True)
     store = ResultStore(args.out / "results.sqlite")
     try:

@@ -6,7 +6,8 @@ Events: claimed, taken_over (a claim of a job whose node's lease ran out), finis
 discarded (a result not stored, and why), given_back (and why), give_back_failed,
 store_failed, child_died, child_not_started, database_lost, database_back, stopping, stopped, stopped_at_once,
 pictures_drawn and pictures_failed (a report's pictures, after its verdict: how=wanted, background or
-"graded again")."""
+"graded again"), swept_left_folders (at a start: the folders of gradings killed before they ended,
+removed)."""
 
 from __future__ import annotations
 

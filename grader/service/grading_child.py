@@ -15,9 +15,7 @@ import ctypes
 import dataclasses
 import multiprocessing
 import os
-import shutil
 import signal
-import tempfile
 from collections import OrderedDict
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -25,6 +23,7 @@ from dataclasses import dataclass
 from .. import catalogue
 from ..build import Toolchain
 from ..filmstrip import LaterFilm, LaterFilms
+from ..grading_folders import FILMS_PREFIX, LockedFolder
 from ..head_start import grading_parent
 from ..pipeline import empty_parts, grade_submission
 from ..reporters import html_report
@@ -136,15 +135,16 @@ class GradingChild:
     a folder of this child's, removed with it) until they are drawn or dropped."""
 
     def __init__(self, grading: Grading, max_rss_bytes: int = MAX_RSS_BYTES):
-        self.films_folder = tempfile.mkdtemp(prefix="kfgrade-films-", dir=grading_parent(grading.sandbox))
-        os.chmod(self.films_folder, 0o711)  # the sandbox's uids pass through to the programs
+        # 0711: the sandbox's uids pass through to the programs
+        self._films = LockedFolder(FILMS_PREFIX, grading_parent(grading.sandbox), mode=0o711)
+        self.films_folder = self._films.name
         self._conn, child_end = CONTEXT.Pipe()
         self.process = CONTEXT.Process(target=_serve, args=(child_end, grading, os.getpid(), self.films_folder),
                                        name="kfgrade-grading", daemon=True)
         try:
             self.process.start()
         except BaseException:
-            shutil.rmtree(self.films_folder, ignore_errors=True)
+            self._films.cleanup()
             raise
         child_end.close()
         self.gradings = 0
@@ -205,7 +205,7 @@ class GradingChild:
         self.kill()
         self._conn.close()
         self.process.join(10)
-        shutil.rmtree(self.films_folder, ignore_errors=True)
+        self._films.cleanup()
 
 
 def _die_with(parent_pid: int) -> None:

@@ -17,6 +17,7 @@ import socket
 import threading
 import time
 
+from ..grading_folders import sweep_left_folders
 from ..reporters import html_report
 from .events import log_event
 from .grading_child import MAX_ATTEMPTS, ChildDied, Grading, GradingChild
@@ -52,7 +53,13 @@ class WorkerPool:
 
     def start(self) -> None:
         """Start the threads (after the store has resumed what a dead server left running), and,
-        for a shared queue, the listener that wakes them when any front end queues work."""
+        for a shared queue, the listener that wakes them when any front end queues work. First the
+        folders of gradings that were killed before they could remove them (a node's SIGKILL) go."""
+        if self.count:
+            swept = sweep_left_folders()
+            if swept.folders:
+                log_event("swept_left_folders", node=self.node, folders=swept.folders,
+                          mib=f"{swept.bytes / 2**20:.1f}", where=":".join(swept.parents))
         if self.count and hasattr(self.store, "listen"):
             threading.Thread(target=self.store.listen, args=(self.notify, self._stopped), name="kfgrade-listener",
                              daemon=True).start()
