@@ -3,7 +3,8 @@ SQLite file read as it is): a file with a slerp and a Hermite mistake is done wi
 of its verdict that says its pictures are coming and reloads itself; opened, the report
 gets its charts, method strips and filmstrip from the worker that holds them, and stops
 reloading; the model answer's page is whole at once (nothing to draw); a server stopped
-before the pictures were drawn draws them after its restart, by grading again.
+before the pictures were drawn draws them after its restart, by grading again; pictures
+that cannot come are said so, in the student's language, and the page stops reloading.
 (Broken copies tried: report_page not marking the pictures wanted: the page keeps its
 notice; a restarted server with the old owner kept: the pictures never come.)"""
 
@@ -122,3 +123,36 @@ def test_pictures_a_killed_server_held_are_drawn_at_once_after_its_restart(tmp_p
         assert time.monotonic() - opened < ORPHAN_PATIENCE_S / 2
     finally:
         server.stop()
+
+
+def test_pictures_that_cannot_come_are_said_so_in_the_students_language_and_the_page_stops_reloading(tmp_path):
+    """A report whose grading again disagrees with its stored verdict (here: the stored score
+    changed while the server was stopped) gets no pictures: its page stops reloading and says,
+    in Japanese for a Japanese submission, that the points above are final (broken copy tried:
+    the verdict's page stored as it was: it reloads for ever)."""
+    import json
+
+    from grader import catalogue
+
+    server = Server(tmp_path / "data", OPTIONS).start()
+    try:
+        job_id = submit(server.url, two_mistakes(), lang="ja").json()["id"]
+        assert wait_done(server.url, job_id)["result"]["lang"] == "ja"
+        server.stop()
+        with sqlite3.connect(server.data / "jobs.sqlite") as db:
+            result = json.loads(db.execute("SELECT result_json FROM jobs WHERE id = ?", (job_id,)).fetchone()[0])
+            result["score"] -= 1
+            db.execute("UPDATE jobs SET result_json = ? WHERE id = ?", (json.dumps(result), job_id))
+        server.start()
+        deadline = time.monotonic() + 60
+        page = report(server, job_id)
+        while 'http-equiv="refresh"' in page and time.monotonic() < deadline:
+            time.sleep(0.3)
+            page = report(server, job_id)
+    finally:
+        server.stop()
+    assert 'http-equiv="refresh"' not in page, pictures_state(server, job_id)
+    assert catalogue.phrase("pictures_unavailable", "ja") in page
+    assert catalogue.phrase("pictures_later", "ja") not in page and "<figure" not in page
+    assert re.search(rf"event=pictures_failed job={re.escape(job_id)} \S+ how=\"graded again\"",
+                     server.process.stdout.read().decode(errors="replace"))

@@ -214,9 +214,9 @@ class WorkerPool:
         try:
             if page is not None:
                 stored = self.store.pictures_drawn(job_id, page)
-            else:  # not drawn: the verdict's page stops saying they are coming
+            else:  # not drawn: the verdict's page stops saying they are coming, in the student's language
                 verdict_page = self.store.report_html(job_id) or ""
-                lang = lang or ("ja" if '<html lang="ja"' in verdict_page else "en")
+                lang = lang or getattr(self.store.get(job_id), "lang", "en")
                 stored = self.store.pictures_drawn(job_id, html_report.without_pictures_to_come(verdict_page, lang),
                                                    Pictures.NOTHING)
         except Exception as e:
