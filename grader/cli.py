@@ -340,15 +340,14 @@ def _grade(args) -> int:
         from .pipeline import grade_submission
         from .reporters import RENDERERS, html_report
         from .result import Status
-        drawn = []  # the HTML report's pictures, drawn while the program films (html_report.draw)
+        drawn = html_report.DrawnWhileFilming(args.lang)
         report = grade_submission(data, assignment=assignment, toolchain=toolchain, sandbox=sandbox,
                                   file_name=args.file.name, lang=args.lang, jobs=args.jobs, head_start=started,
-                                  pictures=args.format == "html",
-                                  while_filming=lambda r: drawn.append(html_report.draw(r, args.lang)))
+                                  pictures=args.format == "html", while_filming=drawn)
     finally:
         started.close()
     if args.format == "html":
-        sys.stdout.write(html_report.render(report, args.lang, drawn=drawn[0] if drawn else None))
+        sys.stdout.write(drawn.page(report))
     else:
         sys.stdout.write(RENDERERS[args.format](report, args.lang))
     return 1 if report.status is Status.INTERNAL_ERROR else 0

@@ -61,19 +61,18 @@ def grade_student(student: StudentSubmission, assignment: Assignment, toolchain:
     """One participant's result: the contract's JSON, with the report PDF's check added as
     `report_pdf`, the HTML report, and the seconds it took (run in a worker process)."""
     start = time.monotonic()
-    drawn: list[html_report.Drawings] = []  # the feedback file's pictures, drawn while the program films
+    drawn = html_report.DrawnWhileFilming(lang, with_viewer=False)  # a class's files: no 3D view each
     if student.source is None:
         report = missing_report(student, assignment, lang)
     else:
         report = grade_submission(student.source, assignment=assignment, toolchain=toolchain, sandbox=sandbox,
                                   file_name=Path(student.chosen).name, lang=lang, jobs=1, pictures=True,
-                                  while_filming=lambda r: drawn.append(html_report.draw(r, lang, with_viewer=False)))
+                                  while_filming=drawn)
     result = to_dict(report, lang)
     decoded = decode_source(student.source) if student.source is not None else None
     source = decoded.text if isinstance(decoded, Submission) else None
     result["report_pdf"] = report_pdf.check(student.files, source, assignment.template.read_text(encoding="utf-8"))
-    page = html_report.render(report, lang, student.name, with_viewer=False, final=True,
-                              drawn=drawn[0] if drawn else None)
+    page = drawn.page(report, student=student.name, final=True)
     return result, page, time.monotonic() - start
 
 

@@ -73,6 +73,22 @@ def draw(report: Report, lang: str, with_viewer: bool = True) -> Drawings:
                     viewer_html(report, lang) if with_viewer else None)
 
 
+class DrawnWhileFilming:
+    """A report's pictures drawn while its program films its filmstrip: pass it as
+    grade_submission's ``while_filming``; then page() of the filmed report (the same pictures)."""
+
+    def __init__(self, lang: str, with_viewer: bool = True):
+        self.lang, self.with_viewer = lang, with_viewer
+        self.drawn: Drawings | None = None
+
+    def __call__(self, report: Report) -> None:
+        self.drawn = draw(report, self.lang, self.with_viewer)
+
+    def page(self, report: Report, **options) -> str:
+        """render() of ``report``, with the pictures drawn while filming (if any were)."""
+        return render(report, self.lang, with_viewer=self.with_viewer, drawn=self.drawn, **options)
+
+
 def pictures(report: Report, lang: str) -> list[str]:
     """A chart for each part that went wrong (plots.py)."""
     return [f'<figure class="chart" data-part="{part}">{svg}<figcaption>{html.escape(caption)}</figcaption></figure>'

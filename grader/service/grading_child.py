@@ -114,12 +114,12 @@ def draw(held: HeldPictures) -> str:
     try:
         if held.film is None:
             return html_report.render(held.report, held.lang)
-        drawn = []
+        drawn = html_report.DrawnWhileFilming(held.lang)
         with ThreadPoolExecutor(max_workers=1) as pool:
             shot = pool.submit(held.film.shoot)
-            drawn.append(html_report.draw(held.report, held.lang))
+            drawn(held.report)
             report = dataclasses.replace(held.report, filmstrip=shot.result())
-        return html_report.render(report, held.lang, drawn=drawn[0])
+        return drawn.page(report)
     finally:
         if held.film is not None:
             held.film.drop()
