@@ -1,7 +1,9 @@
 """The folders gradings make in the temporary folder (a grading's build and runs; a service
 grading process's kept programs), each locked by the process that made it for as long as it
 lives, and the sweep of the ones whose maker was killed (SIGKILL, the OOM killer, a node's
-power) before it could remove them: at the start of a server, a grading node or a batch.
+power) before it could remove them: at the start of a server, a grading node or a batch, and
+every SWEEP_EVERY_S while a server or node runs (its worker kills a grading process that overran
+its deadline, and that process's grading folder stays behind).
 
 The lock is flock(2) on the folder itself: the kernel lets it go when its holder dies, however
 it dies, so a folder whose lock can be taken has no live maker. A folder younger than
@@ -14,14 +16,17 @@ import contextlib
 import fcntl
 import os
 import tempfile
+import threading
 import time
 import weakref
 from dataclasses import dataclass
+from typing import Callable
 
 GRADING_PREFIX = "kfgrade-grading-"
 FILMS_PREFIX = "kfgrade-films-"
 SWEPT_PREFIXES = (GRADING_PREFIX, FILMS_PREFIX)
 SETTLE_S = 60.0
+SWEEP_EVERY_S = 300.0
 
 
 class LockedFolder:
@@ -71,6 +76,28 @@ def sweep_left_folders(parents: tuple[str, ...] | None = None, now: float | None
                 if removed is not None:
                     folders, size = folders + 1, size + removed
     return Swept(folders, size, parents)
+
+
+def sweep_now_and_every(every_s: float, said: Callable[[Swept], None], until: threading.Event,
+                        parents: tuple[str, ...] | None = None) -> threading.Thread:
+    """Sweep now, then every ``every_s`` in a thread of its own until ``until`` is set;
+    ``said`` is told of each sweep that removed something (a failed sweep is tried again later)."""
+    def sweep_once() -> None:
+        try:
+            swept = sweep_left_folders(parents)
+        except Exception:  # noqa: BLE001 - a sweep must never stop a server; the next one tries again
+            return
+        if swept.folders:
+            said(swept)
+
+    def sweep_every() -> None:
+        while not until.wait(every_s):
+            sweep_once()
+
+    sweep_once()
+    thread = threading.Thread(target=sweep_every, name="kfgrade-folder-sweep", daemon=True)
+    thread.start()
+    return thread
 
 
 def _is_left(entry: os.DirEntry, now: float) -> bool:

@@ -3,7 +3,8 @@ node's power) are swept when a server, a grading node or a batch starts, and not
 not a live grading's (another grading on the same machine), not a folder just made, not
 another user's, not one of another name. Everything here as nobody, with real processes killed.
 (Broken copies tried: LockedFolder without its flock: the live grading's folder is swept;
-WorkerPool.start without the sweep: the killed server's folders stay.)"""
+the lock inherited: a dead maker's child keeps it; WorkerPool.start or the batch without the
+sweep: the killed server's folders stay; no rounds after the first: the later folder stays.)"""
 
 from __future__ import annotations
 
@@ -56,9 +57,11 @@ def as_nobody(*argv: str) -> list[str]:
             "env", "-i", "HOME=/nonexistent", f"PYTHONPATH={PROJECT}", *argv]
 
 
-def start_maker(parent: Path) -> tuple[subprocess.Popen, Path]:
-    maker = subprocess.Popen(as_nobody(PYTHON, "-c", MAKER, str(parent)), stdin=subprocess.PIPE,
-                             stdout=subprocess.PIPE, text=True)
+def start_maker(parent: Path, nobody: bool = True) -> tuple[subprocess.Popen, Path]:
+    """A process that makes a grading's folder in ``parent`` (as nobody, else as this test's user)."""
+    argv = [PYTHON, "-c", MAKER, str(parent)]
+    maker = subprocess.Popen(as_nobody(*argv) if nobody else argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                             text=True, env=None if nobody else dict(os.environ, PYTHONPATH=str(PROJECT)))
     return maker, Path(maker.stdout.readline().strip())
 
 
@@ -119,6 +122,30 @@ def test_a_folder_of_a_killed_process_holds_no_lock_its_children_keep(parent):
         assert json.loads(done.stdout)["folders"] == 1 and not Path(name).exists()
     finally:
         os.kill(int(child), signal.SIGKILL)
+
+
+def test_a_running_server_sweeps_again_now_and_then(parent):
+    """What a grading process killed at its deadline leaves while its server runs on is swept
+    at the next round (every SWEEP_EVERY_S; here every 0.2 s), and the rounds end with the server."""
+    import threading
+
+    from grader.grading_folders import sweep_now_and_every
+
+    said, until = [], threading.Event()
+    thread = sweep_now_and_every(0.2, said.append, until, parents=(str(parent),))
+    try:
+        killed, killed_folder = start_maker(parent, nobody=False)  # this process's user's, as a server's
+        killed.kill()
+        killed.wait()
+        backdate(killed_folder)
+        deadline = time.monotonic() + 30
+        while killed_folder.exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not killed_folder.exists() and [s.folders for s in said] == [1]
+    finally:
+        until.set()
+    thread.join(5)
+    assert not thread.is_alive()
 
 
 def test_a_batch_sweeps_them_first_and_says_so(parent):

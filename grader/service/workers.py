@@ -17,7 +17,7 @@ import socket
 import threading
 import time
 
-from ..grading_folders import sweep_left_folders
+from ..grading_folders import SWEEP_EVERY_S, Swept, sweep_now_and_every
 from ..reporters import html_report
 from .events import log_event
 from .grading_child import MAX_ATTEMPTS, ChildDied, Grading, GradingChild
@@ -54,12 +54,10 @@ class WorkerPool:
     def start(self) -> None:
         """Start the threads (after the store has resumed what a dead server left running), and,
         for a shared queue, the listener that wakes them when any front end queues work. First the
-        folders of gradings that were killed before they could remove them (a node's SIGKILL) go."""
+        folders of gradings that were killed before they could remove them (a node's SIGKILL) go,
+        and then every SWEEP_EVERY_S (a grading process killed at its deadline leaves its folder)."""
         if self.count:
-            swept = sweep_left_folders()
-            if swept.folders:
-                log_event("swept_left_folders", node=self.node, folders=swept.folders,
-                          mib=f"{swept.bytes / 2**20:.1f}", where=":".join(swept.parents))
+            sweep_now_and_every(SWEEP_EVERY_S, self._said_swept, self._stopped)
         if self.count and hasattr(self.store, "listen"):
             threading.Thread(target=self.store.listen, args=(self.notify, self._stopped), name="kfgrade-listener",
                              daemon=True).start()
@@ -70,6 +68,10 @@ class WorkerPool:
             self._threads.append(thread)
         if self.count and self.store.leases:
             threading.Thread(target=self._heartbeat, name="kfgrade-heartbeat", daemon=True).start()
+
+    def _said_swept(self, swept: Swept) -> None:
+        log_event("swept_left_folders", node=self.node, folders=swept.folders, mib=f"{swept.bytes / 2**20:.1f}",
+                  where=":".join(swept.parents))
 
     def _heartbeat(self) -> None:
         # (it beats on while a stop waits for the gradings and their give-backs: the leases must
