@@ -156,25 +156,3 @@ def test_pictures_that_cannot_come_are_said_so_in_the_students_language_and_the_
     assert catalogue.phrase("pictures_later", "ja") not in page and "<figure" not in page
     assert re.search(rf"event=pictures_failed job={re.escape(job_id)} \S+ how=\"graded again\"",
                      server.process.stdout.read().decode(errors="replace"))
-
-
-def test_a_page_left_waiting_for_its_pictures_asks_less_often(tmp_path):
-    """Every 3 s at first; a page whose verdict came minutes ago (every worker busy with a
-    deadline's queue) every 10 s, then every 30 s (broken copy tried: the stored page's 3 s
-    served as it is)."""
-    from grader.reporters.html_report import LATER_REFRESH_AFTER
-
-    server = Server(tmp_path / "data", OPTIONS).start()
-    try:
-        jobs = [submit(server.url, two_mistakes()).json()["id"] for _ in range(3)]
-        for job_id in jobs:
-            wait_done(server.url, job_id)
-        server.stop()
-        with sqlite3.connect(server.data / "jobs.sqlite") as db:
-            for job_id, ago in zip(jobs, (0, LATER_REFRESH_AFTER[0][0] + 1, LATER_REFRESH_AFTER[1][0] + 1)):
-                db.execute("UPDATE jobs SET finished_at = finished_at - ? WHERE id = ?", (ago, job_id))
-        server.start()
-        asks = [re.search(r'<meta http-equiv="refresh" content="(\d+)">', report(server, job_id)) for job_id in jobs]
-    finally:
-        server.stop()
-    assert [int(a.group(1)) if a else None for a in asks] == [every for _, every in LATER_REFRESH_AFTER]

@@ -215,16 +215,6 @@ def diagnosis(part: str, d, lang: str) -> str:
 
 
 LATER_REFRESH = '<meta http-equiv="refresh" content="3">'  # a page whose pictures are still to draw asks again
-# How often it asks, by how long its pictures have been awaited: every 3 s at first, then, for
-# a page left open while every worker grades (a deadline's queue), less often.
-LATER_REFRESH_AFTER = ((60.0, 3), (600.0, 10), (float("inf"), 30))
-
-
-def asking_less_often(page: str, waited_s: float) -> str:
-    """A page still waiting for its pictures, asking again as often as LATER_REFRESH_AFTER says
-    after ``waited_s``; any other page as it is."""
-    every = next(every for until, every in LATER_REFRESH_AFTER if waited_s < until)
-    return page.replace(LATER_REFRESH, LATER_REFRESH.replace('content="3"', f'content="{every}"'), 1)
 
 
 def later_notice(lang: str) -> str:

@@ -7,7 +7,6 @@ import contextlib
 import hmac
 import json
 import re
-import time
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -199,7 +198,7 @@ def create_app(config: ServiceConfig, store: JobStore, pool: WorkerPool, templat
         html, pictures = front.report_page(job_id)  # opening it wants its pictures, if still to draw
         if pictures is Pictures.WANTED:
             pool.notify()  # this server's workers (a shared queue's nodes hear it from the database)
-        html = html_report.asking_less_often(html or "", time.time() - (job.finished_at or time.time()))
+        html = html or ""
         if embedded:  # inside the student page, which shows the banner, the table and the diagnoses itself
             html = html.replace("</style>", ".summary,h1{display:none}</style>", 1)
         return HTMLResponse(html, headers={"Content-Security-Policy": REPORT_POLICY})
