@@ -1,20 +1,28 @@
 """The folders gradings make in the temporary folder (a grading's build and runs; a service
 grading process's kept programs), each locked by the process that made it for as long as it
 lives, and the sweep of the ones whose maker was killed (SIGKILL, the OOM killer, a node's
-power) before it could remove them: at the start of a server, a grading node or a batch, and
-every SWEEP_EVERY_S while a server or node runs (its worker kills a grading process that overran
-its deadline, and that process's grading folder stays behind).
+power, a worker stopping a grading process at its deadline) before it could remove them: when
+a server, a grading node or a batch starts, when a worker's grading process dies, and every
+SWEEP_EVERY_S while a server or node runs.
 
-The lock is flock(2) on the folder itself: the kernel lets it go when its holder dies, however
-it dies, so a folder whose lock can be taken has no live maker. A folder younger than
-SETTLE_S is never swept (between its mkdtemp and its lock there are microseconds), nor one of
-another user's, nor anything but a folder named by SWEPT_PREFIXES."""
+The lock is flock(2) on the folder itself, taken before the folder gets its name (it is made
+under MAKING_PREFIX, locked, then renamed): a folder named by SWEPT_PREFIXES whose lock can
+be taken has no live maker, however young it is. The kernel lets a lock go when its holder
+dies, however it dies. Nothing else is touched: not another user's folder, not a link, not
+a folder of another name (an earlier kfgrade's, unlocked, are left alone).
+
+The removal goes by open folders (openat, unlinkat), never by path, so a program of the
+prisoner's uid still running (without bubblewrap, a process of a killed grading may live on)
+cannot turn it on anything outside by swapping a folder for a link; folders nested deeper
+than a path can name are moved up and removed from there; each round is bounded in time."""
 
 from __future__ import annotations
 
 import contextlib
 import fcntl
 import os
+import secrets
+import stat
 import tempfile
 import threading
 import time
@@ -23,134 +31,248 @@ from dataclasses import dataclass
 from typing import Callable
 
 GRADING_PREFIX = "kfgrade-grading-"
-FILMS_PREFIX = "kfgrade-films-"
+FILMS_PREFIX = "kfgrade-kept-programs-"  # (an earlier kfgrade's kfgrade-films-* are not ours to sweep)
 SWEPT_PREFIXES = (GRADING_PREFIX, FILMS_PREFIX)
+MAKING_PREFIX = ".kfgrade-making-"  # a folder being made, not yet locked: swept only after SETTLE_S
 SETTLE_S = 60.0
 SWEEP_EVERY_S = 300.0
+ROUND_BUDGET_S = 30.0  # a round stops there; what is left is the next round's
+OPEN_FOLDERS = 64  # folders held open at once while emptying; deeper ones are moved up first
+
+_FOLDER = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC
 
 
 class LockedFolder:
-    """A new folder in ``parent``, locked until cleanup() removes it (or its maker dies); removed
-    as tempfile.TemporaryDirectory removes its own (also when forgotten, and whatever modes a
-    program left inside). The lock's descriptor is close-on-exec: no program started here holds it."""
+    """A new folder in ``parent`` (named ``prefix`` and a random part), locked from before it
+    has that name until cleanup() removes it (also when forgotten), or its maker dies. The
+    lock's descriptor is close-on-exec: no program started here holds it."""
 
     def __init__(self, prefix: str, parent: str, mode: int = 0o711):
-        self._folder = tempfile.TemporaryDirectory(prefix=prefix, dir=parent)
-        self.name = self._folder.name
-        self._lock = os.open(self.name, os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
-        self._unlock = weakref.finalize(self, os.close, self._lock)
-        fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        os.chmod(self.name, mode)
+        making = tempfile.mkdtemp(prefix=MAKING_PREFIX, dir=parent)
+        lock = os.open(making, _FOLDER)
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            self.name = _rename_to_new_name(making, parent, prefix)
+            os.fchmod(lock, mode)
+        except BaseException:
+            os.close(lock)
+            with contextlib.suppress(OSError):
+                os.rmdir(making)
+            raise
+        self._remove = weakref.finalize(self, _remove_and_unlock, self.name, lock)
 
     def cleanup(self) -> None:
         """Remove the folder, then let its lock go (again: nothing)."""
+        self._remove()
+
+
+def _rename_to_new_name(making: str, parent: str, prefix: str) -> str:
+    for _ in range(100):
+        name = os.path.join(parent, prefix + secrets.token_hex(8))
+        if os.path.lexists(name):
+            continue
         try:
-            self._folder.cleanup()
-        finally:
-            self._unlock()
+            os.rename(making, name)  # (onto nothing: a 64-bit name nobody has; an empty folder's would be replaced)
+            return name
+        except OSError:  # taken meanwhile (or another user's, in a sticky folder): another name
+            continue
+    raise FileExistsError(f"no free name for a folder in {parent}")
+
+
+def _remove_and_unlock(name: str, lock: int) -> None:
+    try:
+        _empty(lock, time.monotonic() + ROUND_BUDGET_S)
+        with contextlib.suppress(OSError):
+            os.rmdir(name)
+    finally:
+        os.close(lock)
 
 
 @dataclass(frozen=True)
 class Swept:
-    """What a sweep removed: how many folders, how many bytes in them, and where it looked."""
+    """What a sweep did: the folders it removed and their files' bytes, the folders of dead
+    makers it could not remove wholly (tried again next time), and where it looked."""
 
     folders: int
     bytes: int
+    kept: int
     parents: tuple[str, ...]
 
 
-def sweep_left_folders(parents: tuple[str, ...] | None = None, now: float | None = None) -> Swept:
+def sweep_left_folders(parents: tuple[str, ...] | None = None, budget_s: float = ROUND_BUDGET_S) -> Swept:
     """Remove this user's grading folders in ``parents`` (the temporary folder and /tmp, where
-    gradings make them) that nobody holds and are older than SETTLE_S."""
+    gradings make them) that no live process holds, within ``budget_s``."""
     parents = parents or tuple(dict.fromkeys((tempfile.gettempdir(), "/tmp")))
-    now = time.time() if now is None else now
-    folders = size = 0
+    deadline = time.monotonic() + budget_s
+    folders = size = kept = 0
     for parent in parents:
         try:
-            entries = list(os.scandir(parent))
+            names = [entry.name for entry in os.scandir(parent)
+                     if entry.name.startswith(SWEPT_PREFIXES) or entry.name.startswith(MAKING_PREFIX)]
         except OSError:
             continue
-        for entry in entries:
-            if entry.name.startswith(SWEPT_PREFIXES) and _is_left(entry, now):
-                removed = _remove_if_free(entry.path)
-                if removed is not None:
-                    folders, size = folders + 1, size + removed
-    return Swept(folders, size, parents)
+        for name in names:
+            if time.monotonic() > deadline:
+                return Swept(folders, size, kept + 1, parents)
+            removed = _remove_if_left(parent, name, deadline)
+            if removed is True:
+                continue
+            if removed is None:
+                kept += 1
+            elif removed is not False:
+                folders, size = folders + 1, size + removed
+    return Swept(folders, size, kept, parents)
 
 
-def sweep_now_and_every(every_s: float, said: Callable[[Swept], None], until: threading.Event,
-                        parents: tuple[str, ...] | None = None) -> threading.Thread:
-    """Sweep now, then every ``every_s`` in a thread of its own until ``until`` is set;
-    ``said`` is told of each sweep that removed something (a failed sweep is tried again later)."""
-    def sweep_once() -> None:
-        try:
-            swept = sweep_left_folders(parents)
-        except Exception:  # noqa: BLE001 - a sweep must never stop a server; the next one tries again
-            return
-        if swept.folders:
-            said(swept)
-
-    def sweep_every() -> None:
-        while not until.wait(every_s):
-            sweep_once()
-
-    sweep_once()
-    thread = threading.Thread(target=sweep_every, name="kfgrade-folder-sweep", daemon=True)
-    thread.start()
-    return thread
-
-
-def _is_left(entry: os.DirEntry, now: float) -> bool:
+def _remove_if_left(parent: str, name: str, deadline: float) -> int | bool | None:
+    """The bytes removed with ``parent``/``name``; True if it is not a left folder (a live
+    maker's, another user's, not a folder, or one being made just now); None if it was left
+    but is not wholly gone."""
     try:
-        info = entry.stat(follow_symlinks=False)
+        fd = os.open(os.path.join(parent, name), _FOLDER)
     except OSError:
-        return False
-    return entry.is_dir(follow_symlinks=False) and info.st_uid == os.geteuid() and now - info.st_mtime >= SETTLE_S
-
-
-def _remove_if_free(path: str) -> int | None:
-    """The bytes removed with the folder at ``path``, or None if its maker still holds it."""
+        return True
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC)
-    except OSError:
-        return None
-    try:
+        info = os.fstat(fd)
+        being_made = name.startswith(MAKING_PREFIX) and time.time() - info.st_mtime < SETTLE_S
+        if info.st_uid != os.geteuid() or not stat.S_ISDIR(info.st_mode) or being_made:
+            return True
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
+        except OSError:
+            return True
+        removed = _empty(fd, deadline)
+        try:
+            os.rmdir(os.path.join(parent, name))  # ours, in a folder whose sticky bit keeps it ours
+        except FileNotFoundError:  # its maker removed it meanwhile, and then let go of it
+            return True
+        except OSError:
             return None
-        return _remove_tree(path)
+        return removed
     finally:
         os.close(fd)
 
 
-def _remove_tree(top: str) -> int:
-    """Remove the folder ``top`` and what is in it, also through folders a program left without
-    read, write or search permission (its makers are dead: nothing moves under it); the bytes of
-    the files removed. Without recursion: a program may have nested folders thousands deep."""
-    removed = 0
-    stack = [(top, False)]
-    while stack:
-        path, emptied = stack.pop()
-        if emptied:
+def _empty(top: int, deadline: float) -> int:
+    """Remove what is in the open folder ``top`` (the bytes of the files removed), through
+    folders a program left without permissions, by open folders only. A folder OPEN_FOLDERS
+    deep is moved up into ``top`` and emptied from there, so that no more are held open."""
+    removed, moved = 0, 0
+    roots: list[str | None] = [None]  # folders moved up into top, to empty; None: top itself
+    while roots and time.monotonic() < deadline:
+        root = roots.pop()
+        first = top if root is None else _open_folder(top, root)
+        if first is None:  # what was moved up was no folder (swapped for a link): the name goes
             with contextlib.suppress(OSError):
-                os.rmdir(path)
+                os.unlink(root, dir_fd=top)
             continue
-        with contextlib.suppress(OSError):
-            os.chmod(path, 0o700)  # a real folder, not a link (scandir said so)
-        stack.append((path, True))
-        try:
-            entries = list(os.scandir(path))
-        except OSError:
-            continue
-        for entry in entries:
+        levels = [(first, _names(first), root)]  # (open folder, its entries left, its name in the one above)
+        while levels and time.monotonic() < deadline:
+            folder, names, own_name = levels[-1]
+            if not names:
+                levels.pop()
+                if folder != top:
+                    os.close(folder)
+                    with contextlib.suppress(OSError):
+                        os.rmdir(own_name, dir_fd=levels[-1][0] if levels else top)
+                continue
+            name = names.pop()
             try:
-                if entry.is_dir(follow_symlinks=False):
-                    stack.append((entry.path, False))
-                else:
-                    size = entry.stat(follow_symlinks=False).st_size
-                    os.unlink(entry.path)
-                    removed += size
+                info = os.stat(name, dir_fd=folder, follow_symlinks=False)
             except OSError:
-                pass
+                continue
+            if not stat.S_ISDIR(info.st_mode):
+                with contextlib.suppress(OSError):
+                    os.unlink(name, dir_fd=folder)
+                    removed += info.st_size
+                continue
+            if len(levels) >= OPEN_FOLDERS:  # deep: moved up, emptied later from top
+                moved += 1
+                up = f".deep-{moved}-{secrets.token_hex(4)}"
+                with contextlib.suppress(OSError):
+                    os.rename(name, up, src_dir_fd=folder, dst_dir_fd=top)
+                    roots.append(up)
+                continue
+            inner = _open_folder(folder, name)
+            if inner is None:  # not a folder any more (swapped for a link?): the name goes, not what it names
+                with contextlib.suppress(OSError):
+                    os.unlink(name, dir_fd=folder)
+                continue
+            levels.append((inner, _names(inner), name))
+        for folder, _names_left, _name in levels:  # out of time: let go of what is open
+            if folder != top:
+                os.close(folder)
     return removed
+
+
+def _open_folder(within: int, name: str) -> int | None:
+    """``name`` in the open folder ``within`` opened as a folder (never through a link), with
+    its owner's permissions given back (a program may have taken them); None if it is not a
+    folder of ours."""
+    try:
+        fd = os.open(name, _FOLDER, dir_fd=within)
+    except PermissionError:  # no read permission: reached by an O_PATH descriptor, never a path
+        try:
+            path_only = os.open(name, os.O_PATH | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC, dir_fd=within)
+        except OSError:
+            return None
+        try:
+            os.chmod(f"/proc/self/fd/{path_only}", 0o700)  # the folder itself, as open(2) says of O_PATH
+            fd = os.open(f"/proc/self/fd/{path_only}", os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
+        except OSError:
+            return None
+        finally:
+            os.close(path_only)
+    except OSError:
+        return None
+    with contextlib.suppress(OSError):
+        os.fchmod(fd, 0o700)  # write and search, to empty it
+    return fd
+
+
+def _names(folder: int) -> list[str]:
+    try:
+        return os.listdir(folder)
+    except OSError:
+        return []
+
+
+class FolderSweeper:
+    """Sweeps in a thread of its own: at once, whenever now() is called, and every
+    ``every_s``, until stop(); ``said`` is told of each round that removed or kept something
+    (a failed round is tried again at the next)."""
+
+    def __init__(self, said: Callable[[Swept], None], every_s: float = SWEEP_EVERY_S,
+                 parents: tuple[str, ...] | None = None):
+        self.said, self.every_s, self.parents = said, every_s, parents
+        self._wake = threading.Event()
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._sweep_every, name="kfgrade-folder-sweep", daemon=True)
+
+    def start(self) -> "FolderSweeper":
+        self._thread.start()
+        return self
+
+    def now(self) -> None:
+        """Sweep soon (a grading process just died: its folder is left)."""
+        self._wake.set()
+
+    def stop(self, wait_s: float = 5.0) -> None:
+        self._stop.set()
+        self._wake.set()
+        self._thread.join(wait_s)
+
+    @property
+    def running(self) -> bool:
+        return self._thread.is_alive()
+
+    def _sweep_every(self) -> None:
+        while not self._stop.is_set():
+            try:
+                swept = sweep_left_folders(self.parents)
+            except Exception:  # noqa: BLE001 - a sweep never stops a server; the next round tries again
+                swept = None
+            if swept is not None and (swept.folders or swept.kept):
+                self.said(swept)
+            self._wake.wait(self.every_s)
+            self._wake.clear()

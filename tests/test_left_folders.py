@@ -1,10 +1,16 @@
 """The folders of gradings killed before they could remove them (SIGKILL, the OOM killer, a
-node's power) are swept when a server, a grading node or a batch starts, and nothing else is:
-not a live grading's (another grading on the same machine), not a folder just made, not
-another user's, not one of another name. Everything here as nobody, with real processes killed.
+node's power, a grading process stopped at its deadline) are swept when a server, a grading
+node or a batch starts, when a grading process dies, and every few minutes; nothing else is:
+not a live grading's (another grading on the same machine), not another user's, not a link,
+not a folder of another name (an earlier kfgrade's, unlocked), not what a program of the
+prisoner's uid still running swaps in for a folder. Real processes killed, as nobody where
+an instructor's or a jail's account would run it.
 (Broken copies tried: LockedFolder without its flock: the live grading's folder is swept;
-the lock inherited: a dead maker's child keeps it; WorkerPool.start or the batch without the
-sweep: the killed server's folders stay; no rounds after the first: the later folder stays.)"""
+the lock inherited: a dead maker's child keeps it; the removal by path (shutil.rmtree
+through chmod and paths, as first written): root's folder emptied through a swapped link,
+and a tree deeper than a path can name left; no sweep in WorkerPool.start, after a grading
+process died, or in the batch: the folders stay; the folder named before it is locked, with
+a minute's grace instead: a server restarted at once sweeps nothing.)"""
 
 from __future__ import annotations
 
@@ -14,6 +20,7 @@ import re
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -22,11 +29,12 @@ import pytest
 from conftest import PROJECT
 from corpus_entries import CORPUS_DIR, CorpusEntry
 from cpp_source import replace_functions
-from grader.grading_folders import FILMS_PREFIX, GRADING_PREFIX, SETTLE_S
-from own_processes import own_folder
+from grader.grading_folders import FILMS_PREFIX, GRADING_PREFIX, MAKING_PREFIX, SETTLE_S, FolderSweeper
+from own_processes import grading_processes, own_folder
 from service_server import Server, submit, wait_done
 
 NOBODY = 65534
+PRISONER = 62517  # a uid of nobody's on this machine, as the sandbox's prisoners are
 PYTHON = str(PROJECT / ".venv" / "bin" / "python")
 
 # A grading's folder as a grading makes it, with what a hostile program may leave in it:
@@ -48,7 +56,7 @@ SWEEP = """
 import json, sys
 from grader.grading_folders import sweep_left_folders
 swept = sweep_left_folders((sys.argv[1],))
-print(json.dumps({"folders": swept.folders, "bytes": swept.bytes}))
+print(json.dumps({"folders": swept.folders, "bytes": swept.bytes, "kept": swept.kept}))
 """
 
 
@@ -57,18 +65,31 @@ def as_nobody(*argv: str) -> list[str]:
             "env", "-i", "HOME=/nonexistent", f"PYTHONPATH={PROJECT}", *argv]
 
 
-def start_maker(parent: Path, nobody: bool = True) -> tuple[subprocess.Popen, Path]:
+def start_maker(parent: Path, nobody: bool = True, code: str = MAKER) -> tuple[subprocess.Popen, Path]:
     """A process that makes a grading's folder in ``parent`` (as nobody, else as this test's user)."""
-    argv = [PYTHON, "-c", MAKER, str(parent)]
+    argv = [PYTHON, "-c", code, str(parent)]
     maker = subprocess.Popen(as_nobody(*argv) if nobody else argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                              text=True, env=None if nobody else dict(os.environ, PYTHONPATH=str(PROJECT)))
-    return maker, Path(maker.stdout.readline().strip())
+    return maker, Path(maker.stdout.readline().split()[0])
+
+
+def killed_maker(parent: Path, nobody: bool = True) -> Path:
+    maker, folder = start_maker(parent, nobody)
+    maker.kill()
+    maker.wait()
+    return folder
+
+
+def sweep_as_nobody(parent: Path) -> dict:
+    done = subprocess.run(as_nobody(PYTHON, "-c", SWEEP, str(parent)), capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)
 
 
 def backdate(*folders: Path, by_s: float = 2 * SETTLE_S) -> None:
     old = time.time() - by_s
     for folder in folders:
-        os.utime(folder, (old, old))
+        os.utime(folder, (old, old), follow_symlinks=False)
 
 
 @pytest.fixture
@@ -79,91 +100,158 @@ def parent():
         yield folder
 
 
-def test_only_the_folders_of_killed_gradings_are_swept(parent):
-    killed, killed_folder = start_maker(parent)
-    killed.kill()
-    killed.wait()
+def test_only_the_folders_of_dead_makers_are_swept_however_young(parent):
+    killed = killed_maker(parent)  # just now: no grace needed, its lock was taken before its name
     live, live_folder = start_maker(parent)
-    young, young_folder = start_maker(parent)  # killed too, but just made
-    young.kill()
-    young.wait()
+    making_now = parent / f"{MAKING_PREFIX}now"  # a folder being made this very moment, not locked yet
+    making_left = parent / f"{MAKING_PREFIX}left"  # one whose maker died before locking it
+    earlier = parent / "kfgrade-films-abc"  # an earlier kfgrade's, unlocked, perhaps in use
     other_name = parent / "kfgrade-goldens-abc"
-    other_name.mkdir()
-    os.chown(other_name, NOBODY, NOBODY)
     others = parent / f"{GRADING_PREFIX}root"  # root's: not nobody's to sweep
-    others.mkdir()
-    backdate(killed_folder, live_folder, other_name, others)
+    outside = parent / "outside"
+    for folder in (making_now, making_left, earlier, other_name, others, outside):
+        folder.mkdir()
+        if folder is not making_left:
+            (folder / "kept.txt").write_text("kept")
+        if folder is not others:
+            os.chown(folder, NOBODY, NOBODY)
+    link = parent / f"{GRADING_PREFIX}link"  # a link of the name: not followed, not removed
+    link.symlink_to(outside)
+    os.lchown(link, NOBODY, NOBODY)
+    backdate(making_left)
     try:
-        done = subprocess.run(as_nobody(PYTHON, "-c", SWEEP, str(parent)), capture_output=True, text=True,
-                              timeout=60)
-        assert done.returncode == 0, done.stderr
-        assert json.loads(done.stdout) == {"folders": 1, "bytes": 1000}
-        assert not killed_folder.exists()
-        assert live_folder.is_dir() and young_folder.is_dir() and other_name.is_dir() and others.is_dir()
+        assert sweep_as_nobody(parent) == {"folders": 2, "bytes": 1000, "kept": 0}
+        assert not killed.exists() and not making_left.exists()
+        assert live_folder.is_dir() and (live_folder / "run").exists()
+        for folder in (making_now, earlier, other_name, others, outside):
+            assert (folder / "kept.txt").read_text() == "kept", folder
+        assert link.is_symlink()
     finally:
         live.communicate("", timeout=30)
     assert live.returncode == 0 and not live_folder.exists(), "a live grading removes its own folder"
 
 
-def test_a_folder_of_a_killed_process_holds_no_lock_its_children_keep(parent):
-    """The lock is the maker's only: a program it started (close-on-exec) does not keep a dead
-    maker's folder from being swept."""
-    maker = subprocess.Popen(as_nobody(PYTHON, "-c", MAKER.replace("print(folder.name, flush=True)",
-                             "import subprocess; child = subprocess.Popen(['sleep', '300'], close_fds=False); "
-                             "print(folder.name, child.pid, flush=True)"), str(parent)),
-                             stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+def test_a_program_a_dead_maker_started_keeps_no_lock(parent):
+    """The lock is close-on-exec: a program the maker started lives on without it."""
+    code = MAKER.replace("print(folder.name, flush=True)",
+                         "import subprocess; child = subprocess.Popen(['sleep', '300'], close_fds=False); "
+                         "print(folder.name, child.pid, flush=True)")
+    maker = subprocess.Popen(as_nobody(PYTHON, "-c", code, str(parent)), stdin=subprocess.PIPE,
+                             stdout=subprocess.PIPE, text=True)
     name, child = maker.stdout.readline().split()
     try:
         maker.kill()
         maker.wait()
-        backdate(Path(name))
-        done = subprocess.run(as_nobody(PYTHON, "-c", SWEEP, str(parent)), capture_output=True, text=True,
-                              timeout=60)
-        assert json.loads(done.stdout)["folders"] == 1 and not Path(name).exists()
+        assert sweep_as_nobody(parent)["folders"] == 1 and not Path(name).exists()
     finally:
         os.kill(int(child), signal.SIGKILL)
 
 
-def test_a_running_server_sweeps_again_now_and_then(parent):
-    """What a grading process killed at its deadline leaves while its server runs on is swept
-    at the next round (every SWEEP_EVERY_S; here every 0.2 s), and the rounds end with the server."""
-    import threading
+def test_a_tree_deeper_than_a_path_can_name_is_removed(parent):
+    """A program can nest folders thousands deep (mkdir and chdir in a loop); each with every
+    permission taken."""
+    maker, folder = start_maker(parent, code=MAKER.replace("print(folder.name, flush=True)", """
+fd = os.open(folder.name, os.O_RDONLY)
+for i in range(3000):
+    os.mkdir("dddddddddd", dir_fd=fd)
+    inner = os.open("dddddddddd", os.O_RDONLY, dir_fd=fd)
+    os.chmod(f"/proc/self/fd/{fd}", 0o300) if i % 7 == 3 else None
+    os.close(fd)
+    fd = inner
+os.close(os.open("payload", os.O_WRONLY | os.O_CREAT, 0o644, dir_fd=fd))
+print(folder.name, flush=True)"""))
+    maker.kill()
+    maker.wait()
+    assert sweep_as_nobody(parent) == {"folders": 1, "bytes": 1000, "kept": 0}
+    assert not folder.exists()
 
-    from grader.grading_folders import sweep_now_and_every
 
-    said, until = [], threading.Event()
-    thread = sweep_now_and_every(0.2, said.append, until, parents=(str(parent),))
+def test_a_prisoners_program_still_running_cannot_turn_the_sweep_outside(parent):
+    """Without bubblewrap, a killed grading's program may live on as its prisoner uid, in its
+    run folder, swapping a folder of it for a link to one of the grader's (renameat2's
+    RENAME_EXCHANGE in a loop) while root sweeps: nothing outside is removed or changed."""
+    swapper = r"""
+import ctypes, os, sys
+libc = ctypes.CDLL(None, use_errno=True)
+os.chdir(sys.argv[1])
+os.mkdir("d")
+for i in range(5):
+    open(f"d/f{i}", "w").close()
+os.symlink(sys.argv[2], "alt")
+for i in range(20000):
+    open(f"junk{i:05d}", "w").close()  # the sweep spends a while here
+print("ready", flush=True)
+while True:
+    libc.renameat2(-100, b"d", -100, b"alt", 2)
+"""
+    victim = parent / "graders"
+    victim.mkdir()
+    for i in range(200):
+        (victim / f"precious-{i}").write_text("the grader's")
+    for attempt in range(3):
+        folder = parent / f"{GRADING_PREFIX}swapped{attempt}"  # its maker (root) gone
+        folder.mkdir(mode=0o711)
+        run = folder / "run"
+        run.mkdir()
+        os.chown(run, PRISONER, PRISONER)
+        program = subprocess.Popen(["setpriv", f"--reuid={PRISONER}", f"--regid={PRISONER}", "--clear-groups",
+                                    "/usr/bin/python3", "-c", swapper, str(run), str(victim)],
+                                   stdout=subprocess.PIPE, text=True)
+        try:
+            assert program.stdout.readline().strip() == "ready"
+            from grader.grading_folders import sweep_left_folders
+
+            sweep_left_folders((str(parent),), budget_s=60)
+        finally:
+            program.kill()
+            program.wait()
+        assert sorted(p.name for p in victim.iterdir()) == sorted(f"precious-{i}" for i in range(200)), attempt
+        assert victim.stat().st_mode & 0o777 == 0o755 and not os.path.islink(victim)
+        subprocess.run(["rm", "-rf", str(folder)], check=True)
+
+
+def test_a_running_server_sweeps_when_told_and_now_and_then(parent):
+    """What a grading process that died leaves is swept when its worker says so (now()), and
+    in any case at the next round; the rounds end with the server."""
+    said = []
+    told = FolderSweeper(said.append, every_s=3600, parents=(str(parent),)).start()
     try:
-        killed, killed_folder = start_maker(parent, nobody=False)  # this process's user's, as a server's
-        killed.kill()
-        killed.wait()
-        backdate(killed_folder)
+        time.sleep(0.3)  # its first round, at once, found nothing
+        left = killed_maker(parent, nobody=False)  # this process's user's, as a server's
+        told.now()
         deadline = time.monotonic() + 30
-        while killed_folder.exists() and time.monotonic() < deadline:
+        while left.exists() and time.monotonic() < deadline:
             time.sleep(0.05)
-        assert not killed_folder.exists() and [s.folders for s in said] == [1]
+        assert not left.exists() and [s.folders for s in said] == [1]
     finally:
-        until.set()
-    thread.join(5)
-    assert not thread.is_alive()
+        told.stop()
+    assert not told.running
+    rounds = FolderSweeper(said.append, every_s=0.2, parents=(str(parent),)).start()
+    try:
+        time.sleep(0.3)
+        left = killed_maker(parent, nobody=False)
+        deadline = time.monotonic() + 30
+        while left.exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not left.exists() and [s.folders for s in said] == [1, 1]
+    finally:
+        rounds.stop()
+    assert not rounds.running
 
 
 def test_a_batch_sweeps_them_first_and_says_so(parent):
-    """As nobody, the way an instructor's account runs it, in Japanese."""
+    """As nobody, the way an instructor's account runs it, in Japanese, at once after the kill."""
     from moodle_class import make_class
 
-    killed, killed_folder = start_maker(parent)
-    killed.kill()
-    killed.wait()
-    backdate(killed_folder)
+    killed = killed_maker(parent)
     make_class(parent / "download.zip", 2, awkward=False)
     os.chown(parent / "download.zip", NOBODY, NOBODY)
     done = subprocess.run(as_nobody("PATH=/usr/bin:/bin", f"TMPDIR={parent}", str(PROJECT / ".venv" / "bin" / "kfgrade"),
                                     "batch", str(parent / "download.zip"), "--out", str(parent / "out"), "--lang", "ja"),
                           capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr
-    assert f"途中で強制終了された採点が {parent}, /tmp に残したフォルダを" in done.stderr, done.stderr
-    assert not killed_folder.exists()
+    assert f"途中で強制終了された採点が {parent}, /tmp に残したフォルダを 1 個" in done.stderr, done.stderr
+    assert not killed.exists()
     assert [p.name for p in parent.iterdir() if p.name.startswith(GRADING_PREFIX)] == []
 
 
@@ -174,15 +262,22 @@ def two_mistakes() -> bytes:
     return replace_functions(reference, patch).encode("utf-8")
 
 
-def left(folder: Path) -> list[Path]:
-    return sorted(p for p in folder.iterdir() if p.name.startswith((GRADING_PREFIX, FILMS_PREFIX)))
+def left(folder: Path, prefixes: tuple[str, ...] = (GRADING_PREFIX, FILMS_PREFIX)) -> list[Path]:
+    return sorted(p for p in folder.iterdir() if p.name.startswith(prefixes))
+
+
+def wait_for_grading_folder(folder: Path) -> None:
+    deadline = time.monotonic() + 60
+    while not left(folder, (GRADING_PREFIX,)):
+        assert time.monotonic() < deadline, "no grading folder seen"
+        time.sleep(0.005)
 
 
 @pytest.mark.slow
-def test_a_killed_servers_folders_are_swept_when_it_starts_again(tmp_path):
+def test_a_killed_servers_folders_are_swept_when_it_is_restarted_at_once(tmp_path):
     """A server killed mid-grading, holding a graded job's pictures: its grading's folder and its
-    grading process's kept programs stay; started again, it removes them, says so in its log,
-    and grades the job it was grading."""
+    grading process's kept programs stay; restarted at once (as a supervisor does), it removes
+    them, says so in its log, and grades the job it was grading."""
     with own_folder("kfgrade-test-left-by-server-") as temp:
         server = Server(tmp_path / "data", ("--rate-per-minute", "0", "--jobs", "1", "--pictures-when-opened-only"),
                         tmpdir=temp)
@@ -191,15 +286,11 @@ def test_a_killed_servers_folders_are_swept_when_it_starts_again(tmp_path):
             wait_done(server.url, held)
             graded = submit(server.url, CorpusEntry("slerp_long_path", CORPUS_DIR / "slerp_long_path.cpp")
                             .source().encode("utf-8")).json()["id"]
-            deadline = time.monotonic() + 60
-            while not any(p.name.startswith(GRADING_PREFIX) for p in temp.iterdir()):
-                assert time.monotonic() < deadline, "no grading folder seen"
-                time.sleep(0.005)
+            wait_for_grading_folder(temp)
             server.kill()
             time.sleep(0.5)  # the sandboxes die with their parents
             killed = left(temp)
-            assert {p.name.split("-")[1] for p in killed} == {"grading", "films"}, killed
-            backdate(*killed)
+            assert {p.name.split("-")[1] for p in killed} == {"grading", "kept"}, killed
             server.start()
             assert wait_done(server.url, graded)["result"]["status"]
             remain = left(temp)
@@ -209,6 +300,24 @@ def test_a_killed_servers_folders_are_swept_when_it_starts_again(tmp_path):
     assert not set(killed) & set(remain), remain
     assert all(p.name.startswith(FILMS_PREFIX) for p in remain) and len(remain) <= 1, \
         "no grading's folder left; the new server's grading process keeps its own programs' folder"
+
+
+@pytest.mark.slow
+def test_a_grading_process_killed_mid_grading_leaves_nothing_for_long(tmp_path):
+    """The OOM killer's pick (or a worker's stop at the deadline): the job is graded again by a
+    new grading process, and the killed one's folder goes at once, while the server runs on."""
+    with own_folder("kfgrade-test-left-by-child-") as temp:
+        with Server(tmp_path / "data", ("--rate-per-minute", "0", "--jobs", "1"), tmpdir=temp) as server:
+            job = submit(server.url, two_mistakes()).json()["id"]
+            wait_for_grading_folder(temp)
+            killed = left(temp, (GRADING_PREFIX,))
+            for pid in grading_processes(server.process.pid):
+                os.kill(pid, signal.SIGKILL)
+            assert wait_done(server.url, job)["result"]["status"] == "graded"
+            deadline = time.monotonic() + 30
+            while set(killed) & set(left(temp)) and time.monotonic() < deadline:
+                time.sleep(0.1)
+            assert not set(killed) & set(left(temp)), left(temp)
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@ import socket
 import threading
 import time
 
-from ..grading_folders import SWEEP_EVERY_S, Swept, sweep_now_and_every
+from ..grading_folders import FolderSweeper, Swept
 from ..reporters import html_report
 from .events import log_event
 from .grading_child import MAX_ATTEMPTS, ChildDied, Grading, GradingChild
@@ -50,14 +50,15 @@ class WorkerPool:
         self._grading: dict[str, str] = {}  # worker -> the job it grades
         self._children: dict[str, GradingChild] = {}  # worker -> its grading process
         self._grading_lock = threading.Lock()
+        self._sweeper: FolderSweeper | None = None
 
     def start(self) -> None:
         """Start the threads (after the store has resumed what a dead server left running), and,
         for a shared queue, the listener that wakes them when any front end queues work. First the
-        folders of gradings that were killed before they could remove them (a node's SIGKILL) go,
-        and then every SWEEP_EVERY_S (a grading process killed at its deadline leaves its folder)."""
+        sweeper of the folders gradings killed before they ended left behind (grading_folders:
+        at once, after a grading process dies, and every few minutes)."""
         if self.count:
-            sweep_now_and_every(SWEEP_EVERY_S, self._said_swept, self._stopped)
+            self._sweeper = FolderSweeper(self._said_swept).start()
         if self.count and hasattr(self.store, "listen"):
             threading.Thread(target=self.store.listen, args=(self.notify, self._stopped), name="kfgrade-listener",
                              daemon=True).start()
@@ -69,9 +70,14 @@ class WorkerPool:
         if self.count and self.store.leases:
             threading.Thread(target=self._heartbeat, name="kfgrade-heartbeat", daemon=True).start()
 
+    def _sweep_soon(self) -> None:
+        """A grading process died: the folder of the grading it was doing is left behind."""
+        if self._sweeper is not None:
+            self._sweeper.now()
+
     def _said_swept(self, swept: Swept) -> None:
         log_event("swept_left_folders", node=self.node, folders=swept.folders, mib=f"{swept.bytes / 2**20:.1f}",
-                  where=":".join(swept.parents))
+                  kept=swept.kept or None, where=":".join(swept.parents))
 
     def _heartbeat(self) -> None:
         # (it beats on while a stop waits for the gradings and their give-backs: the leases must
@@ -120,6 +126,8 @@ class WorkerPool:
         for thread in self._threads:
             thread.join(max(0.0, deadline - time.monotonic()))
         self._stopped.set()
+        if self._sweeper is not None:
+            self._sweeper.stop(wait_s=1.0)
         if still:
             log_event("stopped", node=self.node)
 
@@ -150,6 +158,7 @@ class WorkerPool:
                     except ChildDied as e:
                         log_event("child_died", worker=name, detail=str(e))
                         child.close()
+                        self._sweep_soon()
                         child = None
                         self._forget(name, held)
                         continue
@@ -170,6 +179,7 @@ class WorkerPool:
                     log_event("child_died", job=job.id, worker=name, detail=str(e))
                     self._give_back(name, job.id, why)
                     child.close()
+                    self._sweep_soon()
                     child = None
                     self._forget(name, held)
                 finally:
