@@ -21,7 +21,6 @@ from __future__ import annotations
 import contextlib
 import fcntl
 import os
-import secrets
 import stat
 import tempfile
 import threading
@@ -68,7 +67,7 @@ class LockedFolder:
 
 def _rename_to_new_name(making: str, parent: str, prefix: str) -> str:
     for _ in range(100):
-        name = os.path.join(parent, prefix + secrets.token_hex(8))
+        name = os.path.join(parent, prefix + os.urandom(8).hex())
         if os.path.lexists(name):
             continue
         try:
@@ -188,7 +187,7 @@ def _empty(top: int, deadline: float) -> int:
                 continue
             if len(levels) >= OPEN_FOLDERS:  # deep: moved up, emptied later from top
                 moved += 1
-                up = f".deep-{moved}-{secrets.token_hex(4)}"
+                up = f".deep-{moved}-{os.urandom(4).hex()}"
                 with contextlib.suppress(OSError):
                     os.rename(name, up, src_dir_fd=folder, dst_dir_fd=top)
                     roots.append(up)
