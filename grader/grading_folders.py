@@ -37,6 +37,9 @@ SETTLE_S = 60.0
 SWEEP_EVERY_S = 300.0
 ROUND_BUDGET_S = 30.0  # a round stops there; what is left is the next round's
 OPEN_FOLDERS = 64  # folders held open at once while emptying; deeper ones are moved up first
+# where gradings make their folders besides the temporary folder: /tmp (head_start.grading_parent),
+# and where Python's temporary folder falls back to when /tmp is full
+FALLBACK_PARENTS = ("/tmp", "/var/tmp", "/usr/tmp")
 
 _FOLDER = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC
 
@@ -89,8 +92,9 @@ def _remove_and_unlock(name: str, lock: int) -> None:
 
 @dataclass(frozen=True)
 class Swept:
-    """What a sweep did: the folders it removed and their files' bytes, the folders of dead
-    makers it could not remove wholly (tried again next time), and where it looked."""
+    """What a sweep did: the folders it removed and the bytes of disk that freed, the folders of
+    dead makers it could not remove wholly or did not reach in its time (the next round's), and
+    the folders it found them in."""
 
     folders: int
     bytes: int
@@ -99,11 +103,12 @@ class Swept:
 
 
 def sweep_left_folders(parents: tuple[str, ...] | None = None, budget_s: float = ROUND_BUDGET_S) -> Swept:
-    """Remove this user's grading folders in ``parents`` (the temporary folder and /tmp, where
-    gradings make them) that no live process holds, within ``budget_s``."""
-    parents = parents or tuple(dict.fromkeys((tempfile.gettempdir(), "/tmp")))
+    """Remove this user's grading folders in ``parents`` (the temporary folder, and those of
+    FALLBACK_PARENTS, where gradings make them) that no live process holds, within ``budget_s``."""
+    parents = parents or tuple(dict.fromkeys((tempfile.gettempdir(), *FALLBACK_PARENTS)))
     deadline = time.monotonic() + budget_s
     folders = size = kept = 0
+    found_in: dict[str, None] = {}
     for parent in parents:
         try:
             names = [entry.name for entry in os.scandir(parent)
@@ -112,15 +117,16 @@ def sweep_left_folders(parents: tuple[str, ...] | None = None, budget_s: float =
             continue
         for name in names:
             if time.monotonic() > deadline:
-                return Swept(folders, size, kept + 1, parents)
+                return Swept(folders, size, kept + 1, tuple(found_in))
             removed = _remove_if_left(parent, name, deadline)
             if removed is True:
                 continue
+            found_in[parent] = None
             if removed is None:
                 kept += 1
-            elif removed is not False:
+            else:
                 folders, size = folders + 1, size + removed
-    return Swept(folders, size, kept, parents)
+    return Swept(folders, size, kept, tuple(found_in))
 
 
 def _remove_if_left(parent: str, name: str, deadline: float) -> int | bool | None:
@@ -129,6 +135,10 @@ def _remove_if_left(parent: str, name: str, deadline: float) -> int | bool | Non
     but is not wholly gone."""
     try:
         fd = os.open(os.path.join(parent, name), _FOLDER)
+    except PermissionError:  # ours, with every permission taken (a program of its grading's uid)?
+        fd = _opened_back(parent, name)
+        if fd is None:
+            return True
     except OSError:
         return True
     try:
@@ -152,11 +162,39 @@ def _remove_if_left(parent: str, name: str, deadline: float) -> int | bool | Non
         os.close(fd)
 
 
+def _opened_back(parent: str, name: str) -> int | None:
+    """A folder of ours in ``parent`` that a program left without read permission, opened with
+    its owner's read and search permission given back (what else it had is kept: a live
+    grading's goes on); None if it is not ours or cannot be opened."""
+    try:
+        within = os.open(parent, os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
+    except OSError:
+        return None
+    try:
+        path_only = os.open(name, os.O_PATH | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC, dir_fd=within)
+    except OSError:
+        return None
+    finally:
+        os.close(within)
+    try:
+        info = os.fstat(path_only)
+        if info.st_uid != os.geteuid():
+            return None
+        os.chmod(f"/proc/self/fd/{path_only}", stat.S_IMODE(info.st_mode) | 0o500)
+        return os.open(f"/proc/self/fd/{path_only}", os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
+    except OSError:
+        return None
+    finally:
+        os.close(path_only)
+
+
 def _empty(top: int, deadline: float) -> int:
-    """Remove what is in the open folder ``top`` (the bytes of the files removed), through
+    """Remove what is in the open folder ``top`` (the bytes of disk the removed files freed), through
     folders a program left without permissions, by open folders only. A folder OPEN_FOLDERS
     deep is moved up into ``top`` and emptied from there, so that no more are held open."""
     removed, moved = 0, 0
+    with contextlib.suppress(OSError):
+        os.fchmod(top, 0o700)  # (a left folder: nobody passes through it any more)
     roots: list[str | None] = [None]  # folders moved up into top, to empty; None: top itself
     while roots and time.monotonic() < deadline:
         root = roots.pop()
@@ -183,9 +221,12 @@ def _empty(top: int, deadline: float) -> int:
             if not stat.S_ISDIR(info.st_mode):
                 with contextlib.suppress(OSError):
                     os.unlink(name, dir_fd=folder)
-                    removed += info.st_size
+                    removed += info.st_blocks * 512 if info.st_nlink <= 1 else 0  # the disk it frees
                 continue
-            if len(levels) >= OPEN_FOLDERS:  # deep: moved up, emptied later from top
+            if len(levels) >= OPEN_FOLDERS:  # deep: moved up (which needs its write permission), emptied from top
+                opened = _open_folder(folder, name)
+                if opened is not None:
+                    os.close(opened)
                 moved += 1
                 up = f".deep-{moved}-{os.urandom(4).hex()}"
                 with contextlib.suppress(OSError):
@@ -269,9 +310,9 @@ class FolderSweeper:
         while not self._stop.is_set():
             try:
                 swept = sweep_left_folders(self.parents)
-            except Exception:  # noqa: BLE001 - a sweep never stops a server; the next round tries again
-                swept = None
-            if swept is not None and (swept.folders or swept.kept):
-                self.said(swept)
+                if swept.folders or swept.kept:
+                    self.said(swept)
+            except Exception:  # noqa: BLE001 - a sweep (or its log line) never stops the rounds
+                pass
             self._wake.wait(self.every_s)
             self._wake.clear()

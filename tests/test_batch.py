@@ -3,6 +3,7 @@ an interrupted run that resumes to the same result."""
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
@@ -13,6 +14,7 @@ import sqlite3
 import subprocess
 import time
 import zipfile
+from pathlib import Path
 from concurrent.futures import ProcessPoolExecutor
 
 import pytest
@@ -155,6 +157,46 @@ def test_killed_halfway_and_rerun_ends_with_the_same_grades(tmp_path):
     assert (out / "grades.csv").read_bytes() == (tmp_path / "whole" / "grades.csv").read_bytes()
 
 
+def test_a_batch_killed_alone_leaves_no_worker_behind(tmp_path):
+    """Only the batch's own process SIGKILLed (the OOM killer's pick, a `kill -9 PID`): its
+    workers die with it, and do not wait for a next job for ever (broken copy tried: without
+    die_with in the worker's initializer they idle on, orphaned)."""
+    from own_processes import children_of
+
+    make_class(tmp_path / "download.zip", 8, awkward=False)
+    batch = subprocess.Popen([KFGRADE, "batch", tmp_path / "download.zip", "--out", tmp_path / "out", "--jobs", "2"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 120
+        while len(workers := [p for p in children_of(batch.pid) if _is_python(p)]) < 2:
+            assert time.monotonic() < deadline and batch.poll() is None, "no workers seen"
+            time.sleep(0.05)
+        os.kill(batch.pid, signal.SIGKILL)
+        batch.wait()
+        deadline = time.monotonic() + 20
+        while any(_alive(p) for p in workers) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not any(_alive(p) for p in workers), workers
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(batch.pid, signal.SIGKILL)
+
+
+def _is_python(pid: int) -> bool:
+    try:
+        return b"python" in Path(f"/proc/{pid}/cmdline").read_bytes()
+    except OSError:
+        return False
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_bytes().rsplit(b")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return False
+    return state != b"Z"
+
+
 def test_a_worksheet_that_is_not_there_is_said_before_anything_is_graded(tmp_path):
     """A mistyped --worksheet: a usage error at once, in the batch's language, nothing graded
     or written (broken copy tried: checked only when filling, after the whole class, which
@@ -205,7 +247,7 @@ def test_workers_as_many_as_cores_get_a_core_each_and_fewer_float():
 
     def affinities(count: int, counter) -> list[tuple[int, ...]]:
         with ProcessPoolExecutor(max_workers=count, mp_context=context, initializer=_pin_worker,
-                                 initargs=(counter, cpus)) as pool:
+                                 initargs=(counter, cpus, os.getpid())) as pool:
             return sorted(f.result() for f in [pool.submit(_affinity_after_a_while) for _ in range(count)])
 
     assert affinities(len(cpus), context.Value("i", 0)) == [(c,) for c in cpus]

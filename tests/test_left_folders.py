@@ -10,7 +10,10 @@ the lock inherited: a dead maker's child keeps it; the removal by path (shutil.r
 through chmod and paths, as first written): root's folder emptied through a swapped link,
 and a tree deeper than a path can name left; no sweep in WorkerPool.start, after a grading
 process died, or in the batch: the folders stay; the folder named before it is locked, with
-a minute's grace instead: a server restarted at once sweeps nothing.)"""
+a minute's grace instead: a server restarted at once sweeps nothing; a folder without write
+permission moved up before its permissions are given back: kept for ever, as nobody; the top
+folder without permissions not opened back: never swept nor said; the log line outside the
+round's guard: the rounds end at its first failure; no /var/tmp: the fallback's folder stays.)"""
 
 from __future__ import annotations
 
@@ -45,7 +48,7 @@ from grader.grading_folders import GRADING_PREFIX, LockedFolder
 folder = LockedFolder(GRADING_PREFIX, sys.argv[1])
 os.mkdir(os.path.join(folder.name, "run"))
 with open(os.path.join(folder.name, "run", "left.txt"), "wb") as f:
-    f.write(b"x" * 1000)
+    f.write(os.urandom(1 << 20))
 os.chmod(os.path.join(folder.name, "run"), 0)
 print(folder.name, flush=True)
 sys.stdin.read()
@@ -83,7 +86,9 @@ def killed_maker(parent: Path, nobody: bool = True) -> Path:
 def sweep_as_nobody(parent: Path) -> dict:
     done = subprocess.run(as_nobody(PYTHON, "-c", SWEEP, str(parent)), capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
+    swept = json.loads(done.stdout)
+    swept["mib"] = round(swept.pop("bytes") / 2**20, 1)  # the disk freed: the maker's file, blocks and all
+    return swept
 
 
 def backdate(*folders: Path, by_s: float = 2 * SETTLE_S) -> None:
@@ -120,7 +125,7 @@ def test_only_the_folders_of_dead_makers_are_swept_however_young(parent):
     os.lchown(link, NOBODY, NOBODY)
     backdate(making_left)
     try:
-        assert sweep_as_nobody(parent) == {"folders": 2, "bytes": 1000, "kept": 0}
+        assert sweep_as_nobody(parent) == {"folders": 2, "mib": 1.0, "kept": 0}
         assert not killed.exists() and not making_left.exists()
         assert live_folder.is_dir() and (live_folder / "run").exists()
         for folder in (making_now, earlier, other_name, others, outside):
@@ -129,6 +134,19 @@ def test_only_the_folders_of_dead_makers_are_swept_however_young(parent):
     finally:
         live.communicate("", timeout=30)
     assert live.returncode == 0 and not live_folder.exists(), "a live grading removes its own folder"
+
+
+def test_a_grading_folder_its_program_took_every_permission_from_is_swept(parent):
+    """(A program of the grading's own uid, as without a prisoner uid, can chmod it to 0.)"""
+    maker, folder = start_maker(parent, code=MAKER.replace("print(folder.name, flush=True)",
+                                                          "print(folder.name, flush=True); os.chmod(folder.name, 0)"))
+    deadline = time.monotonic() + 30
+    while folder.stat().st_mode & 0o777 and time.monotonic() < deadline:
+        time.sleep(0.01)
+    maker.kill()
+    maker.wait()
+    assert sweep_as_nobody(parent) == {"folders": 1, "mib": 1.0, "kept": 0}
+    assert not folder.exists()
 
 
 def test_a_program_a_dead_maker_started_keeps_no_lock(parent):
@@ -148,21 +166,22 @@ def test_a_program_a_dead_maker_started_keeps_no_lock(parent):
 
 
 def test_a_tree_deeper_than_a_path_can_name_is_removed(parent):
-    """A program can nest folders thousands deep (mkdir and chdir in a loop); each with every
-    permission taken."""
+    """A program can nest folders thousands deep (mkdir and chdir in a loop), with permissions
+    taken (no read, no write, none) at every depth, the ones moved up included."""
     maker, folder = start_maker(parent, code=MAKER.replace("print(folder.name, flush=True)", """
 fd = os.open(folder.name, os.O_RDONLY)
 for i in range(3000):
     os.mkdir("dddddddddd", dir_fd=fd)
     inner = os.open("dddddddddd", os.O_RDONLY, dir_fd=fd)
-    os.chmod(f"/proc/self/fd/{fd}", 0o300) if i % 7 == 3 else None
+    if i:
+        os.chmod(f"/proc/self/fd/{fd}", (0o300, 0o500, 0o000)[i % 3])  # (folders are moved up 64 deep: each mode)
     os.close(fd)
     fd = inner
 os.close(os.open("payload", os.O_WRONLY | os.O_CREAT, 0o644, dir_fd=fd))
 print(folder.name, flush=True)"""))
     maker.kill()
     maker.wait()
-    assert sweep_as_nobody(parent) == {"folders": 1, "bytes": 1000, "kept": 0}
+    assert sweep_as_nobody(parent) == {"folders": 1, "mib": 1.0, "kept": 0}
     assert not folder.exists()
 
 
@@ -239,6 +258,42 @@ def test_a_running_server_sweeps_when_told_and_now_and_then(parent):
     assert not rounds.running
 
 
+def test_the_rounds_go_on_when_their_log_line_fails(parent):
+    """(stderr a pipe whose reader is gone: the line raises; the next round still comes.)"""
+    said = []
+
+    def log_line(swept):
+        said.append(swept.folders)
+        raise BrokenPipeError
+
+    rounds = FolderSweeper(log_line, every_s=0.2, parents=(str(parent),)).start()
+    try:
+        for count in (1, 2):
+            killed_maker(parent, nobody=False)
+            deadline = time.monotonic() + 30
+            while len(said) < count and time.monotonic() < deadline:
+                time.sleep(0.05)
+            assert said == [1] * count and rounds.running
+    finally:
+        rounds.stop()
+
+
+def test_a_folder_where_the_temporary_folder_fell_back_to_is_swept():
+    """Python's temporary folder is /var/tmp while /tmp is full; a grading killed then left its
+    folder there, and the sweep of an ordinary day (its temporary folder /tmp) finds it."""
+    from grader.grading_folders import sweep_left_folders
+
+    with own_folder("kfgrade-test-fallback-", parent="/var/tmp") as fallback:
+        killed = killed_maker(fallback, nobody=False)
+        moved = Path("/var/tmp") / killed.name
+        killed.rename(moved)
+        try:
+            sweep_left_folders()
+            assert not moved.exists()
+        finally:
+            subprocess.run(["rm", "-rf", str(moved)], check=True)
+
+
 def test_a_batch_sweeps_them_first_and_says_so(parent):
     """As nobody, the way an instructor's account runs it, in Japanese, at once after the kill."""
     from moodle_class import make_class
@@ -250,7 +305,7 @@ def test_a_batch_sweeps_them_first_and_says_so(parent):
                                     "batch", str(parent / "download.zip"), "--out", str(parent / "out"), "--lang", "ja"),
                           capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr
-    assert f"途中で強制終了された採点が {parent}, /tmp に残したフォルダを 1 個" in done.stderr, done.stderr
+    assert f"途中で強制終了された採点が {parent} に残したフォルダを 1 個 (1.0 MiB) 削除しました" in done.stderr, done.stderr
     assert not killed.exists()
     assert [p.name for p in parent.iterdir() if p.name.startswith(GRADING_PREFIX)] == []
 

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from .. import catalogue
 from ..build import Toolchain
+from ..child_processes import die_with
 from ..ingest import Submission, decode_source
 from ..pipeline import empty_parts, grade_submission
 from ..reporters import html_report
@@ -93,7 +94,7 @@ def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignme
     # runs with it), which saves the scheduler's moving them about; fewer: they float.
     pinned = context.Value("i", 0) if jobs >= len(cpus) else None
     with ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=context, initializer=_pin_worker,
-                             initargs=(pinned, cpus)) as pool:
+                             initargs=(pinned, cpus, os.getpid())) as pool:
         futures = {pool.submit(grade_student, s, assignment, toolchain, sandbox, lang): s for s in todo}
         try:
             for future in as_completed(futures):
@@ -107,10 +108,12 @@ def run_batch(students: list[StudentSubmission], store: ResultStore, *, assignme
     return len(todo)
 
 
-def _pin_worker(counter, cpus: list[int]) -> None:
-    """A new worker leaves Ctrl-C to the batch (which stops the pool and says how to go on; a
-    worker waiting for its next job would print a traceback), and takes the next core, if
-    workers are pinned (counter is not None)."""
+def _pin_worker(counter, cpus: list[int], batch_pid: int) -> None:
+    """A new worker dies with the batch (killed, the batch leaves no worker waiting for ever),
+    leaves Ctrl-C to it (which stops the pool and says how to go on; a worker waiting for its
+    next job would print a traceback), and takes the next core, if workers are pinned
+    (counter is not None)."""
+    die_with(batch_pid)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if counter is None:
         return

@@ -11,7 +11,6 @@ that took its grader down MAX_ATTEMPTS times is not tried again."""
 
 from __future__ import annotations
 
-import ctypes
 import dataclasses
 import multiprocessing
 import os
@@ -22,6 +21,7 @@ from dataclasses import dataclass
 
 from .. import catalogue
 from ..build import Toolchain
+from ..child_processes import die_with
 from ..filmstrip import LaterFilm, LaterFilms
 from ..grading_folders import FILMS_PREFIX, LockedFolder
 from ..head_start import grading_parent
@@ -41,7 +41,6 @@ MAX_RSS_BYTES = 1 << 30  # or as soon as it holds more than this (README, "Sizin
 # spawn, not fork: the server's threads (the web, the heartbeat, the other workers) may hold
 # locks at the moment of a fork, which the child would inherit held
 CONTEXT = multiprocessing.get_context("spawn")
-PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 
 
 @dataclass(frozen=True)
@@ -208,20 +207,9 @@ class GradingChild:
         self._films.cleanup()
 
 
-def _die_with(parent_pid: int) -> None:
-    """This process is killed when the thread that started it ends, its node's main process
-    killed included (PR_SET_PDEATHSIG: a pipe would only be noticed at the next job); if
-    the parent is already gone, now. Its sandboxes die with it (bubblewrap's --die-with-parent)."""
-    libc = ctypes.CDLL(None, use_errno=True)
-    if libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) != 0:
-        raise OSError(ctypes.get_errno(), "prctl(PR_SET_PDEATHSIG)")
-    if os.getppid() != parent_pid:
-        os._exit(1)
-
-
 def _serve(conn, grading: Grading, parent_pid: int, films_folder: str) -> None:
     """The child: grade what comes, and draw what is asked, until the parent closes its end (or dies)."""
-    _die_with(parent_pid)
+    die_with(parent_pid)
     # A terminal's Ctrl-C or a service manager's SIGTERM reaches the whole process group; the
     # parent decides when a grading stops (it lets those running finish, then kills this).
     signal.signal(signal.SIGINT, signal.SIG_IGN)
