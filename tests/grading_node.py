@@ -25,7 +25,9 @@ class GradingNode:
                                         cwd=PROJECT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                         start_new_session=True)
         line = self.process.stderr.readline().decode(errors="replace")
-        assert "from the shared queue" in line, line + self.process.stderr.read().decode(errors="replace")
+        if "from the shared queue" not in line:  # (stopped first: reading to its end would wait for ever)
+            self.kill()
+            raise AssertionError(line + self.process.stderr.read().decode(errors="replace"))
         self.node = line.rsplit("node ", 1)[-1].strip()
         self.lines: list[str] = [line]  # what it logged (its events: grader/service/events.py)
         threading.Thread(target=self._read, daemon=True).start()  # never let its pipe fill

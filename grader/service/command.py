@@ -131,11 +131,12 @@ def run_worker(args, assignment: Assignment, toolchain: Toolchain, allow_unsafe:
 
     for sig in (signal.SIGTERM, signal.SIGINT):
         signal.signal(sig, on_signal)
+    # the first line says what the node is; its events (a sweep's at its start) come after it
+    print(f"kfgrade: grading {assignment.id} from the shared queue with {args.jobs} workers ({sandbox.mode.value}), "
+          f"node {pool.node}", file=sys.stderr, flush=True)
     pool.start()
     if args.alive_file is not None:
         args.alive_file.touch()
-    print(f"kfgrade: grading {assignment.id} from the shared queue with {args.jobs} workers ({sandbox.mode.value}), "
-          f"node {pool.node}", file=sys.stderr, flush=True)
     while not stop.wait(ALIVE_EVERY_S):
         if args.alive_file is not None and pool.alive():
             args.alive_file.touch()
