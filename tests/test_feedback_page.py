@@ -84,8 +84,8 @@ def test_the_hint_is_its_own_element_and_the_stubs_one_line(browser, server, tmp
     assert "下の診断" not in page.inner_text("#message"), "no diagnosis to point to"
     assert page.locator("#diagnoses .d").count() == 0, "no diagnosis for a stub"
     frame = page.frame_locator("#report")
+    frame.locator('[data-kf-viewer][data-state="running"]').wait_for(timeout=20_000)  # the whole page (pictures after)
     assert frame.locator("figure.chart, .methods figure, section.film").count() == 0, "no pictures of a stub"
-    frame.locator('[data-kf-viewer][data-state="running"]').wait_for(timeout=20_000)
     methods = frame.locator("[data-kf-viewer] option").evaluate_all("options => options.map(o => o.value)")
     assert methods and not {"hermite", "bezier", "bspline", "slerp"} & set(methods), methods
     page.close()
@@ -111,6 +111,7 @@ def test_no_label_breaks_a_character_a_line_on_a_phone(browser, server, tmp_path
     check(page, tmp_path / "keyframe_sample.cpp", fifty_points())
     assert page.evaluate(CHARACTER_A_LINE, page.locator("body").element_handle()) == []
     frame = page.frame_locator("#report")
+    frame.locator("section.film").first.wait_for(timeout=30_000)  # the pictures come after the verdict
     assert frame.locator("section.film").count() == 1, "a filmstrip: the Bézier lost points"
     assert frame.locator("body").evaluate(CHARACTER_A_LINE) == []
     assert frame.locator(".film-row").first.evaluate("r => getComputedStyle(r).overflowX") == "auto", "it swipes"
