@@ -163,24 +163,29 @@ def _remove_if_left(parent: str, name: str, deadline: float) -> int | bool | Non
 
 
 def _opened_back(parent: str, name: str) -> int | None:
-    """A folder of ours in ``parent`` that a program left without read permission, opened with
-    its owner's read and search permission given back (what else it had is kept: a live
-    grading's goes on); None if it is not ours or cannot be opened."""
+    """A folder in ``parent`` that a program left without read permission, opened (_reopened);
+    None if it cannot be."""
     try:
         within = os.open(parent, os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
     except OSError:
         return None
     try:
+        return _reopened(within, name)
+    finally:
+        os.close(within)
+
+
+def _reopened(within: int, name: str) -> int | None:
+    """``name`` in the open folder ``within``, a folder of ours without read permission, opened
+    with its owner's read and search permission given back (what else it had is kept: a live
+    grading's goes on), by an O_PATH descriptor, never a path or a link (as open(2) says of
+    O_PATH, /proc/self/fd names the folder itself); None if it cannot be."""
+    try:
         path_only = os.open(name, os.O_PATH | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC, dir_fd=within)
     except OSError:
         return None
-    finally:
-        os.close(within)
     try:
-        info = os.fstat(path_only)
-        if info.st_uid != os.geteuid():
-            return None
-        os.chmod(f"/proc/self/fd/{path_only}", stat.S_IMODE(info.st_mode) | 0o500)
+        os.chmod(f"/proc/self/fd/{path_only}", stat.S_IMODE(os.fstat(path_only).st_mode) | 0o500)
         return os.open(f"/proc/self/fd/{path_only}", os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
     except OSError:
         return None
@@ -252,17 +257,9 @@ def _open_folder(within: int, name: str) -> int | None:
     try:
         fd = os.open(name, _FOLDER, dir_fd=within)
     except PermissionError:  # no read permission: reached by an O_PATH descriptor, never a path
-        try:
-            path_only = os.open(name, os.O_PATH | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC, dir_fd=within)
-        except OSError:
+        fd = _reopened(within, name)
+        if fd is None:
             return None
-        try:
-            os.chmod(f"/proc/self/fd/{path_only}", 0o700)  # the folder itself, as open(2) says of O_PATH
-            fd = os.open(f"/proc/self/fd/{path_only}", os.O_RDONLY | os.O_DIRECTORY | os.O_CLOEXEC)
-        except OSError:
-            return None
-        finally:
-            os.close(path_only)
     except OSError:
         return None
     with contextlib.suppress(OSError):
